@@ -1,0 +1,113 @@
+# SPDX-License-Identifier: Apache-2.0
+cmake_minimum_required(VERSION 3.16)
+# PCL's CMake config needs the C language enabled as well as C++.
+project(agronav VERSION 0.1.0 LANGUAGES C CXX)
+
+option(AGRONAV_BUILD_PYTHON "Build the agronav._core Python module (pybind11)" OFF)
+option(AGRONAV_BUILD_CLI "Build the agronav_plan command-line tool" ON)
+option(AGRONAV_BUILD_EXAMPLES "Build examples/ in-tree against the library target" OFF)
+option(AGRONAV_WERROR "Treat compiler warnings as errors (CI)" OFF)
+option(BUILD_SHARED_LIBS "Build libagronav as a shared library" ON)
+include(CTest)  # defines BUILD_TESTING (ON by default)
+
+# Default to Release only when nothing was asked for; never override a choice.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(AgronavWarnings)
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+# --- dependencies (Debian 12 packages) --------------------------------------------------------
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+set(AGRONAV_PCL_COMPONENTS common io kdtree search filters segmentation sample_consensus)
+find_package(PCL 1.10 REQUIRED COMPONENTS ${AGRONAV_PCL_COMPONENTS})
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(yaml-cpp REQUIRED)
+find_package(Threads REQUIRED)
+
+# --- the library ------------------------------------------------------------------------------
+add_library(agronav
+  cpp/src/version.cpp
+  cpp/src/cloud_io.cpp
+  cpp/src/grid.cpp
+  cpp/src/map_io.cpp
+)
+add_library(agronav::agronav ALIAS agronav)
+set_target_properties(agronav PROPERTIES
+  VERSION ${PROJECT_VERSION}
+  SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}
+  EXPORT_NAME agronav)
+target_compile_features(agronav PUBLIC cxx_std_17)
+target_include_directories(agronav PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/cpp/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_definitions(agronav PRIVATE AGRONAV_VERSION="${PROJECT_VERSION}")
+target_link_libraries(agronav
+  PUBLIC Eigen3::Eigen
+  PRIVATE ${PCL_LIBRARIES} ${OpenCV_LIBS} yaml-cpp Threads::Threads)
+# PCL's include directories are added privately so that they never reach a consumer.
+target_include_directories(agronav SYSTEM PRIVATE ${PCL_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
+target_compile_definitions(agronav PRIVATE ${PCL_DEFINITIONS})
+agronav_target_warnings(agronav)
+
+# --- the CLI ----------------------------------------------------------------------------------
+if(AGRONAV_BUILD_CLI)
+  find_package(CLI11 REQUIRED)
+  add_executable(agronav_plan
+    cpp/apps/agronav_plan.cpp
+    cpp/apps/cmd_info.cpp
+    cpp/apps/cmd_demo.cpp
+  )
+  target_link_libraries(agronav_plan PRIVATE agronav::agronav CLI11::CLI11)
+  target_compile_definitions(agronav_plan PRIVATE AGRONAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  set_target_properties(agronav_plan PROPERTIES
+    INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+  agronav_target_warnings(agronav_plan)
+endif()
+
+# --- the Python module ------------------------------------------------------------------------
+if(AGRONAV_BUILD_PYTHON)
+  find_package(Python 3.8 REQUIRED COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 CONFIG REQUIRED)
+  pybind11_add_module(_core
+    bindings/module.cpp
+    bindings/bind_io.cpp
+  )
+  target_link_libraries(_core PRIVATE agronav::agronav)
+  target_compile_definitions(_core PRIVATE AGRONAV_VERSION="${PROJECT_VERSION}")
+  agronav_target_warnings(_core)
+  install(TARGETS _core LIBRARY DESTINATION agronav COMPONENT python)
+endif()
+
+# --- tests and examples -----------------------------------------------------------------------
+if(BUILD_TESTING)
+  add_subdirectory(tests/cpp)
+endif()
+if(AGRONAV_BUILD_EXAMPLES)
+  add_subdirectory(examples/consumer)
+endif()
+
+# --- install and export (not part of the wheel: the wheel installs only COMPONENT python) ----
+install(TARGETS agronav EXPORT agronavTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT runtime
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
+install(DIRECTORY cpp/include/agronav DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT dev)
+if(AGRONAV_BUILD_CLI)
+  install(TARGETS agronav_plan RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
+  install(FILES examples/data/lfuji_frame_0000.pcd examples/data/LICENSE.lfuji
+          DESTINATION ${CMAKE_INSTALL_DATADIR}/agronav/samples COMPONENT runtime)
+endif()
+set(AGRONAV_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/agronav)
+install(EXPORT agronavTargets NAMESPACE agronav:: DESTINATION ${AGRONAV_CMAKE_DIR} COMPONENT dev)
+configure_package_config_file(cmake/agronavConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/agronavConfig.cmake INSTALL_DESTINATION ${AGRONAV_CMAKE_DIR})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/agronavConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/agronavConfig.cmake ${PROJECT_BINARY_DIR}/agronavConfigVersion.cmake
+  DESTINATION ${AGRONAV_CMAKE_DIR} COMPONENT dev)

@@ -1,0 +1,41 @@
+// SPDX-License-Identifier: Apache-2.0
+// Shared helpers of the binding sources: numpy out by move, and the bind_<stage> declarations.
+#pragma once
+
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <utility>
+#include <vector>
+
+namespace agronav::py_bindings {
+
+namespace py = pybind11;
+
+/// Moves an Eigen matrix to the heap and hands numpy a view that owns it: no copy of the data.
+template <typename Scalar, int Cols, int Options>
+py::array_t<Scalar> move_to_numpy(Eigen::Matrix<Scalar, Eigen::Dynamic, Cols, Options>&& m) {
+  using M = Eigen::Matrix<Scalar, Eigen::Dynamic, Cols, Options>;
+  auto* heap = new M(std::move(m));
+  py::capsule owner(heap, [](void* p) { delete static_cast<M*>(p); });
+  const auto s = static_cast<py::ssize_t>(sizeof(Scalar));
+  const py::ssize_t rows = heap->rows(), cols = heap->cols();
+  const std::vector<py::ssize_t> strides = (Options & Eigen::RowMajor)
+                                                ? std::vector<py::ssize_t>{cols * s, s}
+                                                : std::vector<py::ssize_t>{s, rows * s};
+  return py::array_t<Scalar>({rows, cols}, strides, heap->data(), owner);
+}
+
+/// Moves a vector to the heap and returns it as a numpy array of the given shape.
+template <typename T>
+py::array_t<T> move_to_numpy(std::vector<T>&& v, std::vector<py::ssize_t> shape) {
+  auto* heap = new std::vector<T>(std::move(v));
+  py::capsule owner(heap, [](void* p) { delete static_cast<std::vector<T>*>(p); });
+  return py::array_t<T>(shape, heap->data(), owner);
+}
+
+void bind_io(py::module_& m);
+
+}  // namespace agronav::py_bindings

@@ -1,0 +1,36 @@
+// SPDX-License-Identifier: Apache-2.0
+// agronav_plan: the native command-line tool (see the README's CLI reference).
+#include <CLI/CLI.hpp>
+#include <exception>
+#include <iostream>
+#include <stdexcept>
+
+#include "agronav/version.hpp"
+#include "commands.hpp"
+
+int main(int argc, char** argv) {
+  using namespace agronav::cli;
+  CLI::App app{"agronav_plan: row-centered global paths for orchard robots (AGRO-Nav)",
+               "agronav_plan"};
+  app.set_version_flag("--version", std::string("agronav_plan ") + agronav::version());
+  app.require_subcommand(1);
+  add_info_command(app);
+  add_demo_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::Success& e) {
+    return app.exit(e);  // --help, --version
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return kExitBadInput;
+  } catch (const ExitRequest& e) {
+    return e.code;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "agronav_plan: error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "agronav_plan: error: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  return kExitOk;
+}

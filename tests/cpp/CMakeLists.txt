@@ -1,0 +1,17 @@
+# SPDX-License-Identifier: Apache-2.0
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Real third-party data (../shared/data beside the project); AGRONAV_DATA overrides at run time.
+set(AGRONAV_TEST_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Directory of the shared real data")
+
+function(agronav_add_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE agronav::agronav GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE AGRONAV_TEST_DATA_DIR="${AGRONAV_TEST_DATA_DIR}")
+  agronav_target_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+agronav_add_test(test_io test_io.cpp)
