@@ -36,6 +36,21 @@ add_library(agronav
   cpp/src/cloud_io.cpp
   cpp/src/grid.cpp
   cpp/src/map_io.cpp
+  cpp/src/ground.cpp
+  cpp/src/trunks.cpp
+  cpp/src/synthetic.cpp
+  cpp/src/rows.cpp
+  cpp/src/graph.cpp
+  cpp/src/graph_io.cpp
+  cpp/src/inputs.cpp
+  cpp/src/costmap.cpp
+  cpp/src/orchard_map.cpp
+  cpp/src/map_config.cpp
+  cpp/src/grid_search.cpp
+  cpp/src/planner.cpp
+  cpp/src/smoothing.cpp
+  cpp/src/metrics.cpp
+  cpp/src/ransac.cpp
 )
 add_library(agronav::agronav ALIAS agronav)
 set_target_properties(agronav PROPERTIES
@@ -62,6 +77,9 @@ if(AGRONAV_BUILD_CLI)
     cpp/apps/agronav_plan.cpp
     cpp/apps/cmd_info.cpp
     cpp/apps/cmd_demo.cpp
+    cpp/apps/cmd_simulate.cpp
+    cpp/apps/cmd_map.cpp
+    cpp/apps/cmd_plan.cpp
   )
   target_link_libraries(agronav_plan PRIVATE agronav::agronav CLI11::CLI11)
   target_compile_definitions(agronav_plan PRIVATE AGRONAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -77,6 +95,11 @@ if(AGRONAV_BUILD_PYTHON)
   pybind11_add_module(_core
     bindings/module.cpp
     bindings/bind_io.cpp
+    bindings/bind_perception.cpp
+    bindings/bind_rows_graph.cpp
+    bindings/bind_map.cpp
+    bindings/bind_planner.cpp
+    bindings/bind_eval.cpp
   )
   target_link_libraries(_core PRIVATE agronav::agronav)
   target_compile_definitions(_core PRIVATE AGRONAV_VERSION="${PROJECT_VERSION}")

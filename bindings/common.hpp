@@ -37,5 +37,10 @@ py::array_t<T> move_to_numpy(std::vector<T>&& v, std::vector<py::ssize_t> shape)
 }
 
 void bind_io(py::module_& m);
+void bind_perception(py::module_& m);  // synthetic orchards, ground, trunks
+void bind_rows_graph(py::module_& m);  // rows, graph, other inputs
+void bind_map(py::module_& m);         // cost map, OrchardMap, configs
+void bind_planner(py::module_& m);     // Planner, grid search
+void bind_eval(py::module_& m);        // metrics, RANSAC baseline
 
 }  // namespace agronav::py_bindings

@@ -8,4 +8,9 @@ PYBIND11_MODULE(_core, m) {
   m.doc() = "agronav native core (private: import agronav instead)";
   m.def("version", &agronav::version, "The C++ library version.");
   bind_io(m);
+  bind_perception(m);
+  bind_rows_graph(m);
+  bind_map(m);
+  bind_planner(m);
+  bind_eval(m);
 }

@@ -15,6 +15,9 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("agronav_plan ") + agronav::version());
   app.require_subcommand(1);
   add_info_command(app);
+  add_simulate_commands(app);
+  add_map_commands(app);
+  add_plan_commands(app);
   add_demo_command(app);
   try {
     app.parse(argc, argv);

@@ -1,0 +1,8 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "common.hpp"
+
+namespace agronav::py_bindings {
+
+void bind_perception(py::module_& /*m*/) {}
+
+}  // namespace agronav::py_bindings

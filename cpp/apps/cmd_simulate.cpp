@@ -1,0 +1,8 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "commands.hpp"
+
+namespace agronav::cli {
+
+void add_simulate_commands(CLI::App& /*app*/) {}
+
+}  // namespace agronav::cli

@@ -1,0 +1,51 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <vector>
+
+#include "agronav/ground.hpp"
+#include "agronav/types.hpp"
+
+namespace agronav {
+
+/// A detected tree trunk (or pole): a vertical cylinder seen in the trunk band.
+struct Trunk {
+  Eigen::Vector2d center_m = Eigen::Vector2d::Zero();  ///< map frame [m]
+  double radius_m = 0.0;                               ///< fitted radius [m]
+  int points = 0;                                      ///< cloud points that support it
+};
+
+/// Settings of trunk detection. Members carry their default and unit.
+struct TrunkDetectorConfig {
+  GroundConfig ground;
+  double band_min_m = 0.3;       ///< lower edge of the trunk band above local ground [m]
+  double band_max_m = 0.8;       ///< upper edge of the trunk band above local ground [m]
+  double voxel_m = 0.03;         ///< voxel size of the downsampling before clustering [m]
+  double cluster_tolerance_m = 0.12;  ///< Euclidean clustering distance [m]
+  int min_cluster_points = 8;    ///< smaller clusters are noise
+  int max_cluster_points = 20000;
+  double min_radius_m = 0.02;    ///< trunks thinner than this are rejected [m]
+  double max_radius_m = 0.35;    ///< trunks wider than this (canopy, bushes) are rejected [m]
+};
+
+/// Counts from one detection run, for reports and tests.
+struct TrunkStats {
+  std::size_t input_points = 0;
+  std::size_t band_points = 0;      ///< points inside the trunk band
+  std::size_t clusters = 0;         ///< clusters before filtering
+  std::size_t rejected = 0;         ///< clusters the filters rejected
+};
+
+/// Finds trunks in a cloud: ground removal, the trunk band, voxel downsampling, PCL Euclidean
+/// clustering, filters on size, width and verticality, and a circle fit per cluster.
+/// Throws std::invalid_argument for an empty cloud or inconsistent settings.
+std::vector<Trunk> detect_trunks(const PointCloud& cloud, const TrunkDetectorConfig& config = {},
+                                 TrunkStats* stats = nullptr);
+
+/// The same with a ground model computed beforehand (the map builder shares one).
+std::vector<Trunk> detect_trunks(const PointCloud& cloud, const GroundModel& ground,
+                                 const TrunkDetectorConfig& config, TrunkStats* stats = nullptr);
+
+}  // namespace agronav
