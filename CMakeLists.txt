@@ -28,6 +28,7 @@ set(AGRONAV_PCL_COMPONENTS common io kdtree search filters segmentation sample_c
 find_package(PCL 1.10 REQUIRED COMPONENTS ${AGRONAV_PCL_COMPONENTS})
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
 
 # --- the library ------------------------------------------------------------------------------
@@ -64,7 +65,7 @@ target_include_directories(agronav PUBLIC
 target_compile_definitions(agronav PRIVATE AGRONAV_VERSION="${PROJECT_VERSION}")
 target_link_libraries(agronav
   PUBLIC Eigen3::Eigen
-  PRIVATE ${PCL_LIBRARIES} ${OpenCV_LIBS} yaml-cpp Threads::Threads)
+  PRIVATE ${PCL_LIBRARIES} ${OpenCV_LIBS} yaml-cpp nlohmann_json::nlohmann_json Threads::Threads)
 # PCL's include directories are added privately so that they never reach a consumer.
 target_include_directories(agronav SYSTEM PRIVATE ${PCL_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(agronav PRIVATE ${PCL_DEFINITIONS})
