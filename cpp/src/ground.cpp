@@ -39,6 +39,9 @@ GroundModel estimate_ground(const PointCloud& cloud, const GroundConfig& config)
   if (!(config.outlier_margin_m >= 0.0)) {
     throw std::invalid_argument("GroundConfig.outlier_margin_m must be >= 0");
   }
+  if (!(config.refine_band_m >= 0.0)) {
+    throw std::invalid_argument("GroundConfig.refine_band_m must be >= 0");
+  }
   if (config.smoothing_passes < 0) {
     throw std::invalid_argument("GroundConfig.smoothing_passes must be >= 0");
   }
@@ -101,8 +104,6 @@ GroundModel estimate_ground(const PointCloud& cloud, const GroundConfig& config)
       if (cell_of[i] != kNone) zs[fill[cell_of[i]]++] = cloud(i, 2);
     }
   }
-  cell_of.clear();
-  cell_of.shrink_to_fit();
 
   // The low percentile per supported cell.
   const float kNan = std::numeric_limits<float>::quiet_NaN();
@@ -229,6 +230,25 @@ GroundModel estimate_ground(const PointCloud& cloud, const GroundConfig& config)
     kept.swap(tmp);
   }
   g.z_m = std::move(kept);
+
+  // Refinement: the low percentile sits below the mean ground (noise, slope within a cell); each
+  // cell moves by the mean residual of the points near the first estimate.
+  if (config.refine_band_m > 0.0) {
+    std::vector<double> sum(cells, 0.0);
+    std::vector<std::uint32_t> cnt(cells, 0);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      if (cell_of[i] == kNone) continue;
+      const double r = cloud(i, 2) - g.height_at(cloud(i, 0), cloud(i, 1));
+      if (std::abs(r) > config.refine_band_m) continue;
+      sum[cell_of[i]] += r;
+      ++cnt[cell_of[i]];
+    }
+    for (std::size_t c = 0; c < cells; ++c) {
+      if (cnt[c] >= static_cast<std::uint32_t>(config.min_points)) {
+        g.z_m[c] += static_cast<float>(sum[c] / cnt[c]);
+      }
+    }
+  }
   return g;
 }
 

@@ -106,7 +106,7 @@ INSTANTIATE_TEST_SUITE_P(
         // 3.5 m × 1.8 m at 35°, 5 cm position noise.
         realistic("rotated", "rotated", 0.1),
         // a LIO-SAM-like feature map: trunk sides facing the corridors, half the points.
-        realistic("lio_sam", "lio_sam", 0.065),
+        realistic("lio_sam", "lio_sam", 0.055),
         // steeper and rougher ground, more clutter.
         realistic("steep", "default", 0.1,
                   [](OrchardSpec& s) {

@@ -16,7 +16,9 @@ struct GroundConfig {
   int min_points = 5;          ///< cells with fewer points hold no estimate (filled from around)
   double outlier_margin_m = 0.3;  ///< a cell farther than this (plus max_slope · distance) from
                                   ///< the median of its 5 × 5 neighbours is rejected [m]
-  int smoothing_passes = 1;    ///< 3 × 3 mean filter passes over the final grid
+  int smoothing_passes = 1;    ///< 3 × 3 mean filter passes over the grid
+  double refine_band_m = 0.12;  ///< last, each cell moves by the mean residual of its points
+                                ///< within this distance of the estimate (0: no refinement) [m]
 };
 
 /// The terrain under the orchard as a grid of local ground heights, so that "height above the
@@ -39,7 +41,8 @@ struct GroundModel {
 /// disagree with their 5 × 5 neighbourhood by more than outlier_margin_m + max_slope · distance
 /// (canopy without ground below, stray returns) or that have fewer than 3 supported neighbours are
 /// rejected; holes are filled outwards from the supported cells (breadth first, mean of the filled
-/// neighbours); then smoothing_passes 3 × 3 mean filters. Points with a NaN or infinite
+/// neighbours); then smoothing_passes 3 × 3 mean filters; last, each cell is moved by the mean
+/// residual of its points within refine_band_m of the estimate (a second O(N) pass). Points with a NaN or infinite
 /// coordinate are ignored. Throws std::invalid_argument for a cloud without finite points or bad
 /// settings.
 GroundModel estimate_ground(const PointCloud& cloud, const GroundConfig& config = {});
