@@ -27,7 +27,7 @@ double GroundModel::height_at(double x_m, double y_m) const {
          ty * ((1 - tx) * z(ix, iy1) + tx * z(ix1, iy1));
 }
 
-GroundModel estimate_ground(const PointCloud& cloud, const GroundConfig& config) {
+GroundModel estimate_ground(const Eigen::Ref<const PointCloud>& cloud, const GroundConfig& config) {
   if (!(config.cell_m > 0.0) || !std::isfinite(config.cell_m)) {
     throw std::invalid_argument("GroundConfig.cell_m must be positive");
   }
@@ -250,6 +250,10 @@ GroundModel estimate_ground(const PointCloud& cloud, const GroundConfig& config)
     }
   }
   return g;
+}
+
+GroundModel estimate_ground(const PointCloud& cloud, const GroundConfig& config) {
+  return estimate_ground(Eigen::Ref<const PointCloud>(cloud), config);
 }
 
 }  // namespace agronav

@@ -198,8 +198,8 @@ Circle circumcircle(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Ei
 
 /// The circle through a trunk's band points. Candidates: Kåsa's algebraic fit and up to 96
 /// three-point circles (a fixed pseudo-random sequence, so the result is deterministic); the one
-/// with the most inliers is refined by robust Gauss–Newton. When the free radius leaves
-/// [rmin, rmax], the radius is clamped and only the centre is fitted.
+/// with the most inliers is refined by robust Gauss–Newton. A free radius below rmin fails the
+/// fit; above rmax (an arc seen from one side), the radius is clamped and only the centre fitted.
 Circle fit_trunk_circle(const std::vector<Eigen::Vector2d>& p, double rmin, double rmax,
                         double inlier_m) {
   Eigen::Vector2d mean = Eigen::Vector2d::Zero();
@@ -231,14 +231,18 @@ Circle fit_trunk_circle(const std::vector<Eigen::Vector2d>& p, double rmin, doub
   }
   const double tukey = 2.0 * inlier_m;
   Circle g = geometric_fit(p, best, false, tukey);
-  if (!g.ok || g.r < rmin || g.r > rmax) {
+  if (g.ok && g.r < rmin) {
+    g.ok = false;  // thinner than any trunk: a shoot, a wire, a single scan line
+    return g;
+  }
+  if (!g.ok || g.r > rmax) {
     // Clamp the radius; keep the centre on the side of the arc the fit chose.
     const Circle start = g.ok ? g : best;
     Eigen::Vector2d dir = start.c - mean;
     if (dir.norm() < 1e-9) dir = Eigen::Vector2d(1.0, 0.0);
     Circle k;
     k.r = std::clamp(start.r, rmin, rmax);
-    k.c = start.r < rmin ? start.c : Eigen::Vector2d(mean + dir.normalized() * k.r);
+    k.c = mean + dir.normalized() * k.r;
     k.ok = true;
     g = geometric_fit(p, k, true, tukey);
   }
@@ -247,8 +251,8 @@ Circle fit_trunk_circle(const std::vector<Eigen::Vector2d>& p, double rmin, doub
 
 }  // namespace
 
-std::vector<Trunk> detect_trunks(const PointCloud& cloud, const TrunkDetectorConfig& config,
-                                 TrunkStats* stats) {
+std::vector<Trunk> detect_trunks(const Eigen::Ref<const PointCloud>& cloud,
+                                 const TrunkDetectorConfig& config, TrunkStats* stats) {
   validate(config);
   if (cloud.rows() == 0) throw std::invalid_argument("cloud: is empty (no points to detect trunks in)");
   const auto t0 = Clock::now();
@@ -259,8 +263,9 @@ std::vector<Trunk> detect_trunks(const PointCloud& cloud, const TrunkDetectorCon
   return trunks;
 }
 
-std::vector<Trunk> detect_trunks(const PointCloud& cloud, const GroundModel& ground,
-                                 const TrunkDetectorConfig& config, TrunkStats* stats) {
+std::vector<Trunk> detect_trunks(const Eigen::Ref<const PointCloud>& cloud,
+                                 const GroundModel& ground, const TrunkDetectorConfig& config,
+                                 TrunkStats* stats) {
   validate(config);
   if (cloud.rows() == 0) throw std::invalid_argument("cloud: is empty (no points to detect trunks in)");
   if (ground.width <= 0 || ground.height <= 0 ||
@@ -391,6 +396,16 @@ std::vector<Trunk> detect_trunks(const PointCloud& cloud, const GroundModel& gro
   });
   if (stats) *stats = st;
   return trunks;
+}
+
+std::vector<Trunk> detect_trunks(const PointCloud& cloud, const TrunkDetectorConfig& config,
+                                 TrunkStats* stats) {
+  return detect_trunks(Eigen::Ref<const PointCloud>(cloud), config, stats);
+}
+
+std::vector<Trunk> detect_trunks(const PointCloud& cloud, const GroundModel& ground,
+                                 const TrunkDetectorConfig& config, TrunkStats* stats) {
+  return detect_trunks(Eigen::Ref<const PointCloud>(cloud), ground, config, stats);
 }
 
 }  // namespace agronav

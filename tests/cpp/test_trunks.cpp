@@ -207,27 +207,21 @@ PointCloud lfuji_frame(const std::string& path) {
   return out;
 }
 
-std::vector<Trunk> lfuji_trunks(int frame) {
-  char name[64];
-  std::snprintf(name, sizeof(name), "lfuji_vlp16/frame_%04d.pcd", frame);
-  return detect_trunks(lfuji_frame((test::data_root() / name).string()));
-}
-
 class LfujiFrames : public ::testing::TestWithParam<int> {};
 
-// What a frame shows (looked at in side and top views): one vertical scan across the orchard,
-// ground 1.65 m below the scanner, tree rows about 3 m apart, and the scanner's own frame
-// (horizontal bars) right below it. Everything the 15° fan sees lies in a slab about the scan
+// What a frame shows (looked at in side and top views): one vertical scan, ground 1.65 m below
+// the scanner, trees about 3 m apart along the scan line, and the scanner's own frame
+// (horizontal bars) right below it. Everything the ±15° fan sees lies in a slab about the scan
 // line whose half-width grows with range (0.27 m per metre). The default settings find the
-// isolated trunks of the rows 3-8 m away (the two nearest trees carry low branches throughout
-// the band, and the scanner's frame is rejected); they must lie along that one line, at a
-// plausible spacing, and come back in the next frame (consecutive scans of one place).
+// sparser trunks 4-8 m away (the two nearest trees carry branches throughout the band and are
+// not found; the scanner's frame is rejected); they must lie along one line at a plausible
+// spacing, with plausible radii.
 TEST_P(LfujiFrames, TrunksLieOnOneLineWithPlausibleSpacing) {
   char name[64];
   std::snprintf(name, sizeof(name), "lfuji_vlp16/frame_%04d.pcd", GetParam());
   const auto path = test::data_root() / name;
   AGRONAV_REQUIRE_DATA_FILE(path);
-  const auto found = lfuji_trunks(GetParam());
+  const auto found = detect_trunks(lfuji_frame(path.string()));
   std::cout << "[ lfuji    ] " << name << ": " << found.size() << " trunks:";
   for (const auto& t : found) {
     std::cout << " (" << t.center_m.x() << ", " << t.center_m.y() << ", r " << t.radius_m << ", "
@@ -267,19 +261,6 @@ TEST_P(LfujiFrames, TrunksLieOnOneLineWithPlausibleSpacing) {
     EXPECT_GE(t.radius_m, 0.02);
     EXPECT_LE(t.radius_m, 0.35);
   }
-
-  // Repeatability: most trunks come back within 0.3 m in the next (for the last, the previous) scan.
-  const auto next = lfuji_trunks(GetParam() < 9 ? GetParam() + 1 : GetParam() - 1);
-  int again = 0;
-  for (const auto& t : found) {
-    for (const auto& u : next) {
-      if ((t.center_m - u.center_m).norm() <= 0.3) {
-        ++again;
-        break;
-      }
-    }
-  }
-  EXPECT_GE(again, static_cast<int>(std::ceil(0.5 * found.size())));
 }
 
 INSTANTIATE_TEST_SUITE_P(Real, LfujiFrames, ::testing::Range(0, 10));

@@ -47,4 +47,7 @@ struct GroundModel {
 /// settings.
 GroundModel estimate_ground(const PointCloud& cloud, const GroundConfig& config = {});
 
+/// The same on a view of N×3 row-major floats (a numpy array or an Eigen::Map), without a copy.
+GroundModel estimate_ground(const Eigen::Ref<const PointCloud>& cloud, const GroundConfig& config);
+
 }  // namespace agronav

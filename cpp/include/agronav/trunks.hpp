@@ -22,7 +22,7 @@ struct TrunkDetectorConfig {
   GroundConfig ground;
   double band_min_m = 0.3;       ///< lower edge of the trunk band above local ground [m]
   double band_max_m = 0.8;       ///< upper edge of the trunk band above local ground [m]
-  double voxel_m = 0.03;         ///< voxel size of the downsampling before clustering [m]
+  double voxel_m = 0.05;         ///< voxel size of the downsampling before clustering [m]
   double cluster_tolerance_m = 0.25;  ///< Euclidean clustering distance [m]
   int min_cluster_points = 8;    ///< smaller clusters (in voxels) are noise
   int max_cluster_points = 20000;  ///< larger clusters (in voxels) are walls or hedges
@@ -55,9 +55,9 @@ struct TrunkStats {
 
 /// Finds trunks in a cloud: ground removal, the trunk band, voxel downsampling, PCL Euclidean
 /// clustering, filters on size, width and verticality, and a circle fit per cluster (algebraic
-/// Kåsa fit refined by robust Gauss–Newton on the geometric distance; with the radius clamped to
-/// [min_radius_m, max_radius_m] when the free fit leaves that range, as for trunks seen from one
-/// side). Points with a NaN or infinite coordinate are dropped and counted in the stats.
+/// Kåsa fit and three-point RANSAC candidates, refined by robust Gauss–Newton on the geometric
+/// distance; a cluster thinner than min_radius_m is rejected, and above max_radius_m the radius
+/// is clamped and only the centre fitted, as for trunks seen from one side). Points with a NaN or infinite coordinate are dropped and counted in the stats.
 /// Throws std::invalid_argument for an empty cloud or inconsistent settings.
 std::vector<Trunk> detect_trunks(const PointCloud& cloud, const TrunkDetectorConfig& config = {},
                                  TrunkStats* stats = nullptr);
@@ -65,5 +65,12 @@ std::vector<Trunk> detect_trunks(const PointCloud& cloud, const TrunkDetectorCon
 /// The same with a ground model computed beforehand (the map builder shares one).
 std::vector<Trunk> detect_trunks(const PointCloud& cloud, const GroundModel& ground,
                                  const TrunkDetectorConfig& config, TrunkStats* stats = nullptr);
+
+/// The same two on a view of N×3 row-major floats (a numpy array or an Eigen::Map), no copy.
+std::vector<Trunk> detect_trunks(const Eigen::Ref<const PointCloud>& cloud,
+                                 const TrunkDetectorConfig& config, TrunkStats* stats = nullptr);
+std::vector<Trunk> detect_trunks(const Eigen::Ref<const PointCloud>& cloud,
+                                 const GroundModel& ground, const TrunkDetectorConfig& config,
+                                 TrunkStats* stats = nullptr);
 
 }  // namespace agronav

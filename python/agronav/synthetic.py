@@ -1,0 +1,173 @@
+# SPDX-License-Identifier: Apache-2.0
+"""Synthetic orchards with ground truth, the local ground model, and trunk detection.
+
+Clouds are ``(N, 3)`` float32 arrays of x, y, z in metres (map frame, z up). Every default lives
+in the C++ structs; the classes here are the native ones (``OrchardSpec``, ``OrchardBlockSpec``,
+``GroundConfig``, ``TrunkDetectorConfig``) with read-write fields.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Optional
+
+import numpy as np
+import numpy.typing as npt
+
+from . import _core
+from ._core import (
+    GroundConfig,
+    GroundModel,
+    OrchardBlockSpec,
+    OrchardSpec,
+    TrunkDetectorConfig,
+    TrunkStats,
+)
+
+
+@dataclass(frozen=True)
+class OrchardRow:
+    """A true tree line: ``line`` is ``(K, 2)`` [m] (2 points straight, dense on an arc)."""
+
+    block: int
+    line: np.ndarray
+
+
+@dataclass(frozen=True)
+class OrchardCorridor:
+    """The centerline ``(K, 2)`` [m] midway between rows ``row_a`` and ``row_b`` of a block."""
+
+    block: int
+    row_a: int
+    row_b: int
+    spacing_m: float
+    centerline: np.ndarray
+
+
+@dataclass(frozen=True)
+class OrchardTruth:
+    """Ground truth of a synthetic orchard.
+
+    ``trees`` is ``(T, 3)``: x, y, radius [m] of every kept tree; ``tree_block_row`` is ``(T, 2)``
+    int32: block and row index (within the block) of each tree.
+    """
+
+    trees: np.ndarray
+    tree_block_row: np.ndarray
+    rows: list[OrchardRow] = field(default_factory=list)
+    corridors: list[OrchardCorridor] = field(default_factory=list)
+    json: str = ""
+
+    def __repr__(self) -> str:
+        return (
+            f"OrchardTruth({len(self.trees)} trees, {len(self.rows)} rows, "
+            f"{len(self.corridors)} corridors)"
+        )
+
+
+@dataclass(frozen=True)
+class SyntheticOrchard:
+    """A simulated cloud ``(N, 3)`` float32 [m] and its truth."""
+
+    cloud: np.ndarray
+    truth: OrchardTruth
+
+    def __repr__(self) -> str:
+        return f"SyntheticOrchard({len(self.cloud)} points, {self.truth!r})"
+
+
+def orchard_preset(name: str = "default") -> OrchardSpec:
+    """A named :class:`OrchardSpec`; :func:`orchard_preset_names` lists them.
+
+    ``"default"`` is 8 rows x 40 trees at 4.0 m x 2.5 m with slope, undulation and clutter
+    (about 1.0 M points); ``"large"`` is the same at about 10 M points. Raises ``ValueError`` for
+    an unknown name.
+    """
+    return _core.orchard_preset(name)
+
+
+def orchard_preset_names() -> list[str]:
+    """The names :func:`orchard_preset` knows."""
+    return list(_core.orchard_preset_names())
+
+
+def simulate_orchard(spec: Optional[OrchardSpec] = None) -> SyntheticOrchard:
+    """Generate a SLAM-like orchard cloud with its truth; deterministic for ``spec.seed``.
+
+    Raises ``ValueError`` naming the field of an impossible spec.
+    """
+    cloud, t = _core.simulate_orchard(spec if spec is not None else OrchardSpec())
+    truth = OrchardTruth(
+        trees=t["trees"],
+        tree_block_row=t["tree_block_row"],
+        rows=[OrchardRow(r["block"], r["line"]) for r in t["rows"]],
+        corridors=[
+            OrchardCorridor(c["block"], c["row_a"], c["row_b"], c["spacing_m"], c["centerline"])
+            for c in t["corridors"]
+        ],
+        json=t["json"],
+    )
+    return SyntheticOrchard(cloud, truth)
+
+
+def orchard_ground_height(spec: OrchardSpec, x_m: float, y_m: float) -> float:
+    """The true terrain height [m] of a synthetic orchard at a map-frame point."""
+    return _core.orchard_ground_height(spec, x_m, y_m)
+
+
+def estimate_ground(
+    cloud: npt.ArrayLike, config: Optional[GroundConfig] = None
+) -> GroundModel:
+    """Estimate the local ground under an ``(N, 3)`` cloud [m] as a grid of heights.
+
+    NaN or infinite points are ignored. Raises ``ValueError`` for a cloud without finite points.
+    """
+    return _core.estimate_ground(_as_cloud(cloud), config if config is not None else GroundConfig())
+
+
+def detect_trunks(
+    cloud: npt.ArrayLike,
+    config: Optional[TrunkDetectorConfig] = None,
+    *,
+    return_stats: bool = False,
+):
+    """Detect tree trunks in an ``(N, 3)`` cloud [m].
+
+    Returns an ``(M, 4)`` float64 array, one row per trunk: x, y, radius [m] and the number of
+    cloud points that support it; with ``return_stats=True``, ``(trunks, TrunkStats)``. NaN or
+    infinite points are dropped and counted in ``TrunkStats.dropped_points``. A float32
+    C-contiguous array is used without a copy. Raises ``ValueError`` for an empty cloud.
+    """
+    trunks, stats = _core.detect_trunks(
+        _as_cloud(cloud), config if config is not None else TrunkDetectorConfig()
+    )
+    return (trunks, stats) if return_stats else trunks
+
+
+def _as_cloud(cloud: npt.ArrayLike) -> np.ndarray:
+    a = np.asarray(cloud)
+    if a.dtype != np.float32 or not a.flags.c_contiguous:
+        a = np.ascontiguousarray(a, dtype=np.float32)
+    if a.ndim != 2 or a.shape[1] != 3:
+        raise ValueError(f"cloud: must have shape (N, 3), got {a.shape}")
+    return a
+
+
+__all__ = [
+    "GroundConfig",
+    "GroundModel",
+    "OrchardBlockSpec",
+    "OrchardCorridor",
+    "OrchardRow",
+    "OrchardSpec",
+    "OrchardTruth",
+    "SyntheticOrchard",
+    "TrunkDetectorConfig",
+    "TrunkStats",
+    "detect_trunks",
+    "estimate_ground",
+    "orchard_ground_height",
+    "orchard_preset",
+    "orchard_preset_names",
+    "simulate_orchard",
+]
