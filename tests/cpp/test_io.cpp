@@ -72,7 +72,10 @@ INSTANTIATE_TEST_SUITE_P(RealData, LfujiFrames,
                                            LfujiFrame{"frame_0006.pcd", 20151},
                                            LfujiFrame{"frame_0007.pcd", 20153},
                                            LfujiFrame{"frame_0008.pcd", 20167},
-                                           LfujiFrame{"frame_0009.pcd", 20187}));
+                                           LfujiFrame{"frame_0009.pcd", 20187}),
+                         [](const auto& info) {
+                           return std::string(info.param.name).substr(0, 10);  // "frame_000N"
+                         });
 
 PointCloud sample_cloud() {
   PointCloud pc(4, 3);
@@ -214,7 +217,8 @@ TEST_P(PolytunnelMaps, LoadWithSizeResolutionAndRoundTripIdentically) {
 
 INSTANTIATE_TEST_SUITE_P(RealData, PolytunnelMaps,
                          ::testing::Values(RealMap{"riseholme", 1583, 1806},
-                                           RealMap{"norway_poles", 2583, 1391}));
+                                           RealMap{"norway_poles", 2583, 1391}),
+                         [](const auto& info) { return std::string(info.param.name); });
 
 OccupancyGrid graded_grid() {
   GridGeometry geo;
