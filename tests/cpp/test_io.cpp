@@ -73,8 +73,8 @@ INSTANTIATE_TEST_SUITE_P(RealData, LfujiFrames,
                                            LfujiFrame{"frame_0007.pcd", 20153},
                                            LfujiFrame{"frame_0008.pcd", 20167},
                                            LfujiFrame{"frame_0009.pcd", 20187}),
-                         [](const auto& info) {
-                           return std::string(info.param.name).substr(0, 10);  // "frame_000N"
+                         [](const auto& p) {
+                           return std::string(p.param.name).substr(0, 10);  // "frame_000N"
                          });
 
 PointCloud sample_cloud() {
@@ -218,7 +218,7 @@ TEST_P(PolytunnelMaps, LoadWithSizeResolutionAndRoundTripIdentically) {
 INSTANTIATE_TEST_SUITE_P(RealData, PolytunnelMaps,
                          ::testing::Values(RealMap{"riseholme", 1583, 1806},
                                            RealMap{"norway_poles", 2583, 1391}),
-                         [](const auto& info) { return std::string(info.param.name); });
+                         [](const auto& p) { return std::string(p.param.name); });
 
 OccupancyGrid graded_grid() {
   GridGeometry geo;
