@@ -31,7 +31,9 @@ GroundModel estimate_ground(const Eigen::Ref<const PointCloud>& cloud, const Gro
   if (!(config.cell_m > 0.0) || !std::isfinite(config.cell_m)) {
     throw std::invalid_argument("GroundConfig.cell_m must be positive");
   }
-  if (!(config.max_slope >= 0.0)) throw std::invalid_argument("GroundConfig.max_slope must be >= 0");
+  if (!(config.max_slope >= 0.0)) {
+    throw std::invalid_argument("GroundConfig.max_slope must be >= 0");
+  }
   if (!(config.percentile >= 0.0 && config.percentile <= 1.0)) {
     throw std::invalid_argument("GroundConfig.percentile must be in [0, 1]");
   }
@@ -46,7 +48,9 @@ GroundModel estimate_ground(const Eigen::Ref<const PointCloud>& cloud, const Gro
     throw std::invalid_argument("GroundConfig.smoothing_passes must be >= 0");
   }
   const Eigen::Index n = cloud.rows();
-  if (n == 0) throw std::invalid_argument("cloud: is empty (no points to estimate the ground from)");
+  if (n == 0) {
+    throw std::invalid_argument("cloud: is empty (no points to estimate the ground from)");
+  }
 
   // Bounds of the finite points.
   float xmin = std::numeric_limits<float>::max(), ymin = xmin;

@@ -143,7 +143,8 @@ class BlockGeometry {
     return l.x() >= -margin && l.x() <= length_ + margin && l.y() >= -margin &&
            l.y() <= width_ + margin;
   }
-  /// The line at lateral offset v from s = 0 to s = length: 2 points straight, ≤ 0.5 m steps curved.
+  /// The line at lateral offset v from s = 0 to s = length: 2 points straight, ≤ 0.5 m steps
+  /// curved.
   Polyline2D line(double v) const {
     if (!curved_) return {at(0.0, v), at(length_, v)};
     const int steps = std::max(2, static_cast<int>(std::ceil(length_ / 0.5)));
@@ -177,7 +178,8 @@ void validate(const OrchardSpec& s) {
           p + "heading_rad and origin_m must be finite");
     check(b.curve_radius_m >= 0.0, p + "curve_radius_m must be >= 0");
     if (b.curve_radius_m > 0.0) {
-      check(b.curve_radius_m >= 2.0 * b.row_spacing_m, p + "curve_radius_m must be >= 2 row spacings");
+      check(b.curve_radius_m >= 2.0 * b.row_spacing_m,
+            p + "curve_radius_m must be >= 2 row spacings");
       check((b.trees_per_row - 1) * b.tree_spacing_m < 1.5 * kPi * b.curve_radius_m,
             p + "curved rows must span less than 270 degrees");
     }

@@ -254,7 +254,9 @@ Circle fit_trunk_circle(const std::vector<Eigen::Vector2d>& p, double rmin, doub
 std::vector<Trunk> detect_trunks(const Eigen::Ref<const PointCloud>& cloud,
                                  const TrunkDetectorConfig& config, TrunkStats* stats) {
   validate(config);
-  if (cloud.rows() == 0) throw std::invalid_argument("cloud: is empty (no points to detect trunks in)");
+  if (cloud.rows() == 0) {
+    throw std::invalid_argument("cloud: is empty (no points to detect trunks in)");
+  }
   const auto t0 = Clock::now();
   const GroundModel ground = estimate_ground(cloud, config.ground);
   const double ground_ms = ms_since(t0);
@@ -267,7 +269,9 @@ std::vector<Trunk> detect_trunks(const Eigen::Ref<const PointCloud>& cloud,
                                  const GroundModel& ground, const TrunkDetectorConfig& config,
                                  TrunkStats* stats) {
   validate(config);
-  if (cloud.rows() == 0) throw std::invalid_argument("cloud: is empty (no points to detect trunks in)");
+  if (cloud.rows() == 0) {
+    throw std::invalid_argument("cloud: is empty (no points to detect trunks in)");
+  }
   if (ground.width <= 0 || ground.height <= 0 ||
       ground.z_m.size() != static_cast<std::size_t>(ground.width) * ground.height) {
     throw std::invalid_argument("ground: the GroundModel is empty or inconsistent");

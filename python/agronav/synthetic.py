@@ -9,7 +9,6 @@ in the C++ structs; the classes here are the native ones (``OrchardSpec``, ``Orc
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Optional
 
 import numpy as np
 import numpy.typing as npt
@@ -91,7 +90,7 @@ def orchard_preset_names() -> list[str]:
     return list(_core.orchard_preset_names())
 
 
-def simulate_orchard(spec: Optional[OrchardSpec] = None) -> SyntheticOrchard:
+def simulate_orchard(spec: OrchardSpec | None = None) -> SyntheticOrchard:
     """Generate a SLAM-like orchard cloud with its truth; deterministic for ``spec.seed``.
 
     Raises ``ValueError`` naming the field of an impossible spec.
@@ -115,9 +114,7 @@ def orchard_ground_height(spec: OrchardSpec, x_m: float, y_m: float) -> float:
     return _core.orchard_ground_height(spec, x_m, y_m)
 
 
-def estimate_ground(
-    cloud: npt.ArrayLike, config: Optional[GroundConfig] = None
-) -> GroundModel:
+def estimate_ground(cloud: npt.ArrayLike, config: GroundConfig | None = None) -> GroundModel:
     """Estimate the local ground under an ``(N, 3)`` cloud [m] as a grid of heights.
 
     NaN or infinite points are ignored. Raises ``ValueError`` for a cloud without finite points.
@@ -127,7 +124,7 @@ def estimate_ground(
 
 def detect_trunks(
     cloud: npt.ArrayLike,
-    config: Optional[TrunkDetectorConfig] = None,
+    config: TrunkDetectorConfig | None = None,
     *,
     return_stats: bool = False,
 ):

@@ -136,7 +136,7 @@ TEST(Truth, JsonHoldsTrunksRowsAndCorridors) {
   EXPECT_NE(j.find("\"corridors\""), std::string::npos);
 }
 
-// ---- ground --------------------------------------------------------------------------------------
+// ---- ground ------------------------------------------------------------------------------------
 
 TEST(Ground, FollowsSlopeAndUndulationWithinFiveCentimetres) {
   OrchardSpec spec = orchard_preset("default");

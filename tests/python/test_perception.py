@@ -102,7 +102,7 @@ def test_truth_rows_and_corridors():
         np.testing.assert_allclose(c.centerline, 0.5 * (a + b), atol=1e-9)
         assert c.spacing_m == pytest.approx(4.0)
     # every tree lies on its row (straight rows: distance to the line through both ends)
-    for (x, y, _), (blk, row) in zip(t.trees, t.tree_block_row):
+    for (x, y, _), (_blk, row) in zip(t.trees, t.tree_block_row):
         p0, p1 = t.rows[row].line
         d = p1 - p0
         dist = abs(d[0] * (y - p0[1]) - d[1] * (x - p0[0])) / np.linalg.norm(d)
@@ -177,8 +177,12 @@ def test_two_threads_detect_at_once():
 
 @pytest.fixture
 def cli() -> Path:
-    candidates = [os.environ.get("AGRONAV_PLAN"), ROOT / "install" / "bin" / "agronav_plan",
-                  ROOT / "build" / "agronav_plan", shutil.which("agronav_plan")]
+    candidates = [
+        os.environ.get("AGRONAV_PLAN"),
+        ROOT / "install" / "bin" / "agronav_plan",
+        ROOT / "build" / "agronav_plan",
+        shutil.which("agronav_plan"),
+    ]
     for c in candidates:
         if c and Path(c).exists():
             return Path(c)
@@ -187,8 +191,11 @@ def cli() -> Path:
 
 def test_simulate_writes_cloud_and_truth(cli, tmp_path):
     out = tmp_path / "orchard"
-    r = subprocess.run([cli, "simulate", "-o", out, "--preset", "small", "--seed", "5"],
-                       capture_output=True, text=True)
+    r = subprocess.run(
+        [cli, "simulate", "-o", out, "--preset", "small", "--seed", "5"],
+        capture_output=True,
+        text=True,
+    )
     assert r.returncode == 0, r.stderr
     cloud = agronav.read_cloud(out / "cloud.pcd")
     assert agronav.inspect_cloud(out / "cloud.pcd").format == "pcd/binary"
@@ -202,8 +209,13 @@ def test_simulate_writes_cloud_and_truth(cli, tmp_path):
 
 @pytest.mark.parametrize(
     "args",
-    [[], ["-o"], ["--preset", "nope", "-o", "x"], ["-o", "x", "--density", "2"],
-     ["-o", "x", "--bogus"]],
+    [
+        [],
+        ["-o"],
+        ["--preset", "nope", "-o", "x"],
+        ["-o", "x", "--density", "2"],
+        ["-o", "x", "--bogus"],
+    ],
 )
 def test_simulate_usage_errors_exit_2(cli, tmp_path, args):
     r = subprocess.run([cli, "simulate", *args], capture_output=True, text=True, cwd=tmp_path)

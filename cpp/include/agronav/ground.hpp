@@ -42,9 +42,9 @@ struct GroundModel {
 /// (canopy without ground below, stray returns) or that have fewer than 3 supported neighbours are
 /// rejected; holes are filled outwards from the supported cells (breadth first, mean of the filled
 /// neighbours); then smoothing_passes 3 × 3 mean filters; last, each cell is moved by the mean
-/// residual of its points within refine_band_m of the estimate (a second O(N) pass). Points with a NaN or infinite
-/// coordinate are ignored. Throws std::invalid_argument for a cloud without finite points or bad
-/// settings.
+/// residual of its points within refine_band_m of the estimate (a second O(N) pass). Points with
+/// a NaN or infinite coordinate are ignored. Throws std::invalid_argument for a cloud without
+/// finite points or bad settings.
 GroundModel estimate_ground(const PointCloud& cloud, const GroundConfig& config = {});
 
 /// The same on a view of N×3 row-major floats (a numpy array or an Eigen::Map), without a copy.

@@ -57,8 +57,9 @@ struct TrunkStats {
 /// clustering, filters on size, width and verticality, and a circle fit per cluster (algebraic
 /// Kåsa fit and three-point RANSAC candidates, refined by robust Gauss–Newton on the geometric
 /// distance; a cluster thinner than min_radius_m is rejected, and above max_radius_m the radius
-/// is clamped and only the centre fitted, as for trunks seen from one side). Points with a NaN or infinite coordinate are dropped and counted in the stats.
-/// Throws std::invalid_argument for an empty cloud or inconsistent settings.
+/// is clamped and only the centre fitted, as for trunks seen from one side). Points with a NaN
+/// or infinite coordinate are dropped and counted in the stats. Throws std::invalid_argument for
+/// an empty cloud or inconsistent settings.
 std::vector<Trunk> detect_trunks(const PointCloud& cloud, const TrunkDetectorConfig& config = {},
                                  TrunkStats* stats = nullptr);
 
