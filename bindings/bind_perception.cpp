@@ -99,6 +99,7 @@ void bind_perception(py::module_& m) {
   AGRONAV_FIELD(undulation_wavelength_m);
   AGRONAV_FIELD(ground_noise_m);
   AGRONAV_FIELD(trunk_position_noise_m);
+  AGRONAV_FIELD(trunk_surface_noise_m);
   AGRONAV_FIELD(grass_tufts_per_100m2);
   AGRONAV_FIELD(low_branch_probability);
   AGRONAV_FIELD(sucker_probability);

@@ -198,6 +198,7 @@ void validate(const OrchardSpec& s) {
         "undulation_m must be >= 0 and undulation_wavelength_m > 0");
   check(s.ground_noise_m >= 0.0, "ground_noise_m must be >= 0");
   check(s.trunk_position_noise_m >= 0.0, "trunk_position_noise_m must be >= 0");
+  check(s.trunk_surface_noise_m >= 0.0, "trunk_surface_noise_m must be >= 0");
   check(s.grass_tufts_per_100m2 >= 0.0, "grass_tufts_per_100m2 must be >= 0");
   check(s.low_branch_probability >= 0.0 && s.low_branch_probability <= 1.0,
         "low_branch_probability must be in [0, 1]");
@@ -321,7 +322,7 @@ SyntheticOrchard simulate_orchard(const OrchardSpec& spec) {
         const double z = canopy_mid * (k + rng.uniform()) / up;
         const Eigen::Vector2d nrm(std::cos(a), std::sin(a));
         if (spec.trunk_sides_only && std::abs(nrm.dot(t.across)) < cos_side) continue;
-        const double r = t.radius + rng.normal(0.004);
+        const double r = t.radius + rng.normal(spec.trunk_surface_noise_m);
         cloud.surface(t.center.x() + r * nrm.x(), t.center.y() + r * nrm.y(), z0 + z);
       }
     }

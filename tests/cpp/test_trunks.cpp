@@ -107,6 +107,8 @@ INSTANTIATE_TEST_SUITE_P(
         realistic("rotated", "rotated", 0.1),
         // a LIO-SAM-like feature map: trunk sides facing the corridors, half the points.
         realistic("lio_sam", "lio_sam", 0.055),
+        // curved rows (150 m radius) and two blocks at 0° and 60°.
+        realistic("curved", "curved", 0.1), realistic("two_blocks", "two_blocks", 0.1),
         // steeper and rougher ground, more clutter.
         realistic("steep", "default", 0.1,
                   [](OrchardSpec& s) {

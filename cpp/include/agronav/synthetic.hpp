@@ -47,6 +47,8 @@ struct OrchardSpec {
   double undulation_wavelength_m = 12.0;  ///< [m]
   double ground_noise_m = 0.01;       ///< std. dev. of ground points around the terrain [m]
   double trunk_position_noise_m = 0.0;    ///< std. dev. of tree positions around the layout [m]
+  double trunk_surface_noise_m = 0.01;    ///< std. dev. of trunk points around the cylinder
+                                          ///< (bark, range noise) [m]
   double grass_tufts_per_100m2 = 0.0;     ///< small clutter blobs (0.1-0.5 m tall) on the ground
   double low_branch_probability = 0.0;    ///< chance per tree of a low branch dipping into the
                                           ///< trunk band (0.5-0.9 m up, rising outwards)
