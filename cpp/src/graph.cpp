@@ -542,19 +542,50 @@ TopoGraph build_graph(const std::vector<TreeRow>& rows, const GraphConfig& confi
     cb.corridor.nodes = ordered;
   }
 
-  // 4. Lateral edges between adjacent corridors, headland nodes only (trap a).
+  // 4. Lateral edges between adjacent corridors, headland nodes only (trap a). Corridors are
+  // adjacent when they share a row, or when a row of one faces a row of the other across a lane
+  // that is no corridor (too wide or too narrow) with no row in between.
+  const std::size_t nc = cbs.size();
+  std::vector<std::vector<char>> adjacent(nc, std::vector<char>(nc, 0));
+  std::vector<std::vector<double>> spacing(nc, std::vector<double>(nc, 0.0));
+  for (std::size_t c1 = 0; c1 < nc; ++c1) {
+    for (std::size_t c2 = c1 + 1; c2 < nc; ++c2) {
+      const auto& A = cbs[c1].corridor;
+      const auto& B = cbs[c2].corridor;
+      double sp = -1.0;
+      if (A.row_a == B.row_a || A.row_a == B.row_b || A.row_b == B.row_a || A.row_b == B.row_b) {
+        sp = 0.5 * (A.spacing_m + B.spacing_m);
+      } else {
+        for (int ra : {A.row_a, A.row_b}) {
+          for (int rb : {B.row_a, B.row_b}) {
+            if (sp >= 0.0 || std::abs(info[ra].u.dot(info[rb].u)) < cos_max) continue;
+            if (!boxes_near(info[ra], info[rb], 2.0 * config.max_separation_m)) continue;
+            const Relation rel = relate(info[ra], info[rb]);
+            if (!rel.ok || rel.separation > 2.0 * config.max_separation_m) continue;
+            if (blocked(info, ra, rb, rel)) continue;
+            // Not across one of the two corridors: the other rows lie on the far sides.
+            const int oa = ra == A.row_a ? A.row_b : A.row_a, ob = rb == B.row_a ? B.row_b : B.row_a;
+            const auto pa = info[ra].path.project(info[oa].samples[info[oa].samples.size() / 2]);
+            const auto pb = info[ra].path.project(info[ob].samples[info[ob].samples.size() / 2]);
+            if ((pa.lateral > 0) == (pb.lateral > 0)) continue;
+            sp = 0.5 * A.spacing_m + rel.separation + 0.5 * B.spacing_m;
+          }
+        }
+      }
+      if (sp >= 0.0) {
+        adjacent[c1][c2] = adjacent[c2][c1] = 1;
+        spacing[c1][c2] = spacing[c2][c1] = sp;
+      }
+    }
+  }
   std::set<std::pair<int, int>> lateral;
-  for (std::size_t c1 = 0; c1 < cbs.size(); ++c1) {
-    for (std::size_t c2 = 0; c2 < cbs.size(); ++c2) {
+  for (std::size_t c1 = 0; c1 < nc; ++c1) {
+    for (std::size_t c2 = 0; c2 < nc; ++c2) {
       if (c1 == c2) continue;
       const auto& A = cbs[c1];
       const auto& B = cbs[c2];
-      const bool share = A.corridor.row_a == B.corridor.row_a || A.corridor.row_a == B.corridor.row_b ||
-                         A.corridor.row_b == B.corridor.row_a || A.corridor.row_b == B.corridor.row_b;
-      if (!share) continue;
-      const double tau = config.tau_row_m > 0.0
-                             ? config.tau_row_m
-                             : 1.25 * 0.5 * (A.corridor.spacing_m + B.corridor.spacing_m);
+      if (!adjacent[c1][c2]) continue;
+      const double tau = config.tau_row_m > 0.0 ? config.tau_row_m : 1.25 * spacing[c1][c2];
       const Eigen::Vector2d nb = perp(B.u);
       for (std::size_t ka = 0; ka < A.node_s.size(); ++ka) {
         const double sa = A.node_s[ka];

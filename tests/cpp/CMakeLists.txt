@@ -26,3 +26,5 @@ agronav_add_test(test_planner test_planner.cpp)
 agronav_add_test(test_grid_search test_grid_search.cpp)
 agronav_add_test(test_metrics test_metrics.cpp)
 agronav_add_test(test_ransac test_ransac.cpp)
+# The graph tests inspect the GeoJSON they write.
+target_link_libraries(test_graph PRIVATE nlohmann_json::nlohmann_json)
