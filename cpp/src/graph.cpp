@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <numeric>
 #include <queue>
 #include <set>
@@ -29,6 +30,12 @@ class Path {
  public:
   explicit Path(Polyline2D pts) : pts_(std::move(pts)), cum_(pts_.size(), 0.0) {
     for (std::size_t k = 1; k < pts_.size(); ++k) cum_[k] = cum_[k - 1] + (pts_[k] - pts_[k - 1]).norm();
+    for (std::size_t k = 0; k + 1 < pts_.size(); ++k) {
+      const double l = cum_[k + 1] - cum_[k];
+      seg_t_.push_back(l > 0 ? Eigen::Vector2d((pts_[k + 1] - pts_[k]) / l) : Eigen::Vector2d::Zero());
+      seg_lo_.push_back(pts_[k].cwiseMin(pts_[k + 1]));
+      seg_hi_.push_back(pts_[k].cwiseMax(pts_[k + 1]));
+    }
   }
   double length() const { return cum_.back(); }
   const Polyline2D& points() const { return pts_; }
@@ -64,18 +71,23 @@ class Path {
 
   Projection project(const Eigen::Vector2d& p) const {
     Projection best;
-    for (std::size_t k = 0; k + 1 < pts_.size(); ++k) {
-      const Eigen::Vector2d a = pts_[k], ab = pts_[k + 1] - a;
-      const double l = ab.norm();
+    const std::size_t nseg = seg_t_.size();
+    for (std::size_t k = 0; k < nseg; ++k) {
+      const double l = cum_[k + 1] - cum_[k];
       if (l <= 0.0) continue;
-      const Eigen::Vector2d t = ab / l;
+      const bool first = k == 0, last = k + 1 == nseg;
+      if (!first && !last) {  // a segment whose box is farther than the best so far cannot win
+        const Eigen::Vector2d d = (seg_lo_[k] - p).cwiseMax(p - seg_hi_[k]).cwiseMax(0.0);
+        if (d.squaredNorm() >= best.dist * best.dist) continue;
+      }
+      const Eigen::Vector2d& a = pts_[k];
+      const Eigen::Vector2d& t = seg_t_[k];
       double u = (p - a).dot(t);
-      const bool first = k == 0, last = k + 2 == pts_.size();
       if (!(first && u < 0.0) && !(last && u > l)) u = std::clamp(u, 0.0, l);
       const Eigen::Vector2d foot = a + u * t;
-      const double d = (p - foot).norm();
-      if (d < best.dist) {
-        best.dist = d;
+      const double dd = (p - foot).norm();
+      if (dd < best.dist) {
+        best.dist = dd;
         best.s = cum_[k] + u;
         best.lateral = cross2(t, p - foot);
         best.foot = foot;
@@ -88,6 +100,7 @@ class Path {
  private:
   Polyline2D pts_;
   std::vector<double> cum_;
+  std::vector<Eigen::Vector2d> seg_t_, seg_lo_, seg_hi_;
 };
 
 /// Points along a polyline every `step` metres, its vertices included.
@@ -182,7 +195,21 @@ struct RowInfo {
   Eigen::Vector2d u;
   std::vector<Eigen::Vector2d> samples;
   Eigen::Vector2d lo, hi;  // bounding box
+  std::vector<Eigen::Vector2d> coarse;  // a dozen of the samples, for quick rejection
 };
+
+/// Cheap test: some coarse sample of one row lies beside the other within `dmax`.
+bool maybe_beside(const RowInfo& a, const RowInfo& b, double dmax) {
+  for (const auto& p : b.coarse) {
+    const auto pr = a.path.project(p);
+    if (pr.interior && pr.dist <= dmax) return true;
+  }
+  for (const auto& p : a.coarse) {
+    const auto pr = b.path.project(p);
+    if (pr.interior && pr.dist <= dmax) return true;
+  }
+  return false;
+}
 
 /// How row j lies beside row i: over their overlap, the separation and the side.
 struct Relation {
@@ -352,16 +379,32 @@ TopoGraph build_graph(const std::vector<TreeRow>& rows, const GraphConfig& confi
   std::vector<RowInfo> info;
   info.reserve(nr);
   for (const auto& r : rows) {
-    RowInfo ri{Path(r.line), row_direction(r), sample(r.line, kSampleStep), r.line.front(), r.line.front()};
+    RowInfo ri{Path(r.line), row_direction(r), sample(r.line, kSampleStep), r.line.front(), r.line.front(), {}};
     for (const auto& p : r.line) {
       ri.lo = ri.lo.cwiseMin(p);
       ri.hi = ri.hi.cwiseMax(p);
     }
+    const std::size_t ns = ri.samples.size();
+    for (std::size_t k = 0; k < 12; ++k) ri.coarse.push_back(ri.samples[std::min(ns - 1, k * ns / 11)]);
     info.push_back(std::move(ri));
   }
 
   // 1. GroupAdjacentLines.
   const double cos_max = std::cos(config.max_angle_deg * kPi / 180.0);
+  std::map<std::pair<int, int>, Relation> relations;  // computed once per ordered pair
+  auto related = [&](int i, int j, double dmax) {
+    const auto key = std::make_pair(i, j);
+    const auto it = relations.find(key);
+    if (it != relations.end()) return it->second;
+    Relation rel;
+    if (std::abs(info[i].u.dot(info[j].u)) >= cos_max && boxes_near(info[i], info[j], dmax) &&
+        maybe_beside(info[i], info[j], dmax + 1.0)) {
+      rel = relate(info[i], info[j]);
+    }
+    relations[key] = rel;
+    return rel;
+  };
+  const double reach_sep = 2.0 * config.max_separation_m;  // rows this far apart may face a lane
   struct Cand {
     int j;
     Relation rel;
@@ -369,9 +412,8 @@ TopoGraph build_graph(const std::vector<TreeRow>& rows, const GraphConfig& confi
   std::vector<std::vector<Cand>> cands(nr);
   for (int i = 0; i < nr; ++i) {
     for (int j = 0; j < nr; ++j) {
-      if (i == j || std::abs(info[i].u.dot(info[j].u)) < cos_max) continue;
-      if (!boxes_near(info[i], info[j], config.max_separation_m)) continue;
-      const Relation rel = relate(info[i], info[j]);
+      if (i == j) continue;
+      const Relation rel = related(i, j, reach_sep);
       if (!rel.ok || rel.separation < config.min_separation_m || rel.separation > config.max_separation_m) {
         continue;
       }
@@ -558,10 +600,9 @@ TopoGraph build_graph(const std::vector<TreeRow>& rows, const GraphConfig& confi
       } else {
         for (int ra : {A.row_a, A.row_b}) {
           for (int rb : {B.row_a, B.row_b}) {
-            if (sp >= 0.0 || std::abs(info[ra].u.dot(info[rb].u)) < cos_max) continue;
-            if (!boxes_near(info[ra], info[rb], 2.0 * config.max_separation_m)) continue;
-            const Relation rel = relate(info[ra], info[rb]);
-            if (!rel.ok || rel.separation > 2.0 * config.max_separation_m) continue;
+            if (sp >= 0.0) continue;
+            const Relation rel = related(ra, rb, reach_sep);
+            if (!rel.ok || rel.separation > reach_sep) continue;
             if (blocked(info, ra, rb, rel)) continue;
             // Not across one of the two corridors: the other rows lie on the far sides.
             const int oa = ra == A.row_a ? A.row_b : A.row_a, ob = rb == B.row_a ? B.row_b : B.row_a;
