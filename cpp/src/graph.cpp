@@ -252,10 +252,11 @@ bool boxes_near(const RowInfo& a, const RowInfo& b, double d) {
          b.lo.y() - d <= a.hi.y();
 }
 
-/// True when some row other than i and j runs between them over their common stretch.
-bool blocked(const std::vector<RowInfo>& rows, int i, int j, const Relation& rel) {
+/// True when some row other than i and j, about parallel to i (|cos| ≥ cos_max), runs between
+/// them over their common stretch. Rows across the pair (headland lines) do not block it.
+bool blocked(const std::vector<RowInfo>& rows, int i, int j, const Relation& rel, double cos_max) {
   for (int k = 0; k < static_cast<int>(rows.size()); ++k) {
-    if (k == i || k == j) continue;
+    if (k == i || k == j || std::abs(rows[k].u.dot(rows[i].u)) < cos_max) continue;
     if (!boxes_near(rows[k], rows[i], rel.separation) || !boxes_near(rows[k], rows[j], rel.separation)) {
       continue;
     }
@@ -440,7 +441,7 @@ TopoGraph build_graph(const std::vector<TreeRow>& rows, const GraphConfig& confi
       for (const auto& back : cands[c.j]) {
         if (back.j == i && nearest(c.j, back.rel.side) == i) nearest_either = true;
       }
-      if (!nearest_either || blocked(info, i, c.j, c.rel)) continue;
+      if (!nearest_either || blocked(info, i, c.j, c.rel, cos_max)) continue;
       pairs.insert({a, b});
     }
   }
@@ -511,15 +512,33 @@ TopoGraph build_graph(const std::vector<TreeRow>& rows, const GraphConfig& confi
       }
       reach = std::max(reach, (phi - plo).norm());
     }
+    // The centerline between s_from and s_to crosses no other tree line (a headland row, a
+    // cross structure): nodes stop where it would.
+    auto clear = [&](double s_from, double s_to) {
+      const int steps = std::max(1, static_cast<int>(std::ceil(std::abs(s_to - s_from) / 1.0)));
+      for (int q = 0; q < steps; ++q) {
+        const Eigen::Vector2d p0 = cb.center.at(s_from + (s_to - s_from) * q / steps);
+        const Eigen::Vector2d p1 = cb.center.at(s_from + (s_to - s_from) * (q + 1) / steps);
+        for (int r = 0; r < nr; ++r) {
+          if (r != a && r != b && segment_hits_polyline(p0, p1, rows[r].line)) return false;
+        }
+      }
+      return true;
+    };
     // Paper nodes: s0 + k·d_node inside Ω, from the seed outwards until they leave Ω.
     const double s0 = cb.center.project(seed).s;
     std::vector<double> ss;
+    double reach_lo = s0, reach_hi = s0;  // the stretch reachable from the seed
     for (int dirn : {1, -1}) {
+      double prev = s0;
       for (int k = dirn > 0 ? 0 : -1;; k += dirn) {
         const double s = s0 + k * config.d_node_m;
         if (s < cb.s_lo - reach || s > cb.s_hi + reach) break;
         const bool in = in_omega(cb.center.at(s));
         if (!in && (s < cb.s_lo || s > cb.s_hi)) break;  // left Ω beyond the rows
+        if (!clear(prev, s)) break;
+        prev = s;
+        (dirn > 0 ? reach_hi : reach_lo) = s;
         if (in) ss.push_back(s);
       }
     }
@@ -527,9 +546,10 @@ TopoGraph build_graph(const std::vector<TreeRow>& rows, const GraphConfig& confi
     const double off = std::max(0.5 * m, 0.05);
     for (int end : {-1, 1}) {
       const double row_end = end < 0 ? cb.s_lo : cb.s_hi;
+      const double from = end < 0 ? reach_lo : reach_hi;
       for (double o = off; o > 1e-3; o -= 0.05) {
         const double s = row_end + end * o;
-        if (in_omega(cb.center.at(s))) {
+        if (in_omega(cb.center.at(s)) && clear(from, s)) {
           ss.push_back(s);
           break;
         }
@@ -603,7 +623,7 @@ TopoGraph build_graph(const std::vector<TreeRow>& rows, const GraphConfig& confi
             if (sp >= 0.0) continue;
             const Relation rel = related(ra, rb, reach_sep);
             if (!rel.ok || rel.separation > reach_sep) continue;
-            if (blocked(info, ra, rb, rel)) continue;
+            if (blocked(info, ra, rb, rel, cos_max)) continue;
             // Not across one of the two corridors: the other rows lie on the far sides.
             const int oa = ra == A.row_a ? A.row_b : A.row_a, ob = rb == B.row_a ? B.row_b : B.row_a;
             const auto pa = info[ra].path.project(info[oa].samples[info[oa].samples.size() / 2]);
