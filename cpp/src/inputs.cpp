@@ -266,7 +266,7 @@ std::vector<Trunk> extract_poles(const OccupancyGrid& grid, const PoleConfig& co
       if (v < 0) unknown.at<std::uint8_t>(r, c) = 1;
     }
   }
-  cv::Mat merged = occ;
+  cv::Mat merged = occ.clone();
   const int merge_px = static_cast<int>(std::floor(0.5 * config.merge_m / res));
   if (merge_px > 0) {
     const cv::Mat k = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * merge_px + 1, 2 * merge_px + 1));

@@ -321,19 +321,49 @@ std::vector<TreeRow> fit_rows(const std::vector<Trunk>& trunks, const RowFitConf
   if (!(config.max_segment_error_m > 0.0)) {
     throw std::invalid_argument(stage + "max_segment_error_m must be positive");
   }
+  if (!(config.min_trunk_distance_m >= 0.0)) {
+    throw std::invalid_argument(stage + "min_trunk_distance_m must be >= 0");
+  }
   if (!(config.direction_radius_m > 0.0)) {
     throw std::invalid_argument(stage + "direction_radius_m must be positive");
   }
   if (trunks.empty()) throw std::invalid_argument(stage + "no tree rows found (no trunks given)");
 
-  const int n = static_cast<int>(trunks.size());
-  std::vector<Eigen::Vector2d> pos(n);
-  for (int i = 0; i < n; ++i) {
-    pos[i] = trunks[i].center_m;
-    if (!pos[i].allFinite()) {
+  const int n_in = static_cast<int>(trunks.size());
+  for (int i = 0; i < n_in; ++i) {
+    if (!trunks[i].center_m.allFinite()) {
       throw std::invalid_argument(stage + "trunk " + std::to_string(i) + " has a non-finite position");
     }
   }
+  // Detections closer than min_trunk_distance_m are one trunk (a pole seen as two blobs).
+  std::vector<Eigen::Vector2d> pos;
+  std::vector<std::vector<int>> members;
+  {
+    std::vector<Eigen::Vector2d> raw(n_in);
+    for (int i = 0; i < n_in; ++i) raw[i] = trunks[i].center_m;
+    const double md = config.min_trunk_distance_m;
+    const SpatialHash raw_hash(raw, std::max(md, 1e-3));
+    std::vector<char> taken(n_in, 0);
+    for (int i = 0; i < n_in; ++i) {
+      if (taken[i]) continue;
+      std::vector<int> group{i};
+      taken[i] = 1;
+      if (md > 0.0) {
+        for (int j : raw_hash.within(raw[i], md)) {
+          if (!taken[j]) {
+            taken[j] = 1;
+            group.push_back(j);
+          }
+        }
+      }
+      Eigen::Vector2d c = Eigen::Vector2d::Zero();
+      for (int j : group) c += raw[j];
+      pos.push_back(c / static_cast<double>(group.size()));
+      std::sort(group.begin(), group.end());
+      members.push_back(std::move(group));
+    }
+  }
+  const int n = static_cast<int>(pos.size());
   const double query_r = std::max(config.direction_radius_m, config.max_gap_m);
   const SpatialHash hash(pos, query_r);
 
@@ -458,11 +488,11 @@ std::vector<TreeRow> fit_rows(const std::vector<Trunk>& trunks, const RowFitConf
     for (int i : chain) pts.push_back(pos[i]);
     TreeRow row;
     row.line = fit_chain(pts, config.max_segment_error_m);
-    row.trunk_ids = chain;
+    for (int i : chain) row.trunk_ids.insert(row.trunk_ids.end(), members[i].begin(), members[i].end());
     rows.push_back(std::move(row));
   }
   if (rows.empty()) {
-    throw std::invalid_argument(stage + "no tree rows found among " + std::to_string(n) +
+    throw std::invalid_argument(stage + "no tree rows found among " + std::to_string(n_in) +
                                 " trunks (no line of at least " + std::to_string(config.min_trunks) +
                                 " trunks with gaps up to " + std::to_string(config.max_gap_m) + " m)");
   }

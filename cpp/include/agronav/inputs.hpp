@@ -65,7 +65,7 @@ struct PoleConfig {
   double max_radius_m = 0.35;   ///< larger blobs are walls, not poles [m]
   int occupied_min = 65;        ///< occupancy value (0..100) from which a cell is occupied
   double merge_m = 0.1;         ///< occupied cells closer than this form one blob [m]
-  double isolation_m = 0.3;     ///< a pole has no other occupied cell this close [m]
+  double isolation_m = 0.4;     ///< a pole has no other occupied cell this close [m]
   double max_unknown_fraction = 0.25;  ///< at most this fraction of the cells around a pole may be
                                        ///< unknown (blobs on the edge of the mapped area are noise)
   double max_elongation = 3.0;  ///< longest over shortest side of a blob's box, at most

@@ -25,11 +25,13 @@ struct RowFitConfig {
   double max_segment_error_m = 0.08;  ///< a PCA segment splits when its trunks bend farther from
                                       ///< the line than this (systematic bend, not noise) [m]
   double direction_radius_m = 10.0;   ///< neighbourhood that votes on the local row direction [m]
+  double min_trunk_distance_m = 0.3;  ///< detections closer than this are one trunk (a pole seen as
+                                      ///< two blobs); all of them go into trunk_ids [m]
 };
 
 /// Groups trunks into rows and fits each by PCA (endpoints from the extreme projections).
 ///
-/// Method: every trunk gets a local row direction, the dominant orientation of the vectors between
+/// Method: detections closer than `min_trunk_distance_m` are merged first. Every trunk gets a local row direction, the dominant orientation of the vectors between
 /// the trunks within `direction_radius_m` (pairs weighted by 1/length, so the short along-row
 /// spacing outvotes the longer cross-row spacing, also at the end of a row). Each trunk then links
 /// to its nearest trunk ahead and behind along that direction (within `max_gap_m`, at most
