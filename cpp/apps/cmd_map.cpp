@@ -1,8 +1,227 @@
 // SPDX-License-Identifier: Apache-2.0
+// agronav_plan map: build the map directory from a cloud, tree positions, tree lines or a Nav2
+// map; agronav_plan dump-config: every map parameter as YAML.
+#include <cctype>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include "agronav/inputs.hpp"
+#include "agronav/io.hpp"
+#include "agronav/orchard_map.hpp"
 #include "commands.hpp"
 
 namespace agronav::cli {
+namespace {
 
-void add_map_commands(CLI::App& /*app*/) {}
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+struct MapArgs {
+  std::string input;
+  std::string output;
+  std::string config;
+  std::string kind;
+  std::string geo_origin;
+  bool json = false;
+  bool quiet = false;
+};
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+std::string lower_ext(const fs::path& p) {
+  std::string e = p.extension().string();
+  for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return e;
+}
+
+// The input kind from the option, or guessed from the file.
+std::string input_kind(const MapArgs& a) {
+  if (!a.kind.empty()) return a.kind;
+  std::error_code ec;
+  if (fs::is_directory(a.input, ec)) return "nav2";
+  const std::string e = lower_ext(a.input);
+  if (e == ".pcd" || e == ".ply") return "cloud";
+  if (e == ".csv") return "trees";
+  if (e == ".geojson" || e == ".json") return "lines";
+  if (e == ".yaml" || e == ".yml") return "nav2";
+  throw std::invalid_argument("INPUT '" + a.input + "': cannot tell its kind from the extension '" +
+                              e + "'; give --input-kind cloud|trees|lines|nav2");
+}
+
+std::optional<GeoOrigin> parse_origin(const std::string& s) {
+  if (s.empty()) return std::nullopt;
+  GeoOrigin o;
+  char extra = 0;
+  if (std::sscanf(s.c_str(), "%lf,%lf%c", &o.lon_deg, &o.lat_deg, &extra) != 2) {
+    throw std::invalid_argument("--geo-origin '" + s + "' must be LON,LAT in degrees");
+  }
+  return o;
+}
+
+std::string json_escape(const std::string& s) {
+  std::string out;
+  for (const char c : s) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", c);
+      out += buf;
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+void print_summary(const OrchardMap& m, const MapArgs& a, const std::string& kind,
+                   double wall_s) {
+  const BuildReport& r = m.report;
+  const GridGeometry& g = m.occupancy.geometry;
+  const OccupancyStats st = occupancy_stats(m.occupancy);
+  std::printf("map:        %s\n", a.output.c_str());
+  if (kind == "cloud") {
+    std::printf("input:      cloud '%s': %zu points, %zu dropped (NaN/inf)\n", a.input.c_str(),
+                r.input_points, r.dropped_points);
+  } else if (kind == "trees") {
+    std::printf("input:      tree positions '%s': %zu trees\n", a.input.c_str(), r.input_points);
+  } else if (kind == "lines") {
+    std::printf("input:      tree lines '%s': %zu lines\n", a.input.c_str(), r.input_points);
+  } else {
+    std::printf("input:      Nav2 map '%s': %zu cells\n", a.input.c_str(), r.input_points);
+  }
+  std::printf("trunks:     %zu\n", r.trunks);
+  std::printf("rows:       %zu\n", r.rows);
+  std::printf("corridors:  %zu\n", r.corridors);
+  std::printf("graph:      %zu nodes, %zu edges, %zu component%s", r.nodes, r.edges, r.components,
+              r.components == 1 ? "" : "s");
+  if (r.components > 1) {
+    std::printf(" (NOT connected; nodes per component:");
+    for (std::size_t i = 0; i < r.component_sizes.size(); ++i) {
+      std::printf("%s %zu", i ? "," : "", r.component_sizes[i]);
+    }
+    std::printf(")");
+  }
+  std::printf("\n");
+  std::printf("grid:       %d x %d cells at %g m: %.1f %% occupied, %.1f %% free, %.1f %% unknown\n",
+              g.width, g.height, g.resolution_m, 100.0 * st.occupied, 100.0 * st.free,
+              100.0 * st.unknown);
+  std::printf("stages:    ");
+  for (std::size_t i = 0; i < r.stage_ms.size(); ++i) {
+    std::printf("%s %s %.1f ms", i ? "," : "", r.stage_ms[i].first.c_str(), r.stage_ms[i].second);
+  }
+  std::printf("\n");
+  std::printf("total:      %.1f ms\n", wall_s * 1e3);
+}
+
+void run_map(const MapArgs& a) {
+  const auto t0 = Clock::now();
+  std::error_code ec;
+  if (!fs::exists(a.input, ec)) {
+    throw std::invalid_argument("INPUT '" + a.input + "': no such file or directory");
+  }
+  const std::string kind = input_kind(a);
+  const MapConfig config = a.config.empty() ? MapConfig{} : load_map_config(a.config);
+  const auto origin = parse_origin(a.geo_origin);
+
+  // Stage lines on stderr once the job has run for more than a second.
+  bool shown = false;
+  auto progress = [&](const std::string& stage, double fraction) {
+    if (a.quiet) return;
+    const double t = seconds_since(t0);
+    if (t < 1.0 && !shown) return;
+    shown = true;
+    if (stage == "done") {
+      std::fprintf(stderr, "agronav_plan map: [%6.1f s] build done\n", t);
+    } else {
+      std::fprintf(stderr, "agronav_plan map: [%6.1f s] %3.0f %% %s ...\n", t, 100.0 * fraction,
+                   stage.c_str());
+    }
+  };
+
+  OrchardMap m;
+  const auto t_read = Clock::now();
+  if (kind == "cloud") {
+    std::size_t dropped = 0;
+    const PointCloud cloud = read_cloud(a.input, &dropped);
+    const double read_ms = seconds_since(t_read) * 1e3;
+    progress("read", 0.0);
+    m = build_map(cloud, config, progress);
+    m.report.input_points += dropped;
+    m.report.dropped_points += dropped;
+    m.report.stage_ms.insert(m.report.stage_ms.begin(), {"read", read_ms});
+  } else {
+    if (kind == "trees") {
+      const auto trees = read_tree_csv(a.input);
+      const double read_ms = seconds_since(t_read) * 1e3;
+      m = build_map_from_trees(trees, config);
+      m.report.stage_ms.insert(m.report.stage_ms.begin(), {"read", read_ms});
+    } else if (kind == "lines") {
+      const auto rows = read_tree_lines_geojson(a.input, origin);
+      const double read_ms = seconds_since(t_read) * 1e3;
+      m = build_map_from_rows(rows, config);
+      m.report.stage_ms.insert(m.report.stage_ms.begin(), {"read", read_ms});
+    } else if (kind == "nav2") {
+      const OccupancyGrid grid = read_nav2_map(a.input);
+      const double read_ms = seconds_since(t_read) * 1e3;
+      m = build_map_from_occupancy(grid, config);
+      m.report.stage_ms.insert(m.report.stage_ms.begin(), {"read", read_ms});
+    } else {
+      throw std::invalid_argument("--input-kind '" + kind + "' is not cloud, trees, lines or nav2");
+    }
+  }
+  progress("save", 1.0);
+  const auto t_save = Clock::now();
+  save_map(m, a.output);
+  m.report.stage_ms.emplace_back("save", seconds_since(t_save) * 1e3);
+  const double wall_s = seconds_since(t0);
+  if (a.json) {
+    std::printf("{\"map\": \"%s\", \"input\": \"%s\", \"wall_ms\": %.3f, \"report\": %s}\n",
+                json_escape(a.output).c_str(), json_escape(a.input).c_str(), wall_s * 1e3,
+                report_to_json(m.report).c_str());
+  } else {
+    print_summary(m, a, kind, wall_s);
+  }
+}
+
+}  // namespace
+
+void add_map_commands(CLI::App& app) {
+  auto args = std::make_shared<MapArgs>();
+  auto* cmd = app.add_subcommand(
+      "map", "Build a map directory from a cloud, tree positions, tree lines or a Nav2 map");
+  cmd->add_option("INPUT", args->input,
+                  "cloud (.pcd, .ply), tree positions (.csv: x,y[,radius]), tree lines "
+                  "(.geojson LineStrings) or a Nav2 map (.yaml or its directory)")
+      ->required();
+  cmd->add_option("-o,--output", args->output, "map directory to write (replaced if it is one)")
+      ->required();
+  cmd->add_option("--config", args->config, "map parameters as YAML (see dump-config)");
+  cmd->add_option("--input-kind", args->kind, "what INPUT is (default: from its extension)")
+      ->check(CLI::IsMember({"cloud", "trees", "lines", "nav2"}));
+  cmd->add_option("--geo-origin", args->geo_origin,
+                  "LON,LAT origin for WGS84 tree lines (default: their mean)");
+  cmd->add_flag("--json", args->json, "print the build report as one JSON object");
+  cmd->add_flag("-q,--quiet", args->quiet, "no progress lines on stderr");
+  cmd->callback([args] { run_map(*args); });
+
+  auto config = std::make_shared<std::string>();
+  auto* dump = app.add_subcommand("dump-config", "Print every map parameter as YAML (the defaults, "
+                                                 "or the values of --config)");
+  dump->add_option("--config", *config, "a config YAML to read and print in full");
+  dump->callback([config] {
+    const MapConfig c = config->empty() ? MapConfig{} : load_map_config(*config);
+    std::cout << dump_map_config(c);
+  });
+}
 
 }  // namespace agronav::cli
