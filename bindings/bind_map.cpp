@@ -1,8 +1,244 @@
 // SPDX-License-Identifier: Apache-2.0
+// The cost map, OrchardMap (held by std::shared_ptr so that a Planner can share it), the map
+// pipeline and the map configs.
+#include <pybind11/functional.h>
+
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "agronav/costmap.hpp"
+#include "agronav/orchard_map.hpp"
 #include "common.hpp"
 
 namespace agronav::py_bindings {
+namespace {
 
-void bind_map(py::module_& /*m*/) {}
+// A C++ progress callback that calls a Python callable with the GIL held.
+ProgressCallback wrap_progress(const py::object& progress) {
+  if (progress.is_none()) return {};
+  py::function f = progress;
+  return [f](const std::string& stage, double fraction) {
+    py::gil_scoped_acquire gil;
+    f(stage, fraction);
+  };
+}
+
+std::vector<Trunk> trunks_from_array(const Eigen::Ref<const Eigen::MatrixXd>& a) {
+  if (a.cols() != 2 && a.cols() != 3) {
+    throw std::invalid_argument("trees must be an (N, 2) array of x, y or (N, 3) of x, y, radius "
+                                "[m], got " + std::to_string(a.cols()) + " columns");
+  }
+  std::vector<Trunk> out(static_cast<std::size_t>(a.rows()));
+  for (Eigen::Index i = 0; i < a.rows(); ++i) {
+    out[static_cast<std::size_t>(i)].center_m = {a(i, 0), a(i, 1)};
+    if (a.cols() == 3) out[static_cast<std::size_t>(i)].radius_m = a(i, 2);
+  }
+  return out;
+}
+
+std::shared_ptr<OrchardMap> shared(OrchardMap&& m) {
+  return std::make_shared<OrchardMap>(std::move(m));
+}
+
+}  // namespace
+
+void bind_map(py::module_& m) {
+  py::class_<GridConfig>(m, "GridConfig", "Settings of the occupancy grid and the linear cost map")
+      .def(py::init<>())
+      .def_readwrite("resolution_m", &GridConfig::resolution_m, "cell size [m]")
+      .def_readwrite("obstacle_min_m", &GridConfig::obstacle_min_m,
+                     "lower edge of the obstacle band above local ground [m]")
+      .def_readwrite("obstacle_max_m", &GridConfig::obstacle_max_m,
+                     "upper edge of the obstacle band above local ground [m]")
+      .def_readwrite("margin_m", &GridConfig::margin_m, "border around the data's extent [m]")
+      .def_readwrite("d_max_m", &GridConfig::d_max_m, "cost reaches 0 at this distance [m]")
+      .def_readwrite("min_obstacle_points", &GridConfig::min_obstacle_points,
+                     "band points in a cell that make it occupied")
+      .def_readwrite("seen_dilation_m", &GridConfig::seen_dilation_m,
+                     "radius by which the seen mask grows over ground-sampling gaps [m]")
+      .def_readwrite("trunk_radius_m", &GridConfig::trunk_radius_m,
+                     "disc drawn for a tree given without a radius [m]")
+      .def_readwrite("line_half_width_m", &GridConfig::line_half_width_m,
+                     "half width of a surveyed tree line drawn as occupied [m]")
+      .def("__repr__", [](const GridConfig& c) {
+        return "GridConfig(resolution_m=" + std::to_string(c.resolution_m) +
+               ", d_max_m=" + std::to_string(c.d_max_m) + ", ...)";
+      });
+
+  py::class_<MapConfig>(m, "MapConfig",
+                        "Every parameter of the offline stage; defaults come from the C++ structs")
+      .def(py::init<>())
+      .def_readwrite("trunks", &MapConfig::trunks, "trunk detection (and trunks.ground)")
+      .def_readwrite("rows", &MapConfig::rows, "row fitting")
+      .def_readwrite("grid", &MapConfig::grid, "occupancy and cost")
+      .def_readwrite("graph", &MapConfig::graph, "the topological graph")
+      .def_readwrite("poles", &MapConfig::poles, "poles in a Nav2 occupancy map")
+      .def("to_yaml", &dump_map_config, "Every parameter as YAML")
+      .def_static("from_yaml", &parse_map_config, py::arg("text"), py::arg("source") = "<string>",
+                  "Parse config YAML text (unknown keys and wrong types raise ValueError)")
+      .def("__repr__", [](const MapConfig&) { return std::string("<agronav.MapConfig>"); });
+
+  py::class_<BuildReport>(m, "BuildReport", "Figures of one map build")
+      .def_readonly("input_kind", &BuildReport::input_kind)
+      .def_readonly("input_points", &BuildReport::input_points)
+      .def_readonly("dropped_points", &BuildReport::dropped_points)
+      .def_readonly("trunks", &BuildReport::trunks)
+      .def_readonly("rows", &BuildReport::rows)
+      .def_readonly("corridors", &BuildReport::corridors)
+      .def_readonly("nodes", &BuildReport::nodes)
+      .def_readonly("edges", &BuildReport::edges)
+      .def_readonly("components", &BuildReport::components)
+      .def_readonly("component_sizes", &BuildReport::component_sizes)
+      .def_property_readonly("stage_ms",
+                             [](const BuildReport& r) {
+                               py::dict d;
+                               for (const auto& [k, v] : r.stage_ms) d[py::str(k)] = v;
+                               return d;
+                             },
+                             "wall time per stage [ms], in stage order")
+      .def_readonly("total_ms", &BuildReport::total_ms)
+      .def("to_json", &report_to_json)
+      .def("__repr__", [](const BuildReport& r) {
+        return "<agronav.BuildReport " + r.input_kind + ": " + std::to_string(r.input_points) +
+               " in, " + std::to_string(r.dropped_points) + " dropped, " +
+               std::to_string(r.trunks) + " trunks, " + std::to_string(r.rows) + " rows, " +
+               std::to_string(r.corridors) + " corridors, " + std::to_string(r.nodes) +
+               " nodes, " + std::to_string(r.edges) + " edges, " +
+               std::to_string(r.components) + " component(s), " + std::to_string(r.total_ms) +
+               " ms>";
+      });
+
+  py::class_<OrchardMap, std::shared_ptr<OrchardMap>>(
+      m, "OrchardMap", "Occupancy, cost, trunks, rows, graph and the parameters used")
+      .def_readonly("config", &OrchardMap::config)
+      .def_readonly("occupancy", &OrchardMap::occupancy)
+      .def_readonly("cost", &OrchardMap::cost)
+      .def_property_readonly(
+          "trunks",
+          [](const OrchardMap& om) {
+            Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> a(
+                static_cast<Eigen::Index>(om.trunks.size()), 3);
+            for (std::size_t i = 0; i < om.trunks.size(); ++i) {
+              const auto k = static_cast<Eigen::Index>(i);
+              a(k, 0) = om.trunks[i].center_m.x();
+              a(k, 1) = om.trunks[i].center_m.y();
+              a(k, 2) = om.trunks[i].radius_m;
+            }
+            return move_to_numpy(std::move(a));
+          },
+          "(K, 3) float64 array: x, y, radius of each trunk [m]")
+      .def_property_readonly(
+          "trunk_points",
+          [](const OrchardMap& om) {
+            std::vector<std::int32_t> v;
+            for (const Trunk& t : om.trunks) v.push_back(t.points);
+            const auto n = static_cast<py::ssize_t>(v.size());
+            return move_to_numpy(std::move(v), {n});
+          },
+          "(K,) int32: cloud points supporting each trunk")
+      .def_readonly("trunk_list", &OrchardMap::trunks, "the trunks as Trunk objects")
+      .def_readonly("rows", &OrchardMap::rows)
+      .def_readonly("graph", &OrchardMap::graph)
+      .def_readonly("report", &OrchardMap::report)
+      .def("save", &save_map, py::arg("dir"), py::call_guard<py::gil_scoped_release>(),
+           "Write the map directory (temporary sibling, renamed into place)")
+      .def_static("load", [](const std::string& dir) {
+             OrchardMap om;
+             {
+               py::gil_scoped_release nogil;
+               om = load_map(dir);
+             }
+             return shared(std::move(om));
+           }, py::arg("dir"), "Read a map directory written by save")
+      .def("__repr__", [](const OrchardMap& om) {
+        return "<agronav.OrchardMap " + std::to_string(om.occupancy.geometry.width) + "x" +
+               std::to_string(om.occupancy.geometry.height) + " cells, " +
+               std::to_string(om.trunks.size()) + " trunks, " + std::to_string(om.rows.size()) +
+               " rows, " + std::to_string(om.graph.corridors.size()) + " corridors, " +
+               std::to_string(om.graph.nodes.size()) + " nodes, " +
+               std::to_string(om.report.components) + " component(s)>";
+      });
+
+  m.def("build_map",
+        [](const Eigen::Ref<const PointCloud>& cloud, const MapConfig& config,
+           const py::object& progress) {
+          const ProgressCallback cb = wrap_progress(progress);
+          OrchardMap om;
+          {
+            py::gil_scoped_release nogil;
+            // The one copy of the points: the stages take an owning PointCloud.
+            const PointCloud pc = cloud;
+            om = build_map(pc, config, cb);
+          }
+          return shared(std::move(om));
+        },
+        py::arg("cloud"), py::arg("config") = MapConfig{}, py::arg("progress") = py::none());
+  m.def("build_map_from_trees",
+        [](const std::vector<Trunk>& trees, const MapConfig& config) {
+          OrchardMap om;
+          {
+            py::gil_scoped_release nogil;
+            om = build_map_from_trees(trees, config);
+          }
+          return shared(std::move(om));
+        },
+        py::arg("trees"), py::arg("config") = MapConfig{});
+  m.def("build_map_from_trees",
+        [](const Eigen::Ref<const Eigen::MatrixXd>& trees, const MapConfig& config) {
+          const std::vector<Trunk> t = trunks_from_array(trees);
+          OrchardMap om;
+          {
+            py::gil_scoped_release nogil;
+            om = build_map_from_trees(t, config);
+          }
+          return shared(std::move(om));
+        },
+        py::arg("trees"), py::arg("config") = MapConfig{});
+  m.def("build_map_from_rows",
+        [](const std::vector<TreeRow>& rows, const MapConfig& config) {
+          OrchardMap om;
+          {
+            py::gil_scoped_release nogil;
+            om = build_map_from_rows(rows, config);
+          }
+          return shared(std::move(om));
+        },
+        py::arg("rows"), py::arg("config") = MapConfig{});
+  m.def("build_map_from_occupancy",
+        [](const OccupancyGrid& grid, const MapConfig& config) {
+          OrchardMap om;
+          {
+            py::gil_scoped_release nogil;
+            om = build_map_from_occupancy(grid, config);
+          }
+          return shared(std::move(om));
+        },
+        py::arg("occupancy"), py::arg("config") = MapConfig{});
+  m.def("save_map", &save_map, py::arg("map"), py::arg("dir"),
+        py::call_guard<py::gil_scoped_release>());
+  m.def("load_map", [](const std::string& dir) {
+        OrchardMap om;
+        {
+          py::gil_scoped_release nogil;
+          om = load_map(dir);
+        }
+        return shared(std::move(om));
+      }, py::arg("dir"));
+  m.def("build_occupancy",
+        [](const Eigen::Ref<const PointCloud>& cloud, const GroundModel& ground,
+           const GridConfig& config) {
+          py::gil_scoped_release nogil;
+          return build_occupancy(cloud, ground, config);
+        },
+        py::arg("cloud"), py::arg("ground"), py::arg("config") = GridConfig{});
+  m.def("build_costmap", &build_costmap, py::arg("occupancy"),
+        py::arg("d_max_m") = GridConfig{}.d_max_m, py::call_guard<py::gil_scoped_release>());
+  m.def("linear_cost", &linear_cost, py::arg("d_m"), py::arg("d_max_m"));
+  m.def("load_map_config", &load_map_config, py::arg("path"));
+  m.def("parse_map_config", &parse_map_config, py::arg("text"), py::arg("source") = "<string>");
+  m.def("dump_map_config", &dump_map_config, py::arg("config") = MapConfig{});
+}
 
 }  // namespace agronav::py_bindings

@@ -93,7 +93,7 @@ std::uint8_t linear_cost(double d_m, double d_max_m) {
   return static_cast<std::uint8_t>(std::clamp<long>(v, 0, cost::kMaxNonObstacle));
 }
 
-OccupancyGrid build_occupancy(const PointCloud& cloud, const GroundModel& ground,
+OccupancyGrid build_occupancy(const Eigen::Ref<const PointCloud>& cloud, const GroundModel& ground,
                               const GridConfig& config) {
   check_config(config);
   if (cloud.rows() == 0) throw std::invalid_argument("occupancy: the cloud is empty");
@@ -102,9 +102,10 @@ OccupancyGrid build_occupancy(const PointCloud& cloud, const GroundModel& ground
   float lo_x = std::numeric_limits<float>::max(), lo_y = lo_x;
   float hi_x = std::numeric_limits<float>::lowest(), hi_y = hi_x;
   const Eigen::Index n = cloud.rows();
+  const Eigen::Index stride = cloud.outerStride();  // 3 for a PointCloud; more for a view
   const float* p = cloud.data();
   Eigen::Index finite = 0;
-  for (Eigen::Index i = 0; i < n; ++i, p += 3) {
+  for (Eigen::Index i = 0; i < n; ++i, p += stride) {
     if (!(std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]))) continue;
     ++finite;
     lo_x = std::min(lo_x, p[0]);
@@ -123,7 +124,7 @@ OccupancyGrid build_occupancy(const PointCloud& cloud, const GroundModel& ground
   const double inv_res = 1.0 / g.resolution_m;
   const double zmin = config.obstacle_min_m, zmax = config.obstacle_max_m;
   p = cloud.data();
-  for (Eigen::Index i = 0; i < n; ++i, p += 3) {
+  for (Eigen::Index i = 0; i < n; ++i, p += stride) {
     const float x = p[0], y = p[1], z = p[2];
     if (!(std::isfinite(x) && std::isfinite(y) && std::isfinite(z))) continue;
     const int col = static_cast<int>((x - g.origin_x_m) * inv_res);

@@ -22,6 +22,23 @@ from .io import (
     write_cost_image,
     write_nav2_map,
 )
+from .map import (
+    BuildReport,
+    GridConfig,
+    MapConfig,
+    OrchardMap,
+    build_costmap,
+    build_map,
+    build_map_from_occupancy,
+    build_map_from_rows,
+    build_map_from_trees,
+    build_occupancy,
+    dump_config,
+    linear_cost,
+    load_map,
+    load_map_config,
+    save_map,
+)
 
 try:
     __version__: str = _dist_version("agronav")
@@ -29,6 +46,21 @@ except PackageNotFoundError:  # running from a source tree with a built _core on
     __version__ = _core.version()
 
 __all__ = [
+    "BuildReport",
+    "GridConfig",
+    "MapConfig",
+    "OrchardMap",
+    "build_costmap",
+    "build_map",
+    "build_map_from_occupancy",
+    "build_map_from_rows",
+    "build_map_from_trees",
+    "build_occupancy",
+    "dump_config",
+    "linear_cost",
+    "load_map",
+    "load_map_config",
+    "save_map",
     "CloudInfo",
     "CostMap",
     "GridGeometry",

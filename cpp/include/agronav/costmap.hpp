@@ -38,7 +38,8 @@ constexpr int kOccupiedMin = 65;
 ///  - unknown (−1) elsewhere (no data, or only points above the band, such as canopy).
 /// Non-finite points are skipped. Throws std::invalid_argument for an empty cloud, inconsistent
 /// settings or a grid too large for the resolution.
-OccupancyGrid build_occupancy(const PointCloud& cloud, const GroundModel& ground,
+/// The cloud is read in place (a PointCloud or a mapped (N, 3) float array, no copy).
+OccupancyGrid build_occupancy(const Eigen::Ref<const PointCloud>& cloud, const GroundModel& ground,
                               const GridConfig& config = {});
 
 /// Linear cost with d the Euclidean distance from the centre of a cell to the centre of the
