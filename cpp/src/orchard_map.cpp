@@ -73,7 +73,7 @@ class StageRunner {
   }
 
   BuildReport* report_;
-  const ProgressCallback& progress_;
+  ProgressCallback progress_;
   int stages_;
   int done_ = 0;
   Clock::time_point start_ = Clock::now();

@@ -1,0 +1,137 @@
+# SPDX-License-Identifier: Apache-2.0
+"""Map construction from Python: configs, the pipeline on hand-made clouds, the map directory."""
+
+from __future__ import annotations
+
+import threading
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import agronav
+
+
+def cylinder_orchard(rows: int = 3, trees: int = 8) -> tuple[np.ndarray, np.ndarray]:
+    """Flat ground every 10 cm and point-cylinder trunks (r = 0.1 m) in rows 4 m apart along +x,
+    trees every 2.5 m. Returns the (N, 3) float32 cloud and the (K, 2) true trunk centres."""
+    xl, yl = (trees - 1) * 2.5, (rows - 1) * 4.0
+    gx, gy = np.meshgrid(np.arange(-4.0, xl + 4.0, 0.1), np.arange(-4.0, yl + 4.0, 0.1))
+    ground = np.stack([gx.ravel(), gy.ravel(), np.zeros(gx.size)], axis=1)
+    centres = np.array([(t * 2.5, r * 4.0) for r in range(rows) for t in range(trees)])
+    a = np.linspace(0, 2 * np.pi, 24, endpoint=False)
+    z = np.arange(0.05, 1.6, 0.04)
+    aa, zz = np.meshgrid(a, z)
+    ring = np.stack([0.1 * np.cos(aa.ravel()), 0.1 * np.sin(aa.ravel()), zz.ravel()], axis=1)
+    trunks = np.concatenate([ring + [cx, cy, 0.0] for cx, cy in centres])
+    return np.concatenate([ground, trunks]).astype(np.float32), centres
+
+
+def test_config_defaults_come_from_cpp_and_round_trip_through_yaml(tmp_path: Path):
+    cfg = agronav.MapConfig()
+    assert cfg.grid.resolution_m == pytest.approx(0.05)
+    assert cfg.grid.d_max_m == pytest.approx(1.0)
+    text = agronav.dump_config()
+    for section in ("trunks:", "ground:", "rows:", "grid:", "graph:", "poles:"):
+        assert f"\n{section}\n" in "\n" + text
+    cfg.grid.resolution_m = 0.1 / 3
+    cfg.graph.d_node_m = 3.25
+    path = tmp_path / "c.yaml"
+    path.write_text(agronav.dump_config(cfg))
+    back = agronav.load_map_config(path)
+    assert back.grid.resolution_m == cfg.grid.resolution_m
+    assert back.graph.d_node_m == 3.25
+    assert agronav.dump_config(back) == agronav.dump_config(cfg)
+
+
+def test_config_errors_name_the_key_and_the_file(tmp_path: Path):
+    path = tmp_path / "x.yaml"
+    path.write_text("graph:\n  d_nod: 2.0\n")
+    with pytest.raises(ValueError, match=r"x\.yaml.*'graph\.d_nod'.*did you mean 'graph\.d_node_m'"):
+        agronav.load_map_config(path)
+    path.write_text("grid:\n  d_max_m: far\n")
+    with pytest.raises(ValueError, match=r"'grid\.d_max_m' must be a number, got 'far'"):
+        agronav.load_map_config(path)
+
+
+def test_cost_formula():
+    assert agronav.linear_cost(0.0, 1.0) == 254
+    assert agronav.linear_cost(0.5, 1.0) == 127
+    assert agronav.linear_cost(0.001, 1.0) == 252  # capped: only occupied cells are lethal
+    assert agronav.linear_cost(1.0, 1.0) == 0
+    grid = agronav.OccupancyGrid(agronav.GridGeometry(41, 41, 0.05), np.zeros((41, 41), np.int8))
+    data = grid.data
+    data[20, 20] = 100
+    data[0, :] = -1
+    cost = agronav.build_costmap(agronav.OccupancyGrid(grid.geometry, data), 1.0).data
+    rr, cc = np.mgrid[0:41, 0:41]
+    d = np.hypot(rr - 20, cc - 20) * 0.05
+    want = np.where(d == 0, 254, np.minimum(252, 254 * (1 - d / 1.0)).clip(0))
+    assert np.all(cost[0] == 255)
+    assert np.abs(cost[1:].astype(float) - want[1:]).max() <= 1.0
+
+
+def test_build_map_on_a_hand_made_orchard(tmp_path: Path):
+    cloud, centres = cylinder_orchard()
+    cloud = np.concatenate([cloud, [[np.nan, 0, 0], [0, np.inf, 0]]]).astype(np.float32)
+    stages: list[str] = []
+    m = agronav.build_map(cloud, progress=lambda s, f: stages.append(s))
+    assert m.report.input_points == len(cloud)
+    assert m.report.dropped_points == 2
+    assert stages[-1] == "done" and "trunks" in stages
+    assert m.trunks.shape == (len(centres), 3)
+    dist = np.linalg.norm(m.trunks[:, None, :2] - centres[None], axis=2).min(axis=1)
+    assert dist.max() < 0.05
+    assert len(m.rows) == 3 and m.report.corridors == 2 and m.report.components == 1
+    assert list(m.report.stage_ms) == ["filter", "ground", "trunks", "rows", "graph",
+                                       "occupancy", "cost"]
+    assert "OrchardMap" in repr(m) and "trunks" in repr(m.report)
+
+    out = tmp_path / "orchard"
+    m.save(out)
+    back = agronav.OrchardMap.load(out)
+    assert np.array_equal(back.occupancy.data, m.occupancy.data)
+    assert np.array_equal(back.cost.data, m.cost.data)
+    assert np.array_equal(back.trunks, m.trunks)
+    assert back.report.nodes == m.report.nodes
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["orchard"]
+
+
+def test_bad_input_raises_value_error(tmp_path: Path):
+    with pytest.raises(ValueError, match="empty"):
+        agronav.build_map(np.zeros((0, 3), np.float32))
+    with pytest.raises(ValueError, match=r"shape \(N, 3\)"):
+        agronav.build_map(np.zeros((10, 2), np.float32))
+    ground = np.stack(np.meshgrid(np.arange(0, 20, 0.1), np.arange(0, 20, 0.1)), -1).reshape(-1, 2)
+    flat = np.concatenate([ground, np.zeros((len(ground), 1))], axis=1)
+    with pytest.raises(ValueError, match=r"^row fitting: .*no tree rows found"):
+        agronav.build_map(flat)
+    one_row, _ = cylinder_orchard(rows=1, trees=10)
+    with pytest.raises(ValueError, match=r"^graph: .*no corridor"):
+        agronav.build_map(one_row)
+    with pytest.raises(ValueError, match="no such directory"):
+        agronav.load_map(tmp_path / "missing")
+
+
+def test_tree_positions_build_a_map():
+    trees = np.array([(t * 2.5, r * 4.0) for r in range(4) for t in range(10)])
+    m = agronav.build_map_from_trees(trees)
+    assert m.report.input_kind == "trees"
+    assert len(m.rows) == 4 and m.report.corridors == 3
+    assert m.trunks.shape == (40, 3)
+
+
+def test_two_threads_build_at_once():
+    cloud, _ = cylinder_orchard(rows=3, trees=6)
+    serial = agronav.build_map(cloud)
+    results: list[agronav.OrchardMap] = []
+    threads = [threading.Thread(target=lambda: results.append(agronav.build_map(cloud)))
+               for _ in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert len(results) == 2
+    for r in results:
+        assert np.array_equal(r.cost.data, serial.cost.data)
+        assert r.report.nodes == serial.report.nodes
