@@ -56,6 +56,8 @@ void bind_map(py::module_& m) {
       .def_readwrite("d_max_m", &GridConfig::d_max_m, "cost reaches 0 at this distance [m]")
       .def_readwrite("min_obstacle_points", &GridConfig::min_obstacle_points,
                      "band points in a cell that make it occupied")
+      .def_readwrite("min_blob_points", &GridConfig::min_blob_points,
+                     "occupied blobs with fewer band points in all are cleared as stray returns")
       .def_readwrite("seen_dilation_m", &GridConfig::seen_dilation_m,
                      "radius by which the seen mask grows over ground-sampling gaps [m]")
       .def_readwrite("trunk_radius_m", &GridConfig::trunk_radius_m,

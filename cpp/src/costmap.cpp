@@ -43,6 +43,9 @@ void check_config(const GridConfig& c) {
   if (!(std::isfinite(c.d_max_m) && c.d_max_m > 0.0)) {
     bad("d_max_m must be positive, got " + num(c.d_max_m));
   }
+  if (c.min_blob_points < 1) {
+    bad("min_blob_points must be >= 1, got " + std::to_string(c.min_blob_points));
+  }
   if (c.min_obstacle_points < 1 || c.min_obstacle_points > 255) {
     bad("min_obstacle_points must be in [1, 255], got " + std::to_string(c.min_obstacle_points));
   }
@@ -152,11 +155,30 @@ OccupancyGrid build_occupancy(const Eigen::Ref<const PointCloud>& cloud, const G
 
   OccupancyGrid grid(g, occupancy::kUnknown);
   const auto min_pts = static_cast<std::uint8_t>(config.min_obstacle_points);
+  std::vector<std::uint8_t> occ(cells, 0);
   for (std::size_t i = 0; i < cells; ++i) {
     if (band[i] >= min_pts) {
+      occ[i] = 255;
       grid.data[i] = occupancy::kOccupied;
     } else if (seen[i]) {
       grid.data[i] = occupancy::kFree;
+    }
+  }
+  // Clear blobs of too few band points: stray returns, not obstacles. Their cells were seen.
+  if (config.min_blob_points > 1) {
+    cv::Mat labels;
+    const int n_labels =
+        cv::connectedComponents(as_mat(occ, g), labels, 8, CV_32S, cv::CCL_DEFAULT);
+    std::vector<std::size_t> points(static_cast<std::size_t>(n_labels), 0);
+    const int* lab = labels.ptr<int>(0);
+    for (std::size_t i = 0; i < cells; ++i) {
+      if (lab[i] > 0) points[static_cast<std::size_t>(lab[i])] += band[i];
+    }
+    const auto min_blob = static_cast<std::size_t>(config.min_blob_points);
+    for (std::size_t i = 0; i < cells; ++i) {
+      if (lab[i] > 0 && points[static_cast<std::size_t>(lab[i])] < min_blob) {
+        grid.data[i] = occupancy::kFree;
+      }
     }
   }
   return grid;

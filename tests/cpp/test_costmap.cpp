@@ -140,8 +140,8 @@ TEST(Occupancy, HandMadeCloudGivesOccupiedFreeAndUnknownWhereExpected) {
   for (int i = 0; i <= 40; ++i) {
     for (int j = 0; j <= 80; ++j) add_point(&pts, 6.0 + i * 0.05, j * 0.05, 2.6);
   }
-  // Grass below the band at (1, 1) is ground, not an obstacle.
-  add_point(&pts, 1.02, 1.02, 0.1);
+  // Grass 0.2 m tall at (1, 1), below the band, is traversable, not an obstacle.
+  add_point(&pts, 1.02, 1.02, 0.2);
   const PointCloud cloud = to_cloud(pts);
 
   GridConfig cfg;
@@ -179,7 +179,7 @@ TEST(Occupancy, HeightsAreAboveTheLocalGround) {
   for (int i = 0; i <= 20; ++i) {
     for (int j = 0; j <= 20; ++j) add_point(&pts, i * 0.05, j * 0.05, 10.0);
   }
-  add_point(&pts, 0.51, 0.51, 10.5);
+  for (int k = 0; k < 3; ++k) add_point(&pts, 0.51, 0.51, 10.4 + 0.1 * k);
   const OccupancyGrid g = build_occupancy(to_cloud(pts), flat_ground(10.0));
   EXPECT_EQ(occ_at(g, 0.51, 0.51), occupancy::kOccupied);
   EXPECT_EQ(occ_at(g, 0.2, 0.2), occupancy::kFree);
@@ -216,6 +216,26 @@ TEST(Occupancy, MinObstaclePointsRejectsLoneOutliers) {
   const OccupancyGrid g = build_occupancy(to_cloud(pts), flat_ground(), cfg);
   EXPECT_EQ(occ_at(g, 0.26, 0.26), occupancy::kFree);
   EXPECT_EQ(occ_at(g, 0.76, 0.76), occupancy::kOccupied);
+}
+
+TEST(Occupancy, StrayReturnsAreClearedButSmallObstaclesStay) {
+  std::vector<Eigen::Vector3f> pts;
+  for (int i = 0; i <= 40; ++i) {
+    for (int j = 0; j <= 40; ++j) add_point(&pts, i * 0.05 + 0.01, j * 0.05 + 0.01, 0.0);
+  }
+  add_point(&pts, 0.51, 0.51, 1.2);  // one stray return in the band
+  add_point(&pts, 1.51, 1.51, 0.4);  // a thin post: three returns over two cells
+  add_point(&pts, 1.51, 1.51, 0.7);
+  add_point(&pts, 1.56, 1.51, 0.9);
+  const PointCloud cloud = to_cloud(pts);
+  const OccupancyGrid g = build_occupancy(cloud, flat_ground());
+  EXPECT_EQ(occ_at(g, 0.51, 0.51), occupancy::kFree);
+  EXPECT_EQ(occ_at(g, 1.51, 1.51), occupancy::kOccupied);
+  EXPECT_EQ(occ_at(g, 1.56, 1.51), occupancy::kOccupied);
+  GridConfig keep_all;
+  keep_all.min_blob_points = 1;
+  EXPECT_EQ(occ_at(build_occupancy(cloud, flat_ground(), keep_all), 0.51, 0.51),
+            occupancy::kOccupied);
 }
 
 TEST(Occupancy, RejectsEmptyCloudsAndBadSettings) {

@@ -15,6 +15,7 @@
 
 #include "agronav/io.hpp"
 #include "agronav/orchard_map.hpp"
+#include "agronav/synthetic.hpp"
 #include "test_support.hpp"
 
 namespace agronav {
@@ -421,7 +422,8 @@ TEST(BuildMap, NonFinitePointsAreDroppedAndCounted) {
                                               "occupancy", "cost"}));
   // The trunks are occupied, the corridors between them are not.
   for (const auto& c : centres) {
-    const auto cell = m.occupancy.geometry.world_to_cell(c.x() + 0.1, c.y());
+    // The cylinder's point at 45°, well inside its 5 cm cell.
+    const auto cell = m.occupancy.geometry.world_to_cell(c.x() + 0.0707, c.y() + 0.0707);
     ASSERT_TRUE(cell);
     EXPECT_EQ(m.cost.at(cell->x(), cell->y()), cost::kLethal);
   }
@@ -485,6 +487,56 @@ TEST(BuildMapFrom, TreeLinesGiveAGraph) {
   ASSERT_TRUE(c);
   EXPECT_EQ(m.cost.at(c->x(), c->y()), cost::kLethal);
   EXPECT_THROW(build_map_from_rows({}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace agronav
+
+// ---- end to end on a synthetic orchard -----------------------------------------------------------
+
+namespace agronav {
+namespace {
+
+TEST(BuildMapSynthetic, DefaultOrchardMatchesTheTruth) {
+  OrchardSpec spec = orchard_preset("default");
+  spec.point_spacing_m = 0.14;  // coarse: a test, not a benchmark
+  const SyntheticOrchard orchard = simulate_orchard(spec);
+  const OrchardMap m = build_map(orchard.cloud);
+  const OrchardTruth& truth = orchard.truth;
+
+  // Every true tree found once within 0.3 m, and no false trunks.
+  std::size_t matched = 0;
+  for (const auto& tree : truth.trees) {
+    int near = 0;
+    for (const Trunk& t : m.trunks) near += (t.center_m - tree.center_m).norm() < 0.3;
+    matched += near == 1;
+  }
+  EXPECT_GE(matched, static_cast<std::size_t>(0.98 * truth.trees.size()));
+  EXPECT_LE(m.trunks.size(), truth.trees.size() + truth.trees.size() / 50);
+  EXPECT_EQ(m.rows.size(), truth.rows.size());
+  EXPECT_EQ(m.graph.corridors.size(), truth.corridors.size());
+  EXPECT_EQ(m.report.components, 1u);
+  EXPECT_EQ(m.report.trunks, m.trunks.size());
+  EXPECT_EQ(m.report.nodes, m.graph.nodes.size());
+
+  // The occupancy sees the trunks and leaves the corridor centres free and cheap.
+  for (const auto& c : truth.corridors) {
+    const Eigen::Vector2d mid = 0.5 * (c.centerline.front() + c.centerline.back());
+    const auto cell = m.cost.geometry.world_to_cell(mid.x(), mid.y());
+    ASSERT_TRUE(cell);
+    EXPECT_LT(m.cost.at(cell->x(), cell->y()), 128) << "corridor centre at " << mid.transpose();
+  }
+  std::size_t lethal_trunks = 0;
+  for (const auto& tree : truth.trees) {
+    const auto cell = m.cost.geometry.world_to_cell(tree.center_m.x(), tree.center_m.y());
+    lethal_trunks += cell && m.cost.at(cell->x(), cell->y()) >= 200;
+  }
+  EXPECT_GE(lethal_trunks, static_cast<std::size_t>(0.98 * truth.trees.size()));
+
+  // The whole map survives the map directory.
+  ScratchDir dir;
+  save_map(m, dir / "orchard");
+  expect_maps_equal(m, load_map(dir / "orchard"));
 }
 
 }  // namespace

@@ -13,11 +13,14 @@ namespace agronav {
 /// Settings of the occupancy grid and the linear cost map.
 struct GridConfig {
   double resolution_m = 0.05;        ///< cell size [m]
-  double obstacle_min_m = 0.15;      ///< lower edge of the obstacle band above local ground [m]
+  double obstacle_min_m = 0.3;       ///< lower edge of the obstacle band above local ground;
+                                     ///< grass and clutter below it are traversable [m]
   double obstacle_max_m = 2.0;       ///< upper edge of the obstacle band above local ground [m]
   double margin_m = 2.0;             ///< border added around the data's extent (unknown) [m]
   double d_max_m = 1.0;              ///< cost falls linearly from 254 to 0 at this distance [m]
   int min_obstacle_points = 1;       ///< band points in a cell that make it occupied
+  int min_blob_points = 3;           ///< occupied 8-connected blobs with fewer band points in all
+                                     ///< are stray returns and are cleared (1 keeps every blob)
   double seen_dilation_m = 0.1;      ///< "seen" grown by this radius: ground-sampling gaps are
                                      ///< free, not unknown (0 turns it off) [m]
   double trunk_radius_m = 0.1;       ///< disc drawn for a tree given without a radius [m]
@@ -31,7 +34,8 @@ constexpr int kOccupiedMin = 65;
 /// Occupancy from the points of the obstacle band, in one pass over the cloud. The grid covers
 /// the cloud's XY extent plus `margin_m`, its origin on a multiple of the resolution. A cell is
 ///  - occupied (100) where at least `min_obstacle_points` points have a height above the local
-///    ground in [obstacle_min_m, obstacle_max_m];
+///    ground in [obstacle_min_m, obstacle_max_m], unless the cell's 8-connected blob of such
+///    cells holds fewer than `min_blob_points` band points in all (isolated outliers);
 ///  - free (0) where the cloud saw the ground (points below the band) and the cell is not
 ///    occupied; the seen mask (ground or band points) is first dilated by `seen_dilation_m`, so
 ///    that the sampling gaps between the ground points of a sparse cloud are free, not unknown;
