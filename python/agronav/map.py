@@ -9,7 +9,8 @@ Every default lives in the C++ config structs; :class:`MapConfig` exposes them a
 from __future__ import annotations
 
 import os
-from typing import Callable, Optional, Sequence, Union
+from collections.abc import Sequence
+from typing import Callable, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -51,9 +52,9 @@ def _cloud(cloud: npt.ArrayLike) -> np.ndarray:
 
 def build_map(
     cloud: npt.ArrayLike,
-    config: Optional[MapConfig] = None,
+    config: MapConfig | None = None,
     *,
-    progress: Optional[Progress] = None,
+    progress: Progress | None = None,
 ) -> OrchardMap:
     """Build the map of an orchard from its point cloud.
 
@@ -70,7 +71,7 @@ def build_map(
 
 
 def build_map_from_trees(
-    trees: Union[npt.ArrayLike, Sequence[object]], config: Optional[MapConfig] = None
+    trees: npt.ArrayLike | Sequence[object], config: MapConfig | None = None
 ) -> OrchardMap:
     """Build a map from tree positions: an ``(N, 2)`` array of x, y or ``(N, 3)`` of x, y,
     radius [m] (radius 0: ``config.grid.trunk_radius_m``), or a list of ``Trunk``.
@@ -87,7 +88,7 @@ def build_map_from_trees(
     return _core.build_map_from_trees(np.ascontiguousarray(arr), cfg)
 
 
-def build_map_from_rows(rows: Sequence[object], config: Optional[MapConfig] = None) -> OrchardMap:
+def build_map_from_rows(rows: Sequence[object], config: MapConfig | None = None) -> OrchardMap:
     """Build a map from surveyed tree lines (a list of ``TreeRow``, e.g. from
     ``read_tree_lines_geojson``). The occupancy is a band of ``config.grid.line_half_width_m``
     along each line, free elsewhere."""
@@ -95,7 +96,7 @@ def build_map_from_rows(rows: Sequence[object], config: Optional[MapConfig] = No
 
 
 def build_map_from_occupancy(
-    occupancy: OccupancyGrid, config: Optional[MapConfig] = None
+    occupancy: OccupancyGrid, config: MapConfig | None = None
 ) -> OrchardMap:
     """Build a map from an existing Nav2 occupancy grid (trunks and poles are its small occupied
     blobs); the grid itself is the map's occupancy."""
@@ -122,20 +123,20 @@ def load_map_config(path: PathLike) -> MapConfig:
     return _core.load_map_config(os.fspath(path))
 
 
-def dump_config(config: Optional[MapConfig] = None) -> str:
+def dump_config(config: MapConfig | None = None) -> str:
     """Every map parameter (the defaults unless ``config`` is given) as YAML."""
     return _core.dump_map_config(config or MapConfig())
 
 
 def build_occupancy(
-    cloud: npt.ArrayLike, ground: object, config: Optional[GridConfig] = None
+    cloud: npt.ArrayLike, ground: object, config: GridConfig | None = None
 ) -> OccupancyGrid:
     """Occupancy grid of a cloud over a ``GroundModel``: 100 where obstacle-band points fall, 0
     where ground was seen, -1 where there is no data (``grid.data`` is ``(height, width)``)."""
     return _core.build_occupancy(_cloud(cloud), ground, config or GridConfig())
 
 
-def build_costmap(occupancy: OccupancyGrid, d_max_m: Optional[float] = None) -> CostMap:
+def build_costmap(occupancy: OccupancyGrid, d_max_m: float | None = None) -> CostMap:
     """Linear cost map in Nav2 values: 254 at occupied cells, ``min(252, round(254 (1 - d /
     d_max)))`` up to ``d_max_m`` [m], 0 beyond, 255 unknown."""
     return _core.build_costmap(occupancy, GridConfig().d_max_m if d_max_m is None else d_max_m)

@@ -47,7 +47,8 @@ def test_config_defaults_come_from_cpp_and_round_trip_through_yaml(tmp_path: Pat
 def test_config_errors_name_the_key_and_the_file(tmp_path: Path):
     path = tmp_path / "x.yaml"
     path.write_text("graph:\n  d_nod: 2.0\n")
-    with pytest.raises(ValueError, match=r"x\.yaml.*'graph\.d_nod'.*did you mean 'graph\.d_node_m'"):
+    expected = r"x\.yaml.*'graph\.d_nod'.*did you mean 'graph\.d_node_m'"
+    with pytest.raises(ValueError, match=expected):
         agronav.load_map_config(path)
     path.write_text("grid:\n  d_max_m: far\n")
     with pytest.raises(ValueError, match=r"'grid\.d_max_m' must be a number, got 'far'"):
