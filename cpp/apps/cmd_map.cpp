@@ -136,16 +136,12 @@ void run_map(const MapArgs& a) {
   // Stage lines on stderr once the job has run for more than a second.
   bool shown = false;
   auto progress = [&](const std::string& stage, double fraction) {
-    if (a.quiet) return;
+    if (a.quiet || stage == "done") return;
     const double t = seconds_since(t0);
     if (t < 1.0 && !shown) return;
     shown = true;
-    if (stage == "done") {
-      std::fprintf(stderr, "agronav_plan map: [%6.1f s] build done\n", t);
-    } else {
-      std::fprintf(stderr, "agronav_plan map: [%6.1f s] %3.0f %% %s ...\n", t, 100.0 * fraction,
-                   stage.c_str());
-    }
+    std::fprintf(stderr, "agronav_plan map: [%6.1f s] %3.0f %% %s ...\n", t, 100.0 * fraction,
+                 stage.c_str());
   };
 
   OrchardMap m;

@@ -3,6 +3,8 @@
 
 from __future__ import annotations
 
+import json
+import subprocess
 import threading
 from pathlib import Path
 
@@ -136,3 +138,60 @@ def test_two_threads_build_at_once():
     for r in results:
         assert np.array_equal(r.cost.data, serial.cost.data)
         assert r.report.nodes == serial.report.nodes
+
+
+def _cli() -> Path:
+    root = Path(__file__).resolve().parents[2]
+    for exe in (root / "build" / "agronav_plan", root / "install" / "bin" / "agronav_plan"):
+        if exe.is_file():
+            return exe
+    pytest.skip("agronav_plan is not built in ./build nor installed in ./install")
+
+
+def test_cli_map_writes_the_map_directory_and_reports_json(tmp_path: Path):
+    exe = _cli()
+    cloud, centres = cylinder_orchard()
+    agronav.write_cloud_pcd(tmp_path / "c.pcd", cloud)
+    out = subprocess.run([exe, "map", tmp_path / "c.pcd", "-o", tmp_path / "m", "--json"],
+                         capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    doc = json.loads(out.stdout)
+    rep = doc["report"]
+    assert rep["input_points"] == len(cloud) and rep["trunks"] == len(centres)
+    assert rep["rows"] == 3 and rep["corridors"] == 2 and rep["components"] == 1
+    assert list(rep["stage_ms"])[0] == "read" and list(rep["stage_ms"])[-1] == "save"
+    assert sorted(p.name for p in (tmp_path / "m").iterdir()) == [
+        "agronav.yaml", "costmap.pgm", "graph.geojson", "map.pgm", "map.yaml", "rows.geojson",
+        "trunks.csv"]
+    text = subprocess.run([exe, "map", tmp_path / "c.pcd", "-o", tmp_path / "m"],
+                          capture_output=True, text=True, check=True).stdout
+    for word in ("points", "trunks:", "rows:", "corridors:", "nodes", "edges", "component",
+                 "stages:", "total:"):
+        assert word in text
+
+
+def test_cli_bad_input_exits_2_with_one_line(tmp_path: Path):
+    exe = _cli()
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("graph:\n  d_nod: 3\n")
+    cloud, _ = cylinder_orchard(rows=2, trees=5)
+    agronav.write_cloud_pcd(tmp_path / "c.pcd", cloud)
+    cases = [
+        ([exe, "map", tmp_path / "missing.pcd", "-o", tmp_path / "m"], "missing.pcd"),
+        ([exe, "map", tmp_path / "c.pcd", "-o", tmp_path / "m", "--config", bad], "graph.d_nod"),
+        ([exe, "map", tmp_path / "c.pcd", "-o", tmp_path / "m", "--input-kind", "trees"], "c.pcd"),
+    ]
+    for cmd, named in cases:
+        r = subprocess.run(cmd, capture_output=True, text=True)
+        assert r.returncode == 2, (cmd, r.stdout, r.stderr)
+        lines = r.stderr.strip().splitlines()
+        assert len(lines) == 1 and named in lines[0], r.stderr
+    assert not (tmp_path / "m").exists()
+
+
+def test_cli_dump_config_reads_back(tmp_path: Path):
+    exe = _cli()
+    text = subprocess.run([exe, "dump-config"], capture_output=True, text=True, check=True).stdout
+    assert text == agronav.dump_config()
+    (tmp_path / "c.yaml").write_text(text)
+    assert agronav.dump_config(agronav.load_map_config(tmp_path / "c.yaml")) == text
