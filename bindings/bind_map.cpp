@@ -87,6 +87,8 @@ void bind_map(py::module_& m) {
       .def_readonly("input_points", &BuildReport::input_points)
       .def_readonly("dropped_points", &BuildReport::dropped_points)
       .def_readonly("trunks", &BuildReport::trunks)
+      .def_readonly("trunk_clusters", &BuildReport::trunk_clusters)
+      .def_readonly("trunk_rejected", &BuildReport::trunk_rejected)
       .def_readonly("rows", &BuildReport::rows)
       .def_readonly("corridors", &BuildReport::corridors)
       .def_readonly("nodes", &BuildReport::nodes)

@@ -99,7 +99,12 @@ void print_summary(const OrchardMap& m, const MapArgs& a, const std::string& kin
   } else {
     std::printf("input:      Nav2 map '%s': %zu cells\n", a.input.c_str(), r.input_points);
   }
-  std::printf("trunks:     %zu\n", r.trunks);
+  if (kind == "cloud") {
+    std::printf("trunks:     %zu (of %zu clusters in the trunk band, %zu rejected)\n", r.trunks,
+                r.trunk_clusters, r.trunk_rejected);
+  } else {
+    std::printf("trunks:     %zu\n", r.trunks);
+  }
   std::printf("rows:       %zu\n", r.rows);
   std::printf("corridors:  %zu\n", r.corridors);
   std::printf("graph:      %zu nodes, %zu edges, %zu component%s", r.nodes, r.edges, r.components,

@@ -151,8 +151,11 @@ OrchardMap build_from_finite(const PointCloud& cloud, std::size_t input_points,
   }
   const GroundModel ground =
       s.run("ground", "ground", [&] { return estimate_ground(cloud, config.trunks.ground); });
+  TrunkStats stats;
   m.trunks = s.run("trunks", "trunk detection",
-                   [&] { return detect_trunks(cloud, ground, config.trunks); });
+                   [&] { return detect_trunks(cloud, ground, config.trunks, &stats); });
+  m.report.trunk_clusters = stats.clusters;
+  m.report.trunk_rejected = stats.rejected;
   rows_and_graph(&m, &s);
   m.occupancy =
       s.run("occupancy", "occupancy", [&] { return build_occupancy(cloud, ground, config.grid); });
@@ -357,6 +360,8 @@ std::string agronav_yaml(const OrchardMap& m) {
     << "  input_points: " << r.input_points << "\n"
     << "  dropped_points: " << r.dropped_points << "\n"
     << "  trunks: " << r.trunks << "\n"
+    << "  trunk_clusters: " << r.trunk_clusters << "\n"
+    << "  trunk_rejected: " << r.trunk_rejected << "\n"
     << "  rows: " << r.rows << "\n"
     << "  corridors: " << r.corridors << "\n"
     << "  nodes: " << r.nodes << "\n"
@@ -408,6 +413,8 @@ void parse_agronav_yaml(const std::string& path, OrchardMap* m) {
       rep.input_points = r["input_points"].as<std::size_t>(0);
       rep.dropped_points = r["dropped_points"].as<std::size_t>(0);
       rep.trunks = r["trunks"].as<std::size_t>(0);
+      rep.trunk_clusters = r["trunk_clusters"].as<std::size_t>(0);
+      rep.trunk_rejected = r["trunk_rejected"].as<std::size_t>(0);
       rep.rows = r["rows"].as<std::size_t>(0);
       rep.corridors = r["corridors"].as<std::size_t>(0);
       rep.nodes = r["nodes"].as<std::size_t>(0);
@@ -649,6 +656,8 @@ std::string report_to_json(const BuildReport& r) {
                             {"input_points", r.input_points},
                             {"dropped_points", r.dropped_points},
                             {"trunks", r.trunks},
+                            {"trunk_clusters", r.trunk_clusters},
+                            {"trunk_rejected", r.trunk_rejected},
                             {"rows", r.rows},
                             {"corridors", r.corridors},
                             {"nodes", r.nodes},

@@ -489,6 +489,22 @@ TEST(BuildMapFrom, TreeLinesGiveAGraph) {
   EXPECT_THROW(build_map_from_rows({}), std::invalid_argument);
 }
 
+TEST(BuildMapFrom, ADisconnectedGraphIsReportedNotHidden) {
+  std::vector<TreeRow> rows;
+  for (const double x0 : {0.0, 200.0}) {  // two blocks 170 m apart
+    for (int r = 0; r < 3; ++r) {
+      TreeRow row;
+      row.line = {{x0, r * 4.0}, {x0 + 30.0, r * 4.0}};
+      rows.push_back(row);
+    }
+  }
+  const OrchardMap m = build_map_from_rows(rows);
+  EXPECT_EQ(m.graph.corridors.size(), 4u);
+  EXPECT_EQ(m.report.components, 2u);
+  ASSERT_EQ(m.report.component_sizes.size(), 2u);
+  EXPECT_EQ(m.report.component_sizes[0] + m.report.component_sizes[1], m.graph.nodes.size());
+}
+
 }  // namespace
 }  // namespace agronav
 

@@ -33,6 +33,8 @@ struct BuildReport {
   std::size_t input_points = 0;      ///< points (cloud), trees (trees) or cells (nav2) given
   std::size_t dropped_points = 0;    ///< NaN / infinite points dropped
   std::size_t trunks = 0;            ///< trunks in the map
+  std::size_t trunk_clusters = 0;    ///< clusters in the trunk band before filtering (cloud)
+  std::size_t trunk_rejected = 0;    ///< of those, rejected by the trunk filters (cloud)
   std::size_t rows = 0;              ///< tree rows
   std::size_t corridors = 0;         ///< corridors of the graph
   std::size_t nodes = 0;             ///< graph nodes
