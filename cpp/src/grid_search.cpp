@@ -1,2 +1,407 @@
 // SPDX-License-Identifier: Apache-2.0
-// placeholder: implemented by its stage
+// Grid A* (NavFn cost model) and Lazy Theta* (nav2_theta_star_planner semantics) on flat arrays
+// with a binary heap. Scratch buffers are per thread and reused across calls; a generation stamp
+// marks which entries belong to the current search, so nothing is cleared between queries.
+#include "agronav/grid_search.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace agronav {
+namespace {
+
+constexpr double kSqrt2 = 1.4142135623730951;
+constexpr std::array<int, 8> kDc = {1, -1, 0, 0, 1, 1, -1, -1};
+constexpr std::array<int, 8> kDr = {0, 0, 1, -1, 1, -1, 1, -1};
+
+struct HeapItem {
+  double f;
+  std::int32_t idx;
+  bool operator>(const HeapItem& o) const { return f > o.f; }
+};
+
+/// Per-thread search state over a window; entries are valid only where stamp == generation.
+struct Scratch {
+  std::vector<double> g;
+  std::vector<std::int32_t> parent;
+  std::vector<std::uint32_t> seen;    // == generation: g and parent valid
+  std::vector<std::uint32_t> closed;  // == generation: expanded
+  std::vector<HeapItem> heap;
+  std::uint32_t generation = 0;
+
+  void begin(std::size_t n) {
+    if (seen.size() < n) {
+      g.resize(n);
+      parent.resize(n);
+      seen.resize(n, 0);
+      closed.resize(n, 0);
+    }
+    if (++generation == 0) {  // wrapped: clear once every 2^32 searches
+      std::fill(seen.begin(), seen.end(), 0);
+      std::fill(closed.begin(), closed.end(), 0);
+      generation = 1;
+    }
+    heap.clear();
+  }
+  void push(double f, std::int32_t i) {
+    heap.push_back({f, i});
+    std::push_heap(heap.begin(), heap.end(), std::greater<HeapItem>());
+  }
+  HeapItem pop() {
+    std::pop_heap(heap.begin(), heap.end(), std::greater<HeapItem>());
+    const HeapItem top = heap.back();
+    heap.pop_back();
+    return top;
+  }
+};
+
+Scratch& scratch() {
+  thread_local Scratch s;
+  return s;
+}
+
+/// Window geometry: local index ↔ (col, row).
+struct Win {
+  int c0, r0, w, h;
+  int full_width;
+  std::int32_t local(int c, int r) const { return (r - r0) * w + (c - c0); }
+  int col(std::int32_t i) const { return c0 + i % w; }
+  int row(std::int32_t i) const { return r0 + i / w; }
+  bool inside(int c, int r) const { return c >= c0 && r >= r0 && c < c0 + w && r < r0 + h; }
+  std::size_t global(int c, int r) const { return static_cast<std::size_t>(r) * full_width + c; }
+};
+
+Win make_win(const CostMap& cost, const CellWindow& window, const Eigen::Vector2i& start,
+             const Eigen::Vector2i& goal, const char* who) {
+  const GridGeometry& g = cost.geometry;
+  if (g.width <= 0 || g.height <= 0 || cost.data.size() != g.size()) {
+    throw std::invalid_argument(std::string(who) + ": cost map is empty or inconsistent");
+  }
+  CellWindow w = window;
+  w.col_min = std::max(w.col_min, 0);
+  w.row_min = std::max(w.row_min, 0);
+  w.col_max = std::min(w.col_max, g.width - 1);
+  w.row_max = std::min(w.row_max, g.height - 1);
+  if (w.col_max < w.col_min || w.row_max < w.row_min) {
+    throw std::invalid_argument(std::string(who) + ": window is empty");
+  }
+  Win win{w.col_min, w.row_min, w.col_max - w.col_min + 1, w.row_max - w.row_min + 1, g.width};
+  auto check = [&](const Eigen::Vector2i& p, const char* name) {
+    if (!g.in_bounds(p.x(), p.y()) || !win.inside(p.x(), p.y())) {
+      throw std::invalid_argument(std::string(who) + ": " + name + " cell (" +
+                                  std::to_string(p.x()) + ", " + std::to_string(p.y()) +
+                                  ") lies outside the grid or the search window");
+    }
+  };
+  check(start, "start");
+  check(goal, "goal");
+  return win;
+}
+
+CellPath trace(const Scratch& s, const Win& win, std::int32_t goal) {
+  CellPath path;
+  for (std::int32_t i = goal; i >= 0; i = s.parent[i]) path.emplace_back(win.col(i), win.row(i));
+  std::reverse(path.begin(), path.end());
+  return path;
+}
+
+/// NavFn cell cost normalised by COST_NEUTRAL, or −1 for a blocked cell.
+std::array<double, 256> navfn_table(const AStarConfig& config) {
+  std::array<double, 256> t{};
+  for (int c = 0; c < 256; ++c) {
+    if (c == cost::kUnknown) {
+      t[c] = config.allow_unknown ? 253.0 / 50.0 : -1.0;
+    } else if (c >= config.lethal_from || c >= cost::kInscribed) {
+      t[c] = -1.0;
+    } else {
+      const int v = std::min(static_cast<int>(50 + 0.8 * c), 253);
+      t[c] = v / 50.0;
+    }
+  }
+  return t;
+}
+
+/// Theta* traversal cost per entered cell, or −1 for a blocked cell.
+std::array<double, 256> theta_table(const ThetaStarConfig& config) {
+  std::array<double, 256> t{};
+  for (int c = 0; c < 256; ++c) {
+    double v;
+    if (c == cost::kUnknown) {
+      v = config.allow_unknown ? 253.0 : -1.0;
+    } else if (c >= config.lethal_from || c >= cost::kInscribed) {
+      v = -1.0;
+    } else {
+      v = c;
+    }
+    t[c] = v < 0.0 ? -1.0 : config.w_traversal_cost * (v / 252.0) * (v / 252.0);
+  }
+  return t;
+}
+
+double octile(int dc, int dr) {
+  const int a = std::abs(dc), b = std::abs(dr);
+  return std::max(a, b) + (kSqrt2 - 1.0) * std::min(a, b);
+}
+
+}  // namespace
+
+CellWindow full_window(const GridGeometry& g) { return {0, 0, g.width - 1, g.height - 1}; }
+
+CellWindow window_around(const GridGeometry& g, const Eigen::Vector2i& a, const Eigen::Vector2i& b,
+                         int margin_cells) {
+  CellWindow w;
+  w.col_min = std::max(0, std::min(a.x(), b.x()) - margin_cells);
+  w.row_min = std::max(0, std::min(a.y(), b.y()) - margin_cells);
+  w.col_max = std::min(g.width - 1, std::max(a.x(), b.x()) + margin_cells);
+  w.row_max = std::min(g.height - 1, std::max(a.y(), b.y()) + margin_cells);
+  return w;
+}
+
+double astar_step_cost(std::uint8_t c, bool diagonal, const AStarConfig& config) {
+  const double v = navfn_table(config)[c];
+  if (v < 0.0) return -1.0;
+  return (diagonal ? kSqrt2 : 1.0) * v;
+}
+
+double astar_path_cost(const CostMap& cost, const CellPath& path, const AStarConfig& config) {
+  const auto table = navfn_table(config);
+  double total = 0.0;
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    const Eigen::Vector2i d = path[i] - path[i - 1];
+    if (std::abs(d.x()) > 1 || std::abs(d.y()) > 1 || (d.x() == 0 && d.y() == 0)) {
+      throw std::invalid_argument("astar_path_cost: path cells " + std::to_string(i - 1) +
+                                  " and " + std::to_string(i) + " are not 8-neighbours");
+    }
+    const double v = table[cost.at(path[i].x(), path[i].y())];
+    if (v < 0.0) return std::numeric_limits<double>::infinity();
+    total += (d.x() != 0 && d.y() != 0 ? kSqrt2 : 1.0) * v;
+  }
+  return total;
+}
+
+std::optional<CellPath> astar(const CostMap& cost, const Eigen::Vector2i& start,
+                              const Eigen::Vector2i& goal, const AStarConfig& config) {
+  return astar(cost, start, goal, config, full_window(cost.geometry));
+}
+
+std::optional<CellPath> astar(const CostMap& cost, const Eigen::Vector2i& start,
+                              const Eigen::Vector2i& goal, const AStarConfig& config,
+                              const CellWindow& window) {
+  const Win win = make_win(cost, window, start, goal, "astar");
+  const auto table = navfn_table(config);
+  const std::uint8_t* data = cost.data.data();
+  if (table[data[win.global(goal.x(), goal.y())]] < 0.0) return std::nullopt;
+
+  Scratch& s = scratch();
+  s.begin(static_cast<std::size_t>(win.w) * win.h);
+  const std::uint32_t gen = s.generation;
+  const std::int32_t is = win.local(start.x(), start.y());
+  const std::int32_t ig = win.local(goal.x(), goal.y());
+  s.g[is] = 0.0;
+  s.parent[is] = -1;
+  s.seen[is] = gen;
+  s.push(octile(start.x() - goal.x(), start.y() - goal.y()), is);
+
+  auto passable = [&](int c, int r) {
+    return win.inside(c, r) && table[data[win.global(c, r)]] >= 0.0;
+  };
+  while (!s.heap.empty()) {
+    const HeapItem top = s.pop();
+    const std::int32_t u = top.idx;
+    if (s.closed[u] == gen) continue;
+    s.closed[u] = gen;
+    if (u == ig) return trace(s, win, ig);
+    const int uc = win.col(u), ur = win.row(u);
+    const double gu = s.g[u];
+    for (int k = 0; k < 8; ++k) {
+      const int nc = uc + kDc[k], nr = ur + kDr[k];
+      if (!passable(nc, nr)) continue;
+      const bool diagonal = k >= 4;
+      if (diagonal && (!passable(nc, ur) || !passable(uc, nr))) continue;
+      const std::int32_t v = win.local(nc, nr);
+      if (s.closed[v] == gen) continue;
+      const double gv = gu + (diagonal ? kSqrt2 : 1.0) * table[data[win.global(nc, nr)]];
+      if (s.seen[v] != gen || gv < s.g[v]) {
+        s.seen[v] = gen;
+        s.g[v] = gv;
+        s.parent[v] = u;
+        s.push(gv + octile(nc - goal.x(), nr - goal.y()), v);
+      }
+    }
+  }
+  return std::nullopt;
+}
+
+std::optional<CellPath> theta_star(const CostMap& cost, const Eigen::Vector2i& start,
+                                   const Eigen::Vector2i& goal, const ThetaStarConfig& config) {
+  return theta_star(cost, start, goal, config, full_window(cost.geometry));
+}
+
+std::optional<CellPath> theta_star(const CostMap& cost, const Eigen::Vector2i& start,
+                                   const Eigen::Vector2i& goal, const ThetaStarConfig& config,
+                                   const CellWindow& window) {
+  if (!(config.w_euc_cost >= 0.0) || !(config.w_traversal_cost >= 0.0)) {
+    throw std::invalid_argument("theta_star: w_euc_cost and w_traversal_cost must be >= 0");
+  }
+  const Win win = make_win(cost, window, start, goal, "theta_star");
+  const auto table = theta_table(config);
+  const std::uint8_t* data = cost.data.data();
+  if (table[data[win.global(goal.x(), goal.y())]] < 0.0) return std::nullopt;
+  const double w_euc = config.w_euc_cost;
+  const double w_h = std::min(config.w_euc_cost, 1.0);
+
+  auto passable = [&](int c, int r) {
+    return win.inside(c, r) && table[data[win.global(c, r)]] >= 0.0;
+  };
+  // Line of sight between two cell centres: an exact supercover walk (a corner crossing checks
+  // both orthogonal cells). Returns false on an obstacle; adds the traversal cost of every cell
+  // it enters to *los_cost.
+  auto line_of_sight = [&](int x0, int y0, int x1, int y1, double* los_cost) {
+    const int nx = std::abs(x1 - x0), ny = std::abs(y1 - y0);
+    const int sx = x1 > x0 ? 1 : -1, sy = y1 > y0 ? 1 : -1;
+    int cx = x0, cy = y0;
+    double acc = 0.0;
+    for (int ix = 0, iy = 0; ix < nx || iy < ny;) {
+      const long long decision = (1LL + 2LL * ix) * ny - (1LL + 2LL * iy) * nx;
+      if (decision == 0) {
+        if (!passable(cx + sx, cy) || !passable(cx, cy + sy)) return false;
+        cx += sx;
+        cy += sy;
+        ++ix;
+        ++iy;
+      } else if (decision < 0) {
+        cx += sx;
+        ++ix;
+      } else {
+        cy += sy;
+        ++iy;
+      }
+      if (!passable(cx, cy)) return false;
+      acc += table[data[win.global(cx, cy)]];
+    }
+    *los_cost = acc;
+    return true;
+  };
+
+  Scratch& s = scratch();
+  s.begin(static_cast<std::size_t>(win.w) * win.h);
+  const std::uint32_t gen = s.generation;
+  const std::int32_t is = win.local(start.x(), start.y());
+  const std::int32_t ig = win.local(goal.x(), goal.y());
+  s.g[is] = 0.0;
+  s.parent[is] = -1;
+  s.seen[is] = gen;
+  s.push(w_h * std::hypot(start.x() - goal.x(), start.y() - goal.y()), is);
+
+  while (!s.heap.empty()) {
+    const HeapItem top = s.pop();
+    const std::int32_t u = top.idx;
+    if (s.closed[u] == gen) continue;
+    s.closed[u] = gen;
+    const int uc = win.col(u), ur = win.row(u);
+    // Lazy Theta*'s parent shortcut (Nav2's resetParent): try the grandparent.
+    const std::int32_t p = s.parent[u];
+    if (p >= 0 && s.parent[p] >= 0) {
+      const std::int32_t pp = s.parent[p];
+      const int pc = win.col(pp), pr = win.row(pp);
+      double los = 0.0;
+      if (line_of_sight(pc, pr, uc, ur, &los)) {
+        const double g_alt = s.g[pp] + w_euc * std::hypot(uc - pc, ur - pr) + los;
+        if (g_alt < s.g[u]) {
+          s.g[u] = g_alt;
+          s.parent[u] = pp;
+        }
+      }
+    }
+    if (u == ig) return trace(s, win, ig);
+    const double gu = s.g[u];
+    for (int k = 0; k < 8; ++k) {
+      const int nc = uc + kDc[k], nr = ur + kDr[k];
+      if (!passable(nc, nr)) continue;
+      const bool diagonal = k >= 4;
+      if (diagonal && (!passable(nc, ur) || !passable(uc, nr))) continue;
+      const std::int32_t v = win.local(nc, nr);
+      if (s.closed[v] == gen) continue;
+      const double gv =
+          gu + w_euc * (diagonal ? kSqrt2 : 1.0) + table[data[win.global(nc, nr)]];
+      if (s.seen[v] != gen || gv < s.g[v]) {
+        s.seen[v] = gen;
+        s.g[v] = gv;
+        s.parent[v] = u;
+        s.push(gv + w_h * std::hypot(nc - goal.x(), nr - goal.y()), v);
+      }
+    }
+  }
+  return std::nullopt;
+}
+
+std::vector<Eigen::Vector2i> segment_cells(const GridGeometry& g, const Eigen::Vector2d& a,
+                                           const Eigen::Vector2d& b) {
+  std::vector<Eigen::Vector2i> cells;
+  const double ux0 = (a.x() - g.origin_x_m) / g.resolution_m;
+  const double uy0 = (a.y() - g.origin_y_m) / g.resolution_m;
+  const double ux1 = (b.x() - g.origin_x_m) / g.resolution_m;
+  const double uy1 = (b.y() - g.origin_y_m) / g.resolution_m;
+  int cx = static_cast<int>(std::floor(ux0)), cy = static_cast<int>(std::floor(uy0));
+  const int ex = static_cast<int>(std::floor(ux1)), ey = static_cast<int>(std::floor(uy1));
+  const double dx = ux1 - ux0, dy = uy1 - uy0;
+  const int sx = dx > 0 ? 1 : -1, sy = dy > 0 ? 1 : -1;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  constexpr double kEps = 1e-9;
+  const double tdx = dx != 0.0 ? std::abs(1.0 / dx) : kInf;
+  const double tdy = dy != 0.0 ? std::abs(1.0 / dy) : kInf;
+  double tmx = dx > 0 ? (cx + 1 - ux0) * tdx : (dx < 0 ? (ux0 - cx) * tdx : kInf);
+  double tmy = dy > 0 ? (cy + 1 - uy0) * tdy : (dy < 0 ? (uy0 - cy) * tdy : kInf);
+  // A segment running exactly along a cell border touches the cells on both sides.
+  const bool on_x_border = dx == 0.0 && ux0 == std::floor(ux0);
+  const bool on_y_border = dy == 0.0 && uy0 == std::floor(uy0);
+  auto emit = [&](int c, int r) {
+    cells.emplace_back(c, r);
+    if (on_x_border) cells.emplace_back(c - 1, r);
+    if (on_y_border) cells.emplace_back(c, r - 1);
+  };
+  emit(cx, cy);
+  int steps = std::abs(ex - cx) + std::abs(ey - cy);
+  while (steps > 0) {
+    if (std::abs(tmx - tmy) < kEps && tmx <= 1.0) {
+      emit(cx + sx, cy);  // through a corner: both orthogonal cells touch it
+      emit(cx, cy + sy);
+      cx += sx;
+      cy += sy;
+      tmx += tdx;
+      tmy += tdy;
+      steps -= 2;
+    } else if (tmx < tmy) {
+      cx += sx;
+      tmx += tdx;
+      --steps;
+    } else {
+      cy += sy;
+      tmy += tdy;
+      --steps;
+    }
+    emit(cx, cy);
+  }
+  return cells;
+}
+
+bool segment_is_free(const CostMap& cost, const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                     std::uint8_t lethal_from, bool allow_unknown) {
+  const GridGeometry& g = cost.geometry;
+  for (const Eigen::Vector2i& c : segment_cells(g, a, b)) {
+    if (!g.in_bounds(c.x(), c.y())) return false;
+    const std::uint8_t v = cost.at(c.x(), c.y());
+    if (v == cost::kUnknown) {
+      if (!allow_unknown) return false;
+    } else if (v >= lethal_from) {
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace agronav

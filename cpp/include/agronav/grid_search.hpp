@@ -1,7 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0
+// Grid planners on a Nav2 cost map: the A* and Theta* baselines of agronav, also used by the
+// Planner for the off-graph entry and exit segments and for legs the graph cannot serve.
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <optional>
 #include <vector>
 
@@ -9,26 +12,85 @@
 
 namespace agronav {
 
-/// Grid A* with Nav2's cost models on a Nav2 cost map; 8-connected.
+/// 8-connected grid A* with the cost model of Nav2's default planner, NavFn
+/// (nav2_navfn_planner). NavFn maps a costmap value c ∈ [0, 252] to the cell cost
+/// int(50 + 0.8·c) (COST_NEUTRAL 50, COST_FACTOR 0.8) and treats 253/254 as impassable; 255 is
+/// impassable unless allow_unknown, when it costs 253. agronav uses that cell cost normalised by
+/// COST_NEUTRAL, so a step of length L (1 or √2 cells) into a cell of value c costs
+/// L · int(50 + 0.8·c) / 50, and free space costs exactly its length. NavFn is chosen over Smac 2D
+/// because it is Nav2's default GlobalPlanner. NavFn propagates 4-connected and so never cuts a
+/// corner; in the 8-connected form a diagonal step is allowed only when both orthogonal
+/// neighbours are passable. Heuristic: the octile distance (admissible and consistent, since every
+/// step costs at least its length), so the returned path has minimal cost under this model.
 struct AStarConfig {
-  bool allow_unknown = false;        ///< treat 255 cells as traversable
+  bool allow_unknown = false;        ///< treat 255 cells as traversable (at NavFn's cost 253)
   std::uint8_t lethal_from = 253;    ///< cells with cost ≥ this are blocked
 };
 
-/// Theta* with nav2_theta_star_planner's semantics.
+/// Theta* with nav2_theta_star_planner's semantics (the rolling version with PR #5865's raw
+/// costs): Lazy Theta* on 8-connected cells; a step into cell c costs
+/// w_euc_cost·L + w_traversal_cost·(c/252)² (charged per step, lengths in cells); on expansion a
+/// node is re-parented to its grandparent when the line of sight between them is free and
+/// cheaper; the line-of-sight cost is w_euc_cost·(chord length) plus the traversal term of every
+/// cell the line enters. The line of sight is a Bresenham walk that fails on an obstacle and, at
+/// each diagonal step, also checks both orthogonal cells (PR #5908), so it covers every cell the
+/// chord passes through; a diagonal neighbour step is likewise refused unless both orthogonal
+/// neighbours are free (the fix for Nav2 issue #5863, where Theta* clipped lethal cells).
+/// Heuristic: min(w_euc_cost, 1)·Euclidean distance, as Nav2.
 struct ThetaStarConfig {
-  double w_euc_cost = 1.0;           ///< weight of Euclidean step length
+  double w_euc_cost = 1.0;           ///< weight of the Euclidean step length [per cell]
   double w_traversal_cost = 2.0;     ///< weight of (cost / 252)² per step
-  bool allow_unknown = false;
-  std::uint8_t lethal_from = 253;
+  bool allow_unknown = false;        ///< treat 255 cells as traversable (charged as 253)
+  std::uint8_t lethal_from = 253;    ///< cells with cost ≥ this are blocked
 };
 
-/// A path of cells from start to goal, or nothing when none exists.
+/// A path of cells (col, row) from start to goal, or nothing when none exists. A* returns every
+/// cell; Theta* returns the any-angle vertices (consecutive vertices see each other).
 using CellPath = std::vector<Eigen::Vector2i>;
 
+/// An inclusive rectangle of cells a search is restricted to.
+struct CellWindow {
+  int col_min = 0;
+  int row_min = 0;
+  int col_max = -1;                  ///< inclusive
+  int row_max = -1;                  ///< inclusive
+};
+
+/// The whole grid as a window.
+CellWindow full_window(const GridGeometry& g);
+/// The bounding box of two cells grown by margin cells, clipped to the grid.
+CellWindow window_around(const GridGeometry& g, const Eigen::Vector2i& a, const Eigen::Vector2i& b,
+                         int margin_cells);
+
+/// Both searches treat the start cell as passable (as Nav2 clears it) and return nothing when the
+/// goal cell is blocked or unreachable. Throws std::invalid_argument when the cost map is empty,
+/// or the start or goal lies outside the grid (or the window).
 std::optional<CellPath> astar(const CostMap& cost, const Eigen::Vector2i& start,
                               const Eigen::Vector2i& goal, const AStarConfig& config = {});
+std::optional<CellPath> astar(const CostMap& cost, const Eigen::Vector2i& start,
+                              const Eigen::Vector2i& goal, const AStarConfig& config,
+                              const CellWindow& window);
 std::optional<CellPath> theta_star(const CostMap& cost, const Eigen::Vector2i& start,
                                    const Eigen::Vector2i& goal, const ThetaStarConfig& config = {});
+std::optional<CellPath> theta_star(const CostMap& cost, const Eigen::Vector2i& start,
+                                   const Eigen::Vector2i& goal, const ThetaStarConfig& config,
+                                   const CellWindow& window);
+
+/// A*'s cost of one step into a cell of value c under the NavFn model, or a negative value when
+/// the cell is blocked. diagonal: a √2 step.
+double astar_step_cost(std::uint8_t c, bool diagonal, const AStarConfig& config = {});
+/// The cost of a cell path under A*'s model (consecutive cells must be 8-neighbours).
+double astar_path_cost(const CostMap& cost, const CellPath& path, const AStarConfig& config = {});
+
+/// True when the segment between two map points [m] passes only through passable cells: every
+/// cell the segment touches (an exact supercover, both cells where it runs along a cell border
+/// or through a corner) is inside the grid, below lethal_from, and not unknown unless
+/// allow_unknown.
+bool segment_is_free(const CostMap& cost, const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                     std::uint8_t lethal_from = 253, bool allow_unknown = false);
+/// Every cell (col, row) the segment touches, in order, as segment_is_free walks them (cells
+/// outside the grid included).
+std::vector<Eigen::Vector2i> segment_cells(const GridGeometry& g, const Eigen::Vector2d& a,
+                                           const Eigen::Vector2d& b);
 
 }  // namespace agronav
