@@ -342,66 +342,22 @@ std::optional<CellPath> theta_star(const CostMap& cost, const Eigen::Vector2i& s
 std::vector<Eigen::Vector2i> segment_cells(const GridGeometry& g, const Eigen::Vector2d& a,
                                            const Eigen::Vector2d& b) {
   std::vector<Eigen::Vector2i> cells;
-  const double ux0 = (a.x() - g.origin_x_m) / g.resolution_m;
-  const double uy0 = (a.y() - g.origin_y_m) / g.resolution_m;
-  const double ux1 = (b.x() - g.origin_x_m) / g.resolution_m;
-  const double uy1 = (b.y() - g.origin_y_m) / g.resolution_m;
-  int cx = static_cast<int>(std::floor(ux0)), cy = static_cast<int>(std::floor(uy0));
-  const int ex = static_cast<int>(std::floor(ux1)), ey = static_cast<int>(std::floor(uy1));
-  const double dx = ux1 - ux0, dy = uy1 - uy0;
-  const int sx = dx > 0 ? 1 : -1, sy = dy > 0 ? 1 : -1;
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  constexpr double kEps = 1e-9;
-  const double tdx = dx != 0.0 ? std::abs(1.0 / dx) : kInf;
-  const double tdy = dy != 0.0 ? std::abs(1.0 / dy) : kInf;
-  double tmx = dx > 0 ? (cx + 1 - ux0) * tdx : (dx < 0 ? (ux0 - cx) * tdx : kInf);
-  double tmy = dy > 0 ? (cy + 1 - uy0) * tdy : (dy < 0 ? (uy0 - cy) * tdy : kInf);
-  // A segment running exactly along a cell border touches the cells on both sides.
-  const bool on_x_border = dx == 0.0 && ux0 == std::floor(ux0);
-  const bool on_y_border = dy == 0.0 && uy0 == std::floor(uy0);
-  auto emit = [&](int c, int r) {
+  for_each_segment_cell(g, a, b, [&](int c, int r) {
     cells.emplace_back(c, r);
-    if (on_x_border) cells.emplace_back(c - 1, r);
-    if (on_y_border) cells.emplace_back(c, r - 1);
-  };
-  emit(cx, cy);
-  int steps = std::abs(ex - cx) + std::abs(ey - cy);
-  while (steps > 0) {
-    if (std::abs(tmx - tmy) < kEps && tmx <= 1.0) {
-      emit(cx + sx, cy);  // through a corner: both orthogonal cells touch it
-      emit(cx, cy + sy);
-      cx += sx;
-      cy += sy;
-      tmx += tdx;
-      tmy += tdy;
-      steps -= 2;
-    } else if (tmx < tmy) {
-      cx += sx;
-      tmx += tdx;
-      --steps;
-    } else {
-      cy += sy;
-      tmy += tdy;
-      --steps;
-    }
-    emit(cx, cy);
-  }
+    return true;
+  });
   return cells;
 }
 
 bool segment_is_free(const CostMap& cost, const Eigen::Vector2d& a, const Eigen::Vector2d& b,
                      std::uint8_t lethal_from, bool allow_unknown) {
   const GridGeometry& g = cost.geometry;
-  for (const Eigen::Vector2i& c : segment_cells(g, a, b)) {
-    if (!g.in_bounds(c.x(), c.y())) return false;
-    const std::uint8_t v = cost.at(c.x(), c.y());
-    if (v == cost::kUnknown) {
-      if (!allow_unknown) return false;
-    } else if (v >= lethal_from) {
-      return false;
-    }
-  }
-  return true;
+  return for_each_segment_cell(g, a, b, [&](int c, int r) {
+    if (!g.in_bounds(c, r)) return false;
+    const std::uint8_t v = cost.at(c, r);
+    if (v == cost::kUnknown) return allow_unknown;
+    return v < lethal_from;
+  });
 }
 
 }  // namespace agronav

@@ -4,7 +4,10 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 #include <cstdint>
+#include <cstdlib>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -92,5 +95,58 @@ bool segment_is_free(const CostMap& cost, const Eigen::Vector2d& a, const Eigen:
 /// outside the grid included).
 std::vector<Eigen::Vector2i> segment_cells(const GridGeometry& g, const Eigen::Vector2d& a,
                                            const Eigen::Vector2d& b);
+
+/// Calls visit(col, row) for every cell the segment between two map points [m] touches, in
+/// order (the supercover of segment_cells); stops early and returns false when visit does.
+template <typename Visit>
+bool for_each_segment_cell(const GridGeometry& g, const Eigen::Vector2d& a,
+                           const Eigen::Vector2d& b, Visit&& visit) {
+  const double ux0 = (a.x() - g.origin_x_m) / g.resolution_m;
+  const double uy0 = (a.y() - g.origin_y_m) / g.resolution_m;
+  const double ux1 = (b.x() - g.origin_x_m) / g.resolution_m;
+  const double uy1 = (b.y() - g.origin_y_m) / g.resolution_m;
+  int cx = static_cast<int>(std::floor(ux0)), cy = static_cast<int>(std::floor(uy0));
+  const int ex = static_cast<int>(std::floor(ux1)), ey = static_cast<int>(std::floor(uy1));
+  const double dx = ux1 - ux0, dy = uy1 - uy0;
+  const int sx = dx > 0 ? 1 : -1, sy = dy > 0 ? 1 : -1;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  constexpr double kEps = 1e-9;
+  const double tdx = dx != 0.0 ? std::abs(1.0 / dx) : kInf;
+  const double tdy = dy != 0.0 ? std::abs(1.0 / dy) : kInf;
+  double tmx = dx > 0 ? (cx + 1 - ux0) * tdx : (dx < 0 ? (ux0 - cx) * tdx : kInf);
+  double tmy = dy > 0 ? (cy + 1 - uy0) * tdy : (dy < 0 ? (uy0 - cy) * tdy : kInf);
+  // A segment running exactly along a cell border touches the cells on both sides.
+  const bool on_x_border = dx == 0.0 && ux0 == std::floor(ux0);
+  const bool on_y_border = dy == 0.0 && uy0 == std::floor(uy0);
+  auto emit = [&](int c, int r) {
+    if (!visit(c, r)) return false;
+    if (on_x_border && !visit(c - 1, r)) return false;
+    if (on_y_border && !visit(c, r - 1)) return false;
+    return true;
+  };
+  if (!emit(cx, cy)) return false;
+  int steps = std::abs(ex - cx) + std::abs(ey - cy);
+  while (steps > 0) {
+    if (steps >= 2 && std::abs(tmx - tmy) < kEps) {
+      // Through a corner: both orthogonal cells touch the segment.
+      if (!emit(cx + sx, cy) || !emit(cx, cy + sy)) return false;
+      cx += sx;
+      cy += sy;
+      tmx += tdx;
+      tmy += tdy;
+      steps -= 2;
+    } else if (tmx < tmy) {
+      cx += sx;
+      tmx += tdx;
+      --steps;
+    } else {
+      cy += sy;
+      tmy += tdy;
+      --steps;
+    }
+    if (!emit(cx, cy)) return false;
+  }
+  return true;
+}
 
 }  // namespace agronav

@@ -5,7 +5,9 @@
 #include <string>
 #include <vector>
 
+#include "agronav/grid_search.hpp"
 #include "agronav/orchard_map.hpp"
+#include "agronav/smoothing.hpp"
 #include "agronav/types.hpp"
 
 namespace agronav {
@@ -30,7 +32,21 @@ PlanMethod plan_method_from_string(const std::string& s);
 /// Settings of the online stage.
 struct PlannerConfig {
   double resample_step_m = 0.05;     ///< spacing of the output poses [m]
+  double max_snap_distance_m = 5.0;  ///< farther from every usable edge, a point is off-graph [m]
+  double entry_window_margin_m = 3.0;  ///< margin of the local Theta* window for entry/exit [m]
+  double fallback_window_margin_m = 10.0;  ///< margin of the first window of a grid leg [m]
+  double smoothing_spacing_m = 1.0;  ///< B-spline control-point spacing along the route [m]
+  double simplify_tolerance_m = 0.01;  ///< route simplification before smoothing [m]
+  int smoothing_cost_margin = 40;    ///< smoothed cost may exceed the route's by this [levels]
+  int max_repair_iterations = 4;     ///< halvings of the control spacing where unsafe
+  std::uint8_t lethal_from = 253;    ///< cells with cost ≥ this are obstacles (Nav2: inscribed)
+  bool allow_unknown = false;        ///< treat unknown (255) cells as passable
+  double w_euc_cost = 1.0;           ///< Theta*'s weight of the Euclidean step length
+  double w_traversal_cost = 2.0;     ///< Theta*'s weight of (cost / 252)² per step
 };
+
+/// Throws std::invalid_argument naming the first bad member.
+void validate(const PlannerConfig& config);
 
 /// Wall time of each stage of one query [ms].
 struct StageTimes {
@@ -38,6 +54,7 @@ struct StageTimes {
   double graph_search_ms = 0.0;
   double entry_exit_ms = 0.0;
   double smoothing_ms = 0.0;
+  double grid_search_ms = 0.0;       ///< grid legs: fallback legs, or every leg of a baseline
   double total_ms = 0.0;
 };
 
@@ -48,6 +65,9 @@ struct PlanResult {
   double length_m = 0.0;
   StageTimes times;
   std::vector<int> fallback_legs;    ///< legs (0 = start → first via) planned on the grid
+  std::vector<Eigen::Vector2d> route;  ///< the joined waypoints before smoothing [m]
+  int repair_iterations = 0;         ///< smoothing refinements the safety check needed
+  int local_fallbacks = 0;           ///< stretches where the unsmoothed route was kept
 
   bool ok() const { return status == PlanStatus::kOk; }
 };
@@ -67,6 +87,10 @@ class Planner {
 
   const OrchardMap& map() const;
   const PlannerConfig& config() const;
+  /// Graph edges the planner routes over (edges through an obstacle cell are left out).
+  std::size_t usable_edges() const;
+  /// Graph edges left out because they touch an obstacle cell or leave the map.
+  std::size_t blocked_edges() const;
 
  private:
   struct Impl;
