@@ -1,8 +1,224 @@
 // SPDX-License-Identifier: Apache-2.0
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "agronav/grid_search.hpp"
+#include "agronav/orchard_map.hpp"
+#include "agronav/planner.hpp"
 #include "common.hpp"
 
 namespace agronav::py_bindings {
+namespace {
 
-void bind_planner(py::module_& /*m*/) {}
+using RowMatrixX3d = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+using RowMatrixX2d = Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>;
+using RowMatrixX2i = Eigen::Matrix<int, Eigen::Dynamic, 2, Eigen::RowMajor>;
+
+Pose2D pose_from(const py::object& o, const char* name) {
+  const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(o);
+  if (!a || a.ndim() != 1 || (a.shape(0) != 3 && a.shape(0) != 2)) {
+    throw std::invalid_argument(std::string(name) + " must be (x, y, yaw) or (x, y)");
+  }
+  return {a.at(0), a.at(1), a.shape(0) == 3 ? a.at(2) : 0.0};
+}
+
+std::vector<Eigen::Vector2d> points_from(const py::object& o, const char* name) {
+  std::vector<Eigen::Vector2d> out;
+  if (o.is_none()) return out;
+  const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(o);
+  if (!a) throw std::invalid_argument(std::string(name) + " must be a sequence of (x, y)");
+  if (a.size() == 0) return out;
+  if (a.ndim() != 2 || a.shape(1) != 2) {
+    throw std::invalid_argument(std::string(name) + " must have shape (N, 2)");
+  }
+  for (py::ssize_t i = 0; i < a.shape(0); ++i) out.emplace_back(a.at(i, 0), a.at(i, 1));
+  return out;
+}
+
+Eigen::Vector2i cell_from(const py::object& o, const char* name) {
+  const auto a = py::array_t<int, py::array::c_style | py::array::forcecast>::ensure(o);
+  if (!a || a.ndim() != 1 || a.shape(0) != 2) {
+    throw std::invalid_argument(std::string(name) + " must be a cell (col, row)");
+  }
+  return {a.at(0), a.at(1)};
+}
+
+py::object cells_to_numpy(const std::optional<CellPath>& path) {
+  if (!path) return py::none();
+  RowMatrixX2i m(static_cast<Eigen::Index>(path->size()), 2);
+  for (std::size_t i = 0; i < path->size(); ++i) m.row(static_cast<Eigen::Index>(i)) = (*path)[i];
+  return move_to_numpy(std::move(m));
+}
+
+std::string config_repr(const PlannerConfig& c) {
+  std::ostringstream os;
+  os << "PlannerConfig(resample_step_m=" << c.resample_step_m
+     << ", max_snap_distance_m=" << c.max_snap_distance_m
+     << ", entry_window_margin_m=" << c.entry_window_margin_m
+     << ", fallback_window_margin_m=" << c.fallback_window_margin_m
+     << ", smoothing_spacing_m=" << c.smoothing_spacing_m
+     << ", simplify_tolerance_m=" << c.simplify_tolerance_m
+     << ", smoothing_cost_margin=" << c.smoothing_cost_margin
+     << ", max_repair_iterations=" << c.max_repair_iterations
+     << ", lethal_from=" << static_cast<int>(c.lethal_from)
+     << ", allow_unknown=" << (c.allow_unknown ? "True" : "False")
+     << ", w_euc_cost=" << c.w_euc_cost << ", w_traversal_cost=" << c.w_traversal_cost << ")";
+  return os.str();
+}
+
+std::uint8_t checked_lethal(int v) {
+  if (v < 1 || v > 255) throw std::invalid_argument("lethal_from must be in [1, 255]");
+  return static_cast<std::uint8_t>(v);
+}
+
+}  // namespace
+
+void bind_planner(py::module_& m) {
+  py::enum_<PlanStatus>(m, "PlanStatus", "Outcome of a query (Nav2 ComputePathToPose style)")
+      .value("OK", PlanStatus::kOk)
+      .value("START_OUTSIDE_MAP", PlanStatus::kStartOutsideMap)
+      .value("GOAL_OUTSIDE_MAP", PlanStatus::kGoalOutsideMap)
+      .value("START_OCCUPIED", PlanStatus::kStartOccupied)
+      .value("GOAL_OCCUPIED", PlanStatus::kGoalOccupied)
+      .value("INVALID_VIA", PlanStatus::kInvalidVia)
+      .value("NO_VALID_PATH", PlanStatus::kNoValidPath);
+
+  py::class_<PlannerConfig>(m, "PlannerConfig", "Settings of the online stage (defaults in C++)")
+      .def(py::init<>())
+      .def_readwrite("resample_step_m", &PlannerConfig::resample_step_m,
+                     "spacing of the output poses [m]")
+      .def_readwrite("max_snap_distance_m", &PlannerConfig::max_snap_distance_m,
+                     "farther from every usable edge, a point is off-graph [m]")
+      .def_readwrite("entry_window_margin_m", &PlannerConfig::entry_window_margin_m,
+                     "margin of the local Theta* window for entry/exit [m]")
+      .def_readwrite("fallback_window_margin_m", &PlannerConfig::fallback_window_margin_m,
+                     "margin of the first window of a grid leg [m]")
+      .def_readwrite("smoothing_spacing_m", &PlannerConfig::smoothing_spacing_m,
+                     "B-spline control-point spacing along the route [m]")
+      .def_readwrite("simplify_tolerance_m", &PlannerConfig::simplify_tolerance_m,
+                     "route simplification before smoothing [m]")
+      .def_readwrite("smoothing_cost_margin", &PlannerConfig::smoothing_cost_margin,
+                     "smoothed cost may exceed the route's by this [cost levels]")
+      .def_readwrite("max_repair_iterations", &PlannerConfig::max_repair_iterations,
+                     "halvings of the control spacing where unsafe")
+      .def_readwrite("lethal_from", &PlannerConfig::lethal_from,
+                     "cells with cost >= this are obstacles")
+      .def_readwrite("allow_unknown", &PlannerConfig::allow_unknown,
+                     "treat unknown (255) cells as passable")
+      .def_readwrite("w_euc_cost", &PlannerConfig::w_euc_cost,
+                     "Theta* weight of the Euclidean step length")
+      .def_readwrite("w_traversal_cost", &PlannerConfig::w_traversal_cost,
+                     "Theta* weight of (cost / 252)^2 per step")
+      .def("__repr__", &config_repr);
+
+  py::class_<StageTimes>(m, "StageTimes", "Wall time of each stage of one query [ms]")
+      .def_readonly("snap_ms", &StageTimes::snap_ms)
+      .def_readonly("graph_search_ms", &StageTimes::graph_search_ms)
+      .def_readonly("entry_exit_ms", &StageTimes::entry_exit_ms)
+      .def_readonly("smoothing_ms", &StageTimes::smoothing_ms)
+      .def_readonly("grid_search_ms", &StageTimes::grid_search_ms)
+      .def_readonly("total_ms", &StageTimes::total_ms);
+
+  py::class_<PlanResult>(m, "PlanResult")
+      .def_readonly("status", &PlanResult::status)
+      .def_readonly("message", &PlanResult::message)
+      .def_property_readonly("ok", &PlanResult::ok)
+      .def_property_readonly(
+          "poses",
+          [](const PlanResult& r) {
+            RowMatrixX3d p(static_cast<Eigen::Index>(r.poses.size()), 3);
+            for (std::size_t i = 0; i < r.poses.size(); ++i) {
+              p.row(static_cast<Eigen::Index>(i)) << r.poses[i].x, r.poses[i].y, r.poses[i].yaw_rad;
+            }
+            return move_to_numpy(std::move(p));
+          },
+          "(M, 3) x [m], y [m], yaw [rad] every resample_step_m")
+      .def_property_readonly(
+          "route",
+          [](const PlanResult& r) {
+            RowMatrixX2d p(static_cast<Eigen::Index>(r.route.size()), 2);
+            for (std::size_t i = 0; i < r.route.size(); ++i) {
+              p.row(static_cast<Eigen::Index>(i)) = r.route[i];
+            }
+            return move_to_numpy(std::move(p));
+          },
+          "(N, 2) joined waypoints before smoothing [m]")
+      .def_readonly("length_m", &PlanResult::length_m)
+      .def_readonly("times", &PlanResult::times)
+      .def_readonly("fallback_legs", &PlanResult::fallback_legs)
+      .def_readonly("repair_iterations", &PlanResult::repair_iterations)
+      .def_readonly("local_fallbacks", &PlanResult::local_fallbacks);
+
+  py::class_<Planner, std::shared_ptr<Planner>>(m, "Planner",
+                                                "The row-centered planner over an OrchardMap")
+      .def(py::init([](std::shared_ptr<OrchardMap> map, const py::object& config) {
+             PlannerConfig c = config.is_none() ? PlannerConfig{} : config.cast<PlannerConfig>();
+             py::gil_scoped_release release;
+             return std::make_shared<Planner>(std::shared_ptr<const OrchardMap>(std::move(map)), c);
+           }),
+           py::arg("map"), py::arg("config") = py::none())
+      .def(
+          "plan",
+          [](const Planner& p, const py::object& start, const py::object& goal,
+             const py::object& via, const std::string& method) {
+            const Pose2D s = pose_from(start, "start");
+            const Pose2D g = pose_from(goal, "goal");
+            const std::vector<Eigen::Vector2d> v = points_from(via, "via");
+            const PlanMethod mth = plan_method_from_string(method);
+            py::gil_scoped_release release;
+            return p.plan(s, g, v, mth);
+          },
+          py::arg("start"), py::arg("goal"), py::arg("via") = py::none(),
+          py::arg("method") = "agronav")
+      .def_property_readonly("config", &Planner::config)
+      .def_property_readonly("usable_edges", &Planner::usable_edges)
+      .def_property_readonly("blocked_edges", &Planner::blocked_edges);
+
+  m.def(
+      "astar",
+      [](const CostMap& cost, const py::object& start, const py::object& goal, bool allow_unknown,
+         int lethal_from) {
+        AStarConfig c;
+        c.allow_unknown = allow_unknown;
+        c.lethal_from = checked_lethal(lethal_from);
+        const Eigen::Vector2i s = cell_from(start, "start"), g = cell_from(goal, "goal");
+        std::optional<CellPath> path;
+        {
+          py::gil_scoped_release release;
+          path = astar(cost, s, g, c);
+        }
+        return cells_to_numpy(path);
+      },
+      py::arg("cost"), py::arg("start"), py::arg("goal"),
+      py::arg("allow_unknown") = AStarConfig{}.allow_unknown,
+      py::arg("lethal_from") = static_cast<int>(AStarConfig{}.lethal_from),
+      "8-connected grid A* (NavFn cost model) between cells (col, row): (N, 2) int cells or None");
+  m.def(
+      "theta_star",
+      [](const CostMap& cost, const py::object& start, const py::object& goal, double w_euc_cost,
+         double w_traversal_cost, bool allow_unknown, int lethal_from) {
+        ThetaStarConfig c;
+        c.w_euc_cost = w_euc_cost;
+        c.w_traversal_cost = w_traversal_cost;
+        c.allow_unknown = allow_unknown;
+        c.lethal_from = checked_lethal(lethal_from);
+        const Eigen::Vector2i s = cell_from(start, "start"), g = cell_from(goal, "goal");
+        std::optional<CellPath> path;
+        {
+          py::gil_scoped_release release;
+          path = theta_star(cost, s, g, c);
+        }
+        return cells_to_numpy(path);
+      },
+      py::arg("cost"), py::arg("start"), py::arg("goal"),
+      py::arg("w_euc_cost") = ThetaStarConfig{}.w_euc_cost,
+      py::arg("w_traversal_cost") = ThetaStarConfig{}.w_traversal_cost,
+      py::arg("allow_unknown") = ThetaStarConfig{}.allow_unknown,
+      py::arg("lethal_from") = static_cast<int>(ThetaStarConfig{}.lethal_from),
+      "Theta* (Nav2 semantics) between cells (col, row): (N, 2) int any-angle vertices or None");
+}
 
 }  // namespace agronav::py_bindings

@@ -22,6 +22,15 @@ from .io import (
     write_cost_image,
     write_nav2_map,
 )
+from .planner import (
+    Planner,
+    PlannerConfig,
+    PlanResult,
+    PlanStatus,
+    StageTimes,
+    astar,
+    theta_star,
+)
 
 try:
     __version__: str = _dist_version("agronav")
@@ -34,11 +43,18 @@ __all__ = [
     "GridGeometry",
     "MapMetadata",
     "OccupancyGrid",
+    "PlanResult",
+    "PlanStatus",
+    "Planner",
+    "PlannerConfig",
+    "StageTimes",
     "__version__",
+    "astar",
     "inspect_cloud",
     "read_cloud",
     "read_cost_image",
     "read_nav2_map",
+    "theta_star",
     "write_cloud_pcd",
     "write_cost_image",
     "write_nav2_map",

@@ -1,0 +1,180 @@
+# SPDX-License-Identifier: Apache-2.0
+"""The online stage: row-centered paths over an OrchardMap, and the grid baselines.
+
+Coordinates are map-frame metres, headings radians counter-clockwise from +x. Grid cells are
+``(col, row)`` with row 0 at the lowest y, as in nav_msgs/OccupancyGrid.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Literal, Union
+
+import numpy as np
+import numpy.typing as npt
+
+from . import _core
+from ._core import CostMap, PlannerConfig, PlanStatus, StageTimes
+
+Method = Literal["agronav", "astar", "thetastar", "ransac"]
+PoseLike = Union[Sequence[float], npt.ArrayLike]
+
+__all__ = [
+    "Method",
+    "PlanResult",
+    "PlanStatus",
+    "Planner",
+    "PlannerConfig",
+    "StageTimes",
+    "astar",
+    "theta_star",
+]
+
+
+class PlanResult:
+    """The answer to one query.
+
+    Attributes:
+        status: a :class:`PlanStatus` (``OK``, ``START_OUTSIDE_MAP``, ``GOAL_OUTSIDE_MAP``,
+            ``START_OCCUPIED``, ``GOAL_OCCUPIED``, ``INVALID_VIA``, ``NO_VALID_PATH``).
+        message: what happened, in words (names fallback legs and smoothing repairs).
+        poses: ``(M, 3)`` float64 array of x [m], y [m], yaw [rad], every ``resample_step_m``;
+            ``(0, 3)`` when there is no path.
+        route: ``(N, 2)`` joined waypoints before smoothing [m].
+        length: path length [m].
+        times: per-stage wall times [ms] (:class:`StageTimes`).
+        fallback_legs: legs (0 = start to the first via point) planned on the cost map because
+            the graph could not serve them.
+    """
+
+    __slots__ = ("_r", "poses", "route")
+
+    def __init__(self, core_result: _core.PlanResult) -> None:
+        self._r = core_result
+        self.poses: np.ndarray = core_result.poses
+        self.route: np.ndarray = core_result.route
+
+    @property
+    def ok(self) -> bool:
+        """True when a path was found."""
+        return bool(self._r.ok)
+
+    @property
+    def status(self) -> PlanStatus:
+        return self._r.status
+
+    @property
+    def message(self) -> str:
+        return self._r.message
+
+    @property
+    def length(self) -> float:
+        """Path length [m]."""
+        return float(self._r.length_m)
+
+    @property
+    def times(self) -> StageTimes:
+        return self._r.times
+
+    @property
+    def fallback_legs(self) -> list[int]:
+        return list(self._r.fallback_legs)
+
+    @property
+    def repair_iterations(self) -> int:
+        return int(self._r.repair_iterations)
+
+    @property
+    def local_fallbacks(self) -> int:
+        return int(self._r.local_fallbacks)
+
+    def __repr__(self) -> str:
+        if not self.ok:
+            return f"PlanResult({self.status.name}: {self.message!r})"
+        extra = f", fallback_legs={self.fallback_legs}" if self.fallback_legs else ""
+        return (
+            f"PlanResult(OK, {len(self.poses)} poses, length={self.length:.2f} m, "
+            f"total={self.times.total_ms:.3f} ms{extra})"
+        )
+
+
+class Planner:
+    """The row-centered planner over a built :class:`OrchardMap`.
+
+    Immutable after construction; :meth:`plan` releases the GIL and may be called from several
+    threads at once.
+
+    Args:
+        map: the OrchardMap (from ``build_map`` or ``OrchardMap.load``); the planner keeps it.
+        config: a :class:`PlannerConfig`; ``None`` takes the C++ defaults.
+    """
+
+    def __init__(self, map: object, config: PlannerConfig | None = None) -> None:  # noqa: A002
+        self._p = _core.Planner(map, config)
+
+    @property
+    def config(self) -> PlannerConfig:
+        return self._p.config
+
+    @property
+    def usable_edges(self) -> int:
+        """Graph edges the planner routes over (edges through obstacle cells are left out)."""
+        return int(self._p.usable_edges)
+
+    @property
+    def blocked_edges(self) -> int:
+        return int(self._p.blocked_edges)
+
+    def plan(
+        self,
+        start: PoseLike,
+        goal: PoseLike,
+        via: npt.ArrayLike | None = None,
+        method: Method = "agronav",
+    ) -> PlanResult:
+        """Plan from ``start`` to ``goal`` through the ``via`` points in order.
+
+        Args:
+            start: ``(x, y, yaw)`` [m, m, rad] (or ``(x, y)``).
+            goal: ``(x, y, yaw)`` (or ``(x, y)``).
+            via: ``(N, 2)`` points [m] that choose the rows, visited in order; may be empty.
+            method: ``"agronav"`` (graph + Theta* + B-spline), or a baseline on the cost map:
+                ``"astar"``, ``"thetastar"`` (the same via points, no smoothing), ``"ransac"``.
+
+        Raises ``ValueError`` for non-finite input or an unknown method. A query that cannot be
+        answered returns a result with ``ok == False`` and its status.
+        """
+        via_arr = None if via is None else np.asarray(via, dtype=np.float64).reshape(-1, 2)
+        return PlanResult(
+            self._p.plan(
+                np.asarray(start, dtype=np.float64),
+                np.asarray(goal, dtype=np.float64),
+                via_arr,
+                method,
+            )
+        )
+
+    def __repr__(self) -> str:
+        return f"Planner(usable_edges={self.usable_edges}, config={self.config!r})"
+
+
+def astar(
+    cost: CostMap, start: Sequence[int], goal: Sequence[int], **options: object
+) -> np.ndarray | None:
+    """8-connected grid A* with NavFn's cost model between cells ``(col, row)``.
+
+    Options: ``allow_unknown``, ``lethal_from``. Returns an ``(N, 2)`` int array of cells from
+    start to goal, or ``None`` when the goal is blocked or unreachable.
+    """
+    return _core.astar(cost, start, goal, **options)
+
+
+def theta_star(
+    cost: CostMap, start: Sequence[int], goal: Sequence[int], **options: object
+) -> np.ndarray | None:
+    """Theta* with nav2_theta_star_planner's semantics between cells ``(col, row)``.
+
+    Options: ``w_euc_cost``, ``w_traversal_cost``, ``allow_unknown``, ``lethal_from``. Returns the
+    ``(N, 2)`` int any-angle vertices from start to goal, or ``None``.
+    """
+    return _core.theta_star(cost, start, goal, **options)
