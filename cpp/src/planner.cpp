@@ -15,6 +15,12 @@
 #include "agronav/grid_search.hpp"
 #include "agronav/smoothing.hpp"
 
+// The RANSAC midline baseline belongs to the evaluation stage; without it, method kRansac says so.
+#if __has_include("agronav/ransac.hpp")
+#include "agronav/ransac.hpp"
+#define AGRONAV_HAVE_RANSAC 1
+#endif
+
 namespace agronav {
 
 const char* to_string(PlanStatus status) {
@@ -538,7 +544,15 @@ PlanResult Planner::Impl::plan(const Pose2D& start, const Pose2D& goal,
     r.poses = resample_polyline(route, config.resample_step_m);  // no smoothing: the baseline
     r.times.smoothing_ms = ms_since(t1);
   } else if (method == PlanMethod::kRansac) {
+#ifdef AGRONAV_HAVE_RANSAC
+    RansacConfig rc;
+    rc.resample_step_m = config.resample_step_m;
+    PlanResult rr = ransac_midline_plan(*map, start, goal, via, rc);
+    rr.times.total_ms = ms_since(t_total);
+    return rr;
+#else
     return fail(PlanStatus::kNoValidPath, "ransac baseline not available");
+#endif
   } else {
     // 1. Snap every point to the graph.
     auto t0 = Clock::now();

@@ -176,10 +176,16 @@ TEST_F(StatusTest, BadInputThrowsNamingTheInput) {
   EXPECT_EQ(plan_method_from_string("thetastar"), PlanMethod::kThetaStar);
 }
 
-TEST_F(StatusTest, RansacWithoutTheBaselineSaysSo) {
+TEST_F(StatusTest, RansacMethodIsServedOrSaysItIsMissing) {
   const PlanResult r = planner_->plan(route_.start, route_.goal, route_.via, PlanMethod::kRansac);
+#if __has_include("agronav/ransac.hpp")
+  ASSERT_TRUE(r.ok()) << r.message;
+  expect_endpoints(r, route_.start, route_.goal);
+  EXPECT_TRUE(poses_are_free(r.poses, scene_.map->cost));
+#else
   EXPECT_EQ(r.status, PlanStatus::kNoValidPath);
-  EXPECT_NE(r.message.find("ransac"), std::string::npos);
+  EXPECT_EQ(r.message, "ransac baseline not available");
+#endif
 }
 
 TEST(Planner, GridBaselinesVisitTheViaPointsAndStayFree) {
