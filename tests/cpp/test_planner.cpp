@@ -1,12 +1,15 @@
 // SPDX-License-Identifier: Apache-2.0
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <thread>
 
+#include "agronav/orchard_map.hpp"
 #include "agronav/planner.hpp"
 #include "agronav/smoothing.hpp"
+#include "agronav/synthetic.hpp"
 #include "planner_scenes.hpp"
 
 namespace agronav {
@@ -325,6 +328,181 @@ TEST(Planner, PlanIsThreadSafe) {
       ASSERT_EQ(a[i].poses[k].y, s0.poses[k].y);
     }
     for (std::size_t k = 0; k < s1.poses.size(); ++k) ASSERT_EQ(c[i].poses[k].y, s1.poses[k].y);
+  }
+}
+
+
+// ---- The whole pipeline on synthetic orchards (simulate → build_map → plan) -----------------
+
+namespace synth {
+
+Eigen::Vector2d at_fraction(const Polyline2D& line, double f) {
+  double total = 0.0;
+  for (std::size_t i = 1; i < line.size(); ++i) total += (line[i] - line[i - 1]).norm();
+  double want = f * total;
+  for (std::size_t i = 1; i < line.size(); ++i) {
+    const double len = (line[i] - line[i - 1]).norm();
+    if (want <= len || i + 1 == line.size()) {
+      return line[i - 1] + (line[i] - line[i - 1]) * (len > 0 ? std::min(1.0, want / len) : 0.0);
+    }
+    want -= len;
+  }
+  return line.front();
+}
+
+Eigen::Vector2d beyond(const Polyline2D& c, bool at_end, double d, double lateral) {
+  const Eigen::Vector2d p = at_end ? c.back() : c.front();
+  const Eigen::Vector2d q = at_end ? c[c.size() - 2] : c[1];
+  const Eigen::Vector2d u = (p - q).normalized();
+  return p + u * d + Eigen::Vector2d(-u.y(), u.x()) * lateral;
+}
+
+/// Corridors of one block in row order.
+std::vector<int> block_corridors(const OrchardTruth& t, int block) {
+  std::vector<int> out;
+  for (std::size_t i = 0; i < t.corridors.size(); ++i) {
+    if (t.corridors[i].block == block) out.push_back(static_cast<int>(i));
+  }
+  std::sort(out.begin(), out.end(), [&](int a, int b) {
+    return std::min(t.corridors[a].row_a, t.corridors[a].row_b) <
+           std::min(t.corridors[b].row_a, t.corridors[b].row_b);
+  });
+  return out;
+}
+
+/// Two via points per corridor (20 % and 80 %, alternating direction), off-center by a little.
+void add_serpentine(const OrchardTruth& t, const std::vector<int>& corridors,
+                    std::vector<Eigen::Vector2d>* via) {
+  for (std::size_t k = 0; k < corridors.size(); ++k) {
+    const Polyline2D& c = t.corridors[corridors[k]].centerline;
+    const bool forward = k % 2 == 0;
+    via->push_back(at_fraction(c, forward ? 0.2 : 0.8));
+    via->push_back(at_fraction(c, forward ? 0.8 : 0.2));
+  }
+}
+
+struct Metrics {
+  double mean = 0.0, max = 0.0;
+  double min_clearance_margin = 1e9;  // clearance − (spacing / 2 − 0.25), worst over points
+  int crossings = 0;
+};
+
+Metrics measure(const OrchardTruth& t, const std::vector<int>& corridors,
+                const std::vector<Pose2D>& path) {
+  Metrics m;
+  int n = 0;
+  for (const int c : corridors) {
+    for (int k = 0; k <= 10; ++k) {
+      const Eigen::Vector2d q = at_fraction(t.corridors[c].centerline, k / 10.0);
+      std::size_t near = 0;
+      const double e = test::point_polyline_distance(q, path, &near);
+      m.mean += e;
+      m.max = std::max(m.max, e);
+      ++n;
+      const Eigen::Vector2d p(path[near].x, path[near].y);
+      double clearance = 1e9;
+      for (const auto& tree : t.trees) clearance = std::min(clearance, (p - tree.center_m).norm() - tree.radius_m);
+      m.min_clearance_margin =
+          std::min(m.min_clearance_margin, clearance - (t.corridors[c].spacing_m / 2 - 0.25));
+    }
+  }
+  m.mean /= std::max(1, n);
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    const Eigen::Vector2d p1(path[i].x, path[i].y), p2(path[i + 1].x, path[i + 1].y);
+    for (const auto& row : t.rows) {
+      for (std::size_t j = 0; j + 1 < row.line.size(); ++j) {
+        m.crossings += test::segments_cross(p1, p2, row.line[j], row.line[j + 1]) ? 1 : 0;
+      }
+    }
+  }
+  return m;
+}
+
+struct Case {
+  const char* name;
+  OrchardSpec spec;
+};
+
+OrchardSpec small_block(const char* preset, int rows, int trees) {
+  OrchardSpec s = orchard_preset(preset);
+  for (auto& b : s.blocks) {
+    b.rows = rows;
+    b.trees_per_row = trees;
+  }
+  return s;
+}
+
+}  // namespace synth
+
+class SyntheticSerpentine : public ::testing::TestWithParam<synth::Case> {};
+
+TEST_P(SyntheticSerpentine, RowCenteredOnTheBuiltMap) {
+  const OrchardSpec spec = GetParam().spec;
+  const SyntheticOrchard orchard = simulate_orchard(spec);
+  const auto map = std::make_shared<const OrchardMap>(build_map(orchard.cloud));
+  const Planner planner(map);
+  const OrchardTruth& t = orchard.truth;
+  const std::vector<int> cors = synth::block_corridors(t, 0);
+  ASSERT_GE(cors.size(), 3u);
+  for (std::size_t first = 0; first + 3 <= cors.size(); first += 2) {
+    const std::vector<int> route(cors.begin() + first, cors.begin() + first + 3);
+    std::vector<Eigen::Vector2d> via;
+    synth::add_serpentine(t, route, &via);
+    const Eigen::Vector2d s = synth::beyond(t.corridors[route[0]].centerline, false, 3.5, -0.5);
+    const Eigen::Vector2d g = synth::beyond(t.corridors[route[2]].centerline, true, 3.5, 0.4);
+    const Pose2D start{s.x(), s.y(), 0.0}, goal{g.x(), g.y(), 0.0};
+    const PlanResult r = planner.plan(start, goal, via);
+    ASSERT_TRUE(r.ok()) << to_string(r.status) << ": " << r.message;
+    EXPECT_TRUE(r.fallback_legs.empty()) << r.message;
+    expect_endpoints(r, start, goal);
+    EXPECT_TRUE(poses_are_free(r.poses, map->cost));
+    const synth::Metrics m = synth::measure(t, route, r.poses);
+    EXPECT_LE(m.mean, 0.05) << "corridors from " << first;
+    EXPECT_LE(m.max, 0.20) << "corridors from " << first;
+    EXPECT_GE(m.min_clearance_margin, 0.0) << "corridors from " << first;
+    EXPECT_EQ(m.crossings, 0) << "corridors from " << first;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Orchards, SyntheticSerpentine,
+    ::testing::Values(synth::Case{"dense", synth::small_block("default", 5, 16)},
+                      synth::Case{"sparse", synth::small_block("sparse", 5, 16)},
+                      synth::Case{"rotated_slope_noise", synth::small_block("rotated", 5, 20)},
+                      synth::Case{"curved_150m", synth::small_block("curved", 5, 30)}),
+    [](const ::testing::TestParamInfo<synth::Case>& p) { return std::string(p.param.name); });
+
+TEST(SyntheticTwoBlocks, CrossBlockLegIsPlannedOnTheGridAndFlagged) {
+  const OrchardSpec spec = synth::small_block("two_blocks", 4, 12);
+  const SyntheticOrchard orchard = simulate_orchard(spec);
+  const auto map = std::make_shared<const OrchardMap>(build_map(orchard.cloud));
+  const Planner planner(map);
+  const OrchardTruth& t = orchard.truth;
+  const std::vector<int> a = synth::block_corridors(t, 0), b = synth::block_corridors(t, 1);
+  ASSERT_GE(a.size(), 2u);
+  ASSERT_GE(b.size(), 2u);
+  // Two corridors of block A, then two of block B.
+  const std::vector<int> ra(a.begin(), a.begin() + 2), rb(b.begin(), b.begin() + 2);
+  std::vector<Eigen::Vector2d> via;
+  synth::add_serpentine(t, ra, &via);
+  std::vector<Eigen::Vector2d> via_b;
+  synth::add_serpentine(t, rb, &via_b);
+  via.insert(via.end(), via_b.begin(), via_b.end());
+  const Eigen::Vector2d s = synth::beyond(t.corridors[ra[0]].centerline, false, 3.5, 0.3);
+  const Eigen::Vector2d g = synth::beyond(t.corridors[rb[1]].centerline, false, 3.5, -0.3);
+  const Pose2D start{s.x(), s.y(), 0.0}, goal{g.x(), g.y(), 0.0};
+  const PlanResult r = planner.plan(start, goal, via);
+  ASSERT_TRUE(r.ok()) << to_string(r.status) << ": " << r.message;
+  EXPECT_EQ(r.fallback_legs, std::vector<int>{4}) << r.message;  // via[3] (A) → via[4] (B)
+  EXPECT_NE(r.message.find("legs planned on the cost map"), std::string::npos);
+  expect_endpoints(r, start, goal);
+  EXPECT_TRUE(poses_are_free(r.poses, map->cost));
+  // The error bound in the corridors the graph served: from 20 % to 80 % of each (the cross-block
+  // leg leaves block A at 20 % of its second corridor, the 80 % via point, and enters B likewise).
+  for (const int c : {ra[0], rb[1]}) {
+    const synth::Metrics m = synth::measure(t, {c}, r.poses);
+    EXPECT_LE(m.mean, 0.05) << "corridor " << c;
+    EXPECT_LE(m.max, 0.20) << "corridor " << c;
   }
 }
 
