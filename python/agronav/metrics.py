@@ -1,0 +1,187 @@
+# SPDX-License-Identifier: Apache-2.0
+"""The path metrics of the AGRO-Nav paper's Table I, and the RANSAC midline baseline.
+
+Every path is an ``(N, 2)`` array of map-frame points or an ``(N, 3)`` array of poses
+``(x, y, yaw)``; metres and radians throughout. The computations run in the C++ core.
+
+Definitions (the paper's, Sec. IV-A):
+
+* reference points: ``points_per_corridor`` (11) points evenly spaced along each traversed
+  corridor's true centerline, from its first to its last tree position;
+* row-center error at a reference point: the minimum Euclidean distance from it to the path
+  polyline;
+* clearance at a reference point: from the path point nearest to it to the nearest trunk
+  *centre* (the paper measures to trunk positions; ``min_trunk_surface_m`` subtracts radii);
+* ``min_trunk_distance_m``: the closest approach of the whole path to a trunk centre;
+* ``row_crossings``: intersections of path segments with the true tree-row lines;
+* standard deviations are population standard deviations (ddof = 0).
+
+A route's traversed corridors are either given (indices into ``truth.corridors``) or found:
+a corridor counts when the path stays within half its row spacing of at least
+``PathMetricsConfig.min_coverage`` (50 %) of its centerline.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any, Optional
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from . import _core
+from ._core import (
+    MidlineEstimate,
+    PathMetrics,
+    PathMetricsConfig,
+    RansacConfig,
+    RowLineFit,
+    Summary,
+)
+
+__all__ = [
+    "MidlineEstimate",
+    "PathMetrics",
+    "PathMetricsConfig",
+    "RansacConfig",
+    "RowLineFit",
+    "Summary",
+    "clearance_profile",
+    "count_crossings",
+    "estimate_midline",
+    "evaluate_path",
+    "evaluate_path_arrays",
+    "path_xy",
+    "ransac_midline_plan",
+    "reference_points",
+    "summarize",
+    "traversed_corridors",
+]
+
+
+def path_xy(path: ArrayLike) -> np.ndarray:
+    """The ``(N, 2)`` float64 positions of a path given as ``(N, 2)`` points or ``(N, 3)`` poses."""
+    a = np.asarray(path, dtype=np.float64)
+    if a.ndim != 2 or a.shape[1] not in (2, 3):
+        raise ValueError(f"path: expected shape (N, 2) or (N, 3), got {a.shape}")
+    return np.ascontiguousarray(a[:, :2])
+
+
+def summarize(values: ArrayLike) -> Summary:
+    """Mean, population std, min, max and count of a 1-D array of values."""
+    return _core.summarize([float(v) for v in np.asarray(values, dtype=np.float64).ravel()])
+
+
+def reference_points(centerline: ArrayLike, count: int = 11) -> np.ndarray:
+    """``(count, 2)`` points evenly spaced by arc length along an ``(M, 2)`` centerline [m]."""
+    return _core.reference_points(path_xy(centerline), count)
+
+
+def clearance_profile(path: ArrayLike, trunks: ArrayLike) -> np.ndarray:
+    """``(N,)`` distance from each path point to the nearest trunk centre [m]; trunks ``(T, 2)``."""
+    return _core.clearance_profile(path_xy(path), path_xy(trunks))
+
+
+def count_crossings(path: ArrayLike, lines: Sequence[ArrayLike]) -> int:
+    """Number of intersections of the path's segments with the given ``(M, 2)`` polylines."""
+    return int(_core.count_crossings(path_xy(path), [path_xy(l) for l in lines]))
+
+
+def traversed_corridors(
+    path: ArrayLike,
+    centerlines: Sequence[ArrayLike],
+    spacings_m: Sequence[float],
+    config: Optional[PathMetricsConfig] = None,
+) -> list[int]:
+    """Indices of the centerlines the path follows (coverage within half the spacing)."""
+    return list(
+        _core.traversed_corridors_of(
+            path_xy(path),
+            [path_xy(c) for c in centerlines],
+            [float(s) for s in spacings_m],
+            config or PathMetricsConfig(),
+        )
+    )
+
+
+def evaluate_path(
+    path: ArrayLike,
+    truth: Any,
+    corridors: Optional[Sequence[int]] = None,
+    config: Optional[PathMetricsConfig] = None,
+) -> PathMetrics:
+    """Every metric of a path against a synthetic orchard's ground truth.
+
+    Args:
+        path: ``(N, 2)`` points or ``(N, 3)`` poses [m, rad].
+        truth: the ``OrchardTruth`` of a synthetic orchard.
+        corridors: indices into ``truth.corridors`` of the corridors the route traverses; when
+            ``None`` they are found from the path (see the module docstring).
+        config: the metric settings (11 reference points per corridor by default).
+    """
+    ids = None if corridors is None else [int(c) for c in corridors]
+    return _core.evaluate_path_truth(path_xy(path), truth, ids, config or PathMetricsConfig())
+
+
+def evaluate_path_arrays(
+    path: ArrayLike,
+    centerlines: Sequence[ArrayLike],
+    trunks: ArrayLike,
+    trunk_radii: Optional[ArrayLike] = None,
+    rows: Sequence[ArrayLike] = (),
+    config: Optional[PathMetricsConfig] = None,
+) -> PathMetrics:
+    """Every metric of a path against explicit references.
+
+    Args:
+        path: ``(N, 2)`` points or ``(N, 3)`` poses.
+        centerlines: the traversed corridors' true centerlines, each ``(M, 2)``.
+        trunks: ``(T, 2)`` trunk centres [m]; ``trunk_radii``: ``(T,)`` radii or ``None``.
+        rows: the true tree-row lines, each ``(M, 2)``, for counting crossings.
+    """
+    radii = [] if trunk_radii is None else [float(r) for r in np.asarray(trunk_radii).ravel()]
+    return _core.evaluate_path_arrays(
+        path_xy(path),
+        [path_xy(c) for c in centerlines],
+        path_xy(trunks),
+        radii,
+        [path_xy(r) for r in rows],
+        config or PathMetricsConfig(),
+        [],
+    )
+
+
+def estimate_midline(
+    trunks: ArrayLike,
+    pose: Sequence[float],
+    config: Optional[RansacConfig] = None,
+    seed: Optional[int] = None,
+) -> MidlineEstimate:
+    """One step of the RANSAC midline baseline at ``pose = (x, y, yaw)``; trunks ``(T, 2)``."""
+    cfg = config or RansacConfig()
+    return _core.estimate_midline(
+        path_xy(trunks), tuple(float(v) for v in pose), cfg, cfg.seed if seed is None else seed
+    )
+
+
+def ransac_midline_plan(
+    orchard_map: Any,
+    start: Sequence[float],
+    goal: Sequence[float],
+    via: Optional[ArrayLike] = None,
+    config: Optional[RansacConfig] = None,
+) -> Any:
+    """The RANSAC midline baseline (a reproduction of Jiang & Ahamed, Sensors 2023) on a map.
+
+    ``start`` and ``goal`` are ``(x, y, yaw)``; ``via`` is ``(K, 2)`` or ``None``. Returns the
+    planner's result type (``ok``, ``status``, ``poses``, ...). ``Planner.plan(...,
+    method="ransac")`` runs the same code with the default configuration.
+    """
+    v = np.zeros((0, 2)) if via is None or len(via) == 0 else path_xy(via)
+    return _core.ransac_midline_plan(
+        orchard_map,
+        tuple(float(x) for x in start),
+        tuple(float(x) for x in goal),
+        v,
+        config or RansacConfig(),
+    )
