@@ -11,7 +11,7 @@ from __future__ import annotations
 from importlib.metadata import PackageNotFoundError
 from importlib.metadata import version as _dist_version
 
-from . import _core
+from . import _core, metrics
 from ._core import CloudInfo, CostMap, GridGeometry, MapMetadata, OccupancyGrid
 from .io import (
     inspect_cloud,
@@ -21,6 +21,13 @@ from .io import (
     write_cloud_pcd,
     write_cost_image,
     write_nav2_map,
+)
+from .metrics import (
+    PathMetrics,
+    PathMetricsConfig,
+    RansacConfig,
+    evaluate_path,
+    ransac_midline_plan,
 )
 
 try:
@@ -34,10 +41,16 @@ __all__ = [
     "GridGeometry",
     "MapMetadata",
     "OccupancyGrid",
+    "PathMetrics",
+    "PathMetricsConfig",
+    "RansacConfig",
     "__version__",
+    "evaluate_path",
+    "metrics",
     "inspect_cloud",
     "read_cloud",
     "read_cost_image",
+    "ransac_midline_plan",
     "read_nav2_map",
     "write_cloud_pcd",
     "write_cost_image",
