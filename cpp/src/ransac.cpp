@@ -189,6 +189,16 @@ struct Follower {
     return cell && walls.at(cell->x(), cell->y()) < cost::kInscribed;
   }
 
+  /// Every cell along the segment (sampled at half a cell) is free of obstacles and row lines.
+  bool segment_free(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const {
+    const double res = walls.geometry.resolution_m;
+    const int n = static_cast<int>(std::ceil((b - a).norm() / (0.5 * res))) + 1;
+    for (int k = 0; k <= n; ++k) {
+      if (!free_at(a + (b - a) * (static_cast<double>(k) / n))) return false;
+    }
+    return true;
+  }
+
   /// Theta* on the cost map from a to b, as points from exactly a to exactly b.
   std::optional<Polyline2D> grid_route(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
     const auto& g = map.cost.geometry;
@@ -270,7 +280,8 @@ LegOutcome follow_leg(Follower& f, const Eigen::Vector2d& target, Polyline2D& pa
       heading = (ahead - p).normalized();
       if (rows_blocked) continue;
       const MidlineEstimate est = f.midline(p, heading);
-      if (est.ok) {
+      // Enter a row only where the way onto its midline is free (not from beside its end).
+      if (est.ok && f.segment_free(p, est.point + c.step_m * est.direction)) {
         entered = true;
         break;
       }
@@ -296,7 +307,7 @@ LegOutcome follow_leg(Follower& f, const Eigen::Vector2d& target, Polyline2D& pa
         return LegOutcome::kReached;
       }
       const Eigen::Vector2d next = est.point + c.step_m * dir;
-      if (!f.free_at(next)) {
+      if (!f.segment_free(p, next)) {
         // A bad fit into an obstacle: the grid planner takes the rest of the leg.
         rows_blocked = true;
         break;
