@@ -24,7 +24,7 @@ a corridor counts when the path stays within half its row spacing of at least
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any, Optional
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -84,14 +84,14 @@ def clearance_profile(path: ArrayLike, trunks: ArrayLike) -> np.ndarray:
 
 def count_crossings(path: ArrayLike, lines: Sequence[ArrayLike]) -> int:
     """Number of intersections of the path's segments with the given ``(M, 2)`` polylines."""
-    return int(_core.count_crossings(path_xy(path), [path_xy(l) for l in lines]))
+    return int(_core.count_crossings(path_xy(path), [path_xy(line) for line in lines]))
 
 
 def traversed_corridors(
     path: ArrayLike,
     centerlines: Sequence[ArrayLike],
     spacings_m: Sequence[float],
-    config: Optional[PathMetricsConfig] = None,
+    config: PathMetricsConfig | None = None,
 ) -> list[int]:
     """Indices of the centerlines the path follows (coverage within half the spacing)."""
     return list(
@@ -107,8 +107,8 @@ def traversed_corridors(
 def evaluate_path(
     path: ArrayLike,
     truth: Any,
-    corridors: Optional[Sequence[int]] = None,
-    config: Optional[PathMetricsConfig] = None,
+    corridors: Sequence[int] | None = None,
+    config: PathMetricsConfig | None = None,
 ) -> PathMetrics:
     """Every metric of a path against a synthetic orchard's ground truth.
 
@@ -127,9 +127,9 @@ def evaluate_path_arrays(
     path: ArrayLike,
     centerlines: Sequence[ArrayLike],
     trunks: ArrayLike,
-    trunk_radii: Optional[ArrayLike] = None,
+    trunk_radii: ArrayLike | None = None,
     rows: Sequence[ArrayLike] = (),
-    config: Optional[PathMetricsConfig] = None,
+    config: PathMetricsConfig | None = None,
 ) -> PathMetrics:
     """Every metric of a path against explicit references.
 
@@ -154,8 +154,8 @@ def evaluate_path_arrays(
 def estimate_midline(
     trunks: ArrayLike,
     pose: Sequence[float],
-    config: Optional[RansacConfig] = None,
-    seed: Optional[int] = None,
+    config: RansacConfig | None = None,
+    seed: int | None = None,
 ) -> MidlineEstimate:
     """One step of the RANSAC midline baseline at ``pose = (x, y, yaw)``; trunks ``(T, 2)``."""
     cfg = config or RansacConfig()
@@ -168,8 +168,8 @@ def ransac_midline_plan(
     orchard_map: Any,
     start: Sequence[float],
     goal: Sequence[float],
-    via: Optional[ArrayLike] = None,
-    config: Optional[RansacConfig] = None,
+    via: ArrayLike | None = None,
+    config: RansacConfig | None = None,
 ) -> Any:
     """The RANSAC midline baseline (a reproduction of Jiang & Ahamed, Sensors 2023) on a map.
 

@@ -236,10 +236,14 @@ def run_method(scene: Scene, method: str, k: int, repeats: int) -> RunResult:
     result = None
     for _ in range(max(1, repeats)):
         t0 = time.perf_counter()
-        result = scene.planner.plan(r.start, r.goal, r.via, method=method)
+        if method == "ransac":
+            # The same C++ function Planner.plan(method="ransac") dispatches to.
+            result = am.ransac_midline_plan(scene.orchard_map, r.start, r.goal, r.via)
+        else:
+            result = scene.planner.plan(r.start, r.goal, r.via, method=method)
         times.append((time.perf_counter() - t0) * 1e3)
     assert result is not None
-    ok = bool(result.ok)
+    ok = bool(result.ok() if callable(result.ok) else result.ok)
     poses = np.asarray(result.poses, dtype=np.float64) if ok else np.zeros((0, 3))
     run = RunResult(method, k, ok, str(result.status), poses, None, times)
     if ok and len(poses) >= 2:
