@@ -193,3 +193,34 @@ TEST(Metrics, BadInputNamesTheInput) {
 
 }  // namespace
 }  // namespace agronav
+
+namespace agronav {
+namespace {
+
+TEST(MetricsOnSimulatedOrchard, CenterlinesAreExactAndFoundAsTraversed) {
+  OrchardSpec spec = orchard_preset("small");
+  spec.density = 0.7;
+  const SyntheticOrchard orchard = simulate_orchard(spec);
+  const OrchardTruth& truth = orchard.truth;
+  ASSERT_GE(truth.corridors.size(), 2u);
+  for (std::size_t k = 0; k < truth.corridors.size(); ++k) {
+    const auto& c = truth.corridors[k];
+    const PathMetrics m = evaluate_path(c.centerline, truth);
+    EXPECT_EQ(m.corridors, (std::vector<int>{static_cast<int>(k)}));
+    EXPECT_LT(m.error.max, 1e-9);
+    EXPECT_EQ(m.row_crossings, 0);
+    // No trunk is nearer to the centerline than half the row spacing (up to position noise).
+    EXPECT_GE(m.clearance.min, 0.5 * c.spacing_m - 3.0 * spec.trunk_position_noise_m - 1e-6);
+    EXPECT_GE(m.min_trunk_distance_m, 0.5 * c.spacing_m - 3.0 * spec.trunk_position_noise_m - 1e-6);
+  }
+  // Straight across the block from the first corridor to the last crosses every inner row once.
+  const auto& first = truth.corridors.front().centerline;
+  const auto& last = truth.corridors.back().centerline;
+  const Eigen::Vector2d a = 0.5 * (first.front() + first.back());
+  const Eigen::Vector2d b = 0.5 * (last.front() + last.back());
+  const PathMetrics across = evaluate_path({a, b}, truth, std::vector<int>{});
+  EXPECT_EQ(across.row_crossings, static_cast<int>(truth.corridors.size()) - 1);
+}
+
+}  // namespace
+}  // namespace agronav
