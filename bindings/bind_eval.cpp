@@ -179,6 +179,7 @@ void bind_eval(py::module_& m) {
       .def_readwrite("min_inliers", &RansacConfig::min_inliers)
       .def_readwrite("max_angle_rad", &RansacConfig::max_angle_rad)
       .def_readwrite("step_m", &RansacConfig::step_m)
+      .def_readwrite("coast_m", &RansacConfig::coast_m)
       .def_readwrite("max_steps", &RansacConfig::max_steps)
       .def_readwrite("guide_lookahead_m", &RansacConfig::guide_lookahead_m)
       .def_readwrite("resample_step_m", &RansacConfig::resample_step_m)

@@ -39,6 +39,7 @@ void check_config(const RansacConfig& c) {
   positive(c.inlier_threshold_m, "inlier_threshold_m");
   positive(c.max_angle_rad, "max_angle_rad");
   positive(c.step_m, "step_m");
+  if (!(c.coast_m >= 0.0)) throw std::invalid_argument("RansacConfig.coast_m: must not be negative");
   positive(c.guide_lookahead_m, "guide_lookahead_m");
   positive(c.resample_step_m, "resample_step_m");
   if (c.window_behind_m < 0.0) {
@@ -263,13 +264,15 @@ LegOutcome follow_leg(Follower& f, const Eigen::Vector2d& target, Polyline2D& pa
                       bool* followed_row) {
   const RansacConfig& c = f.config;
   int steps = 0;
-  bool rows_blocked = false;
+  double cooldown_m = 0.0;  // grid-route distance to drive before looking for a row again
   while (steps < c.max_steps) {
     // Grid mode: walk the Theta* route until the window shows a row on both sides.
     const auto guide = f.grid_route(path.back(), target);
     if (!guide) return LegOutcome::kNoRoute;
     const auto cum = cumulative(*guide);
     bool entered = false;
+    const double skip_m = cooldown_m;
+    cooldown_m = 0.0;
     Eigen::Vector2d heading = Eigen::Vector2d::UnitX();
     for (double s = c.step_m; ++steps < c.max_steps; s += c.step_m) {
       const Eigen::Vector2d p = point_at(*guide, cum, std::min(s, cum.back()));
@@ -278,7 +281,7 @@ LegOutcome follow_leg(Follower& f, const Eigen::Vector2d& target, Polyline2D& pa
       const Eigen::Vector2d ahead = point_at(*guide, cum, s + c.guide_lookahead_m);
       if ((ahead - p).norm() < 1e-6) continue;
       heading = (ahead - p).normalized();
-      if (rows_blocked) continue;
+      if (s <= skip_m) continue;
       const MidlineEstimate est = f.midline(p, heading);
       // Enter a row only where the way onto its midline is free (not from beside its end).
       if (est.ok && f.segment_free(p, est.point + c.step_m * est.direction)) {
@@ -289,27 +292,38 @@ LegOutcome follow_leg(Follower& f, const Eigen::Vector2d& target, Polyline2D& pa
     if (!entered) return LegOutcome::kStuck;
     // Row mode: step along the RANSAC midline in the direction the grid route travels.
     *followed_row = true;
+    double coasted = 0.0, half_width = 0.0;
     while (++steps < c.max_steps) {
       const Eigen::Vector2d p = path.back();
       const MidlineEstimate est = f.midline(p, heading);
-      if (!est.ok) break;  // the row ended: a headland transition by the grid planner follows
-      Eigen::Vector2d dir = est.direction;
-      const double gs = project(*guide, cum, p);
-      const Eigen::Vector2d g_ahead = point_at(*guide, cum, gs + c.guide_lookahead_m);
-      const Eigen::Vector2d g_here = point_at(*guide, cum, gs);
-      if ((g_ahead - g_here).norm() > 1e-6 && dir.dot(g_ahead - g_here) < 0.0) dir = -dir;
+      Eigen::Vector2d base = p, dir = heading;
+      if (est.ok) {
+        coasted = 0.0;
+        base = est.point;
+        dir = est.direction;
+        half_width = est.half_width_m;
+        const double gs = project(*guide, cum, p);
+        const Eigen::Vector2d g_ahead = point_at(*guide, cum, gs + c.guide_lookahead_m);
+        const Eigen::Vector2d g_here = point_at(*guide, cum, gs);
+        if ((g_ahead - g_here).norm() > 1e-6 && dir.dot(g_ahead - g_here) < 0.0) dir = -dir;
+      } else {
+        // No row pair in the window: coast on along the last midline, then the row has ended
+        // and a headland transition by the grid planner follows.
+        coasted += c.step_m;
+        if (coasted > c.coast_m) break;
+      }
       heading = dir;
       const Eigen::Vector2d n(-dir.y(), dir.x());
-      const double along_target = (target - est.point).dot(dir);
-      const double lateral_target = (target - est.point).dot(n);
-      if (along_target <= c.step_m && std::abs(lateral_target) < est.half_width_m) {
+      const double along_target = (target - base).dot(dir);
+      const double lateral_target = (target - base).dot(n);
+      if (along_target <= c.step_m && std::abs(lateral_target) < half_width) {
         path.push_back(target);  // the leg's target lies in this row, abeam: reached
         return LegOutcome::kReached;
       }
-      const Eigen::Vector2d next = est.point + c.step_m * dir;
+      const Eigen::Vector2d next = base + c.step_m * dir;
       if (!f.segment_free(p, next)) {
-        // A bad fit into an obstacle: the grid planner takes the rest of the leg.
-        rows_blocked = true;
+        // A bad fit into an obstacle: the grid planner takes over for a window's length.
+        cooldown_m = c.window_ahead_m;
         break;
       }
       path.push_back(next);

@@ -182,6 +182,32 @@ TEST(Ransac, FollowsTheMidlineAndTurnsInTheHeadland) {
   }
 }
 
+TEST(Ransac, WholeFollowerErrorRisesAsDensityFalls) {
+  // The same U-turn route over three seeds per density, trunk positions with 8 cm noise: the
+  // mean row-center error inside the corridors grows as trees go missing.
+  auto mean_error = [](double density) {
+    double sum = 0.0;
+    int n = 0;
+    for (unsigned seed = 1; seed <= 3; ++seed) {
+      const auto trunks = row_trunks(3, 17, 4.0, 2.5, 0.0, density, 0.08, seed);
+      OrchardMap map = map_of(trunks);
+      for (int k = 0; k < 3; ++k) map.rows.push_back({{{0.0, 4.0 * k}, {40.0, 4.0 * k}}, {}});
+      const PlanResult r =
+          ransac_midline_plan(map, {-4.0, 2.5, 0.0}, {-4.0, 6.5, kPi}, {{36.0, 2.0}, {20.0, 6.0}});
+      EXPECT_TRUE(r.ok()) << r.message;
+      if (!r.ok()) continue;
+      const std::vector<Polyline2D> inner{{{5.0, 2.0}, {35.0, 2.0}}, {{5.0, 6.0}, {35.0, 6.0}}};
+      const PathMetrics m = evaluate_path(path_points(r.poses), inner, trunks, {}, {}, {});
+      sum += m.error.mean;
+      ++n;
+    }
+    return sum / std::max(n, 1);
+  };
+  const double full = mean_error(1.0), sparse = mean_error(0.4);
+  EXPECT_LT(full, 0.1);
+  EXPECT_LT(full, sparse);
+}
+
 TEST(Ransac, StatusesForBadQueries) {
   const auto trunks = row_trunks(3, 17, 4.0, 2.5);
   const OrchardMap map = map_of(trunks);

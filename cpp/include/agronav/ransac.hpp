@@ -24,6 +24,8 @@ struct RansacConfig {
   int min_inliers = 2;                ///< a side with fewer supporting trunks gives no line
   double max_angle_rad = 0.5;         ///< a line more than this off the heading is rejected [rad]
   double step_m = 0.5;                ///< advance along the midline per iteration [m]
+  double coast_m = 2.5;               ///< driven on along the last midline when the window shows
+                                      ///< no row pair, before the row counts as ended [m]
   int max_steps = 20000;              ///< bound on follower iterations per leg
   double guide_lookahead_m = 3.0;     ///< heading taken from the grid route this far ahead [m]
   double resample_step_m = 0.05;      ///< spacing of the output poses [m]
