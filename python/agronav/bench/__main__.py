@@ -9,6 +9,19 @@ from pathlib import Path
 
 from .table1 import Settings, run_table1
 
+BEGIN = "<!-- table1:begin (python -m agronav.bench table1 --readme README.md) -->"
+END = "<!-- table1:end -->"
+
+
+def replace_marked(path: Path, text: str) -> None:
+    """Replaces what lies between the table1 markers of a file with ``text``."""
+    doc = path.read_text(encoding="utf-8")
+    if BEGIN not in doc or END not in doc:
+        raise SystemExit(f"--readme: {path} has no '{BEGIN}' ... '{END}' markers")
+    head, rest = doc.split(BEGIN, 1)
+    _, tail = rest.split(END, 1)
+    path.write_text(f"{head}{BEGIN}\n{text}\n{END}{tail}", encoding="utf-8")
+
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(
@@ -22,6 +35,14 @@ def main(argv: list[str] | None = None) -> int:
         "--quick",
         action="store_true",
         help="a small orchard, two routes, two densities: a smoke test of the whole run",
+    )
+    t1.add_argument(
+        "--readme",
+        metavar="FILE",
+        help="replace the tables between the table1 markers of FILE (the README's Results)",
+    )
+    t1.add_argument(
+        "--figure", metavar="PNG", help="write the README figure (the paper's Fig. 5 layout)"
     )
     t1.add_argument(
         "--repeats",
@@ -41,6 +62,14 @@ def main(argv: list[str] | None = None) -> int:
     print(f"(total {report.seconds:.0f} s)", file=sys.stderr)
     if args.markdown:
         Path(args.markdown).write_text(report.markdown + "\n", encoding="utf-8")
+    if args.readme:
+        replace_marked(Path(args.readme), report.markdown)
+    if args.figure:
+        from .plots import fig5
+
+        first = next(iter(report.scenes))
+        Path(args.figure).parent.mkdir(parents=True, exist_ok=True)
+        fig5(report.scenes[first], report.runs[first], Path(args.figure))
     if args.plots:
         from .plots import write_plots
 
