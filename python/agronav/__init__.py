@@ -11,7 +11,7 @@ from __future__ import annotations
 from importlib.metadata import PackageNotFoundError
 from importlib.metadata import version as _dist_version
 
-from . import _core
+from . import _core, metrics
 from ._core import CloudInfo, CostMap, GridGeometry, MapMetadata, OccupancyGrid
 from .io import (
     inspect_cloud,
@@ -63,6 +63,13 @@ from .planner import (
     astar,
     theta_star,
 )
+from .metrics import (
+    PathMetrics,
+    PathMetricsConfig,
+    RansacConfig,
+    evaluate_path,
+    ransac_midline_plan,
+)
 
 try:
     __version__: str = _dist_version("agronav")
@@ -83,10 +90,13 @@ __all__ = [
     "OrchardBlockSpec",
     "OrchardMap",
     "OrchardSpec",
+    "PathMetrics",
+    "PathMetricsConfig",
     "PlanResult",
     "PlanStatus",
     "Planner",
     "PlannerConfig",
+    "RansacConfig",
     "StageTimes",
     "SyntheticOrchard",
     "TrunkDetectorConfig",
@@ -102,13 +112,16 @@ __all__ = [
     "detect_trunks",
     "dump_config",
     "estimate_ground",
+    "evaluate_path",
     "inspect_cloud",
     "linear_cost",
     "load_map",
     "load_map_config",
+    "metrics",
     "orchard_ground_height",
     "orchard_preset",
     "orchard_preset_names",
+    "ransac_midline_plan",
     "read_cloud",
     "read_cost_image",
     "read_nav2_map",
