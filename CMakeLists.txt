@@ -36,6 +36,7 @@ add_library(agronav
   cpp/src/version.cpp
   cpp/src/cloud_io.cpp
   cpp/src/grid.cpp
+  cpp/src/geometry.cpp
   cpp/src/map_io.cpp
   cpp/src/ground.cpp
   cpp/src/trunks.cpp

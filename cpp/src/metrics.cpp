@@ -28,18 +28,6 @@ void require_path(const Polyline2D& path) {
   require_finite(path, "path");
 }
 
-/// Distance from p to segment [a, b] and the closest point on it.
-double segment_distance(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
-                        const Eigen::Vector2d& b, Eigen::Vector2d* closest) {
-  const Eigen::Vector2d ab = b - a;
-  const double len2 = ab.squaredNorm();
-  double t = len2 > 0.0 ? (p - a).dot(ab) / len2 : 0.0;
-  t = std::clamp(t, 0.0, 1.0);
-  const Eigen::Vector2d c = a + t * ab;
-  if (closest) *closest = c;
-  return (p - c).norm();
-}
-
 double nearest_trunk(const Eigen::Vector2d& p, const std::vector<Eigen::Vector2d>& trunks,
                      std::size_t* which = nullptr) {
   double best = std::numeric_limits<double>::infinity();
@@ -79,31 +67,6 @@ Polyline2D path_points(const std::vector<Pose2D>& poses) {
   out.reserve(poses.size());
   for (const Pose2D& p : poses) out.emplace_back(p.x, p.y);
   return out;
-}
-
-double polyline_length(const Polyline2D& line) {
-  double len = 0.0;
-  for (std::size_t i = 1; i < line.size(); ++i) len += (line[i] - line[i - 1]).norm();
-  return len;
-}
-
-double distance_to_polyline(const Eigen::Vector2d& p, const Polyline2D& line,
-                            Eigen::Vector2d* nearest) {
-  if (line.empty()) throw std::invalid_argument("polyline: empty (need at least one point)");
-  if (line.size() == 1) {
-    if (nearest) *nearest = line.front();
-    return (p - line.front()).norm();
-  }
-  double best = std::numeric_limits<double>::infinity();
-  Eigen::Vector2d c;
-  for (std::size_t i = 1; i < line.size(); ++i) {
-    const double d = segment_distance(p, line[i - 1], line[i], &c);
-    if (d < best) {
-      best = d;
-      if (nearest) *nearest = c;
-    }
-  }
-  return best;
 }
 
 std::vector<Eigen::Vector2d> reference_points(const Polyline2D& centerline, int count) {

@@ -287,25 +287,6 @@ double lateral_tolerance(const RowFitConfig& c, double along) {
 
 }  // namespace
 
-double polyline_length(const Polyline2D& line) {
-  double len = 0.0;
-  for (std::size_t k = 1; k < line.size(); ++k) len += (line[k] - line[k - 1]).norm();
-  return len;
-}
-
-double distance_to_polyline(const Eigen::Vector2d& p, const Polyline2D& line) {
-  if (line.empty()) return std::numeric_limits<double>::infinity();
-  if (line.size() == 1) return (p - line[0]).norm();
-  double best = std::numeric_limits<double>::infinity();
-  for (std::size_t k = 1; k < line.size(); ++k) {
-    const Eigen::Vector2d a = line[k - 1], ab = line[k] - a;
-    const double l2 = ab.squaredNorm();
-    const double t = l2 > 0 ? std::clamp((p - a).dot(ab) / l2, 0.0, 1.0) : 0.0;
-    best = std::min(best, (p - (a + t * ab)).norm());
-  }
-  return best;
-}
-
 Eigen::Vector2d row_direction(const TreeRow& row) {
   if (row.line.size() < 2) throw std::invalid_argument("tree row: a row needs at least two points");
   const Eigen::Vector2d d = row.line.back() - row.line.front();

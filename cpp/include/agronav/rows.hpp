@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include "agronav/geometry.hpp"
 #include "agronav/trunks.hpp"
 #include "agronav/types.hpp"
 
@@ -49,11 +50,5 @@ std::vector<TreeRow> fit_rows(const std::vector<Trunk>& trunks, const RowFitConf
 
 /// The unit direction of a row from its first to its last point (the paper's u_i).
 Eigen::Vector2d row_direction(const TreeRow& row);
-
-/// Length of a polyline [m].
-double polyline_length(const Polyline2D& line);
-
-/// Distance from a point to a polyline [m] (infinite for an empty polyline).
-double distance_to_polyline(const Eigen::Vector2d& p, const Polyline2D& line);
 
 }  // namespace agronav
