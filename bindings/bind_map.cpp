@@ -52,6 +52,8 @@ void bind_map(py::module_& m) {
                      "lower edge of the obstacle band above local ground [m]")
       .def_readwrite("obstacle_max_m", &GridConfig::obstacle_max_m,
                      "upper edge of the obstacle band above local ground [m]")
+      .def_readwrite("max_ground_depth_m", &GridConfig::max_ground_depth_m,
+                     "points deeper below the local ground are noise [m]")
       .def_readwrite("margin_m", &GridConfig::margin_m, "border around the data's extent [m]")
       .def_readwrite("d_max_m", &GridConfig::d_max_m, "cost reaches 0 at this distance [m]")
       .def_readwrite("min_obstacle_points", &GridConfig::min_obstacle_points,

@@ -37,6 +37,9 @@ void check_config(const GridConfig& c) {
     bad("obstacle_min_m (" + num(c.obstacle_min_m) + ") must be below obstacle_max_m (" +
         num(c.obstacle_max_m) + ")");
   }
+  if (!(std::isfinite(c.max_ground_depth_m) && c.max_ground_depth_m >= 0.0)) {
+    bad("max_ground_depth_m must be >= 0, got " + num(c.max_ground_depth_m));
+  }
   if (!(std::isfinite(c.margin_m) && c.margin_m >= 0.0)) {
     bad("margin_m must be >= 0, got " + num(c.margin_m));
   }
@@ -126,6 +129,7 @@ OccupancyGrid build_occupancy(const Eigen::Ref<const PointCloud>& cloud, const G
   // The one pass over the points.
   const double inv_res = 1.0 / g.resolution_m;
   const double zmin = config.obstacle_min_m, zmax = config.obstacle_max_m;
+  const double zdeep = -config.max_ground_depth_m;
   p = cloud.data();
   for (Eigen::Index i = 0; i < n; ++i, p += stride) {
     const float x = p[0], y = p[1], z = p[2];
@@ -136,7 +140,7 @@ OccupancyGrid build_occupancy(const Eigen::Ref<const PointCloud>& cloud, const G
     const double h = z - ground.height_at(x, y);
     const std::size_t k = g.index(col, row);
     if (h < zmin) {
-      seen[k] = 255;
+      if (h >= zdeep) seen[k] = 255;
     } else if (h <= zmax) {
       seen[k] = 255;
       if (band[k] < 255) ++band[k];

@@ -63,6 +63,7 @@ std::vector<Field> fields_of(MapConfig& c) {
       d("grid", "resolution_m", g.resolution_m),
       d("grid", "obstacle_min_m", g.obstacle_min_m),
       d("grid", "obstacle_max_m", g.obstacle_max_m),
+      d("grid", "max_ground_depth_m", g.max_ground_depth_m),
       d("grid", "margin_m", g.margin_m),
       d("grid", "d_max_m", g.d_max_m),
       i("grid", "min_obstacle_points", g.min_obstacle_points),

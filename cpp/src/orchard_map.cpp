@@ -277,52 +277,6 @@ std::vector<Trunk> parse_trunks_csv(const std::string& text) {
   return out;
 }
 
-std::string rows_geojson(const std::vector<TreeRow>& rows) {
-  nlohmann::json features = nlohmann::json::array();
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    nlohmann::json coords = nlohmann::json::array();
-    for (const auto& p : rows[i].line) coords.push_back({p.x(), p.y()});
-    features.push_back({{"type", "Feature"},
-                        {"properties", {{"id", i}, {"trunk_ids", rows[i].trunk_ids}}},
-                        {"geometry", {{"type", "LineString"}, {"coordinates", coords}}}});
-  }
-  const nlohmann::json doc = {{"type", "FeatureCollection"}, {"name", "tree_rows"},
-                              {"features", features}};
-  return doc.dump(1) + "\n";
-}
-
-std::vector<TreeRow> parse_rows_geojson(const std::string& text) {
-  nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::exception& e) {
-    throw std::invalid_argument(std::string("not valid JSON: ") + e.what());
-  }
-  std::vector<TreeRow> rows;
-  try {
-    for (const auto& f : doc.at("features")) {
-      TreeRow r;
-      for (const auto& c : f.at("geometry").at("coordinates")) {
-        r.line.emplace_back(c.at(0).get<double>(), c.at(1).get<double>());
-      }
-      const auto& props = f.value("properties", nlohmann::json::object());
-      if (props.contains("trunk_ids")) r.trunk_ids = props["trunk_ids"].get<std::vector<int>>();
-      rows.push_back(std::move(r));
-    }
-  } catch (const nlohmann::json::exception& e) {
-    throw std::invalid_argument(std::string("not a FeatureCollection of LineStrings: ") + e.what());
-  }
-  return rows;
-}
-
-std::string points_yaml(const Polyline2D& line) {
-  std::string s = "[";
-  for (std::size_t k = 0; k < line.size(); ++k) {
-    s += (k ? ", [" : "[") + fmt(line[k].x()) + ", " + fmt(line[k].y()) + "]";
-  }
-  return s + "]";
-}
-
 template <typename T>
 std::string list_yaml(const std::vector<T>& v) {
   std::string s = "[";
@@ -371,20 +325,6 @@ std::string agronav_yaml(const OrchardMap& m) {
     << "  total_ms: " << fmt(r.total_ms) << "\n"
     << "  stage_ms:\n";
   for (const auto& [name, ms] : r.stage_ms) o << "    - [" << name << ", " << fmt(ms) << "]\n";
-  o << "corridors:";
-  if (m.graph.corridors.empty()) o << " []";
-  o << "\n";
-  for (const Corridor& c : m.graph.corridors) {
-    o << "  - row_a: " << c.row_a << "\n"
-      << "    row_b: " << c.row_b << "\n"
-      << "    spacing_m: " << fmt(c.spacing_m) << "\n"
-      << "    centerline: " << points_yaml(c.centerline) << "\n"
-      << "    nodes: " << list_yaml(c.nodes) << "\n";
-  }
-  o << "node_corridor: " << list_yaml(m.graph.node_corridor) << "\n";
-  std::vector<int> lateral;
-  for (const auto& e : m.graph.edges) lateral.push_back(e.lateral ? 1 : 0);
-  o << "edge_lateral: " << list_yaml(lateral) << "\n";
   return o.str();
 }
 
@@ -430,45 +370,8 @@ void parse_agronav_yaml(const std::string& path, OrchardMap* m) {
         }
       }
     }
-    if (doc["corridors"]) {
-      for (const auto& c : doc["corridors"]) {
-        Corridor cor;
-        cor.row_a = c["row_a"].as<int>();
-        cor.row_b = c["row_b"].as<int>();
-        cor.spacing_m = c["spacing_m"].as<double>();
-        for (const auto& p : c["centerline"]) {
-          cor.centerline.emplace_back(p[0].as<double>(), p[1].as<double>());
-        }
-        cor.nodes = c["nodes"].as<std::vector<int>>();
-        m->graph.corridors.push_back(std::move(cor));
-      }
-    }
-    if (doc["node_corridor"]) m->graph.node_corridor = doc["node_corridor"].as<std::vector<int>>();
-    if (doc["edge_lateral"]) {
-      const auto lateral = doc["edge_lateral"].as<std::vector<int>>();
-      if (lateral.size() != m->graph.edges.size()) {
-        throw std::invalid_argument("edge_lateral lists " + std::to_string(lateral.size()) +
-                                    " edges, graph.geojson holds " +
-                                    std::to_string(m->graph.edges.size()));
-      }
-      for (std::size_t i = 0; i < lateral.size(); ++i) m->graph.edges[i].lateral = lateral[i] != 0;
-    }
   } catch (const YAML::Exception& e) {
-    throw std::invalid_argument(std::string("malformed report or corridors: ") + e.what());
-  }
-  if (m->graph.node_corridor.size() != m->graph.nodes.size()) {
-    throw std::invalid_argument("node_corridor lists " +
-                                std::to_string(m->graph.node_corridor.size()) +
-                                " nodes, graph.geojson holds " +
-                                std::to_string(m->graph.nodes.size()));
-  }
-  for (const Corridor& c : m->graph.corridors) {
-    for (int n : c.nodes) {
-      if (n < 0 || static_cast<std::size_t>(n) >= m->graph.nodes.size()) {
-        throw std::invalid_argument("a corridor lists node " + std::to_string(n) +
-                                    ", which graph.geojson does not hold");
-      }
-    }
+    throw std::invalid_argument(std::string("malformed report: ") + e.what());
   }
 }
 
@@ -579,7 +482,7 @@ void save_map(const OrchardMap& map, const std::string& dir) {
     }
     write_cost_image((tmp / kCostImage).string(), map.cost);
     write_text(tmp / kTrunksCsv, trunks_csv(map.trunks));
-    write_text(tmp / kRowsGeojson, rows_geojson(map.rows));
+    write_rows_geojson((tmp / kRowsGeojson).string(), map.rows);
     write_route_graph_geojson((tmp / kGraphGeojson).string(), map.graph);
     write_text(tmp / kAgronavYaml, agronav_yaml(map));
     if (replace) {
@@ -630,13 +533,9 @@ OrchardMap load_map(const std::string& dir) {
     m.cost = read_cost_image(p, m.occupancy.geometry);
   });
   step(kTrunksCsv, [&](const std::string& p) { m.trunks = parse_trunks_csv(read_text(p)); });
-  step(kRowsGeojson, [&](const std::string& p) { m.rows = parse_rows_geojson(read_text(p)); });
+  step(kRowsGeojson, [&](const std::string& p) { m.rows = read_rows_geojson(p); });
   step(kGraphGeojson, [&](const std::string& p) { m.graph = read_route_graph_geojson(p); });
-  step(kAgronavYaml, [&](const std::string& p) {
-    m.graph.corridors.clear();
-    m.graph.node_corridor.clear();
-    parse_agronav_yaml(p, &m);
-  });
+  step(kAgronavYaml, [&](const std::string& p) { parse_agronav_yaml(p, &m); });
   for (const TreeRow& r : m.rows) {
     for (int id : r.trunk_ids) {
       if (id < 0 || static_cast<std::size_t>(id) >= m.trunks.size()) {

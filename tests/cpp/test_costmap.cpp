@@ -140,6 +140,8 @@ TEST(Occupancy, HandMadeCloudGivesOccupiedFreeAndUnknownWhereExpected) {
   for (int i = 0; i <= 40; ++i) {
     for (int j = 0; j <= 80; ++j) add_point(&pts, 6.0 + i * 0.05, j * 0.05, 2.6);
   }
+  // A stray return 3 m under the ground over [9, 10] x [0, 1] is noise, not a sight of ground.
+  add_point(&pts, 9.52, 0.52, -3.0);
   // Grass 0.2 m tall at (1, 1), below the band, is traversable, not an obstacle.
   add_point(&pts, 1.02, 1.02, 0.2);
   const PointCloud cloud = to_cloud(pts);
@@ -152,7 +154,7 @@ TEST(Occupancy, HandMadeCloudGivesOccupiedFreeAndUnknownWhereExpected) {
   EXPECT_GT(geo.origin_x_m, 0.01 - cfg.margin_m - cfg.resolution_m);
   EXPECT_NEAR(std::remainder(geo.origin_x_m, cfg.resolution_m), 0.0, 1e-9);
   EXPECT_NEAR(std::remainder(geo.origin_y_m, cfg.resolution_m), 0.0, 1e-9);
-  EXPECT_GE(geo.origin_x_m + geo.width * geo.resolution_m, 8.0 + cfg.margin_m - 1e-6);
+  EXPECT_GE(geo.origin_x_m + geo.width * geo.resolution_m, 9.52 + cfg.margin_m - 1e-6);
   EXPECT_GE(geo.origin_y_m + geo.height * geo.resolution_m, 4.01 + cfg.margin_m - 1e-6);
 
   EXPECT_EQ(occ_at(g, 2.02, 2.02), occupancy::kOccupied);
@@ -161,6 +163,7 @@ TEST(Occupancy, HandMadeCloudGivesOccupiedFreeAndUnknownWhereExpected) {
   EXPECT_EQ(occ_at(g, 2.2, 2.02), occupancy::kFree);
   EXPECT_EQ(occ_at(g, 7.0, 2.0), occupancy::kUnknown);    // only canopy
   EXPECT_EQ(occ_at(g, 5.0, 2.0), occupancy::kUnknown);    // no data
+  EXPECT_EQ(occ_at(g, 9.52, 0.52), occupancy::kUnknown);  // only a point deep underground
   EXPECT_EQ(occ_at(g, -1.5, -1.5), occupancy::kUnknown);  // margin
   int occupied = 0;
   for (const auto v : g.data) occupied += v == occupancy::kOccupied;

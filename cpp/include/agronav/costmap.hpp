@@ -16,6 +16,8 @@ struct GridConfig {
   double obstacle_min_m = 0.3;       ///< lower edge of the obstacle band above local ground;
                                      ///< grass and clutter below it are traversable [m]
   double obstacle_max_m = 2.0;       ///< upper edge of the obstacle band above local ground [m]
+  double max_ground_depth_m = 0.5;    ///< points deeper below the local ground are noise and
+                                     ///< ignored (they do not make a cell seen) [m]
   double margin_m = 2.0;             ///< border added around the data's extent (unknown) [m]
   double d_max_m = 1.0;              ///< cost falls linearly from 254 to 0 at this distance [m]
   int min_obstacle_points = 1;       ///< band points in a cell that make it occupied
@@ -36,7 +38,8 @@ constexpr int kOccupiedMin = 65;
 ///  - occupied (100) where at least `min_obstacle_points` points have a height above the local
 ///    ground in [obstacle_min_m, obstacle_max_m], unless the cell's 8-connected blob of such
 ///    cells holds fewer than `min_blob_points` band points in all (isolated outliers);
-///  - free (0) where the cloud saw the ground (points below the band) and the cell is not
+///  - free (0) where the cloud saw the ground (points below the band, at most
+///    `max_ground_depth_m` under the local ground) and the cell is not
 ///    occupied; the seen mask (ground or band points) is first dilated by `seen_dilation_m`, so
 ///    that the sampling gaps between the ground points of a sparse cloud are free, not unknown;
 ///  - unknown (−1) elsewhere (no data, or only points above the band, such as canopy).

@@ -87,8 +87,9 @@ constexpr int kMapFormatVersion = 1;
 
 /// Writes the map directory (DESIGN.md): map.yaml + map.pgm (Nav2 map_server, occupancy),
 /// costmap.pgm (Nav2 cost values, same geometry), trunks.csv (`x,y,radius,points`),
-/// rows.geojson, graph.geojson (Nav2 Route Server) and agronav.yaml (format version, files,
-/// every parameter, the corridors and the build report). The files go to a temporary sibling
+/// rows.geojson (write_rows_geojson), graph.geojson (Nav2 Route Server, corridors included) and
+/// agronav.yaml (format version, the files and the cost encoding, every parameter, the build
+/// report). The files go to a temporary sibling
 /// directory which is renamed into place at the end; an existing `dir` is replaced only after the
 /// new one is complete, and only when it is empty or an agronav map directory. On any failure
 /// nothing is left behind. Throws std::invalid_argument for a target that is not replaceable,
