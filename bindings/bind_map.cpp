@@ -25,15 +25,18 @@ ProgressCallback wrap_progress(const py::object& progress) {
   };
 }
 
+// Trees from an (N, 2..4) array: x, y[, radius[, points]] (the trunk arrays of agronav).
 std::vector<Trunk> trunks_from_array(const Eigen::Ref<const Eigen::MatrixXd>& a) {
-  if (a.cols() != 2 && a.cols() != 3) {
-    throw std::invalid_argument("trees must be an (N, 2) array of x, y or (N, 3) of x, y, radius "
+  if (a.rows() > 0 && (a.cols() < 2 || a.cols() > 4)) {
+    throw std::invalid_argument("trees must be an (N, 2..4) array of x, y[, radius[, points]] "
                                 "[m], got " + std::to_string(a.cols()) + " columns");
   }
   std::vector<Trunk> out(static_cast<std::size_t>(a.rows()));
   for (Eigen::Index i = 0; i < a.rows(); ++i) {
-    out[static_cast<std::size_t>(i)].center_m = {a(i, 0), a(i, 1)};
-    if (a.cols() == 3) out[static_cast<std::size_t>(i)].radius_m = a(i, 2);
+    Trunk& t = out[static_cast<std::size_t>(i)];
+    t.center_m = {a(i, 0), a(i, 1)};
+    if (a.cols() > 2) t.radius_m = a(i, 2);
+    if (a.cols() > 3) t.points = static_cast<int>(a(i, 3));
   }
   return out;
 }
@@ -124,27 +127,16 @@ void bind_map(py::module_& m) {
       .def_property_readonly(
           "trunks",
           [](const OrchardMap& om) {
-            Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> a(
-                static_cast<Eigen::Index>(om.trunks.size()), 3);
+            Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor> a(
+                static_cast<Eigen::Index>(om.trunks.size()), 4);
             for (std::size_t i = 0; i < om.trunks.size(); ++i) {
-              const auto k = static_cast<Eigen::Index>(i);
-              a(k, 0) = om.trunks[i].center_m.x();
-              a(k, 1) = om.trunks[i].center_m.y();
-              a(k, 2) = om.trunks[i].radius_m;
+              const Trunk& t = om.trunks[i];
+              a.row(static_cast<Eigen::Index>(i)) << t.center_m.x(), t.center_m.y(), t.radius_m,
+                  t.points;
             }
             return move_to_numpy(std::move(a));
           },
-          "(K, 3) float64 array: x, y, radius of each trunk [m]")
-      .def_property_readonly(
-          "trunk_points",
-          [](const OrchardMap& om) {
-            std::vector<std::int32_t> v;
-            for (const Trunk& t : om.trunks) v.push_back(t.points);
-            const auto n = static_cast<py::ssize_t>(v.size());
-            return move_to_numpy(std::move(v), {n});
-          },
-          "(K,) int32: cloud points supporting each trunk")
-      .def_readonly("trunk_list", &OrchardMap::trunks, "the trunks as Trunk objects")
+          "(K, 4) float64 array: x, y, radius [m] and supporting points of each trunk")
       .def_readonly("rows", &OrchardMap::rows)
       .def_readonly("graph", &OrchardMap::graph)
       .def_readonly("report", &OrchardMap::report)
@@ -181,16 +173,6 @@ void bind_map(py::module_& m) {
           return shared(std::move(om));
         },
         py::arg("cloud"), py::arg("config") = MapConfig{}, py::arg("progress") = py::none());
-  m.def("build_map_from_trees",
-        [](const std::vector<Trunk>& trees, const MapConfig& config) {
-          OrchardMap om;
-          {
-            py::gil_scoped_release nogil;
-            om = build_map_from_trees(trees, config);
-          }
-          return shared(std::move(om));
-        },
-        py::arg("trees"), py::arg("config") = MapConfig{});
   m.def("build_map_from_trees",
         [](const Eigen::Ref<const Eigen::MatrixXd>& trees, const MapConfig& config) {
           const std::vector<Trunk> t = trunks_from_array(trees);

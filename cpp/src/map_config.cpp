@@ -60,6 +60,8 @@ std::vector<Field> fields_of(MapConfig& c) {
       d("rows", "max_lateral_m", r.max_lateral_m),
       i("rows", "min_trunks", r.min_trunks),
       d("rows", "max_segment_error_m", r.max_segment_error_m),
+      d("rows", "direction_radius_m", r.direction_radius_m),
+      d("rows", "min_trunk_distance_m", r.min_trunk_distance_m),
       d("grid", "resolution_m", g.resolution_m),
       d("grid", "obstacle_min_m", g.obstacle_min_m),
       d("grid", "obstacle_max_m", g.obstacle_max_m),
@@ -81,6 +83,11 @@ std::vector<Field> fields_of(MapConfig& c) {
       Field{"graph", "driving_region", Kind::kPolygon, &gr.driving_region},
       d("poles", "min_radius_m", c.poles.min_radius_m),
       d("poles", "max_radius_m", c.poles.max_radius_m),
+      i("poles", "occupied_min", c.poles.occupied_min),
+      d("poles", "merge_m", c.poles.merge_m),
+      d("poles", "isolation_m", c.poles.isolation_m),
+      d("poles", "max_unknown_fraction", c.poles.max_unknown_fraction),
+      d("poles", "max_elongation", c.poles.max_elongation),
   };
 }
 

@@ -70,22 +70,18 @@ def build_map(
     return _core.build_map(_cloud(cloud), config or MapConfig(), progress)
 
 
-def build_map_from_trees(
-    trees: npt.ArrayLike | Sequence[object], config: MapConfig | None = None
-) -> OrchardMap:
-    """Build a map from tree positions: an ``(N, 2)`` array of x, y or ``(N, 3)`` of x, y,
-    radius [m] (radius 0: ``config.grid.trunk_radius_m``), or a list of ``Trunk``.
+def build_map_from_trees(trees: npt.ArrayLike, config: MapConfig | None = None) -> OrchardMap:
+    """Build a map from tree positions: an ``(N, 2..4)`` array of x, y[, radius[, points]] [m]
+    (the trunk arrays of agronav, e.g. from ``read_tree_csv``; radius 0 draws
+    ``config.grid.trunk_radius_m``).
 
     The occupancy is rasterised from the trunk discs over the trees' extent and is free
     elsewhere (no cloud exists to say otherwise).
     """
-    cfg = config or MapConfig()
-    if isinstance(trees, (list, tuple)) and trees and not isinstance(trees[0], (list, tuple)):
-        return _core.build_map_from_trees(list(trees), cfg)
     arr = np.asarray(trees, dtype=np.float64)
-    if arr.ndim != 2 or arr.shape[1] not in (2, 3):
-        raise ValueError(f"trees must have shape (N, 2) or (N, 3), got {arr.shape}")
-    return _core.build_map_from_trees(np.ascontiguousarray(arr), cfg)
+    if arr.ndim != 2 or not 2 <= arr.shape[1] <= 4:
+        raise ValueError(f"trees must have shape (N, 2..4), got {arr.shape}")
+    return _core.build_map_from_trees(np.ascontiguousarray(arr), config or MapConfig())
 
 
 def build_map_from_rows(rows: Sequence[object], config: MapConfig | None = None) -> OrchardMap:

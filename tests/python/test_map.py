@@ -82,7 +82,7 @@ def test_build_map_on_a_hand_made_orchard(tmp_path: Path):
     assert m.report.input_points == len(cloud)
     assert m.report.dropped_points == 2
     assert stages[-1] == "done" and "trunks" in stages
-    assert m.trunks.shape == (len(centres), 3)
+    assert m.trunks.shape == (len(centres), 4)
     dist = np.linalg.norm(m.trunks[:, None, :2] - centres[None], axis=2).min(axis=1)
     assert dist.max() < 0.05
     assert len(m.rows) == 3 and m.report.corridors == 2 and m.report.components == 1
@@ -121,7 +121,7 @@ def test_tree_positions_build_a_map():
     m = agronav.build_map_from_trees(trees)
     assert m.report.input_kind == "trees"
     assert len(m.rows) == 4 and m.report.corridors == 3
-    assert m.trunks.shape == (40, 3)
+    assert m.trunks.shape == (40, 4)
 
 
 def test_two_threads_build_at_once():
