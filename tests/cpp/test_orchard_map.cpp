@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "agronav/inputs.hpp"
 #include "agronav/io.hpp"
 #include "agronav/orchard_map.hpp"
 #include "agronav/synthetic.hpp"
@@ -553,6 +554,59 @@ TEST(BuildMapSynthetic, DefaultOrchardMatchesTheTruth) {
   ScratchDir dir;
   save_map(m, dir / "orchard");
   expect_maps_equal(m, load_map(dir / "orchard"));
+}
+
+}  // namespace
+}  // namespace agronav
+
+// ---- real data through the other inputs ---------------------------------------------------------
+
+namespace agronav {
+namespace {
+
+TEST(BuildMapReal, PolytunnelNav2MapKeepsItsGridAndGetsPolesRowsAndAGraph) {
+  const fs::path yaml = test::data_root() / "polytunnel_maps/riseholme.yaml";
+  AGRONAV_REQUIRE_DATA_FILE(yaml);
+  const OccupancyGrid grid = read_nav2_map(yaml.string());
+  const OrchardMap m = build_map_from_occupancy(grid);
+  EXPECT_EQ(m.report.input_kind, "nav2");
+  EXPECT_EQ(m.occupancy.geometry, grid.geometry);
+  EXPECT_EQ(m.occupancy.data, grid.data);
+  for (std::size_t i = 0; i < grid.data.size(); ++i) {
+    if (grid.data[i] >= kOccupiedMin) {
+      ASSERT_EQ(m.cost.data[i], cost::kLethal);
+    } else if (grid.data[i] < 0) {
+      ASSERT_EQ(m.cost.data[i], cost::kUnknown);
+    } else {
+      ASSERT_LT(m.cost.data[i], cost::kLethal);
+    }
+  }
+  EXPECT_GE(m.trunks.size(), 50u);
+  EXPECT_GE(m.rows.size(), 4u);
+  EXPECT_GE(m.graph.corridors.size(), 1u);
+  EXPECT_EQ(m.report.components, m.graph.components().size());
+  ScratchDir dir;
+  save_map(m, dir / "riseholme");
+  expect_maps_equal(m, load_map(dir / "riseholme"));
+}
+
+TEST(BuildMapReal, VineyardLinesWithSpacingFromConfig) {
+  const fs::path lines = test::data_root() / "jojo_vineyard/jojo.geojson";
+  AGRONAV_REQUIRE_DATA_FILE(lines);
+  // Vines 2.4 m apart: the corridor pairing comes from the config, not from constants.
+  const MapConfig config = parse_map_config(
+      "graph:\n  min_separation_m: 2.0\n  max_separation_m: 3.0\ngrid:\n  resolution_m: 0.1\n",
+      "jojo.yaml");
+  const OrchardMap m = build_map_from_rows(read_tree_lines_geojson(lines.string()), config);
+  EXPECT_EQ(m.report.input_kind, "lines");
+  EXPECT_GE(m.graph.corridors.size(), 80u);
+  for (const Corridor& c : m.graph.corridors) EXPECT_NEAR(c.spacing_m, 2.4, 0.3);
+  EXPECT_EQ(m.report.components, m.graph.components().size());
+  EXPECT_EQ(m.occupancy.geometry.resolution_m, 0.1);
+  for (const auto& n : m.graph.nodes) {
+    const auto c = m.cost.geometry.world_to_cell(n.x(), n.y());
+    ASSERT_TRUE(c) << "node off the grid";
+  }
 }
 
 }  // namespace
