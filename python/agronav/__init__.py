@@ -13,6 +13,24 @@ from importlib.metadata import version as _dist_version
 
 from . import _core
 from ._core import CloudInfo, CostMap, GridGeometry, MapMetadata, OccupancyGrid
+from .graph import (
+    Corridor,
+    GraphConfig,
+    PoleConfig,
+    RowFitConfig,
+    TopoGraph,
+    TreeRow,
+    build_graph,
+    extract_poles,
+    fit_rows,
+    lonlat_to_local,
+    read_route_graph_geojson,
+    read_rows_geojson,
+    read_tree_csv,
+    read_tree_lines_geojson,
+    write_route_graph_geojson,
+    write_rows_geojson,
+)
 from .io import (
     inspect_cloud,
     read_cloud,
@@ -30,11 +48,27 @@ except PackageNotFoundError:  # running from a source tree with a built _core on
 
 __all__ = [
     "CloudInfo",
+    "Corridor",
     "CostMap",
+    "GraphConfig",
     "GridGeometry",
     "MapMetadata",
     "OccupancyGrid",
+    "PoleConfig",
+    "RowFitConfig",
+    "TopoGraph",
+    "TreeRow",
     "__version__",
+    "build_graph",
+    "extract_poles",
+    "fit_rows",
+    "lonlat_to_local",
+    "read_route_graph_geojson",
+    "read_rows_geojson",
+    "read_tree_csv",
+    "read_tree_lines_geojson",
+    "write_route_graph_geojson",
+    "write_rows_geojson",
     "inspect_cloud",
     "read_cloud",
     "read_cost_image",

@@ -1,0 +1,133 @@
+# SPDX-License-Identifier: Apache-2.0
+"""Tree rows, the topological graph (the paper's Algorithm 1) and the inputs farms already have.
+
+Trunks cross this API as ``(M, 4)`` float64 arrays of ``x, y, radius, points`` (metres; ``points``
+is the supporting point or cell count). Inputs may also be ``(M, 2)`` or ``(M, 3)``.
+"""
+
+from __future__ import annotations
+
+import os
+from typing import Literal, Optional, Union
+
+import numpy as np
+import numpy.typing as npt
+
+from . import _core
+from ._core import (
+    Corridor,
+    GraphConfig,
+    OccupancyGrid,
+    PoleConfig,
+    RowFitConfig,
+    TopoGraph,
+    TreeRow,
+)
+
+PathLike = Union[str, "os.PathLike[str]"]
+
+__all__ = [
+    "Corridor",
+    "GraphConfig",
+    "PoleConfig",
+    "RowFitConfig",
+    "TopoGraph",
+    "TreeRow",
+    "build_graph",
+    "extract_poles",
+    "fit_rows",
+    "lonlat_to_local",
+    "read_route_graph_geojson",
+    "read_rows_geojson",
+    "read_tree_csv",
+    "read_tree_lines_geojson",
+    "write_route_graph_geojson",
+    "write_rows_geojson",
+]
+
+
+def fit_rows(trunks: npt.ArrayLike, config: Optional[RowFitConfig] = None) -> list[TreeRow]:
+    """Group trunks into tree rows and fit each by PCA (a polyline for a curved row).
+
+    ``trunks``: ``(M, 2+)`` array of ``x, y[, radius[, points]]`` [m], or trunk objects with
+    ``center_m``. Returns the rows; ``row.trunk_ids`` index into ``trunks``. Raises ``ValueError``
+    ("row fitting: no tree rows found ...") when no row can be formed.
+    """
+    if not (isinstance(trunks, (list, tuple)) and trunks and hasattr(trunks[0], "center_m")):
+        trunks = np.asarray(trunks, dtype=np.float64)
+    return _core.fit_rows(trunks, config if config is not None else RowFitConfig())
+
+
+def build_graph(rows: list[TreeRow], config: Optional[GraphConfig] = None) -> TopoGraph:
+    """Build the topological graph of corridors and headland connectors from tree rows.
+
+    ``graph.nodes`` is ``(N, 2)`` [m], ``graph.edges`` ``(E, 2)`` int64, ``graph.edge_lengths``
+    ``(E,)`` [m]; ``graph.components()`` lists the connected parts (a split graph is reported, not
+    hidden). Raises ``ValueError`` ("build_graph: no corridor ...") when no two rows pair up.
+    """
+    return _core.build_graph(rows, config if config is not None else GraphConfig())
+
+
+def write_route_graph_geojson(path: PathLike, graph: TopoGraph) -> None:
+    """Write the graph as a Nav2 Route Server GeoJSON file (corridors kept in an extra member)."""
+    _core.write_route_graph_geojson(os.fspath(path), graph)
+
+
+def read_route_graph_geojson(path: PathLike) -> TopoGraph:
+    """Read a Route Server GeoJSON graph; raises ``ValueError`` naming the file on bad input."""
+    return _core.read_route_graph_geojson(os.fspath(path))
+
+
+def write_rows_geojson(path: PathLike, rows: list[TreeRow]) -> None:
+    """Write tree rows as GeoJSON LineStrings (properties id, trunks, trunk_ids)."""
+    _core.write_rows_geojson(os.fspath(path), rows)
+
+
+def read_rows_geojson(path: PathLike) -> list[TreeRow]:
+    """Read tree rows written by :func:`write_rows_geojson`."""
+    return _core.read_rows_geojson(os.fspath(path))
+
+
+def read_tree_csv(path: PathLike) -> np.ndarray:
+    """Tree positions from a CSV whose header names ``x`` and ``y`` [m] (optional ``radius``).
+
+    Returns an ``(M, 4)`` array ``x, y, radius, points``. Raises ``ValueError`` naming the file and
+    the line of any problem.
+    """
+    return _core.read_tree_csv(os.fspath(path))
+
+
+def read_tree_lines_geojson(
+    path: PathLike,
+    *,
+    origin_lonlat: Optional[tuple[float, float]] = None,
+    coordinates: Literal["auto", "local", "wgs84"] = "auto",
+    required_property: str = "",
+    label_property: str = "",
+) -> tuple[list[TreeRow], list[str], Optional[tuple[float, float]]]:
+    """Surveyed tree lines (LineString / MultiLineString features; polygons and points ignored).
+
+    WGS84 longitude/latitude become local east/north metres (equirectangular about
+    ``origin_lonlat``, or about the mean coordinate). ``required_property`` keeps only features
+    holding that property key; ``label_property`` returns its value per row. Returns
+    ``(rows, labels, origin_used)``, ``origin_used`` being ``(lon, lat)`` or ``None`` for local
+    metres.
+    """
+    return _core.read_tree_lines_geojson(
+        os.fspath(path), origin_lonlat, coordinates, required_property, label_property
+    )
+
+
+def lonlat_to_local(
+    lon_deg: float, lat_deg: float, origin_lon_deg: float, origin_lat_deg: float
+) -> np.ndarray:
+    """East/north metres ``(2,)`` of a WGS84 point about an origin (equirectangular)."""
+    return _core.lonlat_to_local(lon_deg, lat_deg, origin_lon_deg, origin_lat_deg)
+
+
+def extract_poles(grid: OccupancyGrid, config: Optional[PoleConfig] = None) -> np.ndarray:
+    """Trunks and poles as the small occupied blobs of an occupancy grid.
+
+    Returns an ``(M, 4)`` array ``x, y, radius, cells`` [m].
+    """
+    return _core.extract_poles(grid, config if config is not None else PoleConfig())
