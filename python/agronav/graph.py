@@ -8,7 +8,7 @@ is the supporting point or cell count). Inputs may also be ``(M, 2)`` or ``(M, 3
 from __future__ import annotations
 
 import os
-from typing import Literal, Optional, Union
+from typing import Literal, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -46,7 +46,7 @@ __all__ = [
 ]
 
 
-def fit_rows(trunks: npt.ArrayLike, config: Optional[RowFitConfig] = None) -> list[TreeRow]:
+def fit_rows(trunks: npt.ArrayLike, config: RowFitConfig | None = None) -> list[TreeRow]:
     """Group trunks into tree rows and fit each by PCA (a polyline for a curved row).
 
     ``trunks``: ``(M, 2+)`` array of ``x, y[, radius[, points]]`` [m], or trunk objects with
@@ -58,7 +58,7 @@ def fit_rows(trunks: npt.ArrayLike, config: Optional[RowFitConfig] = None) -> li
     return _core.fit_rows(trunks, config if config is not None else RowFitConfig())
 
 
-def build_graph(rows: list[TreeRow], config: Optional[GraphConfig] = None) -> TopoGraph:
+def build_graph(rows: list[TreeRow], config: GraphConfig | None = None) -> TopoGraph:
     """Build the topological graph of corridors and headland connectors from tree rows.
 
     ``graph.nodes`` is ``(N, 2)`` [m], ``graph.edges`` ``(E, 2)`` int64, ``graph.edge_lengths``
@@ -100,11 +100,11 @@ def read_tree_csv(path: PathLike) -> np.ndarray:
 def read_tree_lines_geojson(
     path: PathLike,
     *,
-    origin_lonlat: Optional[tuple[float, float]] = None,
+    origin_lonlat: tuple[float, float] | None = None,
     coordinates: Literal["auto", "local", "wgs84"] = "auto",
     required_property: str = "",
     label_property: str = "",
-) -> tuple[list[TreeRow], list[str], Optional[tuple[float, float]]]:
+) -> tuple[list[TreeRow], list[str], tuple[float, float] | None]:
     """Surveyed tree lines (LineString / MultiLineString features; polygons and points ignored).
 
     WGS84 longitude/latitude become local east/north metres (equirectangular about
@@ -125,7 +125,7 @@ def lonlat_to_local(
     return _core.lonlat_to_local(lon_deg, lat_deg, origin_lon_deg, origin_lat_deg)
 
 
-def extract_poles(grid: OccupancyGrid, config: Optional[PoleConfig] = None) -> np.ndarray:
+def extract_poles(grid: OccupancyGrid, config: PoleConfig | None = None) -> np.ndarray:
     """Trunks and poles as the small occupied blobs of an occupancy grid.
 
     Returns an ``(M, 4)`` array ``x, y, radius, cells`` [m].
