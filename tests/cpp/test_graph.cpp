@@ -20,6 +20,8 @@
 #include "agronav/inputs.hpp"
 #include "agronav/io.hpp"
 #include "agronav/rows.hpp"
+#include "agronav/synthetic.hpp"
+#include "agronav/trunks.hpp"
 #include "layouts.hpp"
 #include "test_support.hpp"
 
@@ -400,6 +402,66 @@ TEST(GraphGeoJson, ReadsNav2SampleStyleGraphs) {
   EXPECT_DOUBLE_EQ(g.edges[1].length_m, 1.0);  // no cost: the segment length
   EXPECT_EQ(g.components().size(), 1u);
 }
+
+// --- the whole offline chain on synthetic orchards: cloud -> trunks -> rows -> graph ---------
+
+class GraphOnSyntheticOrchard : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(GraphOnSyntheticOrchard, RowsAndGraphMatchTheTruth) {
+  OrchardSpec spec = orchard_preset(GetParam());
+  spec.point_spacing_m = 0.08;  // coarser surfaces keep the test quick; trunks are still found
+  const SyntheticOrchard o = simulate_orchard(spec);
+  const auto rows = fit_rows(detect_trunks(o.cloud));
+  const auto& truth = o.truth;
+  // Every true row found exactly once, direction within 0.5°, the fitted line on the true one.
+  ASSERT_EQ(rows.size(), truth.rows.size());
+  std::set<int> found;
+  for (const auto& r : rows) {
+    int best = -1;
+    double bd = 1e300;
+    for (std::size_t t = 0; t < truth.rows.size(); ++t) {
+      double worst = 0.0;
+      for (const auto& p : r.line) worst = std::max(worst, test::dist_to_polyline(p, truth.rows[t].line));
+      if (worst < bd) {
+        bd = worst;
+        best = static_cast<int>(t);
+      }
+    }
+    EXPECT_LE(bd, 0.15) << "fitted row off its true row";
+    EXPECT_TRUE(found.insert(best).second) << "true row " << best << " found twice";
+    const auto& tl = truth.rows[best].line;
+    const Eigen::Vector2d ut = (tl.back() - tl.front()).normalized();
+    EXPECT_LE(std::acos(std::min(1.0, std::abs(ut.dot(row_direction(r))))) * 180.0 / kPi, 0.5);
+  }
+  const TopoGraph g = build_graph(rows);
+  ASSERT_EQ(g.corridors.size(), truth.corridors.size());
+  // Corridor nodes inside a true corridor lie within 5 cm of its centerline.
+  double worst = 0.0;
+  for (std::size_t i = 0; i < g.nodes.size(); ++i) {
+    if (g.node_corridor[i] < 0) continue;
+    for (const auto& tc : truth.corridors) {
+      double s = 0.0;
+      const double d = test::dist_to_polyline(g.nodes[i], tc.centerline, &s);
+      const double len = polyline_length(tc.centerline);
+      if (d < 0.5 * tc.spacing_m && s > 0.01 && s < len - 0.01) {
+        worst = std::max(worst, d);
+        EXPECT_LE(d, 0.05) << "node " << i;
+      }
+    }
+  }
+  RecordProperty("worst_centerline_error_m", std::to_string(worst));
+  for (const auto& e : g.edges) {
+    for (const auto& r : truth.rows) {
+      for (std::size_t k = 0; k + 1 < r.line.size(); ++k) {
+        ASSERT_FALSE(test::seg_intersect(g.nodes[e.a], g.nodes[e.b], r.line[k], r.line[k + 1]));
+      }
+    }
+  }
+  EXPECT_EQ(g.components().size(), spec.blocks.size());
+}
+
+INSTANTIATE_TEST_SUITE_P(Presets, GraphOnSyntheticOrchard,
+                         ::testing::Values("default", "sparse", "rotated", "curved", "two_blocks"));
 
 // --- real data ---------------------------------------------------------------------------------
 
