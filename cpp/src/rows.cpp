@@ -244,7 +244,8 @@ Eigen::Vector2d smooth_point(const std::vector<Eigen::Vector2d>& pts, const std:
 
 /// Fits an ordered chain of trunk positions into a polyline: one PCA segment when the chain does
 /// not bend by more than max_err, else the points of a local quadratic fit every metre,
-/// simplified to a polyline within max_err / 2 of that curve.
+/// simplified to a polyline within max_err / 4 of that curve (so corridor centerlines midway
+/// between two such rows stay within a few centimetres of the true one).
 Polyline2D fit_chain(const std::vector<Eigen::Vector2d>& pts, double max_err) {
   const LineFit all = pca_fit(pts);
   if (bend_of(pts, all) <= max_err || pts.size() < 5) {
@@ -258,7 +259,7 @@ Polyline2D fit_chain(const std::vector<Eigen::Vector2d>& pts, double max_err) {
   std::vector<Eigen::Vector2d> curve;
   for (int k = 0; k <= m; ++k) curve.push_back(smooth_point(pts, arc, total * k / m, kWindow));
   Polyline2D line;
-  for (int k : simplify(curve, 0.5 * max_err)) line.push_back(curve[k]);
+  for (int k : simplify(curve, 0.25 * max_err)) line.push_back(curve[k]);
   return line;
 }
 

@@ -137,6 +137,8 @@ TEST(FitRows, RowsPointTheSameWayAndTheLongestToPositiveX) {
 }
 
 TEST(FitRows, CurvedRowsBecomePolylinesWithin15cm) {
+  double worst_all = 0.0;
+  std::size_t vertices = 0;
   for (double density : {1.0, 0.7}) {
     const BlockLayout b = block(0.4, {0, 0}, 4.0, 2.5, 6, 50, 150.0);
     const Layout L = test::make_layout({b}, {density, 0, 0.0, false, 21});
@@ -146,6 +148,7 @@ TEST(FitRows, CurvedRowsBecomePolylinesWithin15cm) {
     for (const auto& [t, f] : m) {
       const auto& tr = L.rows[t];
       EXPECT_GE(rows[f].line.size(), 3u) << "a curved row becomes a polyline";
+      vertices = std::max(vertices, rows[f].line.size());
       // Sample the fitted polyline densely: its distance to the true arc.
       double worst = 0.0;
       const auto& line = rows[f].line;
@@ -156,8 +159,11 @@ TEST(FitRows, CurvedRowsBecomePolylinesWithin15cm) {
         }
       }
       EXPECT_LE(worst, 0.15) << "true row " << t << " density " << density;
+      worst_all = std::max(worst_all, worst);
     }
   }
+  RecordProperty("worst_polyline_error_m", std::to_string(worst_all));
+  RecordProperty("max_vertices", std::to_string(vertices));
 }
 
 TEST(FitRows, FalseTrunkBetweenRowsIsLeftOut) {
