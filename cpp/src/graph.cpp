@@ -252,6 +252,12 @@ bool boxes_near(const RowInfo& a, const RowInfo& b, double d) {
          b.lo.y() - d <= a.hi.y();
 }
 
+/// True when the box of segment p0–p1 meets the row's box (a cheap pre-test for intersection).
+bool box_overlaps(const RowInfo& r, const Eigen::Vector2d& p0, const Eigen::Vector2d& p1) {
+  const Eigen::Vector2d lo = p0.cwiseMin(p1), hi = p0.cwiseMax(p1);
+  return lo.x() <= r.hi.x() && r.lo.x() <= hi.x() && lo.y() <= r.hi.y() && r.lo.y() <= hi.y();
+}
+
 /// True when some row other than i and j, about parallel to i (|cos| ≥ cos_max), runs between
 /// them over their common stretch. Rows across the pair (headland lines) do not block it.
 bool blocked(const std::vector<RowInfo>& rows, int i, int j, const Relation& rel, double cos_max) {
@@ -520,7 +526,8 @@ TopoGraph build_graph(const std::vector<TreeRow>& rows, const GraphConfig& confi
         const Eigen::Vector2d p0 = cb.center.at(s_from + (s_to - s_from) * q / steps);
         const Eigen::Vector2d p1 = cb.center.at(s_from + (s_to - s_from) * (q + 1) / steps);
         for (int r = 0; r < nr; ++r) {
-          if (r != a && r != b && segment_hits_polyline(p0, p1, rows[r].line)) return false;
+          if (r == a || r == b || !box_overlaps(info[r], p0, p1)) continue;
+          if (segment_hits_polyline(p0, p1, rows[r].line)) return false;
         }
       }
       return true;
@@ -662,11 +669,8 @@ TopoGraph build_graph(const std::vector<TreeRow>& rows, const GraphConfig& confi
           if (d >= best_d) continue;
           if (std::abs(nb.dot(va - vb)) >= tau) continue;  // ‖Π⊥j (v_i − v_j)‖ < τ_row
           bool hit = false;
-          for (const auto& r : rows) {
-            if (segment_hits_polyline(va, vb, r.line)) {
-              hit = true;
-              break;
-            }
+          for (int r = 0; r < nr && !hit; ++r) {
+            hit = box_overlaps(info[r], va, vb) && segment_hits_polyline(va, vb, rows[r].line);
           }
           if (hit) continue;
           best_d = d;
