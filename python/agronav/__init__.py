@@ -11,7 +11,7 @@ from __future__ import annotations
 from importlib.metadata import PackageNotFoundError
 from importlib.metadata import version as _dist_version
 
-from . import _core
+from . import _core, metrics
 from ._core import CloudInfo, CostMap, GridGeometry, MapMetadata, OccupancyGrid
 from .graph import (
     Corridor,
@@ -40,6 +40,54 @@ from .io import (
     write_cost_image,
     write_nav2_map,
 )
+from .synthetic import (
+    GroundConfig,
+    GroundModel,
+    OrchardBlockSpec,
+    OrchardSpec,
+    SyntheticOrchard,
+    TrunkDetectorConfig,
+    TrunkStats,
+    detect_trunks,
+    estimate_ground,
+    orchard_ground_height,
+    orchard_preset,
+    orchard_preset_names,
+    simulate_orchard,
+)
+from .map import (
+    BuildReport,
+    GridConfig,
+    MapConfig,
+    OrchardMap,
+    build_costmap,
+    build_map,
+    build_map_from_occupancy,
+    build_map_from_rows,
+    build_map_from_trees,
+    build_occupancy,
+    dump_config,
+    linear_cost,
+    load_map,
+    load_map_config,
+    save_map,
+)
+from .planner import (
+    Planner,
+    PlannerConfig,
+    PlanResult,
+    PlanStatus,
+    StageTimes,
+    astar,
+    theta_star,
+)
+from .metrics import (
+    PathMetrics,
+    PathMetricsConfig,
+    RansacConfig,
+    evaluate_path,
+    ransac_midline_plan,
+)
 
 try:
     __version__: str = _dist_version("agronav")
@@ -47,11 +95,16 @@ except PackageNotFoundError:  # running from a source tree with a built _core on
     __version__ = _core.version()
 
 __all__ = [
+    "BuildReport",
     "CloudInfo",
     "Corridor",
     "CostMap",
     "GraphConfig",
+    "GridConfig",
     "GridGeometry",
+    "GroundConfig",
+    "GroundModel",
+    "MapConfig",
     "MapMetadata",
     "OccupancyGrid",
     "PoleConfig",
@@ -69,10 +122,47 @@ __all__ = [
     "read_tree_lines_geojson",
     "write_route_graph_geojson",
     "write_rows_geojson",
+    "OrchardBlockSpec",
+    "OrchardMap",
+    "OrchardSpec",
+    "PathMetrics",
+    "PathMetricsConfig",
+    "PlanResult",
+    "PlanStatus",
+    "Planner",
+    "PlannerConfig",
+    "RansacConfig",
+    "StageTimes",
+    "SyntheticOrchard",
+    "TrunkDetectorConfig",
+    "TrunkStats",
+    "__version__",
+    "astar",
+    "build_costmap",
+    "build_map",
+    "build_map_from_occupancy",
+    "build_map_from_rows",
+    "build_map_from_trees",
+    "build_occupancy",
+    "detect_trunks",
+    "dump_config",
+    "estimate_ground",
+    "evaluate_path",
     "inspect_cloud",
+    "linear_cost",
+    "load_map",
+    "load_map_config",
+    "metrics",
+    "orchard_ground_height",
+    "orchard_preset",
+    "orchard_preset_names",
+    "ransac_midline_plan",
     "read_cloud",
     "read_cost_image",
     "read_nav2_map",
+    "save_map",
+    "simulate_orchard",
+    "theta_star",
     "write_cloud_pcd",
     "write_cost_image",
     "write_nav2_map",
