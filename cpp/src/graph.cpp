@@ -549,8 +549,9 @@ TopoGraph build_graph(const std::vector<TreeRow>& rows, const GraphConfig& confi
         if (in) ss.push_back(s);
       }
     }
-    // Trap (b): one headland node at each end, half the margin beyond the farther row end.
-    const double off = std::max(0.5 * m, 0.05);
+    // Trap (b): one headland node at each end, omega_margin_m beyond the farther row end (on the
+    // edge of the default Ω, clear of the end trees' canopies), moved inwards into a user Ω.
+    const double off = std::max(m, 0.05);
     for (int end : {-1, 1}) {
       const double row_end = end < 0 ? cb.s_lo : cb.s_hi;
       const double from = end < 0 ? reach_lo : reach_hi;
@@ -647,6 +648,14 @@ TopoGraph build_graph(const std::vector<TreeRow>& rows, const GraphConfig& confi
     }
   }
   std::set<std::pair<int, int>> lateral;
+  // The headland nodes that take part: the outermost node at each end, when it lies beyond the
+  // ends of the corridor's rows.
+  auto ends_of = [](const CorridorBuild& c) {
+    std::vector<std::size_t> e;
+    if (c.node_s.front() < c.s_lo - 1e-6) e.push_back(0);
+    if (c.node_s.size() > 1 && c.node_s.back() > c.s_hi + 1e-6) e.push_back(c.node_s.size() - 1);
+    return e;
+  };
   for (std::size_t c1 = 0; c1 < nc; ++c1) {
     for (std::size_t c2 = 0; c2 < nc; ++c2) {
       if (c1 == c2) continue;
@@ -655,15 +664,11 @@ TopoGraph build_graph(const std::vector<TreeRow>& rows, const GraphConfig& confi
       if (!adjacent[c1][c2]) continue;
       const double tau = config.tau_row_m > 0.0 ? config.tau_row_m : 1.25 * spacing[c1][c2];
       const Eigen::Vector2d nb = perp(B.u);
-      for (std::size_t ka = 0; ka < A.node_s.size(); ++ka) {
-        const double sa = A.node_s[ka];
-        if (sa >= A.s_lo && sa <= A.s_hi) continue;  // not in a headland
+      for (const std::size_t ka : ends_of(A)) {
         const Eigen::Vector2d va = g.nodes[A.node_ids[ka]];
         int best = -1;
         double best_d = kInf;
-        for (std::size_t kb = 0; kb < B.node_s.size(); ++kb) {
-          const double sb = B.node_s[kb];
-          if (sb >= B.s_lo && sb <= B.s_hi) continue;
+        for (const std::size_t kb : ends_of(B)) {
           const Eigen::Vector2d vb = g.nodes[B.node_ids[kb]];
           const double d = (vb - va).norm();
           if (d >= best_d) continue;
@@ -676,7 +681,8 @@ TopoGraph build_graph(const std::vector<TreeRow>& rows, const GraphConfig& confi
           best_d = d;
           best = B.node_ids[kb];
         }
-        if (best >= 0) lateral.insert({std::min(A.node_ids[ka], best), std::max(A.node_ids[ka], best)});
+        const int from = A.node_ids[ka];
+        if (best >= 0) lateral.insert({std::min(from, best), std::max(from, best)});
       }
     }
   }

@@ -18,13 +18,14 @@ namespace agronav {
 ///      corridor spacing whatever the pair's offset along the rows, so the test admits every pair
 ///      or none, and the paper's 4 m equals its own row spacing (the outcome hinges on noise).
 ///      agronav derives τ_row from the measured spacing of the two corridors (1.25 × spacing,
-///      `tau_row_m = 0`), and additionally places lateral edges only in the headlands: only nodes
-///      beyond the ends of their corridor's rows take part, and each connects to the nearest
-///      admissible node of the adjacent corridor (line of sight against every tree line, the τ_row
-///      test), not to all of them.
+///      `tau_row_m = 0`), and additionally places lateral edges only in the headlands: only the
+///      outermost node at each end of a corridor (beyond the ends of its rows) takes part, and it
+///      connects to the nearest admissible such node of the adjacent corridor (line of sight
+///      against every tree line, the τ_row test), not to all of them.
 ///  (b) Nodes sampled from the seed every d_node may leave no node beyond a row end, so the
 ///      corridor would have no headland node to connect. agronav always adds one node at each end
-///      of every corridor, half of `omega_margin_m` beyond the farther row end (clamped into Ω).
+///      of every corridor, `omega_margin_m` beyond the farther row end (the edge of the default Ω,
+///      clear of the end trees' canopies; moved inwards when a user Ω cuts it).
 struct GraphConfig {
   double max_angle_deg = 25.0;       ///< rows pair into a corridor below this angle [deg]
   double min_separation_m = 3.0;     ///< smallest perpendicular separation of a row pair [m]
@@ -90,9 +91,11 @@ struct TopoGraph {
 ///     d_node_m from the seed along the centerline, extended straight beyond its ends, as long as
 ///     they lie in Ω; plus the guaranteed headland node at each end (trap b).
 ///  3. Longitudinal edges between consecutive nodes of a corridor.
-///  4. Lateral edges between adjacent corridors (those that share a row), in the headlands only,
-///     each headland node to the nearest node of the other corridor's headland at the same end
-///     that passes line of sight against every tree line and the τ_row test (trap a).
+///  4. Lateral edges between adjacent corridors (those that share a row, or whose rows face each
+///     other across a lane too wide or too narrow to be a corridor), in the headlands only: the
+///     outermost node at each end of a corridor to the nearest outermost node of the other
+///     corridor that passes line of sight against every tree line and the τ_row test (trap a).
+///     Nodes stop where a corridor's centerline would cross another tree line.
 ///  5. Bisection: every edge longer than l_max_m is split into 2^k equal pieces (longitudinal
 ///     pieces follow the centerline polyline).
 ///
