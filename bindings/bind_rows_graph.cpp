@@ -19,7 +19,8 @@ namespace {
 using RowMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor> polyline_to_array(const Polyline2D& l) {
-  Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor> a(static_cast<Eigen::Index>(l.size()), 2);
+  Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor> a(static_cast<Eigen::Index>(l.size()),
+                                                              2);
   for (std::size_t k = 0; k < l.size(); ++k) a.row(static_cast<Eigen::Index>(k)) = l[k].transpose();
   return a;
 }
@@ -67,7 +68,8 @@ std::vector<Trunk> trunks_from(const py::object& obj) {
 py::array_t<double> trunks_to_array(const std::vector<Trunk>& t) {
   RowMat a(static_cast<Eigen::Index>(t.size()), 4);
   for (std::size_t k = 0; k < t.size(); ++k) {
-    a.row(static_cast<Eigen::Index>(k)) << t[k].center_m.x(), t[k].center_m.y(), t[k].radius_m, t[k].points;
+    a.row(static_cast<Eigen::Index>(k)) << t[k].center_m.x(), t[k].center_m.y(), t[k].radius_m,
+        t[k].points;
   }
   return move_to_numpy(std::move(a));
 }
@@ -83,8 +85,10 @@ std::string fmt(double v) {
 void bind_rows_graph(py::module_& m) {
   py::class_<RowFitConfig>(m, "RowFitConfig", "Settings of row fitting (defaults from C++).")
       .def(py::init<>())
-      .def_readwrite("max_gap_m", &RowFitConfig::max_gap_m, "largest along-row gap between two trunks of one row [m]")
-      .def_readwrite("max_lateral_m", &RowFitConfig::max_lateral_m, "largest distance of a trunk from its row line [m]")
+      .def_readwrite("max_gap_m", &RowFitConfig::max_gap_m,
+                     "largest along-row gap between two trunks of one row [m]")
+      .def_readwrite("max_lateral_m", &RowFitConfig::max_lateral_m,
+                     "largest distance of a trunk from its row line [m]")
       .def_readwrite("min_trunks", &RowFitConfig::min_trunks, "fewer trunks do not make a row")
       .def_readwrite("max_segment_error_m", &RowFitConfig::max_segment_error_m,
                      "a row splits into a polyline when it bends farther than this [m]")
@@ -93,31 +97,43 @@ void bind_rows_graph(py::module_& m) {
       .def_readwrite("min_trunk_distance_m", &RowFitConfig::min_trunk_distance_m,
                      "detections closer than this are one trunk [m]")
       .def("__repr__", [](const RowFitConfig& c) {
-        return "RowFitConfig(max_gap_m=" + fmt(c.max_gap_m) + ", max_lateral_m=" + fmt(c.max_lateral_m) +
-               ", min_trunks=" + std::to_string(c.min_trunks) + ", max_segment_error_m=" +
-               fmt(c.max_segment_error_m) + ", direction_radius_m=" + fmt(c.direction_radius_m) +
+        return "RowFitConfig(max_gap_m=" + fmt(c.max_gap_m) +
+               ", max_lateral_m=" + fmt(c.max_lateral_m) +
+               ", min_trunks=" + std::to_string(c.min_trunks) +
+               ", max_segment_error_m=" + fmt(c.max_segment_error_m) +
+               ", direction_radius_m=" + fmt(c.direction_radius_m) +
                ", min_trunk_distance_m=" + fmt(c.min_trunk_distance_m) + ")";
       });
 
-  py::class_<GraphConfig>(m, "GraphConfig", "Settings of the topological graph (defaults from C++).")
+  py::class_<GraphConfig>(m, "GraphConfig",
+                          "Settings of the topological graph (defaults from C++).")
       .def(py::init<>())
-      .def_readwrite("max_angle_deg", &GraphConfig::max_angle_deg, "rows pair into a corridor below this angle [deg]")
-      .def_readwrite("min_separation_m", &GraphConfig::min_separation_m, "smallest separation of a row pair [m]")
-      .def_readwrite("max_separation_m", &GraphConfig::max_separation_m, "largest separation of a row pair [m]")
+      .def_readwrite("max_angle_deg", &GraphConfig::max_angle_deg,
+                     "rows pair into a corridor below this angle [deg]")
+      .def_readwrite("min_separation_m", &GraphConfig::min_separation_m,
+                     "smallest separation of a row pair [m]")
+      .def_readwrite("max_separation_m", &GraphConfig::max_separation_m,
+                     "largest separation of a row pair [m]")
       .def_readwrite("d_node_m", &GraphConfig::d_node_m, "node spacing along a corridor [m]")
-      .def_readwrite("omega_margin_m", &GraphConfig::omega_margin_m, "growth of a row pair's box into Omega [m]")
-      .def_readwrite("tau_row_m", &GraphConfig::tau_row_m, "lateral-edge threshold; 0 derives it from the spacing [m]")
+      .def_readwrite("omega_margin_m", &GraphConfig::omega_margin_m,
+                     "growth of a row pair's box into Omega [m]")
+      .def_readwrite("tau_row_m", &GraphConfig::tau_row_m,
+                     "lateral-edge threshold; 0 derives it from the spacing [m]")
       .def_readwrite("l_max_m", &GraphConfig::l_max_m, "longest edge after bisection [m]")
       .def_property(
-          "driving_region", [](const GraphConfig& c) { return move_to_numpy(polyline_to_array(c.driving_region)); },
-          [](GraphConfig& c, const py::object& o) { c.driving_region = array_to_polyline(o, "driving_region"); },
+          "driving_region",
+          [](const GraphConfig& c) { return move_to_numpy(polyline_to_array(c.driving_region)); },
+          [](GraphConfig& c, const py::object& o) {
+            c.driving_region = array_to_polyline(o, "driving_region");
+          },
           "(K, 2) polygon Omega for every corridor [m]; empty: each row pair's box")
       .def("__repr__", [](const GraphConfig& c) {
-        return "GraphConfig(max_angle_deg=" + fmt(c.max_angle_deg) + ", min_separation_m=" +
-               fmt(c.min_separation_m) + ", max_separation_m=" + fmt(c.max_separation_m) +
-               ", d_node_m=" + fmt(c.d_node_m) + ", omega_margin_m=" + fmt(c.omega_margin_m) +
-               ", tau_row_m=" + fmt(c.tau_row_m) + ", l_max_m=" + fmt(c.l_max_m) + ", driving_region=" +
-               std::to_string(c.driving_region.size()) + " vertices)";
+        return "GraphConfig(max_angle_deg=" + fmt(c.max_angle_deg) +
+               ", min_separation_m=" + fmt(c.min_separation_m) +
+               ", max_separation_m=" + fmt(c.max_separation_m) + ", d_node_m=" + fmt(c.d_node_m) +
+               ", omega_margin_m=" + fmt(c.omega_margin_m) + ", tau_row_m=" + fmt(c.tau_row_m) +
+               ", l_max_m=" + fmt(c.l_max_m) +
+               ", driving_region=" + std::to_string(c.driving_region.size()) + " vertices)";
       });
 
   py::class_<TreeRow>(m, "TreeRow", "A tree-row line: a polyline of PCA segments.")
@@ -129,69 +145,92 @@ void bind_rows_graph(py::module_& m) {
           "line", [](const TreeRow& r) { return move_to_numpy(polyline_to_array(r.line)); },
           [](TreeRow& r, const py::object& o) { r.line = array_to_polyline(o, "line"); },
           "(K, 2) points along the row [m]")
-      .def_readwrite("trunk_ids", &TreeRow::trunk_ids, "indices into the trunks the row was fitted to")
-      .def_property_readonly("direction", [](const TreeRow& r) { return row_direction(r); },
-                             "unit direction from the first to the last point")
+      .def_readwrite("trunk_ids", &TreeRow::trunk_ids,
+                     "indices into the trunks the row was fitted to")
+      .def_property_readonly(
+          "direction", [](const TreeRow& r) { return row_direction(r); },
+          "unit direction from the first to the last point")
       .def_property_readonly("length_m", [](const TreeRow& r) { return polyline_length(r.line); })
       .def("__eq__", &TreeRow::operator==)
       .def("__repr__", [](const TreeRow& r) {
         return "<agronav.TreeRow " + std::to_string(r.line.size()) + " points, " +
-               fmt(polyline_length(r.line)) + " m, " + std::to_string(r.trunk_ids.size()) + " trunks>";
+               fmt(polyline_length(r.line)) + " m, " + std::to_string(r.trunk_ids.size()) +
+               " trunks>";
       });
 
   py::class_<Corridor>(m, "Corridor", "The driving lane between two adjacent tree rows.")
       .def_readonly("row_a", &Corridor::row_a)
       .def_readonly("row_b", &Corridor::row_b)
-      .def_property_readonly("centerline", [](const Corridor& c) { return move_to_numpy(polyline_to_array(c.centerline)); },
-                             "(K, 2) axis of the corridor [m]")
+      .def_property_readonly(
+          "centerline",
+          [](const Corridor& c) { return move_to_numpy(polyline_to_array(c.centerline)); },
+          "(K, 2) axis of the corridor [m]")
       .def_readonly("spacing_m", &Corridor::spacing_m)
       .def_readonly("nodes", &Corridor::nodes, "graph nodes in order along the corridor")
       .def("__repr__", [](const Corridor& c) {
-        return "<agronav.Corridor rows " + std::to_string(c.row_a) + "-" + std::to_string(c.row_b) + ", " +
-               fmt(c.spacing_m) + " m, " + std::to_string(c.nodes.size()) + " nodes>";
+        return "<agronav.Corridor rows " + std::to_string(c.row_a) + "-" + std::to_string(c.row_b) +
+               ", " + fmt(c.spacing_m) + " m, " + std::to_string(c.nodes.size()) + " nodes>";
       });
 
   py::class_<TopoGraph>(m, "TopoGraph", "The graph over corridors and headland connectors.")
-      .def_property_readonly("nodes", [](const TopoGraph& g) { return move_to_numpy(polyline_to_array(g.nodes)); },
-                             "(N, 2) node positions [m]")
-      .def_property_readonly("edges", [](const TopoGraph& g) {
-             Eigen::Matrix<std::int64_t, Eigen::Dynamic, 2, Eigen::RowMajor> e(static_cast<Eigen::Index>(g.edges.size()), 2);
-             for (std::size_t k = 0; k < g.edges.size(); ++k) e.row(static_cast<Eigen::Index>(k)) << g.edges[k].a, g.edges[k].b;
-             return move_to_numpy(std::move(e));
-           }, "(E, 2) int64 node indices of the undirected edges")
-      .def_property_readonly("edge_lengths", [](const TopoGraph& g) {
-             std::vector<double> v;
-             for (const auto& e : g.edges) v.push_back(e.length_m);
-             const auto n = static_cast<py::ssize_t>(v.size());
-             return move_to_numpy(std::move(v), {n});
-           }, "(E,) edge lengths [m]")
-      .def_property_readonly("edge_lateral", [](const TopoGraph& g) {
-             py::array_t<bool> a(static_cast<py::ssize_t>(g.edges.size()));
-             auto r = a.mutable_unchecked<1>();
-             for (std::size_t k = 0; k < g.edges.size(); ++k) r(static_cast<py::ssize_t>(k)) = g.edges[k].lateral;
-             return a;
-           }, "(E,) True for headland (cross-row) edges")
-      .def_property_readonly("node_corridor", [](const TopoGraph& g) {
-             std::vector<int> v = g.node_corridor;
-             const auto n = static_cast<py::ssize_t>(v.size());
-             return move_to_numpy(std::move(v), {n});
-           }, "(N,) corridor of each node, -1 on lateral edges")
+      .def_property_readonly(
+          "nodes", [](const TopoGraph& g) { return move_to_numpy(polyline_to_array(g.nodes)); },
+          "(N, 2) node positions [m]")
+      .def_property_readonly(
+          "edges",
+          [](const TopoGraph& g) {
+            Eigen::Matrix<std::int64_t, Eigen::Dynamic, 2, Eigen::RowMajor> e(
+                static_cast<Eigen::Index>(g.edges.size()), 2);
+            for (std::size_t k = 0; k < g.edges.size(); ++k)
+              e.row(static_cast<Eigen::Index>(k)) << g.edges[k].a, g.edges[k].b;
+            return move_to_numpy(std::move(e));
+          },
+          "(E, 2) int64 node indices of the undirected edges")
+      .def_property_readonly(
+          "edge_lengths",
+          [](const TopoGraph& g) {
+            std::vector<double> v;
+            for (const auto& e : g.edges) v.push_back(e.length_m);
+            const auto n = static_cast<py::ssize_t>(v.size());
+            return move_to_numpy(std::move(v), {n});
+          },
+          "(E,) edge lengths [m]")
+      .def_property_readonly(
+          "edge_lateral",
+          [](const TopoGraph& g) {
+            py::array_t<bool> a(static_cast<py::ssize_t>(g.edges.size()));
+            auto r = a.mutable_unchecked<1>();
+            for (std::size_t k = 0; k < g.edges.size(); ++k)
+              r(static_cast<py::ssize_t>(k)) = g.edges[k].lateral;
+            return a;
+          },
+          "(E,) True for headland (cross-row) edges")
+      .def_property_readonly(
+          "node_corridor",
+          [](const TopoGraph& g) {
+            std::vector<int> v = g.node_corridor;
+            const auto n = static_cast<py::ssize_t>(v.size());
+            return move_to_numpy(std::move(v), {n});
+          },
+          "(N,) corridor of each node, -1 on lateral edges")
       .def_readonly("corridors", &TopoGraph::corridors)
       .def("components", &TopoGraph::components, py::call_guard<py::gil_scoped_release>(),
            "connected components, each a sorted list of node indices, largest first")
       .def("__eq__", &TopoGraph::operator==)
       .def("__repr__", [](const TopoGraph& g) {
-        return "<agronav.TopoGraph " + std::to_string(g.nodes.size()) + " nodes, " + std::to_string(g.edges.size()) +
-               " edges, " + std::to_string(g.corridors.size()) + " corridors, " +
-               std::to_string(g.components().size()) + " components>";
+        return "<agronav.TopoGraph " + std::to_string(g.nodes.size()) + " nodes, " +
+               std::to_string(g.edges.size()) + " edges, " + std::to_string(g.corridors.size()) +
+               " corridors, " + std::to_string(g.components().size()) + " components>";
       });
 
-  m.def("fit_rows", [](const py::object& trunks, const RowFitConfig& config) {
-          std::vector<Trunk> t = trunks_from(trunks);
-          py::gil_scoped_release nogil;
-          return fit_rows(t, config);
-        },
-        py::arg("trunks"), py::arg("config") = RowFitConfig{});
+  m.def(
+      "fit_rows",
+      [](const py::object& trunks, const RowFitConfig& config) {
+        std::vector<Trunk> t = trunks_from(trunks);
+        py::gil_scoped_release nogil;
+        return fit_rows(t, config);
+      },
+      py::arg("trunks"), py::arg("config") = RowFitConfig{});
   m.def("build_graph", &build_graph, py::arg("rows"), py::arg("config") = GraphConfig{},
         py::call_guard<py::gil_scoped_release>());
   m.def("write_route_graph_geojson", &write_route_graph_geojson, py::arg("path"), py::arg("graph"),
@@ -200,52 +239,60 @@ void bind_rows_graph(py::module_& m) {
         py::call_guard<py::gil_scoped_release>());
   m.def("write_rows_geojson", &write_rows_geojson, py::arg("path"), py::arg("rows"),
         py::call_guard<py::gil_scoped_release>());
-  m.def("read_rows_geojson", &read_rows_geojson, py::arg("path"), py::call_guard<py::gil_scoped_release>());
-  m.def("read_tree_csv", [](const std::string& path) {
-          std::vector<Trunk> t;
-          {
-            py::gil_scoped_release nogil;
-            t = read_tree_csv(path);
-          }
-          return trunks_to_array(t);
-        },
-        py::arg("path"));
-  m.def("read_tree_lines_geojson",
-        [](const std::string& path, std::optional<std::pair<double, double>> origin_lonlat,
-           const std::string& coordinates, const std::string& required_property,
-           const std::string& label_property) {
-          TreeLinesOptions o;
-          if (origin_lonlat) o.origin = GeoOrigin{origin_lonlat->first, origin_lonlat->second};
-          if (coordinates == "auto") {
-            o.coordinates = GeoJsonCoordinates::kAuto;
-          } else if (coordinates == "local") {
-            o.coordinates = GeoJsonCoordinates::kLocalMetres;
-          } else if (coordinates == "wgs84") {
-            o.coordinates = GeoJsonCoordinates::kWgs84;
-          } else {
-            throw std::invalid_argument("coordinates must be 'auto', 'local' or 'wgs84', not '" + coordinates + "'");
-          }
-          o.required_property = required_property;
-          o.label_property = label_property;
-          std::vector<std::string> labels;
-          std::optional<GeoOrigin> used;
-          std::vector<TreeRow> rows;
-          {
-            py::gil_scoped_release nogil;
-            rows = read_tree_lines_geojson(path, o, &labels, &used);
-          }
-          py::object origin = py::none();
-          if (used) origin = py::make_tuple(used->lon_deg, used->lat_deg);
-          return py::make_tuple(rows, labels, origin);
-        },
-        py::arg("path"), py::arg("origin_lonlat") = py::none(), py::arg("coordinates") = "auto",
-        py::arg("required_property") = "", py::arg("label_property") = "");
-  m.def("lonlat_to_local", [](double lon, double lat, double lon0, double lat0) {
-          return lonlat_to_local(lon, lat, GeoOrigin{lon0, lat0});
-        },
-        py::arg("lon_deg"), py::arg("lat_deg"), py::arg("origin_lon_deg"), py::arg("origin_lat_deg"));
+  m.def("read_rows_geojson", &read_rows_geojson, py::arg("path"),
+        py::call_guard<py::gil_scoped_release>());
+  m.def(
+      "read_tree_csv",
+      [](const std::string& path) {
+        std::vector<Trunk> t;
+        {
+          py::gil_scoped_release nogil;
+          t = read_tree_csv(path);
+        }
+        return trunks_to_array(t);
+      },
+      py::arg("path"));
+  m.def(
+      "read_tree_lines_geojson",
+      [](const std::string& path, std::optional<std::pair<double, double>> origin_lonlat,
+         const std::string& coordinates, const std::string& required_property,
+         const std::string& label_property) {
+        TreeLinesOptions o;
+        if (origin_lonlat) o.origin = GeoOrigin{origin_lonlat->first, origin_lonlat->second};
+        if (coordinates == "auto") {
+          o.coordinates = GeoJsonCoordinates::kAuto;
+        } else if (coordinates == "local") {
+          o.coordinates = GeoJsonCoordinates::kLocalMetres;
+        } else if (coordinates == "wgs84") {
+          o.coordinates = GeoJsonCoordinates::kWgs84;
+        } else {
+          throw std::invalid_argument("coordinates must be 'auto', 'local' or 'wgs84', not '" +
+                                      coordinates + "'");
+        }
+        o.required_property = required_property;
+        o.label_property = label_property;
+        std::vector<std::string> labels;
+        std::optional<GeoOrigin> used;
+        std::vector<TreeRow> rows;
+        {
+          py::gil_scoped_release nogil;
+          rows = read_tree_lines_geojson(path, o, &labels, &used);
+        }
+        py::object origin = py::none();
+        if (used) origin = py::make_tuple(used->lon_deg, used->lat_deg);
+        return py::make_tuple(rows, labels, origin);
+      },
+      py::arg("path"), py::arg("origin_lonlat") = py::none(), py::arg("coordinates") = "auto",
+      py::arg("required_property") = "", py::arg("label_property") = "");
+  m.def(
+      "lonlat_to_local",
+      [](double lon, double lat, double lon0, double lat0) {
+        return lonlat_to_local(lon, lat, GeoOrigin{lon0, lat0});
+      },
+      py::arg("lon_deg"), py::arg("lat_deg"), py::arg("origin_lon_deg"), py::arg("origin_lat_deg"));
 
-  py::class_<PoleConfig>(m, "PoleConfig", "Settings for finding poles in an occupancy grid (defaults from C++).")
+  py::class_<PoleConfig>(m, "PoleConfig",
+                         "Settings for finding poles in an occupancy grid (defaults from C++).")
       .def(py::init<>())
       .def_readwrite("min_radius_m", &PoleConfig::min_radius_m)
       .def_readwrite("max_radius_m", &PoleConfig::max_radius_m)
@@ -254,15 +301,17 @@ void bind_rows_graph(py::module_& m) {
       .def_readwrite("isolation_m", &PoleConfig::isolation_m)
       .def_readwrite("max_unknown_fraction", &PoleConfig::max_unknown_fraction)
       .def_readwrite("max_elongation", &PoleConfig::max_elongation);
-  m.def("extract_poles", [](const OccupancyGrid& grid, const PoleConfig& config) {
-          std::vector<Trunk> t;
-          {
-            py::gil_scoped_release nogil;
-            t = extract_poles(grid, config);
-          }
-          return trunks_to_array(t);
-        },
-        py::arg("grid"), py::arg("config") = PoleConfig{});
+  m.def(
+      "extract_poles",
+      [](const OccupancyGrid& grid, const PoleConfig& config) {
+        std::vector<Trunk> t;
+        {
+          py::gil_scoped_release nogil;
+          t = extract_poles(grid, config);
+        }
+        return trunks_to_array(t);
+      },
+      py::arg("grid"), py::arg("config") = PoleConfig{});
 }
 
 }  // namespace agronav::py_bindings

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // The topological graph of an orchard (the paper's Algorithm 1, Sec. III-C): corridors between
 // adjacent tree rows, nodes along their centerlines, headland connectors, bisection to L_max.
+#include "agronav/graph.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -14,8 +16,6 @@
 #include <utility>
 #include <vector>
 
-#include "agronav/graph.hpp"
-
 namespace agronav {
 namespace {
 
@@ -23,16 +23,20 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 Eigen::Vector2d perp(const Eigen::Vector2d& u) { return {-u.y(), u.x()}; }
-double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
+double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  return a.x() * b.y() - a.y() * b.x();
+}
 
 /// A polyline with arc-length parametrisation, extended straight beyond both ends.
 class Path {
  public:
   explicit Path(Polyline2D pts) : pts_(std::move(pts)), cum_(pts_.size(), 0.0) {
-    for (std::size_t k = 1; k < pts_.size(); ++k) cum_[k] = cum_[k - 1] + (pts_[k] - pts_[k - 1]).norm();
+    for (std::size_t k = 1; k < pts_.size(); ++k)
+      cum_[k] = cum_[k - 1] + (pts_[k] - pts_[k - 1]).norm();
     for (std::size_t k = 0; k + 1 < pts_.size(); ++k) {
       const double l = cum_[k + 1] - cum_[k];
-      seg_t_.push_back(l > 0 ? Eigen::Vector2d((pts_[k + 1] - pts_[k]) / l) : Eigen::Vector2d::Zero());
+      seg_t_.push_back(l > 0 ? Eigen::Vector2d((pts_[k + 1] - pts_[k]) / l)
+                             : Eigen::Vector2d::Zero());
       seg_lo_.push_back(pts_[k].cwiseMin(pts_[k + 1]));
       seg_hi_.push_back(pts_[k].cwiseMax(pts_[k + 1]));
     }
@@ -40,7 +44,9 @@ class Path {
   double length() const { return cum_.back(); }
   const Polyline2D& points() const { return pts_; }
 
-  Eigen::Vector2d tangent(std::size_t seg) const { return (pts_[seg + 1] - pts_[seg]).normalized(); }
+  Eigen::Vector2d tangent(std::size_t seg) const {
+    return (pts_[seg + 1] - pts_[seg]).normalized();
+  }
   Eigen::Vector2d start_tangent() const { return tangent(0); }
   Eigen::Vector2d end_tangent() const { return tangent(pts_.size() - 2); }
 
@@ -115,8 +121,8 @@ std::vector<Eigen::Vector2d> sample(const Polyline2D& line, double step) {
   return out;
 }
 
-bool segments_intersect(const Eigen::Vector2d& p1, const Eigen::Vector2d& p2, const Eigen::Vector2d& q1,
-                        const Eigen::Vector2d& q2) {
+bool segments_intersect(const Eigen::Vector2d& p1, const Eigen::Vector2d& p2,
+                        const Eigen::Vector2d& q1, const Eigen::Vector2d& q2) {
   const Eigen::Vector2d r = p2 - p1, s = q2 - q1;
   const double den = cross2(r, s);
   const Eigen::Vector2d qp = q1 - p1;
@@ -131,7 +137,8 @@ bool segments_intersect(const Eigen::Vector2d& p1, const Eigen::Vector2d& p2, co
   return t >= 0.0 && t <= 1.0 && u >= 0.0 && u <= 1.0;
 }
 
-bool segment_hits_polyline(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Polyline2D& line) {
+bool segment_hits_polyline(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                           const Polyline2D& line) {
   for (std::size_t k = 0; k + 1 < line.size(); ++k) {
     if (segments_intersect(a, b, line[k], line[k + 1])) return true;
   }
@@ -194,7 +201,7 @@ struct RowInfo {
   Path path;
   Eigen::Vector2d u;
   std::vector<Eigen::Vector2d> samples;
-  Eigen::Vector2d lo, hi;  // bounding box
+  Eigen::Vector2d lo, hi;               // bounding box
   std::vector<Eigen::Vector2d> coarse;  // a dozen of the samples, for quick rejection
 };
 
@@ -263,7 +270,8 @@ bool box_overlaps(const RowInfo& r, const Eigen::Vector2d& p0, const Eigen::Vect
 bool blocked(const std::vector<RowInfo>& rows, int i, int j, const Relation& rel, double cos_max) {
   for (int k = 0; k < static_cast<int>(rows.size()); ++k) {
     if (k == i || k == j || std::abs(rows[k].u.dot(rows[i].u)) < cos_max) continue;
-    if (!boxes_near(rows[k], rows[i], rel.separation) || !boxes_near(rows[k], rows[j], rel.separation)) {
+    if (!boxes_near(rows[k], rows[i], rel.separation) ||
+        !boxes_near(rows[k], rows[j], rel.separation)) {
       continue;
     }
     int between = 0;
@@ -282,11 +290,11 @@ bool blocked(const std::vector<RowInfo>& rows, int i, int j, const Relation& rel
 struct CorridorBuild {
   Corridor corridor;
   Path center{Polyline2D{Eigen::Vector2d::Zero(), Eigen::Vector2d::UnitX()}};
-  Eigen::Vector2d u;        // the paper's direction u_i
-  double s_lo = 0.0;        // farthest row start along the extended centerline
-  double s_hi = 0.0;        // farthest row end
-  std::vector<double> node_s;        // arc positions of the (pre-bisection) nodes
-  std::vector<int> node_ids;         // their graph indices
+  Eigen::Vector2d u;           // the paper's direction u_i
+  double s_lo = 0.0;           // farthest row start along the extended centerline
+  double s_hi = 0.0;           // farthest row end
+  std::vector<double> node_s;  // arc positions of the (pre-bisection) nodes
+  std::vector<int> node_ids;   // their graph indices
 };
 
 /// Midway between two rows over their overlap: midpoints of every sample and its foot on the
@@ -302,7 +310,8 @@ Polyline2D centerline_of(const RowInfo& a, const RowInfo& b) {
     if (pr.interior) mids.push_back({0.0, 0.5 * (p + pr.foot)});
   }
   for (auto& m : mids) m.first = a.path.project(m.second).s;
-  std::sort(mids.begin(), mids.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+  std::sort(mids.begin(), mids.end(),
+            [](const auto& x, const auto& y) { return x.first < y.first; });
   Polyline2D pts;
   for (const auto& m : mids) {
     if (pts.empty() || (m.second - pts.back()).norm() > 1e-6) pts.push_back(m.second);
@@ -319,23 +328,28 @@ void validate(const std::vector<TreeRow>& rows, const GraphConfig& c) {
     throw std::invalid_argument(stage + "need 0 <= min_separation_m < max_separation_m");
   }
   if (!(c.d_node_m > 0.0)) throw std::invalid_argument(stage + "d_node_m must be positive");
-  if (!(c.omega_margin_m >= 0.0)) throw std::invalid_argument(stage + "omega_margin_m must be >= 0");
-  if (!(c.tau_row_m >= 0.0)) throw std::invalid_argument(stage + "tau_row_m must be >= 0 (0 derives it)");
+  if (!(c.omega_margin_m >= 0.0))
+    throw std::invalid_argument(stage + "omega_margin_m must be >= 0");
+  if (!(c.tau_row_m >= 0.0))
+    throw std::invalid_argument(stage + "tau_row_m must be >= 0 (0 derives it)");
   if (!(c.l_max_m > 0.0)) throw std::invalid_argument(stage + "l_max_m must be positive");
   if (!c.driving_region.empty() && c.driving_region.size() < 3) {
     throw std::invalid_argument(stage + "driving_region needs at least 3 vertices");
   }
   for (const auto& p : c.driving_region) {
-    if (!p.allFinite()) throw std::invalid_argument(stage + "driving_region has a non-finite vertex");
+    if (!p.allFinite())
+      throw std::invalid_argument(stage + "driving_region has a non-finite vertex");
   }
   for (std::size_t r = 0; r < rows.size(); ++r) {
     const auto& l = rows[r].line;
     if (l.size() < 2) {
-      throw std::invalid_argument(stage + "tree row " + std::to_string(r) + " has fewer than 2 points");
+      throw std::invalid_argument(stage + "tree row " + std::to_string(r) +
+                                  " has fewer than 2 points");
     }
     for (const auto& p : l) {
       if (!p.allFinite()) {
-        throw std::invalid_argument(stage + "tree row " + std::to_string(r) + " has a non-finite point");
+        throw std::invalid_argument(stage + "tree row " + std::to_string(r) +
+                                    " has a non-finite point");
       }
     }
     if (polyline_length(l) <= 1e-6 || (l.back() - l.front()).norm() <= 1e-6) {
@@ -386,13 +400,15 @@ TopoGraph build_graph(const std::vector<TreeRow>& rows, const GraphConfig& confi
   std::vector<RowInfo> info;
   info.reserve(nr);
   for (const auto& r : rows) {
-    RowInfo ri{Path(r.line), row_direction(r), sample(r.line, kSampleStep), r.line.front(), r.line.front(), {}};
+    RowInfo ri{Path(r.line),   row_direction(r), sample(r.line, kSampleStep),
+               r.line.front(), r.line.front(),   {}};
     for (const auto& p : r.line) {
       ri.lo = ri.lo.cwiseMin(p);
       ri.hi = ri.hi.cwiseMax(p);
     }
     const std::size_t ns = ri.samples.size();
-    for (std::size_t k = 0; k < 12; ++k) ri.coarse.push_back(ri.samples[std::min(ns - 1, k * ns / 11)]);
+    for (std::size_t k = 0; k < 12; ++k)
+      ri.coarse.push_back(ri.samples[std::min(ns - 1, k * ns / 11)]);
     info.push_back(std::move(ri));
   }
 
@@ -421,7 +437,8 @@ TopoGraph build_graph(const std::vector<TreeRow>& rows, const GraphConfig& confi
     for (int j = 0; j < nr; ++j) {
       if (i == j) continue;
       const Relation rel = related(i, j, reach_sep);
-      if (!rel.ok || rel.separation < config.min_separation_m || rel.separation > config.max_separation_m) {
+      if (!rel.ok || rel.separation < config.min_separation_m ||
+          rel.separation > config.max_separation_m) {
         continue;
       }
       cands[i].push_back({j, rel});
@@ -453,10 +470,10 @@ TopoGraph build_graph(const std::vector<TreeRow>& rows, const GraphConfig& confi
   }
   if (pairs.empty()) {
     throw std::invalid_argument(
-        "build_graph: no corridor: no two of the " + std::to_string(nr) +
-        " tree rows are within " + std::to_string(config.max_angle_deg) +
-        " deg of each other and " + std::to_string(config.min_separation_m) + "-" +
-        std::to_string(config.max_separation_m) + " m apart along a common stretch");
+        "build_graph: no corridor: no two of the " + std::to_string(nr) + " tree rows are within " +
+        std::to_string(config.max_angle_deg) + " deg of each other and " +
+        std::to_string(config.min_separation_m) + "-" + std::to_string(config.max_separation_m) +
+        " m apart along a common stretch");
   }
 
   // 2. Corridors and their nodes.
@@ -467,7 +484,8 @@ TopoGraph build_graph(const std::vector<TreeRow>& rows, const GraphConfig& confi
     cb.corridor.row_b = b;
     Polyline2D center = centerline_of(info[a], info[b]);
     if (center.size() < 2) continue;
-    if ((center.back() - center.front()).dot(info[a].u) < 0) std::reverse(center.begin(), center.end());
+    if ((center.back() - center.front()).dot(info[a].u) < 0)
+      std::reverse(center.begin(), center.end());
     cb.center = Path(center);
     cb.corridor.centerline = center;
     cb.u = info[a].u;
@@ -482,7 +500,7 @@ TopoGraph build_graph(const std::vector<TreeRow>& rows, const GraphConfig& confi
     }
     cb.corridor.spacing_m = median(seps);
     const std::array<Eigen::Vector2d, 4> ends{rows[a].line.front(), rows[a].line.back(),
-                                               rows[b].line.front(), rows[b].line.back()};
+                                              rows[b].line.front(), rows[b].line.back()};
     cb.s_lo = kInf;
     cb.s_hi = -kInf;
     Eigen::Vector2d seed = Eigen::Vector2d::Zero();
@@ -507,7 +525,8 @@ TopoGraph build_graph(const std::vector<TreeRow>& rows, const GraphConfig& confi
     auto in_omega = [&](const Eigen::Vector2d& p) {
       if (!config.driving_region.empty()) return inside_polygon(p, config.driving_region);
       const double pu = p.dot(cb.u), pn = p.dot(n);
-      return pu >= ulo - m - 1e-9 && pu <= uhi + m + 1e-9 && pn >= nlo - m - 1e-9 && pn <= nhi + m + 1e-9;
+      return pu >= ulo - m - 1e-9 && pu <= uhi + m + 1e-9 && pn >= nlo - m - 1e-9 &&
+             pn <= nhi + m + 1e-9;
     };
     double reach = 2.0 * m + config.d_node_m;  // how far beyond the row ends nodes may go
     if (!config.driving_region.empty()) {
@@ -571,7 +590,8 @@ TopoGraph build_graph(const std::vector<TreeRow>& rows, const GraphConfig& confi
     cbs.push_back(std::move(cb));
   }
   if (cbs.empty()) {
-    throw std::invalid_argument("build_graph: no corridor: no row pair has a node inside the driving region");
+    throw std::invalid_argument(
+        "build_graph: no corridor: no row pair has a node inside the driving region");
   }
 
   TopoGraph g;
@@ -602,8 +622,9 @@ TopoGraph build_graph(const std::vector<TreeRow>& rows, const GraphConfig& confi
       const int p = pieces_for(s1 - s0);
       int prev = cb.node_ids[k];
       for (int q = 1; q <= p; ++q) {
-        const int next = q == p ? cb.node_ids[k + 1]
-                                : add_node(cb.center.at(s0 + (s1 - s0) * q / p), static_cast<int>(c));
+        const int next = q == p
+                             ? cb.node_ids[k + 1]
+                             : add_node(cb.center.at(s0 + (s1 - s0) * q / p), static_cast<int>(c));
         g.edges.push_back({prev, next, (g.nodes[next] - g.nodes[prev]).norm(), false});
         ordered.push_back(next);
         prev = next;
@@ -633,7 +654,8 @@ TopoGraph build_graph(const std::vector<TreeRow>& rows, const GraphConfig& confi
             if (!rel.ok || rel.separation > reach_sep) continue;
             if (blocked(info, ra, rb, rel, cos_max)) continue;
             // Not across one of the two corridors: the other rows lie on the far sides.
-            const int oa = ra == A.row_a ? A.row_b : A.row_a, ob = rb == B.row_a ? B.row_b : B.row_a;
+            const int oa = ra == A.row_a ? A.row_b : A.row_a,
+                      ob = rb == B.row_a ? B.row_b : B.row_a;
             const auto pa = info[ra].path.project(info[oa].samples[info[oa].samples.size() / 2]);
             const auto pb = info[ra].path.project(info[ob].samples[info[ob].samples.size() / 2]);
             if ((pa.lateral > 0) == (pb.lateral > 0)) continue;

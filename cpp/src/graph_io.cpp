@@ -4,14 +4,13 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <stdexcept>
 #include <string>
 #include <tuple>
 #include <utility>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "agronav/graph.hpp"
 
@@ -31,7 +30,8 @@ void write_text(const std::string& path, const std::string& text, const char* wh
 
 json read_json(const std::string& path, const char* what) {
   std::ifstream f(path, std::ios::binary);
-  if (!f) throw std::invalid_argument(path + ": cannot open the " + what + " (missing or unreadable)");
+  if (!f)
+    throw std::invalid_argument(path + ": cannot open the " + what + " (missing or unreadable)");
   try {
     return json::parse(f);
   } catch (const json::exception& e) {
@@ -68,8 +68,10 @@ void write_route_graph_geojson(const std::string& path, const TopoGraph& graph) 
   }
   ojson features = ojson::array();
   for (int i = 0; i < n; ++i) {
-    const int corridor = i < static_cast<int>(graph.node_corridor.size()) ? graph.node_corridor[i] : -1;
-    ojson props{{"id", i}, {"frame", "map"}, {"metadata", {{"corridor", corridor}, {"order", order[i]}}}};
+    const int corridor =
+        i < static_cast<int>(graph.node_corridor.size()) ? graph.node_corridor[i] : -1;
+    ojson props{
+        {"id", i}, {"frame", "map"}, {"metadata", {{"corridor", corridor}, {"order", order[i]}}}};
     features.push_back({{"type", "Feature"},
                         {"properties", props},
                         {"geometry", {{"type", "Point"}, {"coordinates", xy(graph.nodes[i])}}}});
@@ -80,8 +82,9 @@ void write_route_graph_geojson(const std::string& path, const TopoGraph& graph) 
       throw std::runtime_error(path + ": graph edge refers to a node that does not exist");
     }
     for (const auto& [s, t] : {std::pair{e.a, e.b}, std::pair{e.b, e.a}}) {
-      ojson props{{"id", id++},          {"startid", s},          {"endid", t},
-                  {"cost", e.length_m},  {"overridable", false}, {"metadata", {{"lateral", e.lateral}}}};
+      ojson props{{"id", id++},           {"startid", s},
+                  {"endid", t},           {"cost", e.length_m},
+                  {"overridable", false}, {"metadata", {{"lateral", e.lateral}}}};
       ojson coords = ojson::array({ojson::array({xy(graph.nodes[s]), xy(graph.nodes[t])})});
       features.push_back({{"type", "Feature"},
                           {"properties", props},
@@ -123,17 +126,21 @@ TopoGraph read_route_graph_geojson(const std::string& path) {
     for (std::size_t k = 0; k < features.size(); ++k) {
       const json& f = features[k];
       const std::string where = path + ": feature " + std::to_string(k);
-      if (!f.contains("geometry") || !f["geometry"].is_object() || !f["geometry"].contains("type")) continue;
+      if (!f.contains("geometry") || !f["geometry"].is_object() || !f["geometry"].contains("type"))
+        continue;
       const std::string type = f["geometry"]["type"].get<std::string>();
       if (type != "Point" && type != "MultiLineString" && type != "LineString") continue;
-      if (!f.contains("properties") || !f["properties"].is_object() || !f["properties"].contains("id")) {
+      if (!f.contains("properties") || !f["properties"].is_object() ||
+          !f["properties"].contains("id")) {
         throw std::invalid_argument(where + ": no properties.id");
       }
       const json& pr = f["properties"];
       const long long id = pr["id"].get<long long>();
-      const json meta = pr.contains("metadata") && pr["metadata"].is_object() ? pr["metadata"] : json::object();
+      const json meta =
+          pr.contains("metadata") && pr["metadata"].is_object() ? pr["metadata"] : json::object();
       if (type == "Point") {
-        if (!f["geometry"].contains("coordinates")) throw std::invalid_argument(where + ": a node without coordinates");
+        if (!f["geometry"].contains("coordinates"))
+          throw std::invalid_argument(where + ": a node without coordinates");
         nodes_in.push_back({id, to_point(f["geometry"]["coordinates"], where),
                             meta.contains("corridor") ? meta["corridor"].get<int>() : -1,
                             meta.contains("order") ? meta["order"].get<int>() : -1});
@@ -142,16 +149,20 @@ TopoGraph read_route_graph_geojson(const std::string& path) {
           throw std::invalid_argument(where + ": an edge without startid/endid");
         }
         edges_in.push_back({id, pr["startid"].get<long long>(), pr["endid"].get<long long>(),
-                            pr.contains("cost") ? pr["cost"].get<double>() : 0.0, pr.contains("cost"),
+                            pr.contains("cost") ? pr["cost"].get<double>() : 0.0,
+                            pr.contains("cost"),
                             meta.contains("lateral") && meta["lateral"].get<bool>()});
       }
     }
   } catch (const json::exception& e) {
     throw std::invalid_argument(path + ": malformed route graph (" + e.what() + ")");
   }
-  if (nodes_in.empty()) throw std::invalid_argument(path + ": the route graph has no nodes (Point features)");
-  std::sort(nodes_in.begin(), nodes_in.end(), [](const auto& a, const auto& b) { return a.id < b.id; });
-  std::sort(edges_in.begin(), edges_in.end(), [](const auto& a, const auto& b) { return a.id < b.id; });
+  if (nodes_in.empty())
+    throw std::invalid_argument(path + ": the route graph has no nodes (Point features)");
+  std::sort(nodes_in.begin(), nodes_in.end(),
+            [](const auto& a, const auto& b) { return a.id < b.id; });
+  std::sort(edges_in.begin(), edges_in.end(),
+            [](const auto& a, const auto& b) { return a.id < b.id; });
   std::map<long long, int> index;
   std::set<long long> used_ids;
   TopoGraph g;
@@ -165,7 +176,8 @@ TopoGraph read_route_graph_geojson(const std::string& path) {
   }
   std::set<std::pair<int, int>> seen;
   for (const auto& e : edges_in) {
-    if (!used_ids.insert(e.id).second) throw std::invalid_argument(path + ": duplicate id " + std::to_string(e.id));
+    if (!used_ids.insert(e.id).second)
+      throw std::invalid_argument(path + ": duplicate id " + std::to_string(e.id));
     const auto a = index.find(e.start), b = index.find(e.end);
     if (a == index.end() || b == index.end()) {
       throw std::invalid_argument(path + ": edge " + std::to_string(e.id) + " refers to node " +
@@ -191,7 +203,8 @@ TopoGraph read_route_graph_geojson(const std::string& path) {
         c.row_b = cs[k].value("row_b", -1);
         c.spacing_m = cs[k].value("spacing_m", 0.0);
         if (cs[k].contains("centerline")) {
-          for (const auto& p : cs[k]["centerline"]) c.centerline.push_back(to_point(p, path + ": corridor"));
+          for (const auto& p : cs[k]["centerline"])
+            c.centerline.push_back(to_point(p, path + ": corridor"));
         }
       }
     }
@@ -216,10 +229,11 @@ void write_rows_geojson(const std::string& path, const std::vector<TreeRow>& row
   for (std::size_t k = 0; k < rows.size(); ++k) {
     ojson line = ojson::array();
     for (const auto& p : rows[k].line) line.push_back(xy(p));
-    features.push_back({{"type", "Feature"},
-                        {"properties",
-                         {{"id", k}, {"trunks", rows[k].trunk_ids.size()}, {"trunk_ids", rows[k].trunk_ids}}},
-                        {"geometry", {{"type", "LineString"}, {"coordinates", line}}}});
+    features.push_back(
+        {{"type", "Feature"},
+         {"properties",
+          {{"id", k}, {"trunks", rows[k].trunk_ids.size()}, {"trunk_ids", rows[k].trunk_ids}}},
+         {"geometry", {{"type", "LineString"}, {"coordinates", line}}}});
   }
   ojson doc{{"type", "FeatureCollection"}, {"name", "tree_rows"}, {"features", features}};
   write_text(path, doc.dump(1), "tree rows");
@@ -236,7 +250,8 @@ std::vector<TreeRow> read_rows_geojson(const std::string& path) {
       if (!f.contains("geometry") || f["geometry"].value("type", "") != "LineString") continue;
       TreeRow row;
       for (const auto& c : f["geometry"].at("coordinates")) row.line.push_back(to_point(c, where));
-      if (row.line.size() < 2) throw std::invalid_argument(where + ": a tree line needs at least two points");
+      if (row.line.size() < 2)
+        throw std::invalid_argument(where + ": a tree line needs at least two points");
       long long id = static_cast<long long>(k);
       if (f.contains("properties") && f["properties"].is_object()) {
         const json& pr = f["properties"];
@@ -248,8 +263,10 @@ std::vector<TreeRow> read_rows_geojson(const std::string& path) {
   } catch (const json::exception& e) {
     throw std::invalid_argument(path + ": malformed tree rows (" + e.what() + ")");
   }
-  if (rows.empty()) throw std::invalid_argument(path + ": no tree rows (LineString features) in the file");
-  std::stable_sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  if (rows.empty())
+    throw std::invalid_argument(path + ": no tree rows (LineString features) in the file");
+  std::stable_sort(rows.begin(), rows.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
   std::vector<TreeRow> out;
   for (auto& r : rows) out.push_back(std::move(r.second));
   return out;

@@ -7,15 +7,14 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <nlohmann/json.hpp>
-#include <opencv2/core.hpp>
-#include <opencv2/imgproc.hpp>
 
 namespace agronav {
 namespace {
@@ -98,7 +97,8 @@ std::vector<Trunk> read_tree_csv(const std::string& path) {
     auto num = [&](int col, const char* name) {
       double v = 0.0;
       if (!parse_double(cols[col], &v) || !std::isfinite(v)) {
-        throw std::invalid_argument(where + "column '" + name + "' is not a finite number ('" + cols[col] + "')");
+        throw std::invalid_argument(where + "column '" + name + "' is not a finite number ('" +
+                                    cols[col] + "')");
       }
       return v;
     };
@@ -115,17 +115,21 @@ std::vector<Trunk> read_tree_csv(const std::string& path) {
   return trees;
 }
 
-std::vector<TreeRow> read_tree_lines_geojson(const std::string& path, std::optional<GeoOrigin> origin) {
+std::vector<TreeRow> read_tree_lines_geojson(const std::string& path,
+                                             std::optional<GeoOrigin> origin) {
   TreeLinesOptions o;
   o.origin = origin;
   return read_tree_lines_geojson(path, o);
 }
 
-std::vector<TreeRow> read_tree_lines_geojson(const std::string& path, const TreeLinesOptions& options,
+std::vector<TreeRow> read_tree_lines_geojson(const std::string& path,
+                                             const TreeLinesOptions& options,
                                              std::vector<std::string>* labels,
                                              std::optional<GeoOrigin>* origin_used) {
   std::ifstream f(path, std::ios::binary);
-  if (!f) throw std::invalid_argument(path + ": cannot open the tree-line GeoJSON (missing or unreadable)");
+  if (!f)
+    throw std::invalid_argument(path +
+                                ": cannot open the tree-line GeoJSON (missing or unreadable)");
   json doc;
   try {
     doc = json::parse(f);
@@ -136,20 +140,25 @@ std::vector<TreeRow> read_tree_lines_geojson(const std::string& path, const Tree
   std::vector<std::string> raw_labels;
   try {
     std::vector<json> features;
-    if (doc.is_object() && doc.value("type", "") == "FeatureCollection" && doc.contains("features")) {
+    if (doc.is_object() && doc.value("type", "") == "FeatureCollection" &&
+        doc.contains("features")) {
       for (const auto& ft : doc["features"]) features.push_back(ft);
     } else if (doc.is_object() && doc.value("type", "") == "Feature") {
       features.push_back(doc);
     } else if (doc.is_object() && doc.contains("coordinates")) {
-      features.push_back(json{{"type", "Feature"}, {"properties", json::object()}, {"geometry", doc}});
+      features.push_back(
+          json{{"type", "Feature"}, {"properties", json::object()}, {"geometry", doc}});
     } else {
       throw std::invalid_argument(path + ": not a GeoJSON FeatureCollection, Feature or geometry");
     }
     for (std::size_t k = 0; k < features.size(); ++k) {
       const json& ft = features[k];
       if (!ft.contains("geometry") || !ft["geometry"].is_object()) continue;
-      const json props = ft.contains("properties") && ft["properties"].is_object() ? ft["properties"] : json::object();
-      if (!options.required_property.empty() && !props.contains(options.required_property)) continue;
+      const json props = ft.contains("properties") && ft["properties"].is_object()
+                             ? ft["properties"]
+                             : json::object();
+      if (!options.required_property.empty() && !props.contains(options.required_property))
+        continue;
       const std::string type = ft["geometry"].value("type", "");
       std::vector<json> parts;
       if (type == "LineString") {
@@ -173,7 +182,8 @@ std::vector<TreeRow> read_tree_lines_geojson(const std::string& path, const Tree
           }
           const Eigen::Vector2d p(c[0].get<double>(), c[1].get<double>());
           if (!p.allFinite()) {
-            throw std::invalid_argument(path + ": feature " + std::to_string(k) + ": non-finite coordinate");
+            throw std::invalid_argument(path + ": feature " + std::to_string(k) +
+                                        ": non-finite coordinate");
           }
           if (line.empty() || (p - line.back()).norm() > 0.0) line.push_back(p);
         }
@@ -195,8 +205,10 @@ std::vector<TreeRow> read_tree_lines_geojson(const std::string& path, const Tree
   bool geographic = options.coordinates == GeoJsonCoordinates::kWgs84;
   if (options.coordinates == GeoJsonCoordinates::kAuto) {
     if (doc.contains("crs") && doc["crs"].is_object()) {
-      const std::string name = doc["crs"].contains("properties") ? doc["crs"]["properties"].value("name", "") : "";
-      geographic = name.find("CRS84") != std::string::npos || name.find("4326") != std::string::npos;
+      const std::string name =
+          doc["crs"].contains("properties") ? doc["crs"]["properties"].value("name", "") : "";
+      geographic =
+          name.find("CRS84") != std::string::npos || name.find("4326") != std::string::npos;
     } else {
       Eigen::Vector2d lo = raw.front().front(), hi = lo;
       for (const auto& l : raw) {
@@ -229,7 +241,8 @@ std::vector<TreeRow> read_tree_lines_geojson(const std::string& path, const Tree
       for (auto& p : l) {
         if (std::abs(p.y()) > 90.0 || std::abs(p.x()) > 180.0) {
           throw std::invalid_argument(path + ": coordinate (" + std::to_string(p.x()) + ", " +
-                                      std::to_string(p.y()) + ") is not a WGS84 longitude/latitude");
+                                      std::to_string(p.y()) +
+                                      ") is not a WGS84 longitude/latitude");
         }
         p = lonlat_to_local(p.x(), p.y(), o0);
       }
@@ -247,14 +260,17 @@ std::vector<TreeRow> read_tree_lines_geojson(const std::string& path, const Tree
 std::vector<Trunk> extract_poles(const OccupancyGrid& grid, const PoleConfig& config) {
   const auto& g = grid.geometry;
   if (g.width <= 0 || g.height <= 0 || grid.data.size() != g.size()) {
-    throw std::invalid_argument("extract_poles: the occupancy grid is empty or its data does not match its size");
+    throw std::invalid_argument(
+        "extract_poles: the occupancy grid is empty or its data does not match its size");
   }
-  if (!(g.resolution_m > 0.0)) throw std::invalid_argument("extract_poles: grid resolution must be positive");
+  if (!(g.resolution_m > 0.0))
+    throw std::invalid_argument("extract_poles: grid resolution must be positive");
   if (!(config.min_radius_m >= 0.0 && config.max_radius_m > config.min_radius_m)) {
     throw std::invalid_argument("extract_poles: need 0 <= min_radius_m < max_radius_m");
   }
   if (config.merge_m < 0.0 || config.isolation_m < 0.0 || config.max_elongation < 1.0) {
-    throw std::invalid_argument("extract_poles: merge_m and isolation_m must be >= 0, max_elongation >= 1");
+    throw std::invalid_argument(
+        "extract_poles: merge_m and isolation_m must be >= 0, max_elongation >= 1");
   }
   const double res = g.resolution_m;
   cv::Mat occ(g.height, g.width, CV_8U, cv::Scalar(0));
@@ -269,7 +285,8 @@ std::vector<Trunk> extract_poles(const OccupancyGrid& grid, const PoleConfig& co
   cv::Mat merged = occ.clone();
   const int merge_px = static_cast<int>(std::floor(0.5 * config.merge_m / res));
   if (merge_px > 0) {
-    const cv::Mat k = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * merge_px + 1, 2 * merge_px + 1));
+    const cv::Mat k =
+        cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * merge_px + 1, 2 * merge_px + 1));
     cv::dilate(occ, merged, k);
   }
   cv::Mat labels, stats, centroids;

@@ -24,7 +24,8 @@ constexpr double kPi = 3.14159265358979323846;
 class SpatialHash {
  public:
   SpatialHash(const std::vector<Eigen::Vector2d>& pts, double cell) : pts_(pts), cell_(cell) {
-    for (int i = 0; i < static_cast<int>(pts.size()); ++i) buckets_[key(cell_of(pts[i]))].push_back(i);
+    for (int i = 0; i < static_cast<int>(pts.size()); ++i)
+      buckets_[key(cell_of(pts[i]))].push_back(i);
   }
 
   /// Indices of the points within `r` of `p` (including a point at `p` itself).
@@ -50,7 +51,9 @@ class SpatialHash {
     return {static_cast<long long>(std::floor(p.x() / cell_)),
             static_cast<long long>(std::floor(p.y() / cell_))};
   }
-  static long long key(std::pair<long long, long long> c) { return c.first * 73856093LL ^ c.second * 19349663LL; }
+  static long long key(std::pair<long long, long long> c) {
+    return c.first * 73856093LL ^ c.second * 19349663LL;
+  }
 
   const std::vector<Eigen::Vector2d>& pts_;
   double cell_;
@@ -58,7 +61,9 @@ class SpatialHash {
 };
 
 Eigen::Vector2d perp(const Eigen::Vector2d& u) { return {-u.y(), u.x()}; }
-double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
+double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  return a.x() * b.y() - a.y() * b.x();
+}
 
 /// The dominant orientation of the vectors between the trunks near `i` (1/d² weights), as a unit
 /// vector with an arbitrary sign.
@@ -200,8 +205,8 @@ std::vector<int> simplify(const std::vector<Eigen::Vector2d>& pts, double tol) {
 /// The point of a locally fitted quadratic at chain arc length t: the trunks within `window` of t
 /// (at least 4, nearest first) are fitted in their PCA frame by e = c0 + c1·s + c2·s² (tricube
 /// weights), and the curve is evaluated where the chain itself is at t.
-Eigen::Vector2d smooth_point(const std::vector<Eigen::Vector2d>& pts, const std::vector<double>& arc,
-                             double t, double window) {
+Eigen::Vector2d smooth_point(const std::vector<Eigen::Vector2d>& pts,
+                             const std::vector<double>& arc, double t, double window) {
   const int n = static_cast<int>(pts.size());
   std::vector<std::pair<double, int>> near;
   for (int k = 0; k < n; ++k) near.push_back({std::abs(arc[k] - t), k});
@@ -268,8 +273,8 @@ struct ChainEnd {
   Eigen::Vector2d out;  // unit direction pointing out of the chain
 };
 
-ChainEnd chain_end(const std::vector<Eigen::Vector2d>& pos, const std::vector<int>& chain, bool back,
-                   const Eigen::Vector2d& single_dir) {
+ChainEnd chain_end(const std::vector<Eigen::Vector2d>& pos, const std::vector<int>& chain,
+                   bool back, const Eigen::Vector2d& single_dir) {
   const int n = static_cast<int>(chain.size());
   const Eigen::Vector2d p = pos[back ? chain.back() : chain.front()];
   if (n == 1) return {p, back ? single_dir : Eigen::Vector2d(-single_dir)};
@@ -298,7 +303,8 @@ Eigen::Vector2d row_direction(const TreeRow& row) {
 std::vector<TreeRow> fit_rows(const std::vector<Trunk>& trunks, const RowFitConfig& config) {
   const std::string stage = "row fitting: ";
   if (!(config.max_gap_m > 0.0)) throw std::invalid_argument(stage + "max_gap_m must be positive");
-  if (!(config.max_lateral_m > 0.0)) throw std::invalid_argument(stage + "max_lateral_m must be positive");
+  if (!(config.max_lateral_m > 0.0))
+    throw std::invalid_argument(stage + "max_lateral_m must be positive");
   if (config.min_trunks < 2) throw std::invalid_argument(stage + "min_trunks must be at least 2");
   if (!(config.max_segment_error_m > 0.0)) {
     throw std::invalid_argument(stage + "max_segment_error_m must be positive");
@@ -314,7 +320,8 @@ std::vector<TreeRow> fit_rows(const std::vector<Trunk>& trunks, const RowFitConf
   const int n_in = static_cast<int>(trunks.size());
   for (int i = 0; i < n_in; ++i) {
     if (!trunks[i].center_m.allFinite()) {
-      throw std::invalid_argument(stage + "trunk " + std::to_string(i) + " has a non-finite position");
+      throw std::invalid_argument(stage + "trunk " + std::to_string(i) +
+                                  " has a non-finite position");
     }
   }
   // Detections closer than min_trunk_distance_m are one trunk (a pole seen as two blobs).
@@ -352,7 +359,8 @@ std::vector<TreeRow> fit_rows(const std::vector<Trunk>& trunks, const RowFitConf
   // 1. Local row direction per trunk.
   std::vector<Eigen::Vector2d> dir(n);
   for (int i = 0; i < n; ++i) {
-    dir[i] = local_direction(pos, hash.within(pos[i], config.direction_radius_m), config.direction_radius_m);
+    dir[i] = local_direction(pos, hash.within(pos[i], config.direction_radius_m),
+                             config.direction_radius_m);
   }
 
   // 2. Nearest trunk ahead (+dir) and behind (−dir) of each trunk.
@@ -470,13 +478,15 @@ std::vector<TreeRow> fit_rows(const std::vector<Trunk>& trunks, const RowFitConf
     for (int i : chain) pts.push_back(pos[i]);
     TreeRow row;
     row.line = fit_chain(pts, config.max_segment_error_m);
-    for (int i : chain) row.trunk_ids.insert(row.trunk_ids.end(), members[i].begin(), members[i].end());
+    for (int i : chain)
+      row.trunk_ids.insert(row.trunk_ids.end(), members[i].begin(), members[i].end());
     rows.push_back(std::move(row));
   }
   if (rows.empty()) {
     throw std::invalid_argument(stage + "no tree rows found among " + std::to_string(n_in) +
-                                " trunks (no line of at least " + std::to_string(config.min_trunks) +
-                                " trunks with gaps up to " + std::to_string(config.max_gap_m) + " m)");
+                                " trunks (no line of at least " +
+                                std::to_string(config.min_trunks) + " trunks with gaps up to " +
+                                std::to_string(config.max_gap_m) + " m)");
   }
   // Deterministic order: across the direction of the longest row.
   std::size_t longest = 0;

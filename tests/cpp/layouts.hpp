@@ -18,20 +18,20 @@ struct BlockLayout {
   int trees = 40;
   double row_spacing = 4.0;
   double tree_spacing = 2.5;
-  double heading = 0.0;                        ///< row direction [rad]
+  double heading = 0.0;                              ///< row direction [rad]
   Eigen::Vector2d origin = Eigen::Vector2d::Zero();  ///< first tree of the first row
-  double curve_radius = 0.0;                   ///< radius of the first row's arc [m]; rows go outwards
+  double curve_radius = 0.0;  ///< radius of the first row's arc [m]; rows go outwards
 };
 
 struct Layout {
   std::vector<Trunk> trunks;
-  std::vector<int> truth_row;       ///< global true row of each trunk, −1 for false trunks
-  std::vector<int> truth_index;     ///< position index along its row
+  std::vector<int> truth_row;    ///< global true row of each trunk, −1 for false trunks
+  std::vector<int> truth_index;  ///< position index along its row
   struct Row {
     int block;
-    Polyline2D line;                ///< through every position (kept or not), dense for arcs
+    Polyline2D line;  ///< through every position (kept or not), dense for arcs
     Eigen::Vector2d arc_center = Eigen::Vector2d::Zero();
-    double arc_radius = 0.0;        ///< 0: straight
+    double arc_radius = 0.0;  ///< 0: straight
   };
   std::vector<Row> rows;
   std::vector<BlockLayout> blocks;
@@ -95,7 +95,8 @@ inline Layout make_layout(const std::vector<BlockLayout>& blocks, const Disturba
       }
       const int global_row = static_cast<int>(L.rows.size());
       L.rows.push_back(row);
-      const int gap_start = d.gap_length > 0 ? 5 + (r * 7) % std::max(1, b.trees - 10 - d.gap_length) : -1;
+      const int gap_start =
+          d.gap_length > 0 ? 5 + (r * 7) % std::max(1, b.trees - 10 - d.gap_length) : -1;
       for (int j = 0; j < b.trees; ++j) {
         const bool end = j == 0 || j == b.trees - 1;
         if (!end && gap_start >= 0 && j >= gap_start && j < gap_start + d.gap_length) continue;
@@ -124,7 +125,8 @@ inline Layout make_layout(const std::vector<BlockLayout>& blocks, const Disturba
 }
 
 /// Distance from a point to a polyline segment chain.
-inline double dist_to_polyline(const Eigen::Vector2d& p, const Polyline2D& line, double* along = nullptr) {
+inline double dist_to_polyline(const Eigen::Vector2d& p, const Polyline2D& line,
+                               double* along = nullptr) {
   double best = 1e300, best_s = 0.0, acc = 0.0;
   for (std::size_t k = 0; k + 1 < line.size(); ++k) {
     const Eigen::Vector2d a = line[k], ab = line[k + 1] - a;
@@ -141,9 +143,11 @@ inline double dist_to_polyline(const Eigen::Vector2d& p, const Polyline2D& line,
   return best;
 }
 
-inline bool seg_intersect(const Eigen::Vector2d& p1, const Eigen::Vector2d& p2, const Eigen::Vector2d& q1,
-                          const Eigen::Vector2d& q2) {
-  auto cr = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); };
+inline bool seg_intersect(const Eigen::Vector2d& p1, const Eigen::Vector2d& p2,
+                          const Eigen::Vector2d& q1, const Eigen::Vector2d& q2) {
+  auto cr = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return a.x() * b.y() - a.y() * b.x();
+  };
   const Eigen::Vector2d r = p2 - p1, s = q2 - q1;
   const double den = cr(r, s);
   if (std::abs(den) < 1e-12) return false;

@@ -8,13 +8,12 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <numeric>
 #include <set>
 #include <stdexcept>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "agronav/graph.hpp"
 #include "agronav/inputs.hpp"
@@ -34,8 +33,9 @@ using test::Layout;
 
 constexpr double kPi = 3.14159265358979323846;
 
-BlockLayout block(double heading, Eigen::Vector2d origin = Eigen::Vector2d::Zero(), double row_sp = 4.0,
-                  double tree_sp = 2.5, int rows = 8, int trees = 40, double radius = 0.0) {
+BlockLayout block(double heading, Eigen::Vector2d origin = Eigen::Vector2d::Zero(),
+                  double row_sp = 4.0, double tree_sp = 2.5, int rows = 8, int trees = 40,
+                  double radius = 0.0) {
   BlockLayout b;
   b.heading = heading;
   b.origin = origin;
@@ -102,7 +102,9 @@ std::vector<GraphScene> graph_scenes() {
       {"density_0_7_rotated", {block(0.3)}, {0.7, 0, 0.0, false, 11}},
       {"gaps_false_trunk", {block(1.2)}, {1.0, 4, 0.0, true, 3}},
       {"rotated_3_5x1_8_noise", {block(-0.7, {0, 0}, 3.5, 1.8)}, {1.0, 0, 0.05, false, 9}},
-      {"two_blocks", {block(0.2), block(1.3, {140.0, 20.0}, 3.5, 2.0, 6, 30)}, {0.7, 0, 0.02, false, 17}},
+      {"two_blocks",
+       {block(0.2), block(1.3, {140.0, 20.0}, 3.5, 2.0, 6, 30)},
+       {0.7, 0, 0.02, false, 17}},
       {"curved_150m", {block(0.4, {0, 0}, 4.0, 2.5, 6, 50, 150.0)}, {0.7, 0, 0.0, false, 21}},
   };
 }
@@ -177,7 +179,9 @@ TEST_P(GraphOnLayout, NodesCenteredNoCrossingHeadlandsLinkedOneComponentPerBlock
     }
     std::vector<int> parent(g.nodes.size());
     std::iota(parent.begin(), parent.end(), 0);
-    std::function<int(int)> find = [&](int x) { return parent[x] == x ? x : parent[x] = find(parent[x]); };
+    std::function<int(int)> find = [&](int x) {
+      return parent[x] == x ? x : parent[x] = find(parent[x]);
+    };
     for (const auto& e : g.edges) {
       if (in[e.a] && in[e.b]) parent[find(e.a)] = find(e.b);
     }
@@ -186,7 +190,8 @@ TEST_P(GraphOnLayout, NodesCenteredNoCrossingHeadlandsLinkedOneComponentPerBlock
       const auto& b = sc.blocks[node_block[e.a]];
       const double sa = along(b, g.nodes[e.a]), sb = along(b, g.nodes[e.b]);
       const double len = (b.trees - 1) * b.tree_spacing;
-      EXPECT_TRUE((sa < 0 && sb < 0) || (sa > len && sb > len)) << "a lateral edge outside the headlands";
+      EXPECT_TRUE((sa < 0 && sb < 0) || (sa > len && sb > len))
+          << "a lateral edge outside the headlands";
     }
     for (std::size_t c1 = 0; c1 < g.corridors.size(); ++c1) {
       for (std::size_t c2 = 0; c2 < g.corridors.size(); ++c2) {
@@ -221,7 +226,8 @@ INSTANTIATE_TEST_SUITE_P(Layouts, GraphOnLayout, ::testing::ValuesIn(graph_scene
 std::vector<TreeRow> straight_rows(int n, double spacing, double length, double heading = 0.0) {
   const Eigen::Vector2d u(std::cos(heading), std::sin(heading)), nrm(-u.y(), u.x());
   std::vector<TreeRow> rows;
-  for (int r = 0; r < n; ++r) rows.push_back({{r * spacing * nrm, r * spacing * nrm + length * u}, {}});
+  for (int r = 0; r < n; ++r)
+    rows.push_back({{r * spacing * nrm, r * spacing * nrm + length * u}, {}});
   return rows;
 }
 
@@ -373,16 +379,17 @@ TEST(GraphGeoJson, RowsRoundTripAndBadFiles) {
       EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what();
     }
   };
-  expect_names_file(dir / "missing.geojson", [](const std::string& p) { read_route_graph_geojson(p); });
+  expect_names_file(dir / "missing.geojson",
+                    [](const std::string& p) { read_route_graph_geojson(p); });
   expect_names_file(dir / "missing.geojson", [](const std::string& p) { read_rows_geojson(p); });
   std::ofstream(dir / "bad.geojson") << "{\"type\": \"FeatureCollection\", \"features\": [";
   expect_names_file(dir / "bad.geojson", [](const std::string& p) { read_route_graph_geojson(p); });
-  std::ofstream(dir / "dangling.geojson")
-      << R"({"type":"FeatureCollection","features":[
+  std::ofstream(dir / "dangling.geojson") << R"({"type":"FeatureCollection","features":[
       {"type":"Feature","properties":{"id":0},"geometry":{"type":"Point","coordinates":[0,0]}},
       {"type":"Feature","properties":{"id":1,"startid":0,"endid":7},
        "geometry":{"type":"MultiLineString"}}]})";
-  expect_names_file(dir / "dangling.geojson", [](const std::string& p) { read_route_graph_geojson(p); });
+  expect_names_file(dir / "dangling.geojson",
+                    [](const std::string& p) { read_route_graph_geojson(p); });
 }
 
 TEST(GraphGeoJson, ReadsNav2SampleStyleGraphs) {
@@ -421,7 +428,8 @@ TEST_P(GraphOnSyntheticOrchard, RowsAndGraphMatchTheTruth) {
     double bd = 1e300;
     for (std::size_t t = 0; t < truth.rows.size(); ++t) {
       double worst = 0.0;
-      for (const auto& p : r.line) worst = std::max(worst, test::dist_to_polyline(p, truth.rows[t].line));
+      for (const auto& p : r.line)
+        worst = std::max(worst, test::dist_to_polyline(p, truth.rows[t].line));
       if (worst < bd) {
         bd = worst;
         best = static_cast<int>(t);
@@ -509,7 +517,8 @@ TEST(RealData, JoJoVineyardGivesOneConnectedGraphPerBlock) {
     EXPECT_EQ(corridors_per_block[b], n - 1) << "block " << b;
     std::set<int> comps_of_block;
     for (const auto& cor : g.corridors) {
-      if (block[cor.row_a] == b && block[cor.row_b] == b) comps_of_block.insert(comp_of[cor.nodes.front()]);
+      if (block[cor.row_a] == b && block[cor.row_b] == b)
+        comps_of_block.insert(comp_of[cor.nodes.front()]);
     }
     EXPECT_EQ(comps_of_block.size(), 1u) << "block " << b << " is not connected";
   }

@@ -24,13 +24,15 @@ void expect_error_with(const std::function<void()>& fn, const std::vector<std::s
     fn();
     FAIL() << "expected std::invalid_argument";
   } catch (const std::invalid_argument& e) {
-    for (const auto& p : parts) EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what();
+    for (const auto& p : parts)
+      EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what();
   }
 }
 
 TEST(TreeCsv, ReadsColumnsInAnyOrderAndSkipsComments) {
   test::ScratchDir dir;
-  std::ofstream(dir / "t.csv") << "# surveyed trees\nid,y,x,radius\n1,2.5,10.0,0.08\n\n2,5.0,10.1,0.1\n";
+  std::ofstream(dir / "t.csv")
+      << "# surveyed trees\nid,y,x,radius\n1,2.5,10.0,0.08\n\n2,5.0,10.1,0.1\n";
   const auto t = read_tree_csv(dir / "t.csv");
   ASSERT_EQ(t.size(), 2u);
   EXPECT_DOUBLE_EQ(t[0].center_m.x(), 10.0);
@@ -79,12 +81,15 @@ TEST(TreeLinesGeoJson, LocalMetresAndWgs84WithPolygonsIgnored) {
   // Forced local metres keep the numbers.
   TreeLinesOptions lo;
   lo.coordinates = GeoJsonCoordinates::kLocalMetres;
-  EXPECT_EQ(read_tree_lines_geojson(dir / "wgs.geojson", lo)[0].line[1], Eigen::Vector2d(-1.0, 51.001));
+  EXPECT_EQ(read_tree_lines_geojson(dir / "wgs.geojson", lo)[0].line[1],
+            Eigen::Vector2d(-1.0, 51.001));
   // Errors name the file.
   std::ofstream(dir / "none.geojson") << R"({"type":"FeatureCollection","features":[]})";
-  expect_error_with([&] { read_tree_lines_geojson(dir / "none.geojson"); }, {dir / "none.geojson", "no tree lines"});
+  expect_error_with([&] { read_tree_lines_geojson(dir / "none.geojson"); },
+                    {dir / "none.geojson", "no tree lines"});
   std::ofstream(dir / "broken.geojson") << "{";
-  expect_error_with([&] { read_tree_lines_geojson(dir / "broken.geojson"); }, {dir / "broken.geojson"});
+  expect_error_with([&] { read_tree_lines_geojson(dir / "broken.geojson"); },
+                    {dir / "broken.geojson"});
 }
 
 TEST(TreeLinesGeoJson, JoJoProjectionMatchesTheSurveyedEnuEndpoints) {
@@ -132,7 +137,8 @@ TEST(TreeLinesGeoJson, JoJoProjectionMatchesTheSurveyedEnuEndpoints) {
   std::optional<GeoOrigin> used;
   const auto rows2 = read_tree_lines_geojson((dir / "jojo.geojson").string(), o, nullptr, &used);
   ASSERT_TRUE(used.has_value());
-  EXPECT_NEAR((rows2[0].line[0] - rows2[0].line[1]).norm(), (rows[0].line[0] - rows[0].line[1]).norm(), 1e-3);
+  EXPECT_NEAR((rows2[0].line[0] - rows2[0].line[1]).norm(),
+              (rows[0].line[0] - rows[0].line[1]).norm(), 1e-3);
 }
 
 OccupancyGrid grid_with(int w, int h, std::int8_t fill) {

@@ -30,8 +30,9 @@ struct RowScene {
   Disturbance disturbance;
 };
 
-BlockLayout block(double heading, Eigen::Vector2d origin = Eigen::Vector2d::Zero(), double row_sp = 4.0,
-                  double tree_sp = 2.5, int rows = 8, int trees = 40, double radius = 0.0) {
+BlockLayout block(double heading, Eigen::Vector2d origin = Eigen::Vector2d::Zero(),
+                  double row_sp = 4.0, double tree_sp = 2.5, int rows = 8, int trees = 40,
+                  double radius = 0.0) {
   BlockLayout b;
   b.heading = heading;
   b.origin = origin;
@@ -51,7 +52,9 @@ std::vector<RowScene> scenes() {
   s.push_back({"gaps3_density_noise", {block(-2.0)}, {0.8, 3, 0.03, true, 5}});
   s.push_back({"narrow_noisy_3_5x1_8", {block(-0.7, {0, 0}, 3.5, 1.8)}, {1.0, 0, 0.05, false, 9}});
   s.push_back({"vertical_rows", {block(kPi / 2)}, {0.7, 0, 0.02, false, 13}});
-  s.push_back({"two_blocks", {block(0.2), block(1.3, {140.0, 20.0}, 3.5, 2.0, 6, 30)}, {0.7, 0, 0.02, false, 17}});
+  s.push_back({"two_blocks",
+               {block(0.2), block(1.3, {140.0, 20.0}, 3.5, 2.0, 6, 30)},
+               {0.7, 0, 0.02, false, 17}});
   return s;
 }
 
@@ -102,7 +105,8 @@ TEST_P(RowFitScene, EveryTrueRowFoundOnceWithDirectionAndEndpoints) {
     for (std::size_t i = 0; i < L.trunks.size(); ++i) {
       if (L.truth_row[i] != t) continue;
       const double s = (Layout::position(sc.blocks[tr.block], 0, L.truth_index[i]) -
-                        Layout::position(sc.blocks[tr.block], 0, 0)).dot(u_true);
+                        Layout::position(sc.blocks[tr.block], 0, 0))
+                           .dot(u_true);
       lo = std::min(lo, s);
       hi = std::max(hi, s);
     }
@@ -112,7 +116,9 @@ TEST_P(RowFitScene, EveryTrueRowFoundOnceWithDirectionAndEndpoints) {
     worst_end = std::max({worst_end, std::abs(a - lo), std::abs(b - hi)});
     EXPECT_LE(std::abs(a - lo), 0.5) << "start of true row " << t;
     EXPECT_LE(std::abs(b - hi), 0.5) << "end of true row " << t;
-    EXPECT_LE(test::dist_to_polyline(fr.line.front(), {tr.line.front() - 1e3 * u_true, tr.line.back() + 1e3 * u_true}), 0.15);
+    EXPECT_LE(test::dist_to_polyline(
+                  fr.line.front(), {tr.line.front() - 1e3 * u_true, tr.line.back() + 1e3 * u_true}),
+              0.15);
   }
   RecordProperty("worst_direction_deg", std::to_string(worst_dir));
   RecordProperty("worst_endpoint_m", std::to_string(worst_end));
@@ -197,7 +203,8 @@ TEST(FitRows, NoTrunksOrNoRowsThrowNamingTheStage) {
     fit_rows(scattered);
     FAIL() << "expected std::invalid_argument";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("row fitting: no tree rows found"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("row fitting: no tree rows found"), std::string::npos)
+        << e.what();
   }
 }
 

@@ -27,25 +27,25 @@ namespace agronav {
 ///      of every corridor, `omega_margin_m` beyond the farther row end (the edge of the default Ω,
 ///      clear of the end trees' canopies; moved inwards when a user Ω cuts it).
 struct GraphConfig {
-  double max_angle_deg = 25.0;       ///< rows pair into a corridor below this angle [deg]
-  double min_separation_m = 3.0;     ///< smallest perpendicular separation of a row pair [m]
-  double max_separation_m = 5.0;     ///< largest perpendicular separation of a row pair [m]
-  double d_node_m = 2.5;             ///< node spacing along a corridor [m]
-  double omega_margin_m = 2.0;       ///< growth of a row pair's bounding box into Ω [m]
-  double tau_row_m = 0.0;            ///< lateral-edge threshold; 0 derives it from the spacing [m]
-  double l_max_m = 0.2;              ///< longest edge after bisection [m]
-  Polyline2D driving_region;         ///< optional polygon Ω for every corridor (closed implicitly);
-                                     ///< empty: each corridor's Ω is the row pair's bounding box in
-                                     ///< the corridor's own frame, grown by omega_margin_m
+  double max_angle_deg = 25.0;    ///< rows pair into a corridor below this angle [deg]
+  double min_separation_m = 3.0;  ///< smallest perpendicular separation of a row pair [m]
+  double max_separation_m = 5.0;  ///< largest perpendicular separation of a row pair [m]
+  double d_node_m = 2.5;          ///< node spacing along a corridor [m]
+  double omega_margin_m = 2.0;    ///< growth of a row pair's bounding box into Ω [m]
+  double tau_row_m = 0.0;         ///< lateral-edge threshold; 0 derives it from the spacing [m]
+  double l_max_m = 0.2;           ///< longest edge after bisection [m]
+  Polyline2D driving_region;      ///< optional polygon Ω for every corridor (closed implicitly);
+                                  ///< empty: each corridor's Ω is the row pair's bounding box in
+                                  ///< the corridor's own frame, grown by omega_margin_m
 };
 
 /// A corridor: the driving lane between two adjacent tree rows.
 struct Corridor {
-  int row_a = -1;                    ///< index of one bounding row
-  int row_b = -1;                    ///< index of the other bounding row
-  Polyline2D centerline;             ///< the corridor's axis, along its direction [m]
-  double spacing_m = 0.0;            ///< perpendicular separation of its rows [m]
-  std::vector<int> nodes;            ///< its graph nodes in order along the corridor
+  int row_a = -1;          ///< index of one bounding row
+  int row_b = -1;          ///< index of the other bounding row
+  Polyline2D centerline;   ///< the corridor's axis, along its direction [m]
+  double spacing_m = 0.0;  ///< perpendicular separation of its rows [m]
+  std::vector<int> nodes;  ///< its graph nodes in order along the corridor
 
   bool operator==(const Corridor& o) const {
     return row_a == o.row_a && row_b == o.row_b && centerline == o.centerline &&
@@ -59,7 +59,7 @@ struct TopoGraph {
     int a = -1;
     int b = -1;
     double length_m = 0.0;
-    bool lateral = false;            ///< a cross-row (headland) edge, or a piece of one
+    bool lateral = false;  ///< a cross-row (headland) edge, or a piece of one
 
     bool operator==(const Edge& o) const {
       return a == o.a && b == o.b && length_m == o.length_m && lateral == o.lateral;

@@ -30,20 +30,20 @@ std::vector<Trunk> read_tree_csv(const std::string& path);
 
 /// How the coordinates of a tree-line GeoJSON file are read.
 enum class GeoJsonCoordinates {
-  kAuto,        ///< WGS84 when the `crs` member says so (CRS84, EPSG:4326), local metres when it
-                ///< names another CRS; without `crs`: WGS84 (RFC 7946) when every coordinate is a
-                ///< valid longitude/latitude and the extent is below one degree, else local metres
-  kLocalMetres, ///< map-frame metres, used as they are
-  kWgs84,       ///< longitude, latitude [deg]
+  kAuto,         ///< WGS84 when the `crs` member says so (CRS84, EPSG:4326), local metres when it
+                 ///< names another CRS; without `crs`: WGS84 (RFC 7946) when every coordinate is a
+                 ///< valid longitude/latitude and the extent is below one degree, else local metres
+  kLocalMetres,  ///< map-frame metres, used as they are
+  kWgs84,        ///< longitude, latitude [deg]
 };
 
 /// Options of read_tree_lines_geojson.
 struct TreeLinesOptions {
   std::optional<GeoOrigin> origin;  ///< WGS84 origin; default: the mean of all coordinates read
   GeoJsonCoordinates coordinates = GeoJsonCoordinates::kAuto;  ///< how coordinates are read
-  std::string required_property;    ///< when set, only features whose properties hold this key
-                                    ///< (e.g. "vine_row_id" in a farm GIS export) are tree lines
-  std::string label_property;       ///< when set, its value per line is returned in `labels`
+  std::string required_property;  ///< when set, only features whose properties hold this key
+                                  ///< (e.g. "vine_row_id" in a farm GIS export) are tree lines
+  std::string label_property;     ///< when set, its value per line is returned in `labels`
 };
 
 /// Surveyed tree lines: every LineString (or MultiLineString part) of a GeoJSON file becomes one
@@ -55,20 +55,21 @@ std::vector<TreeRow> read_tree_lines_geojson(const std::string& path,
 
 /// The same with every option; `labels` (optional) receives the label_property value of each row
 /// ("" when a feature lacks it), and `origin_used` the WGS84 origin (when geographic).
-std::vector<TreeRow> read_tree_lines_geojson(const std::string& path, const TreeLinesOptions& options,
+std::vector<TreeRow> read_tree_lines_geojson(const std::string& path,
+                                             const TreeLinesOptions& options,
                                              std::vector<std::string>* labels = nullptr,
                                              std::optional<GeoOrigin>* origin_used = nullptr);
 
 /// Settings for finding trunks and poles in an occupancy grid.
 struct PoleConfig {
-  double min_radius_m = 0.02;   ///< smaller blobs are noise [m]
-  double max_radius_m = 0.35;   ///< larger blobs are walls, not poles [m]
-  int occupied_min = 65;        ///< occupancy value (0..100) from which a cell is occupied
-  double merge_m = 0.1;         ///< occupied cells closer than this form one blob [m]
-  double isolation_m = 0.4;     ///< a pole has no other occupied cell this close [m]
+  double min_radius_m = 0.02;          ///< smaller blobs are noise [m]
+  double max_radius_m = 0.35;          ///< larger blobs are walls, not poles [m]
+  int occupied_min = 65;               ///< occupancy value (0..100) from which a cell is occupied
+  double merge_m = 0.1;                ///< occupied cells closer than this form one blob [m]
+  double isolation_m = 0.4;            ///< a pole has no other occupied cell this close [m]
   double max_unknown_fraction = 0.25;  ///< at most this fraction of the cells around a pole may be
                                        ///< unknown (blobs on the edge of the mapped area are noise)
-  double max_elongation = 3.0;  ///< longest over shortest side of a blob's box, at most
+  double max_elongation = 3.0;         ///< longest over shortest side of a blob's box, at most
 };
 
 /// Trunks and poles as the small occupied blobs of an occupancy grid: connected components of the
