@@ -13,6 +13,24 @@ from importlib.metadata import version as _dist_version
 
 from . import _core, metrics
 from ._core import CloudInfo, CostMap, GridGeometry, MapMetadata, OccupancyGrid
+from .graph import (
+    Corridor,
+    GraphConfig,
+    PoleConfig,
+    RowFitConfig,
+    TopoGraph,
+    TreeRow,
+    build_graph,
+    extract_poles,
+    fit_rows,
+    lonlat_to_local,
+    read_route_graph_geojson,
+    read_rows_geojson,
+    read_tree_csv,
+    read_tree_lines_geojson,
+    write_route_graph_geojson,
+    write_rows_geojson,
+)
 from .io import (
     inspect_cloud,
     read_cloud,
@@ -21,21 +39,6 @@ from .io import (
     write_cloud_pcd,
     write_cost_image,
     write_nav2_map,
-)
-from .synthetic import (
-    GroundConfig,
-    GroundModel,
-    OrchardBlockSpec,
-    OrchardSpec,
-    SyntheticOrchard,
-    TrunkDetectorConfig,
-    TrunkStats,
-    detect_trunks,
-    estimate_ground,
-    orchard_ground_height,
-    orchard_preset,
-    orchard_preset_names,
-    simulate_orchard,
 )
 from .map import (
     BuildReport,
@@ -54,6 +57,13 @@ from .map import (
     load_map_config,
     save_map,
 )
+from .metrics import (
+    PathMetrics,
+    PathMetricsConfig,
+    RansacConfig,
+    evaluate_path,
+    ransac_midline_plan,
+)
 from .planner import (
     Planner,
     PlannerConfig,
@@ -63,12 +73,20 @@ from .planner import (
     astar,
     theta_star,
 )
-from .metrics import (
-    PathMetrics,
-    PathMetricsConfig,
-    RansacConfig,
-    evaluate_path,
-    ransac_midline_plan,
+from .synthetic import (
+    GroundConfig,
+    GroundModel,
+    OrchardBlockSpec,
+    OrchardSpec,
+    SyntheticOrchard,
+    TrunkDetectorConfig,
+    TrunkStats,
+    detect_trunks,
+    estimate_ground,
+    orchard_ground_height,
+    orchard_preset,
+    orchard_preset_names,
+    simulate_orchard,
 )
 
 try:
@@ -79,7 +97,9 @@ except PackageNotFoundError:  # running from a source tree with a built _core on
 __all__ = [
     "BuildReport",
     "CloudInfo",
+    "Corridor",
     "CostMap",
+    "GraphConfig",
     "GridConfig",
     "GridGeometry",
     "GroundConfig",
@@ -87,6 +107,21 @@ __all__ = [
     "MapConfig",
     "MapMetadata",
     "OccupancyGrid",
+    "PoleConfig",
+    "RowFitConfig",
+    "TopoGraph",
+    "TreeRow",
+    "__version__",
+    "build_graph",
+    "extract_poles",
+    "fit_rows",
+    "lonlat_to_local",
+    "read_route_graph_geojson",
+    "read_rows_geojson",
+    "read_tree_csv",
+    "read_tree_lines_geojson",
+    "write_route_graph_geojson",
+    "write_rows_geojson",
     "OrchardBlockSpec",
     "OrchardMap",
     "OrchardSpec",
