@@ -2,7 +2,9 @@
 // The cost map, OrchardMap (held by std::shared_ptr so that a Planner can share it), the map
 // pipeline and the map configs.
 #include <pybind11/functional.h>
+#include <pybind11/stl/filesystem.h>
 
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <utility>
@@ -140,13 +142,17 @@ void bind_map(py::module_& m) {
       .def_readonly("rows", &OrchardMap::rows)
       .def_readonly("graph", &OrchardMap::graph)
       .def_readonly("report", &OrchardMap::report)
-      .def("save", &save_map, py::arg("dir"), py::call_guard<py::gil_scoped_release>(),
+      .def("save",
+           [](const OrchardMap& om, const std::filesystem::path& dir) {
+             save_map(om, dir.string());
+           },
+           py::arg("dir"), py::call_guard<py::gil_scoped_release>(),
            "Write the map directory (temporary sibling, renamed into place)")
-      .def_static("load", [](const std::string& dir) {
+      .def_static("load", [](const std::filesystem::path& dir) {
              OrchardMap om;
              {
                py::gil_scoped_release nogil;
-               om = load_map(dir);
+               om = load_map(dir.string());
              }
              return shared(std::move(om));
            }, py::arg("dir"), "Read a map directory written by save")
