@@ -18,6 +18,19 @@
 namespace agronav {
 namespace {
 
+#if (defined(__x86_64__) || defined(__aarch64__)) && (defined(__GLIBCXX__) || defined(_LIBCPP_VERSION))
+// Every member of every config struct has a key in fields_of() below. These sizes (LP64) catch a
+// member added to a struct but not to the table: add its key there, then update the size here.
+static_assert(sizeof(GroundConfig) == 56, "GroundConfig changed: add the member to fields_of()");
+static_assert(sizeof(TrunkDetectorConfig) == 152,
+              "TrunkDetectorConfig changed: add the member to fields_of()");
+static_assert(sizeof(RowFitConfig) == 48, "RowFitConfig changed: add the member to fields_of()");
+static_assert(sizeof(GridConfig) == 80, "GridConfig changed: add the member to fields_of()");
+static_assert(sizeof(GraphConfig) == 80, "GraphConfig changed: add the member to fields_of()");
+static_assert(sizeof(PoleConfig) == 56, "PoleConfig changed: add the member to fields_of()");
+static_assert(sizeof(MapConfig) == 416, "MapConfig changed: add the member to fields_of()");
+#endif
+
 enum class Kind { kDouble, kInt, kPolygon };
 
 struct Field {
@@ -43,6 +56,7 @@ std::vector<Field> fields_of(MapConfig& c) {
       i("ground", "min_points", t.ground.min_points),
       d("ground", "outlier_margin_m", t.ground.outlier_margin_m),
       i("ground", "smoothing_passes", t.ground.smoothing_passes),
+      d("ground", "refine_band_m", t.ground.refine_band_m),
       d("trunks", "band_min_m", t.band_min_m),
       d("trunks", "band_max_m", t.band_max_m),
       d("trunks", "voxel_m", t.voxel_m),

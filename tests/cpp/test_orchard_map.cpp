@@ -9,6 +9,7 @@
 #include <fstream>
 #include <limits>
 #include <random>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -176,6 +177,44 @@ TEST(MapConfigYaml, DumpThenLoadIsIdentity) {
   EXPECT_EQ(odd_back.graph.driving_region[1], odd.graph.driving_region[1]);
   EXPECT_EQ(odd_back.poles.max_radius_m, 0.45);
   EXPECT_EQ(dump_map_config(odd_back), dump_map_config(odd));
+}
+
+TEST(MapConfigYaml, EveryKeySetsItsOwnMember) {
+  // Each key, set alone to a new value, changes exactly its own line of the dump.
+  const std::string defaults = dump_map_config(MapConfig{});
+  std::vector<std::string> lines;
+  std::istringstream in(defaults);
+  for (std::string l; std::getline(in, l);) lines.push_back(l);
+  std::string section;
+  int keys = 0;
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    const std::string& l = lines[i];
+    if (l.empty() || l[0] == '#') continue;
+    if (l[0] != ' ') {
+      section = l.substr(0, l.size() - 1);
+      continue;
+    }
+    const std::size_t colon = l.find(':');
+    const std::string key = l.substr(2, colon - 2), value = l.substr(colon + 2);
+    const std::string changed =
+        value == "[]" ? "[[1.5, 2.5], [3.5, 4.5], [5.5, 0.5]]"
+        : value.find('.') == std::string::npos ? std::to_string(std::stoi(value) + 7)
+                                                 : std::to_string(std::stod(value) + 0.125);
+    const std::string dump =
+        dump_map_config(parse_map_config(section + ":\n  " + key + ": " + changed + "\n", key));
+    std::istringstream out(dump);
+    std::size_t k = 0, differing = 0;
+    for (std::string o; std::getline(out, o); ++k) {
+      ASSERT_LT(k, lines.size());
+      if (o != lines[k]) {
+        ++differing;
+        EXPECT_EQ(k, i) << section << "." << key << " changed line '" << o << "'";
+      }
+    }
+    EXPECT_EQ(differing, 1u) << section << "." << key;
+    ++keys;
+  }
+  EXPECT_GE(keys, 50);
 }
 
 TEST(MapConfigYaml, PartialFilesKeepTheDefaults) {
