@@ -496,6 +496,7 @@ OrchardSpec orchard_preset(const std::string& name) {
     realistic(s);
     s.trunk_sides_only = true;
     s.surface_keep_fraction = 0.5;
+    s.point_spacing_m = 0.06;
   } else if (name == "flat") {
     // the plain OrchardSpec defaults
   } else if (name == "small") {

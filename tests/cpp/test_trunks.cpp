@@ -69,7 +69,7 @@ std::ostream& operator<<(std::ostream& os, const Scene& s) { return os << s.name
 Scene realistic(const std::string& name, const std::string& preset, double spacing,
                 void (*tweak)(OrchardSpec&) = nullptr) {
   Scene s{name, orchard_preset(preset)};
-  s.spec.point_spacing_m = spacing;
+  if (spacing > 0.0) s.spec.point_spacing_m = spacing;  // else the preset's (0.09 m)
   s.spec.seed = 7;
   if (tweak) tweak(s.spec);
   return s;
@@ -101,16 +101,16 @@ INSTANTIATE_TEST_SUITE_P(
     Orchards, TrunkScenes,
     ::testing::Values(
         // 8 rows × 40 trees, 4.0 m × 2.5 m, slope, undulation, grass, branches, outliers.
-        realistic("full", "default", 0.1),
-        realistic("density70", "sparse", 0.1),
+        realistic("full", "default", 0.0),
+        realistic("density70", "sparse", 0.0),
         // 3.5 m × 1.8 m at 35°, 5 cm position noise.
-        realistic("rotated", "rotated", 0.1),
+        realistic("rotated", "rotated", 0.0),
         // a LIO-SAM-like feature map: trunk sides facing the corridors, half the points.
-        realistic("lio_sam", "lio_sam", 0.055),
+        realistic("lio_sam", "lio_sam", 0.0),
         // curved rows (150 m radius) and two blocks at 0° and 60°.
-        realistic("curved", "curved", 0.1), realistic("two_blocks", "two_blocks", 0.1),
+        realistic("curved", "curved", 0.0), realistic("two_blocks", "two_blocks", 0.0),
         // steeper and rougher ground, more clutter.
-        realistic("steep", "default", 0.1,
+        realistic("steep", "default", 0.0,
                   [](OrchardSpec& s) {
                     s.ground_slope = 0.12;
                     s.undulation_m = 0.35;

@@ -96,8 +96,10 @@ struct SyntheticOrchard {
   OrchardTruth truth;
 };
 
-/// Generates the orchard; deterministic for a spec (seed included) on every platform (it uses
-/// std::mt19937_64 and its own distributions). Throws std::invalid_argument for impossible specs.
+/// Generates the orchard; deterministic for a spec (seed included). The random draws are the same
+/// with every standard library (std::mt19937_64 with agronav's own distributions, not std::'s);
+/// coordinates can differ in their last bits only where two libm's sin/cos/log differ.
+/// Throws std::invalid_argument naming the field for impossible specs.
 SyntheticOrchard simulate_orchard(const OrchardSpec& spec = {});
 
 /// The true terrain height of the orchard at a map-frame point (slope + undulation) [m].
@@ -111,7 +113,8 @@ double orchard_ground_height(const OrchardSpec& spec, double x_m, double y_m);
 ///  - "curved":     6 rows × 40 trees on arcs of 150 m radius
 ///  - "two_blocks": two 6 × 30 blocks at headings 0° and 60°
 ///  - "lio_sam":    "default" as a sparse feature map: trunk sides facing the corridors only,
-///                  half of the surface points
+///                  half of the surface points, at 0.06 m (≈ 1.2 M points, 20-40 per trunk in
+///                  the 0.3-0.8 m band)
 ///  - "flat":       "default" without slope, undulation or clutter
 ///  - "small":      4 rows × 10 trees, for quick checks
 ///  - "large":      "default" at 0.0285 m spacing (≈ 10 M points), for benchmarks
