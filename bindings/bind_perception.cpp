@@ -55,12 +55,32 @@ std::string fields_repr(const char* name, const T& obj,
   return os.str();
 }
 
+/// A default object with the given fields set (Python keyword arguments); an unknown field name
+/// raises ValueError naming it.
+template <typename T>
+T from_kwargs(const char* type, const py::kwargs& kw) {
+  T obj;
+  py::object view = py::cast(&obj, py::return_value_policy::reference);
+  for (const auto& item : kw) {
+    const std::string key = py::str(item.first);
+    if (key.rfind("_", 0) == 0 || !py::hasattr(view, key.c_str())) {
+      throw std::invalid_argument(std::string(type) + ": unknown field '" + key + "'");
+    }
+    view.attr(key.c_str()) = item.second;
+  }
+  return obj;
+}
+
 }  // namespace
 
 void bind_perception(py::module_& m) {
   // ---- synthetic orchards ------------------------------------------------------------------
-  py::class_<OrchardBlockSpec>(m, "OrchardBlockSpec", "One block of parallel (or curved) rows.")
-      .def(py::init<>())
+  py::class_<OrchardBlockSpec>(m, "OrchardBlockSpec",
+                               "One block of parallel (or curved) rows. Fields can be given as "
+                               "keyword arguments; assign origin_m as a whole (a copy is read).")
+      .def(py::init([](const py::kwargs& kw) {
+        return from_kwargs<OrchardBlockSpec>("OrchardBlockSpec", kw);
+      }))
       .def_readwrite("rows", &OrchardBlockSpec::rows)
       .def_readwrite("trees_per_row", &OrchardBlockSpec::trees_per_row)
       .def_readwrite("row_spacing_m", &OrchardBlockSpec::row_spacing_m)
@@ -78,10 +98,12 @@ void bind_perception(py::module_& m) {
       });
 
   py::class_<OrchardSpec> spec(m, "OrchardSpec",
-                               "A synthetic orchard. `blocks` is a list: assign a new list to "
+                               "A synthetic orchard (fields as keyword arguments). `blocks` is a "
+                               "list: assign a new list to "
                                "change it (spec.blocks = [b]); editing an element of "
                                "spec.blocks in place changes a copy.");
-  spec.def(py::init<>())
+  spec.def(py::init(
+               [](const py::kwargs& kw) { return from_kwargs<OrchardSpec>("OrchardSpec", kw); }))
       .def_readwrite("blocks", &OrchardSpec::blocks)
       .def_readwrite("seed", &OrchardSpec::seed)
       .def_readwrite("trunk_sides_only", &OrchardSpec::trunk_sides_only);
@@ -171,7 +193,8 @@ void bind_perception(py::module_& m) {
 
   // ---- ground --------------------------------------------------------------------------------
   py::class_<GroundConfig>(m, "GroundConfig", "Settings of the local-ground estimate.")
-      .def(py::init<>())
+      .def(py::init(
+          [](const py::kwargs& kw) { return from_kwargs<GroundConfig>("GroundConfig", kw); }))
       .def_readwrite("cell_m", &GroundConfig::cell_m)
       .def_readwrite("max_slope", &GroundConfig::max_slope)
       .def_readwrite("percentile", &GroundConfig::percentile)
@@ -220,7 +243,9 @@ void bind_perception(py::module_& m) {
 
   // ---- trunks --------------------------------------------------------------------------------
   py::class_<TrunkDetectorConfig> tc(m, "TrunkDetectorConfig", "Settings of trunk detection.");
-  tc.def(py::init<>())
+  tc.def(py::init([](const py::kwargs& kw) {
+      return from_kwargs<TrunkDetectorConfig>("TrunkDetectorConfig", kw);
+    }))
       .def_readwrite("ground", &TrunkDetectorConfig::ground)
       .def_readwrite("min_cluster_points", &TrunkDetectorConfig::min_cluster_points)
       .def_readwrite("max_cluster_points", &TrunkDetectorConfig::max_cluster_points);
@@ -238,7 +263,7 @@ void bind_perception(py::module_& m) {
   AGRONAV_FIELD(max_fit_rmse_m);
 #undef AGRONAV_FIELD
   tc.def("__repr__", [](const TrunkDetectorConfig& c) {
-    return fields_repr<TrunkDetectorConfig>(
+    std::string r = fields_repr<TrunkDetectorConfig>(
         "TrunkDetectorConfig", c,
         {{"band_min_m", &TrunkDetectorConfig::band_min_m},
          {"band_max_m", &TrunkDetectorConfig::band_max_m},
@@ -251,6 +276,10 @@ void bind_perception(py::module_& m) {
          {"circle_inlier_m", &TrunkDetectorConfig::circle_inlier_m},
          {"min_inlier_fraction", &TrunkDetectorConfig::min_inlier_fraction},
          {"max_fit_rmse_m", &TrunkDetectorConfig::max_fit_rmse_m}});
+    r.pop_back();  // the closing parenthesis
+    return r + ", min_cluster_points=" + std::to_string(c.min_cluster_points) +
+           ", max_cluster_points=" + std::to_string(c.max_cluster_points) +
+           ", ground=" + py::repr(py::cast(c.ground)).cast<std::string>() + ")";
   });
 
   py::class_<TrunkStats>(m, "TrunkStats", "Counts and times of one detection run.")

@@ -221,3 +221,13 @@ def test_simulate_usage_errors_exit_2(cli, tmp_path, args):
     r = subprocess.run([cli, "simulate", *args], capture_output=True, text=True, cwd=tmp_path)
     assert r.returncode == 2
     assert r.stderr.strip()
+
+
+def test_configs_take_keyword_fields():
+    spec = agronav.OrchardSpec(density=0.5, seed=3, blocks=[agronav.OrchardBlockSpec(rows=2)])
+    assert spec.density == 0.5 and spec.seed == 3 and spec.blocks[0].rows == 2
+    assert spec.blocks[0].trees_per_row == agronav.OrchardBlockSpec().trees_per_row
+    config = agronav.TrunkDetectorConfig(band_min_m=0.2, ground=agronav.GroundConfig(cell_m=2.0))
+    assert config.band_min_m == 0.2 and config.ground.cell_m == 2.0
+    with pytest.raises(ValueError, match="band_mni_m"):
+        agronav.TrunkDetectorConfig(band_mni_m=0.2)
