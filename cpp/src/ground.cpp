@@ -67,6 +67,28 @@ GroundModel estimate_ground(const Eigen::Ref<const PointCloud>& cloud, const Gro
   }
   if (finite == 0) throw std::invalid_argument("cloud: has no finite points");
 
+  // A few stray returns far away must not blow up the grid: when it would be large, bound it by
+  // robust quantiles (0.05 % .. 99.95 % of a sample) and leave the points beyond out of it.
+  if ((double(xmax) - xmin) * (double(ymax) - ymin) / (config.cell_m * config.cell_m) > 4.0e6) {
+    std::vector<float> xs, ys;
+    const std::size_t step = std::max<std::size_t>(1, finite / 1000000);
+    for (Eigen::Index i = 0; i < n; i += static_cast<Eigen::Index>(step)) {
+      if (!cloud.row(i).allFinite()) continue;
+      xs.push_back(cloud(i, 0));
+      ys.push_back(cloud(i, 1));
+    }
+    auto quantile = [](std::vector<float>& v, double q) {
+      const auto k = static_cast<std::ptrdiff_t>(q * (v.size() - 1));
+      std::nth_element(v.begin(), v.begin() + k, v.end());
+      return v[static_cast<std::size_t>(k)];
+    };
+    const auto margin = static_cast<float>(5.0 * config.cell_m);
+    xmin = std::max(xmin, quantile(xs, 0.0005) - margin);
+    xmax = std::min(xmax, quantile(xs, 0.9995) + margin);
+    ymin = std::max(ymin, quantile(ys, 0.0005) - margin);
+    ymax = std::min(ymax, quantile(ys, 0.9995) + margin);
+  }
+
   GroundModel g;
   g.cell_m = config.cell_m;
   g.origin_x_m = xmin;
@@ -90,8 +112,9 @@ GroundModel estimate_ground(const Eigen::Ref<const PointCloud>& cloud, const Gro
   constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
   for (Eigen::Index i = 0; i < n; ++i) {
     const float x = cloud(i, 0), y = cloud(i, 1), z = cloud(i, 2);
-    if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z)) {
-      cell_of[i] = kNone;
+    if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z) || x < xmin || x > xmax ||
+        y < ymin || y > ymax) {
+      cell_of[i] = kNone;  // not finite, or a stray return beyond the grid
       continue;
     }
     const int cx = std::min(g.width - 1, static_cast<int>((x - xmin) * inv));
@@ -101,7 +124,7 @@ GroundModel estimate_ground(const Eigen::Ref<const PointCloud>& cloud, const Gro
     ++start[c + 1];
   }
   for (std::size_t c = 0; c < cells; ++c) start[c + 1] += start[c];
-  std::vector<float> zs(finite);
+  std::vector<float> zs(start[cells]);
   {
     std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
     for (Eigen::Index i = 0; i < n; ++i) {

@@ -57,27 +57,23 @@ struct BandPoint {
 };
 
 /// Averages band points per voxel (the centroid, as pcl::VoxelGrid does). Own implementation:
-/// 64-bit keys do not overflow on large maps with small voxels, where pcl::VoxelGrid's do.
+/// pcl::VoxelGrid's 32-bit voxel indices overflow on large maps with small voxels.
 std::vector<BandPoint> voxelize(std::vector<BandPoint> pts, double voxel) {
   if (voxel <= 0.0 || pts.empty()) return pts;
-  float mx = pts[0].x, my = pts[0].y, mz = pts[0].z;
-  for (const auto& p : pts) {
-    mx = std::min(mx, p.x);
-    my = std::min(my, p.y);
-    mz = std::min(mz, p.z);
-  }
-  const double inv = 1.0 / voxel;
-  constexpr std::uint64_t kMask = (1u << 21) - 1;
-  std::vector<std::pair<std::uint64_t, std::uint32_t>> keys(pts.size());
-  for (std::size_t i = 0; i < pts.size(); ++i) {
-    const auto ix = static_cast<std::uint64_t>((pts[i].x - mx) * inv);
-    const auto iy = static_cast<std::uint64_t>((pts[i].y - my) * inv);
-    const auto iz = static_cast<std::uint64_t>((pts[i].z - mz) * inv);
-    if (ix > kMask || iy > kMask || iz > kMask) {
-      throw std::invalid_argument("cloud: the trunk band spans more than 2^21 voxels of " +
-                                  std::to_string(voxel) + " m along an axis");
+  struct Key {
+    std::int64_t x, y, z;
+    std::uint32_t i;
+    bool operator<(const Key& o) const {
+      return x != o.x ? x < o.x : y != o.y ? y < o.y : z != o.z ? z < o.z : i < o.i;
     }
-    keys[i] = {(ix << 42) | (iy << 21) | iz, static_cast<std::uint32_t>(i)};
+    bool same_voxel(const Key& o) const { return x == o.x && y == o.y && z == o.z; }
+  };
+  const double inv = 1.0 / voxel;
+  std::vector<Key> keys(pts.size());
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    keys[i] = {static_cast<std::int64_t>(std::floor(pts[i].x * inv)),
+               static_cast<std::int64_t>(std::floor(pts[i].y * inv)),
+               static_cast<std::int64_t>(std::floor(pts[i].z * inv)), static_cast<std::uint32_t>(i)};
   }
   std::sort(keys.begin(), keys.end());
   std::vector<BandPoint> out;
@@ -85,8 +81,8 @@ std::vector<BandPoint> voxelize(std::vector<BandPoint> pts, double voxel) {
     std::size_t e = b;
     double sx = 0, sy = 0, sz = 0, sh = 0;
     int cnt = 0;
-    while (e < keys.size() && keys[e].first == keys[b].first) {
-      const BandPoint& p = pts[keys[e].second];
+    while (e < keys.size() && keys[e].same_voxel(keys[b])) {
+      const BandPoint& p = pts[keys[e].i];
       sx += p.x;
       sy += p.y;
       sz += p.z;

@@ -187,5 +187,18 @@ TEST(Ground, HoleCellsTakeTheNearbyGround) {
   EXPECT_NEAR(g.height_at(-50.0, 2.0), 1.0, 1e-4);  // clamped at the border
 }
 
+TEST(Ground, FarStrayReturnsDoNotBlowUpTheGrid) {
+  OrchardSpec spec = orchard_preset("small");
+  spec.point_spacing_m = 0.1;
+  const auto o = simulate_orchard(spec);
+  PointCloud c(o.cloud.rows() + 2, 3);
+  c.topRows(o.cloud.rows()) = o.cloud;
+  c.row(o.cloud.rows()) << 40000.0f, -25000.0f, 3.0f;  // a reflection 47 km away
+  c.row(o.cloud.rows() + 1) << -30000.0f, 20000.0f, -8.0f;
+  const GroundModel g = estimate_ground(c);
+  EXPECT_LT(static_cast<double>(g.width) * g.height, 1e5);
+  EXPECT_NEAR(g.height_at(10.0, 5.0), orchard_ground_height(spec, 10.0, 5.0), 0.05);
+}
+
 }  // namespace
 }  // namespace agronav
