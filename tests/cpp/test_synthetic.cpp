@@ -89,10 +89,14 @@ TEST(Synthetic, CurvedRowsFollowTheirRadius) {
 }
 
 TEST(Synthetic, PointCountsScaleWithSpacing) {
-  const auto o = simulate_orchard(orchard_preset("default"));
-  EXPECT_GT(o.cloud.rows(), 900000);
+  OrchardSpec spec = orchard_preset("default");
+  const auto o = simulate_orchard(spec);
+  EXPECT_GT(o.cloud.rows(), 900000);  // "near 1 M points" (1.12 M)
   EXPECT_LT(o.cloud.rows(), 1300000);
   EXPECT_TRUE(o.cloud.allFinite());
+  spec.point_spacing_m *= 2.0;
+  const auto coarse = simulate_orchard(spec);
+  EXPECT_NEAR(double(coarse.cloud.rows()) / o.cloud.rows(), 0.25, 0.03);
 }
 
 TEST(Synthetic, PresetsAreKnownByName) {
