@@ -147,6 +147,70 @@ void bind_perception(py::module_& m) {
   m.def("orchard_ground_height", &orchard_ground_height, py::arg("spec"), py::arg("x_m"),
         py::arg("y_m"), "The true terrain height of a synthetic orchard [m].");
 
+  using Truth = OrchardTruth;
+  py::class_<Truth::Tree>(m, "OrchardTree", "A true tree: centre, radius, block and row.")
+      .def_readonly("center_m", &Truth::Tree::center_m)
+      .def_readonly("radius_m", &Truth::Tree::radius_m)
+      .def_readonly("block", &Truth::Tree::block)
+      .def_readonly("row", &Truth::Tree::row, "row index within the block")
+      .def("__repr__", [](const Truth::Tree& t) {
+        std::ostringstream os;
+        os << "OrchardTree(center_m=(" << t.center_m.x() << ", " << t.center_m.y()
+           << "), radius_m=" << t.radius_m << ", block=" << t.block << ", row=" << t.row << ")";
+        return os.str();
+      });
+  py::class_<Truth::Row>(m, "OrchardRow", "A true tree line through all layout positions.")
+      .def_readonly("block", &Truth::Row::block)
+      .def_property_readonly(
+          "line", [](const Truth::Row& r) { return polyline_to_numpy(r.line); },
+          "(K, 2) [m]: 2 points for a straight row, <= 0.5 m steps on an arc")
+      .def("__repr__", [](const Truth::Row& r) {
+        return "OrchardRow(block=" + std::to_string(r.block) + ", " +
+               std::to_string(r.line.size()) + " points)";
+      });
+  py::class_<Truth::Corridor>(m, "OrchardCorridor", "The centerline between two adjacent rows.")
+      .def_readonly("block", &Truth::Corridor::block)
+      .def_readonly("row_a", &Truth::Corridor::row_a, "index into OrchardTruth.rows")
+      .def_readonly("row_b", &Truth::Corridor::row_b, "index into OrchardTruth.rows")
+      .def_readonly("spacing_m", &Truth::Corridor::spacing_m)
+      .def_property_readonly(
+          "centerline", [](const Truth::Corridor& c) { return polyline_to_numpy(c.centerline); },
+          "(K, 2) [m], first to last position")
+      .def("__repr__", [](const Truth::Corridor& c) {
+        std::ostringstream os;
+        os << "OrchardCorridor(block=" << c.block << ", rows " << c.row_a << "-" << c.row_b
+           << ", spacing_m=" << c.spacing_m << ")";
+        return os.str();
+      });
+  py::class_<Truth>(m, "OrchardTruth", "Ground truth of a synthetic orchard.")
+      .def_property_readonly(
+          "trees",
+          [](const Truth& t) {
+            std::vector<double> v;
+            for (const auto& tr : t.trees) {
+              v.insert(v.end(), {tr.center_m.x(), tr.center_m.y(), tr.radius_m});
+            }
+            return move_to_numpy(std::move(v), {static_cast<py::ssize_t>(t.trees.size()), 3});
+          },
+          "(T, 3) float64: x, y, radius [m] of every kept tree")
+      .def_property_readonly(
+          "tree_block_row",
+          [](const Truth& t) {
+            std::vector<std::int32_t> v;
+            for (const auto& tr : t.trees) v.insert(v.end(), {tr.block, tr.row});
+            return move_to_numpy(std::move(v), {static_cast<py::ssize_t>(t.trees.size()), 2});
+          },
+          "(T, 2) int32: block and row (within the block) of each tree")
+      .def_readonly("tree_list", &Truth::trees, "the trees as OrchardTree objects")
+      .def_readonly("rows", &Truth::rows)
+      .def_readonly("corridors", &Truth::corridors)
+      .def("to_json", &truth_to_json, "the truth.json text of `agronav_plan simulate`")
+      .def("__repr__", [](const Truth& t) {
+        return "OrchardTruth(" + std::to_string(t.trees.size()) + " trees, " +
+               std::to_string(t.rows.size()) + " rows, " + std::to_string(t.corridors.size()) +
+               " corridors)";
+      });
+
   m.def(
       "simulate_orchard",
       [](const OrchardSpec& s) {
@@ -155,41 +219,9 @@ void bind_perception(py::module_& m) {
           py::gil_scoped_release release;
           o = simulate_orchard(s);
         }
-        const OrchardTruth& t = o.truth;
-        std::vector<double> trees;
-        std::vector<std::int32_t> ids;
-        for (const auto& tr : t.trees) {
-          trees.insert(trees.end(), {tr.center_m.x(), tr.center_m.y(), tr.radius_m});
-          ids.insert(ids.end(), {tr.block, tr.row});
-        }
-        const auto nt = static_cast<py::ssize_t>(t.trees.size());
-        py::dict truth;
-        truth["trees"] = move_to_numpy(std::move(trees), {nt, 3});
-        truth["tree_block_row"] = move_to_numpy(std::move(ids), {nt, 2});
-        py::list rows, corridors;
-        for (const auto& r : t.rows) {
-          py::dict d;
-          d["block"] = r.block;
-          d["line"] = polyline_to_numpy(r.line);
-          rows.append(d);
-        }
-        for (const auto& c : t.corridors) {
-          py::dict d;
-          d["block"] = c.block;
-          d["row_a"] = c.row_a;
-          d["row_b"] = c.row_b;
-          d["spacing_m"] = c.spacing_m;
-          d["centerline"] = polyline_to_numpy(c.centerline);
-          corridors.append(d);
-        }
-        truth["rows"] = rows;
-        truth["corridors"] = corridors;
-        truth["json"] = truth_to_json(t);
-        return py::make_tuple(move_to_numpy(std::move(o.cloud)), truth);
+        return py::make_tuple(move_to_numpy(std::move(o.cloud)), std::move(o.truth));
       },
-      py::arg("spec"),
-      "(cloud (N, 3) float32 [m], truth dict: trees (T, 3) x, y, radius; tree_block_row (T, 2); "
-      "rows, corridors (lists of dicts with polylines (K, 2)); json)");
+      py::arg("spec"), "(cloud (N, 3) float32 [m], OrchardTruth)");
 
   // ---- ground --------------------------------------------------------------------------------
   py::class_<GroundConfig>(m, "GroundConfig", "Settings of the local-ground estimate.")
@@ -305,18 +337,22 @@ void bind_perception(py::module_& m) {
 
   m.def(
       "detect_trunks",
-      [](const CloudArray& cloud, const TrunkDetectorConfig& config) {
+      [](const CloudArray& cloud, const TrunkDetectorConfig& config,
+         const GroundModel* ground) {
         const auto view = cloud_view(cloud);
         TrunkStats stats;
         std::vector<Trunk> trunks;
         {
           py::gil_scoped_release release;
-          trunks = detect_trunks(Eigen::Ref<const PointCloud>(view), config, &stats);
+          const Eigen::Ref<const PointCloud> ref(view);
+          trunks = ground ? detect_trunks(ref, *ground, config, &stats)
+                          : detect_trunks(ref, config, &stats);
         }
         return py::make_tuple(trunks_to_numpy(trunks), stats);
       },
-      py::arg("cloud"), py::arg("config") = TrunkDetectorConfig{},
-      "(trunks (M, 4) float64: x, y, radius [m], supporting points; TrunkStats)");
+      py::arg("cloud"), py::arg("config") = TrunkDetectorConfig{}, py::arg("ground") = nullptr,
+      "(trunks (M, 4) float64: x, y, radius [m], supporting points; TrunkStats); with a "
+      "GroundModel, that ground instead of a new estimate");
 }
 
 }  // namespace agronav::py_bindings

@@ -268,7 +268,7 @@ std::vector<Trunk> detect_trunks(const Eigen::Ref<const PointCloud>& cloud,
   if (cloud.rows() == 0) {
     throw std::invalid_argument("cloud: is empty (no points to detect trunks in)");
   }
-  if (ground.width <= 0 || ground.height <= 0 ||
+  if (ground.width <= 0 || ground.height <= 0 || !(ground.cell_m > 0.0) ||
       ground.z_m.size() != static_cast<std::size_t>(ground.width) * ground.height) {
     throw std::invalid_argument("ground: the GroundModel is empty or inconsistent");
   }

@@ -8,7 +8,7 @@ in the C++ structs; the classes here are the native ones (``OrchardSpec``, ``Orc
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
@@ -18,55 +18,24 @@ from ._core import (
     GroundConfig,
     GroundModel,
     OrchardBlockSpec,
+    OrchardCorridor,
+    OrchardRow,
     OrchardSpec,
+    OrchardTree,
+    OrchardTruth,
     TrunkDetectorConfig,
     TrunkStats,
 )
 
 
 @dataclass(frozen=True)
-class OrchardRow:
-    """A true tree line: ``line`` is ``(K, 2)`` [m] (2 points straight, dense on an arc)."""
-
-    block: int
-    line: np.ndarray
-
-
-@dataclass(frozen=True)
-class OrchardCorridor:
-    """The centerline ``(K, 2)`` [m] midway between rows ``row_a`` and ``row_b`` of a block."""
-
-    block: int
-    row_a: int
-    row_b: int
-    spacing_m: float
-    centerline: np.ndarray
-
-
-@dataclass(frozen=True)
-class OrchardTruth:
-    """Ground truth of a synthetic orchard.
-
-    ``trees`` is ``(T, 3)``: x, y, radius [m] of every kept tree; ``tree_block_row`` is ``(T, 2)``
-    int32: block and row index (within the block) of each tree.
-    """
-
-    trees: np.ndarray
-    tree_block_row: np.ndarray
-    rows: list[OrchardRow] = field(default_factory=list)
-    corridors: list[OrchardCorridor] = field(default_factory=list)
-    json: str = ""
-
-    def __repr__(self) -> str:
-        return (
-            f"OrchardTruth({len(self.trees)} trees, {len(self.rows)} rows, "
-            f"{len(self.corridors)} corridors)"
-        )
-
-
-@dataclass(frozen=True)
 class SyntheticOrchard:
-    """A simulated cloud ``(N, 3)`` float32 [m] and its truth."""
+    """A simulated cloud ``(N, 3)`` float32 [m] and its truth.
+
+    ``truth.trees`` is ``(T, 3)``: x, y, radius [m] of every kept tree; ``truth.tree_block_row``
+    is ``(T, 2)`` int32; ``truth.rows[i].line`` and ``truth.corridors[j].centerline`` are
+    ``(K, 2)`` polylines [m]; ``truth.to_json()`` is the ``truth.json`` of the CLI.
+    """
 
     cloud: np.ndarray
     truth: OrchardTruth
@@ -95,17 +64,7 @@ def simulate_orchard(spec: OrchardSpec | None = None) -> SyntheticOrchard:
 
     Raises ``ValueError`` naming the field of an impossible spec.
     """
-    cloud, t = _core.simulate_orchard(spec if spec is not None else OrchardSpec())
-    truth = OrchardTruth(
-        trees=t["trees"],
-        tree_block_row=t["tree_block_row"],
-        rows=[OrchardRow(r["block"], r["line"]) for r in t["rows"]],
-        corridors=[
-            OrchardCorridor(c["block"], c["row_a"], c["row_b"], c["spacing_m"], c["centerline"])
-            for c in t["corridors"]
-        ],
-        json=t["json"],
-    )
+    cloud, truth = _core.simulate_orchard(spec if spec is not None else OrchardSpec())
     return SyntheticOrchard(cloud, truth)
 
 
@@ -126,17 +85,19 @@ def detect_trunks(
     cloud: npt.ArrayLike,
     config: TrunkDetectorConfig | None = None,
     *,
+    ground: GroundModel | None = None,
     return_stats: bool = False,
 ):
     """Detect tree trunks in an ``(N, 3)`` cloud [m].
 
     Returns an ``(M, 4)`` float64 array, one row per trunk: x, y, radius [m] and the number of
     cloud points that support it; with ``return_stats=True``, ``(trunks, TrunkStats)``. NaN or
-    infinite points are dropped and counted in ``TrunkStats.dropped_points``. A float32
+    infinite points are dropped and counted in ``TrunkStats.dropped_points``. With ``ground`` (from
+    :func:`estimate_ground`), heights are taken above that model instead of a new one. A float32
     C-contiguous array is used without a copy. Raises ``ValueError`` for an empty cloud.
     """
     trunks, stats = _core.detect_trunks(
-        _as_cloud(cloud), config if config is not None else TrunkDetectorConfig()
+        _as_cloud(cloud), config if config is not None else TrunkDetectorConfig(), ground
     )
     return (trunks, stats) if return_stats else trunks
 
@@ -157,6 +118,7 @@ __all__ = [
     "OrchardCorridor",
     "OrchardRow",
     "OrchardSpec",
+    "OrchardTree",
     "OrchardTruth",
     "SyntheticOrchard",
     "TrunkDetectorConfig",

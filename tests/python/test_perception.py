@@ -107,7 +107,8 @@ def test_truth_rows_and_corridors():
         d = p1 - p0
         dist = abs(d[0] * (y - p0[1]) - d[1] * (x - p0[0])) / np.linalg.norm(d)
         assert dist < 1e-6
-    assert json.loads(t.json)["trunks"][0]["radius"] == pytest.approx(t.trees[0, 2])
+    assert json.loads(t.to_json())["trunks"][0]["radius"] == pytest.approx(t.trees[0, 2])
+    assert t.tree_list[0].radius_m == pytest.approx(t.trees[0, 2])
 
 
 def test_ground_follows_the_terrain():
@@ -120,6 +121,15 @@ def test_ground_follows_the_terrain():
         for x, y in zip(xs.ravel(), ys.ravel())
     ]
     assert float(np.sqrt(np.mean(np.square(err)))) < 0.05
+
+
+def test_detection_on_a_shared_ground_model():
+    orchard = agronav.simulate_orchard(half_default())
+    ground = agronav.estimate_ground(orchard.cloud)
+    trunks, stats = agronav.detect_trunks(orchard.cloud, ground=ground, return_stats=True)
+    assert stats.ground_ms == 0.0
+    recall, precision, rmse = score(trunks, orchard.truth.trees)
+    assert recall >= 0.98 and precision >= 0.98 and rmse <= 0.05
 
 
 def test_defaults_come_from_cpp():
