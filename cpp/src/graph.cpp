@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // The topological graph of an orchard (the paper's Algorithm 1, Sec. III-C): corridors between
 // adjacent tree rows, nodes along their centerlines, headland connectors, bisection to L_max.
+#include "agronav/graph.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -14,8 +16,6 @@
 #include <utility>
 #include <vector>
 
-#include "agronav/graph.hpp"
-
 namespace agronav {
 namespace {
 
@@ -23,16 +23,20 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 Eigen::Vector2d perp(const Eigen::Vector2d& u) { return {-u.y(), u.x()}; }
-double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
+double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  return a.x() * b.y() - a.y() * b.x();
+}
 
 /// A polyline with arc-length parametrisation, extended straight beyond both ends.
 class Path {
  public:
   explicit Path(Polyline2D pts) : pts_(std::move(pts)), cum_(pts_.size(), 0.0) {
-    for (std::size_t k = 1; k < pts_.size(); ++k) cum_[k] = cum_[k - 1] + (pts_[k] - pts_[k - 1]).norm();
+    for (std::size_t k = 1; k < pts_.size(); ++k)
+      cum_[k] = cum_[k - 1] + (pts_[k] - pts_[k - 1]).norm();
     for (std::size_t k = 0; k + 1 < pts_.size(); ++k) {
       const double l = cum_[k + 1] - cum_[k];
-      seg_t_.push_back(l > 0 ? Eigen::Vector2d((pts_[k + 1] - pts_[k]) / l) : Eigen::Vector2d::Zero());
+      seg_t_.push_back(l > 0 ? Eigen::Vector2d((pts_[k + 1] - pts_[k]) / l)
+                             : Eigen::Vector2d::Zero());
       seg_lo_.push_back(pts_[k].cwiseMin(pts_[k + 1]));
       seg_hi_.push_back(pts_[k].cwiseMax(pts_[k + 1]));
     }
@@ -40,7 +44,9 @@ class Path {
   double length() const { return cum_.back(); }
   const Polyline2D& points() const { return pts_; }
 
-  Eigen::Vector2d tangent(std::size_t seg) const { return (pts_[seg + 1] - pts_[seg]).normalized(); }
+  Eigen::Vector2d tangent(std::size_t seg) const {
+    return (pts_[seg + 1] - pts_[seg]).normalized();
+  }
   Eigen::Vector2d start_tangent() const { return tangent(0); }
   Eigen::Vector2d end_tangent() const { return tangent(pts_.size() - 2); }
 
@@ -115,8 +121,8 @@ std::vector<Eigen::Vector2d> sample(const Polyline2D& line, double step) {
   return out;
 }
 
-bool segments_intersect(const Eigen::Vector2d& p1, const Eigen::Vector2d& p2, const Eigen::Vector2d& q1,
-                        const Eigen::Vector2d& q2) {
+bool segments_intersect(const Eigen::Vector2d& p1, const Eigen::Vector2d& p2,
+                        const Eigen::Vector2d& q1, const Eigen::Vector2d& q2) {
   const Eigen::Vector2d r = p2 - p1, s = q2 - q1;
   const double den = cross2(r, s);
   const Eigen::Vector2d qp = q1 - p1;
@@ -131,7 +137,8 @@ bool segments_intersect(const Eigen::Vector2d& p1, const Eigen::Vector2d& p2, co
   return t >= 0.0 && t <= 1.0 && u >= 0.0 && u <= 1.0;
 }
 
-bool segment_hits_polyline(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Polyline2D& line) {
+bool segment_hits_polyline(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                           const Polyline2D& line) {
   for (std::size_t k = 0; k + 1 < line.size(); ++k) {
     if (segments_intersect(a, b, line[k], line[k + 1])) return true;
   }
@@ -194,7 +201,7 @@ struct RowInfo {
   Path path;
   Eigen::Vector2d u;
   std::vector<Eigen::Vector2d> samples;
-  Eigen::Vector2d lo, hi;  // bounding box
+  Eigen::Vector2d lo, hi;               // bounding box
   std::vector<Eigen::Vector2d> coarse;  // a dozen of the samples, for quick rejection
 };
 
@@ -252,12 +259,19 @@ bool boxes_near(const RowInfo& a, const RowInfo& b, double d) {
          b.lo.y() - d <= a.hi.y();
 }
 
+/// True when the box of segment p0–p1 meets the row's box (a cheap pre-test for intersection).
+bool box_overlaps(const RowInfo& r, const Eigen::Vector2d& p0, const Eigen::Vector2d& p1) {
+  const Eigen::Vector2d lo = p0.cwiseMin(p1), hi = p0.cwiseMax(p1);
+  return lo.x() <= r.hi.x() && r.lo.x() <= hi.x() && lo.y() <= r.hi.y() && r.lo.y() <= hi.y();
+}
+
 /// True when some row other than i and j, about parallel to i (|cos| ≥ cos_max), runs between
 /// them over their common stretch. Rows across the pair (headland lines) do not block it.
 bool blocked(const std::vector<RowInfo>& rows, int i, int j, const Relation& rel, double cos_max) {
   for (int k = 0; k < static_cast<int>(rows.size()); ++k) {
     if (k == i || k == j || std::abs(rows[k].u.dot(rows[i].u)) < cos_max) continue;
-    if (!boxes_near(rows[k], rows[i], rel.separation) || !boxes_near(rows[k], rows[j], rel.separation)) {
+    if (!boxes_near(rows[k], rows[i], rel.separation) ||
+        !boxes_near(rows[k], rows[j], rel.separation)) {
       continue;
     }
     int between = 0;
@@ -276,11 +290,11 @@ bool blocked(const std::vector<RowInfo>& rows, int i, int j, const Relation& rel
 struct CorridorBuild {
   Corridor corridor;
   Path center{Polyline2D{Eigen::Vector2d::Zero(), Eigen::Vector2d::UnitX()}};
-  Eigen::Vector2d u;        // the paper's direction u_i
-  double s_lo = 0.0;        // farthest row start along the extended centerline
-  double s_hi = 0.0;        // farthest row end
-  std::vector<double> node_s;        // arc positions of the (pre-bisection) nodes
-  std::vector<int> node_ids;         // their graph indices
+  Eigen::Vector2d u;           // the paper's direction u_i
+  double s_lo = 0.0;           // farthest row start along the extended centerline
+  double s_hi = 0.0;           // farthest row end
+  std::vector<double> node_s;  // arc positions of the (pre-bisection) nodes
+  std::vector<int> node_ids;   // their graph indices
 };
 
 /// Midway between two rows over their overlap: midpoints of every sample and its foot on the
@@ -296,7 +310,8 @@ Polyline2D centerline_of(const RowInfo& a, const RowInfo& b) {
     if (pr.interior) mids.push_back({0.0, 0.5 * (p + pr.foot)});
   }
   for (auto& m : mids) m.first = a.path.project(m.second).s;
-  std::sort(mids.begin(), mids.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+  std::sort(mids.begin(), mids.end(),
+            [](const auto& x, const auto& y) { return x.first < y.first; });
   Polyline2D pts;
   for (const auto& m : mids) {
     if (pts.empty() || (m.second - pts.back()).norm() > 1e-6) pts.push_back(m.second);
@@ -313,23 +328,28 @@ void validate(const std::vector<TreeRow>& rows, const GraphConfig& c) {
     throw std::invalid_argument(stage + "need 0 <= min_separation_m < max_separation_m");
   }
   if (!(c.d_node_m > 0.0)) throw std::invalid_argument(stage + "d_node_m must be positive");
-  if (!(c.omega_margin_m >= 0.0)) throw std::invalid_argument(stage + "omega_margin_m must be >= 0");
-  if (!(c.tau_row_m >= 0.0)) throw std::invalid_argument(stage + "tau_row_m must be >= 0 (0 derives it)");
+  if (!(c.omega_margin_m >= 0.0))
+    throw std::invalid_argument(stage + "omega_margin_m must be >= 0");
+  if (!(c.tau_row_m >= 0.0))
+    throw std::invalid_argument(stage + "tau_row_m must be >= 0 (0 derives it)");
   if (!(c.l_max_m > 0.0)) throw std::invalid_argument(stage + "l_max_m must be positive");
   if (!c.driving_region.empty() && c.driving_region.size() < 3) {
     throw std::invalid_argument(stage + "driving_region needs at least 3 vertices");
   }
   for (const auto& p : c.driving_region) {
-    if (!p.allFinite()) throw std::invalid_argument(stage + "driving_region has a non-finite vertex");
+    if (!p.allFinite())
+      throw std::invalid_argument(stage + "driving_region has a non-finite vertex");
   }
   for (std::size_t r = 0; r < rows.size(); ++r) {
     const auto& l = rows[r].line;
     if (l.size() < 2) {
-      throw std::invalid_argument(stage + "tree row " + std::to_string(r) + " has fewer than 2 points");
+      throw std::invalid_argument(stage + "tree row " + std::to_string(r) +
+                                  " has fewer than 2 points");
     }
     for (const auto& p : l) {
       if (!p.allFinite()) {
-        throw std::invalid_argument(stage + "tree row " + std::to_string(r) + " has a non-finite point");
+        throw std::invalid_argument(stage + "tree row " + std::to_string(r) +
+                                    " has a non-finite point");
       }
     }
     if (polyline_length(l) <= 1e-6 || (l.back() - l.front()).norm() <= 1e-6) {
@@ -380,13 +400,15 @@ TopoGraph build_graph(const std::vector<TreeRow>& rows, const GraphConfig& confi
   std::vector<RowInfo> info;
   info.reserve(nr);
   for (const auto& r : rows) {
-    RowInfo ri{Path(r.line), row_direction(r), sample(r.line, kSampleStep), r.line.front(), r.line.front(), {}};
+    RowInfo ri{Path(r.line),   row_direction(r), sample(r.line, kSampleStep),
+               r.line.front(), r.line.front(),   {}};
     for (const auto& p : r.line) {
       ri.lo = ri.lo.cwiseMin(p);
       ri.hi = ri.hi.cwiseMax(p);
     }
     const std::size_t ns = ri.samples.size();
-    for (std::size_t k = 0; k < 12; ++k) ri.coarse.push_back(ri.samples[std::min(ns - 1, k * ns / 11)]);
+    for (std::size_t k = 0; k < 12; ++k)
+      ri.coarse.push_back(ri.samples[std::min(ns - 1, k * ns / 11)]);
     info.push_back(std::move(ri));
   }
 
@@ -415,7 +437,8 @@ TopoGraph build_graph(const std::vector<TreeRow>& rows, const GraphConfig& confi
     for (int j = 0; j < nr; ++j) {
       if (i == j) continue;
       const Relation rel = related(i, j, reach_sep);
-      if (!rel.ok || rel.separation < config.min_separation_m || rel.separation > config.max_separation_m) {
+      if (!rel.ok || rel.separation < config.min_separation_m ||
+          rel.separation > config.max_separation_m) {
         continue;
       }
       cands[i].push_back({j, rel});
@@ -447,10 +470,10 @@ TopoGraph build_graph(const std::vector<TreeRow>& rows, const GraphConfig& confi
   }
   if (pairs.empty()) {
     throw std::invalid_argument(
-        "build_graph: no corridor: no two of the " + std::to_string(nr) +
-        " tree rows are within " + std::to_string(config.max_angle_deg) +
-        " deg of each other and " + std::to_string(config.min_separation_m) + "-" +
-        std::to_string(config.max_separation_m) + " m apart along a common stretch");
+        "build_graph: no corridor: no two of the " + std::to_string(nr) + " tree rows are within " +
+        std::to_string(config.max_angle_deg) + " deg of each other and " +
+        std::to_string(config.min_separation_m) + "-" + std::to_string(config.max_separation_m) +
+        " m apart along a common stretch");
   }
 
   // 2. Corridors and their nodes.
@@ -461,7 +484,8 @@ TopoGraph build_graph(const std::vector<TreeRow>& rows, const GraphConfig& confi
     cb.corridor.row_b = b;
     Polyline2D center = centerline_of(info[a], info[b]);
     if (center.size() < 2) continue;
-    if ((center.back() - center.front()).dot(info[a].u) < 0) std::reverse(center.begin(), center.end());
+    if ((center.back() - center.front()).dot(info[a].u) < 0)
+      std::reverse(center.begin(), center.end());
     cb.center = Path(center);
     cb.corridor.centerline = center;
     cb.u = info[a].u;
@@ -476,7 +500,7 @@ TopoGraph build_graph(const std::vector<TreeRow>& rows, const GraphConfig& confi
     }
     cb.corridor.spacing_m = median(seps);
     const std::array<Eigen::Vector2d, 4> ends{rows[a].line.front(), rows[a].line.back(),
-                                               rows[b].line.front(), rows[b].line.back()};
+                                              rows[b].line.front(), rows[b].line.back()};
     cb.s_lo = kInf;
     cb.s_hi = -kInf;
     Eigen::Vector2d seed = Eigen::Vector2d::Zero();
@@ -501,7 +525,8 @@ TopoGraph build_graph(const std::vector<TreeRow>& rows, const GraphConfig& confi
     auto in_omega = [&](const Eigen::Vector2d& p) {
       if (!config.driving_region.empty()) return inside_polygon(p, config.driving_region);
       const double pu = p.dot(cb.u), pn = p.dot(n);
-      return pu >= ulo - m - 1e-9 && pu <= uhi + m + 1e-9 && pn >= nlo - m - 1e-9 && pn <= nhi + m + 1e-9;
+      return pu >= ulo - m - 1e-9 && pu <= uhi + m + 1e-9 && pn >= nlo - m - 1e-9 &&
+             pn <= nhi + m + 1e-9;
     };
     double reach = 2.0 * m + config.d_node_m;  // how far beyond the row ends nodes may go
     if (!config.driving_region.empty()) {
@@ -520,7 +545,8 @@ TopoGraph build_graph(const std::vector<TreeRow>& rows, const GraphConfig& confi
         const Eigen::Vector2d p0 = cb.center.at(s_from + (s_to - s_from) * q / steps);
         const Eigen::Vector2d p1 = cb.center.at(s_from + (s_to - s_from) * (q + 1) / steps);
         for (int r = 0; r < nr; ++r) {
-          if (r != a && r != b && segment_hits_polyline(p0, p1, rows[r].line)) return false;
+          if (r == a || r == b || !box_overlaps(info[r], p0, p1)) continue;
+          if (segment_hits_polyline(p0, p1, rows[r].line)) return false;
         }
       }
       return true;
@@ -542,8 +568,9 @@ TopoGraph build_graph(const std::vector<TreeRow>& rows, const GraphConfig& confi
         if (in) ss.push_back(s);
       }
     }
-    // Trap (b): one headland node at each end, half the margin beyond the farther row end.
-    const double off = std::max(0.5 * m, 0.05);
+    // Trap (b): one headland node at each end, omega_margin_m beyond the farther row end (on the
+    // edge of the default Ω, clear of the end trees' canopies), moved inwards into a user Ω.
+    const double off = std::max(m, 0.05);
     for (int end : {-1, 1}) {
       const double row_end = end < 0 ? cb.s_lo : cb.s_hi;
       const double from = end < 0 ? reach_lo : reach_hi;
@@ -563,7 +590,8 @@ TopoGraph build_graph(const std::vector<TreeRow>& rows, const GraphConfig& confi
     cbs.push_back(std::move(cb));
   }
   if (cbs.empty()) {
-    throw std::invalid_argument("build_graph: no corridor: no row pair has a node inside the driving region");
+    throw std::invalid_argument(
+        "build_graph: no corridor: no row pair has a node inside the driving region");
   }
 
   TopoGraph g;
@@ -594,8 +622,9 @@ TopoGraph build_graph(const std::vector<TreeRow>& rows, const GraphConfig& confi
       const int p = pieces_for(s1 - s0);
       int prev = cb.node_ids[k];
       for (int q = 1; q <= p; ++q) {
-        const int next = q == p ? cb.node_ids[k + 1]
-                                : add_node(cb.center.at(s0 + (s1 - s0) * q / p), static_cast<int>(c));
+        const int next = q == p
+                             ? cb.node_ids[k + 1]
+                             : add_node(cb.center.at(s0 + (s1 - s0) * q / p), static_cast<int>(c));
         g.edges.push_back({prev, next, (g.nodes[next] - g.nodes[prev]).norm(), false});
         ordered.push_back(next);
         prev = next;
@@ -625,7 +654,8 @@ TopoGraph build_graph(const std::vector<TreeRow>& rows, const GraphConfig& confi
             if (!rel.ok || rel.separation > reach_sep) continue;
             if (blocked(info, ra, rb, rel, cos_max)) continue;
             // Not across one of the two corridors: the other rows lie on the far sides.
-            const int oa = ra == A.row_a ? A.row_b : A.row_a, ob = rb == B.row_a ? B.row_b : B.row_a;
+            const int oa = ra == A.row_a ? A.row_b : A.row_a,
+                      ob = rb == B.row_a ? B.row_b : B.row_a;
             const auto pa = info[ra].path.project(info[oa].samples[info[oa].samples.size() / 2]);
             const auto pb = info[ra].path.project(info[ob].samples[info[ob].samples.size() / 2]);
             if ((pa.lateral > 0) == (pb.lateral > 0)) continue;
@@ -640,6 +670,14 @@ TopoGraph build_graph(const std::vector<TreeRow>& rows, const GraphConfig& confi
     }
   }
   std::set<std::pair<int, int>> lateral;
+  // The headland nodes that take part: the outermost node at each end, when it lies beyond the
+  // ends of the corridor's rows.
+  auto ends_of = [](const CorridorBuild& c) {
+    std::vector<std::size_t> e;
+    if (c.node_s.front() < c.s_lo - 1e-6) e.push_back(0);
+    if (c.node_s.size() > 1 && c.node_s.back() > c.s_hi + 1e-6) e.push_back(c.node_s.size() - 1);
+    return e;
+  };
   for (std::size_t c1 = 0; c1 < nc; ++c1) {
     for (std::size_t c2 = 0; c2 < nc; ++c2) {
       if (c1 == c2) continue;
@@ -648,31 +686,25 @@ TopoGraph build_graph(const std::vector<TreeRow>& rows, const GraphConfig& confi
       if (!adjacent[c1][c2]) continue;
       const double tau = config.tau_row_m > 0.0 ? config.tau_row_m : 1.25 * spacing[c1][c2];
       const Eigen::Vector2d nb = perp(B.u);
-      for (std::size_t ka = 0; ka < A.node_s.size(); ++ka) {
-        const double sa = A.node_s[ka];
-        if (sa >= A.s_lo && sa <= A.s_hi) continue;  // not in a headland
+      for (const std::size_t ka : ends_of(A)) {
         const Eigen::Vector2d va = g.nodes[A.node_ids[ka]];
         int best = -1;
         double best_d = kInf;
-        for (std::size_t kb = 0; kb < B.node_s.size(); ++kb) {
-          const double sb = B.node_s[kb];
-          if (sb >= B.s_lo && sb <= B.s_hi) continue;
+        for (const std::size_t kb : ends_of(B)) {
           const Eigen::Vector2d vb = g.nodes[B.node_ids[kb]];
           const double d = (vb - va).norm();
           if (d >= best_d) continue;
           if (std::abs(nb.dot(va - vb)) >= tau) continue;  // ‖Π⊥j (v_i − v_j)‖ < τ_row
           bool hit = false;
-          for (const auto& r : rows) {
-            if (segment_hits_polyline(va, vb, r.line)) {
-              hit = true;
-              break;
-            }
+          for (int r = 0; r < nr && !hit; ++r) {
+            hit = box_overlaps(info[r], va, vb) && segment_hits_polyline(va, vb, rows[r].line);
           }
           if (hit) continue;
           best_d = d;
           best = B.node_ids[kb];
         }
-        if (best >= 0) lateral.insert({std::min(A.node_ids[ka], best), std::max(A.node_ids[ka], best)});
+        const int from = A.node_ids[ka];
+        if (best >= 0) lateral.insert({std::min(from, best), std::max(from, best)});
       }
     }
   }

@@ -18,33 +18,34 @@ namespace agronav {
 ///      corridor spacing whatever the pair's offset along the rows, so the test admits every pair
 ///      or none, and the paper's 4 m equals its own row spacing (the outcome hinges on noise).
 ///      agronav derives τ_row from the measured spacing of the two corridors (1.25 × spacing,
-///      `tau_row_m = 0`), and additionally places lateral edges only in the headlands: only nodes
-///      beyond the ends of their corridor's rows take part, and each connects to the nearest
-///      admissible node of the adjacent corridor (line of sight against every tree line, the τ_row
-///      test), not to all of them.
+///      `tau_row_m = 0`), and additionally places lateral edges only in the headlands: only the
+///      outermost node at each end of a corridor (beyond the ends of its rows) takes part, and it
+///      connects to the nearest admissible such node of the adjacent corridor (line of sight
+///      against every tree line, the τ_row test), not to all of them.
 ///  (b) Nodes sampled from the seed every d_node may leave no node beyond a row end, so the
 ///      corridor would have no headland node to connect. agronav always adds one node at each end
-///      of every corridor, half of `omega_margin_m` beyond the farther row end (clamped into Ω).
+///      of every corridor, `omega_margin_m` beyond the farther row end (the edge of the default Ω,
+///      clear of the end trees' canopies; moved inwards when a user Ω cuts it).
 struct GraphConfig {
-  double max_angle_deg = 25.0;       ///< rows pair into a corridor below this angle [deg]
-  double min_separation_m = 3.0;     ///< smallest perpendicular separation of a row pair [m]
-  double max_separation_m = 5.0;     ///< largest perpendicular separation of a row pair [m]
-  double d_node_m = 2.5;             ///< node spacing along a corridor [m]
-  double omega_margin_m = 2.0;       ///< growth of a row pair's bounding box into Ω [m]
-  double tau_row_m = 0.0;            ///< lateral-edge threshold; 0 derives it from the spacing [m]
-  double l_max_m = 0.2;              ///< longest edge after bisection [m]
-  Polyline2D driving_region;         ///< optional polygon Ω for every corridor (closed implicitly);
-                                     ///< empty: each corridor's Ω is the row pair's bounding box in
-                                     ///< the corridor's own frame, grown by omega_margin_m
+  double max_angle_deg = 25.0;    ///< rows pair into a corridor below this angle [deg]
+  double min_separation_m = 3.0;  ///< smallest perpendicular separation of a row pair [m]
+  double max_separation_m = 5.0;  ///< largest perpendicular separation of a row pair [m]
+  double d_node_m = 2.5;          ///< node spacing along a corridor [m]
+  double omega_margin_m = 2.0;    ///< growth of a row pair's bounding box into Ω [m]
+  double tau_row_m = 0.0;         ///< lateral-edge threshold; 0 derives it from the spacing [m]
+  double l_max_m = 0.2;           ///< longest edge after bisection [m]
+  Polyline2D driving_region;      ///< optional polygon Ω for every corridor (closed implicitly);
+                                  ///< empty: each corridor's Ω is the row pair's bounding box in
+                                  ///< the corridor's own frame, grown by omega_margin_m
 };
 
 /// A corridor: the driving lane between two adjacent tree rows.
 struct Corridor {
-  int row_a = -1;                    ///< index of one bounding row
-  int row_b = -1;                    ///< index of the other bounding row
-  Polyline2D centerline;             ///< the corridor's axis, along its direction [m]
-  double spacing_m = 0.0;            ///< perpendicular separation of its rows [m]
-  std::vector<int> nodes;            ///< its graph nodes in order along the corridor
+  int row_a = -1;          ///< index of one bounding row
+  int row_b = -1;          ///< index of the other bounding row
+  Polyline2D centerline;   ///< the corridor's axis, along its direction [m]
+  double spacing_m = 0.0;  ///< perpendicular separation of its rows [m]
+  std::vector<int> nodes;  ///< its graph nodes in order along the corridor
 
   bool operator==(const Corridor& o) const {
     return row_a == o.row_a && row_b == o.row_b && centerline == o.centerline &&
@@ -58,7 +59,7 @@ struct TopoGraph {
     int a = -1;
     int b = -1;
     double length_m = 0.0;
-    bool lateral = false;            ///< a cross-row (headland) edge, or a piece of one
+    bool lateral = false;  ///< a cross-row (headland) edge, or a piece of one
 
     bool operator==(const Edge& o) const {
       return a == o.a && b == o.b && length_m == o.length_m && lateral == o.lateral;
@@ -90,9 +91,11 @@ struct TopoGraph {
 ///     d_node_m from the seed along the centerline, extended straight beyond its ends, as long as
 ///     they lie in Ω; plus the guaranteed headland node at each end (trap b).
 ///  3. Longitudinal edges between consecutive nodes of a corridor.
-///  4. Lateral edges between adjacent corridors (those that share a row), in the headlands only,
-///     each headland node to the nearest node of the other corridor's headland at the same end
-///     that passes line of sight against every tree line and the τ_row test (trap a).
+///  4. Lateral edges between adjacent corridors (those that share a row, or whose rows face each
+///     other across a lane too wide or too narrow to be a corridor), in the headlands only: the
+///     outermost node at each end of a corridor to the nearest outermost node of the other
+///     corridor that passes line of sight against every tree line and the τ_row test (trap a).
+///     Nodes stop where a corridor's centerline would cross another tree line.
 ///  5. Bisection: every edge longer than l_max_m is split into 2^k equal pieces (longitudinal
 ///     pieces follow the centerline polyline).
 ///
