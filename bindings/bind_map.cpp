@@ -30,8 +30,10 @@ ProgressCallback wrap_progress(const py::object& progress) {
 // Trees from an (N, 2..4) array: x, y[, radius[, points]] (the trunk arrays of agronav).
 std::vector<Trunk> trunks_from_array(const Eigen::Ref<const Eigen::MatrixXd>& a) {
   if (a.rows() > 0 && (a.cols() < 2 || a.cols() > 4)) {
-    throw std::invalid_argument("trees must be an (N, 2..4) array of x, y[, radius[, points]] "
-                                "[m], got " + std::to_string(a.cols()) + " columns");
+    throw std::invalid_argument(
+        "trees must be an (N, 2..4) array of x, y[, radius[, points]] "
+        "[m], got " +
+        std::to_string(a.cols()) + " columns");
   }
   std::vector<Trunk> out(static_cast<std::size_t>(a.rows()));
   for (Eigen::Index i = 0; i < a.rows(); ++i) {
@@ -102,23 +104,23 @@ void bind_map(py::module_& m) {
       .def_readonly("edges", &BuildReport::edges)
       .def_readonly("components", &BuildReport::components)
       .def_readonly("component_sizes", &BuildReport::component_sizes)
-      .def_property_readonly("stage_ms",
-                             [](const BuildReport& r) {
-                               py::dict d;
-                               for (const auto& [k, v] : r.stage_ms) d[py::str(k)] = v;
-                               return d;
-                             },
-                             "wall time per stage [ms], in stage order")
+      .def_property_readonly(
+          "stage_ms",
+          [](const BuildReport& r) {
+            py::dict d;
+            for (const auto& [k, v] : r.stage_ms) d[py::str(k)] = v;
+            return d;
+          },
+          "wall time per stage [ms], in stage order")
       .def_readonly("total_ms", &BuildReport::total_ms)
       .def("to_json", &report_to_json)
       .def("__repr__", [](const BuildReport& r) {
         return "<agronav.BuildReport " + r.input_kind + ": " + std::to_string(r.input_points) +
                " in, " + std::to_string(r.dropped_points) + " dropped, " +
                std::to_string(r.trunks) + " trunks, " + std::to_string(r.rows) + " rows, " +
-               std::to_string(r.corridors) + " corridors, " + std::to_string(r.nodes) +
-               " nodes, " + std::to_string(r.edges) + " edges, " +
-               std::to_string(r.components) + " component(s), " + std::to_string(r.total_ms) +
-               " ms>";
+               std::to_string(r.corridors) + " corridors, " + std::to_string(r.nodes) + " nodes, " +
+               std::to_string(r.edges) + " edges, " + std::to_string(r.components) +
+               " component(s), " + std::to_string(r.total_ms) + " ms>";
       });
 
   py::class_<OrchardMap, std::shared_ptr<OrchardMap>>(
@@ -142,20 +144,24 @@ void bind_map(py::module_& m) {
       .def_readonly("rows", &OrchardMap::rows)
       .def_readonly("graph", &OrchardMap::graph)
       .def_readonly("report", &OrchardMap::report)
-      .def("save",
-           [](const OrchardMap& om, const std::filesystem::path& dir) {
-             save_map(om, dir.string());
-           },
-           py::arg("dir"), py::call_guard<py::gil_scoped_release>(),
-           "Write the map directory (temporary sibling, renamed into place)")
-      .def_static("load", [](const std::filesystem::path& dir) {
-             OrchardMap om;
-             {
-               py::gil_scoped_release nogil;
-               om = load_map(dir.string());
-             }
-             return shared(std::move(om));
-           }, py::arg("dir"), "Read a map directory written by save")
+      .def(
+          "save",
+          [](const OrchardMap& om, const std::filesystem::path& dir) {
+            save_map(om, dir.string());
+          },
+          py::arg("dir"), py::call_guard<py::gil_scoped_release>(),
+          "Write the map directory (temporary sibling, renamed into place)")
+      .def_static(
+          "load",
+          [](const std::filesystem::path& dir) {
+            OrchardMap om;
+            {
+              py::gil_scoped_release nogil;
+              om = load_map(dir.string());
+            }
+            return shared(std::move(om));
+          },
+          py::arg("dir"), "Read a map directory written by save")
       .def("__repr__", [](const OrchardMap& om) {
         return "<agronav.OrchardMap " + std::to_string(om.occupancy.geometry.width) + "x" +
                std::to_string(om.occupancy.geometry.height) + " cells, " +
@@ -165,68 +171,76 @@ void bind_map(py::module_& m) {
                std::to_string(om.report.components) + " component(s)>";
       });
 
-  m.def("build_map",
-        [](const Eigen::Ref<const PointCloud>& cloud, const MapConfig& config,
-           const py::object& progress) {
-          const ProgressCallback cb = wrap_progress(progress);
-          OrchardMap om;
-          {
-            py::gil_scoped_release nogil;
-            // The one copy of the points: the stages take an owning PointCloud.
-            const PointCloud pc = cloud;
-            om = build_map(pc, config, cb);
-          }
-          return shared(std::move(om));
-        },
-        py::arg("cloud"), py::arg("config") = MapConfig{}, py::arg("progress") = py::none());
-  m.def("build_map_from_trees",
-        [](const Eigen::Ref<const Eigen::MatrixXd>& trees, const MapConfig& config) {
-          const std::vector<Trunk> t = trunks_from_array(trees);
-          OrchardMap om;
-          {
-            py::gil_scoped_release nogil;
-            om = build_map_from_trees(t, config);
-          }
-          return shared(std::move(om));
-        },
-        py::arg("trees"), py::arg("config") = MapConfig{});
-  m.def("build_map_from_rows",
-        [](const std::vector<TreeRow>& rows, const MapConfig& config) {
-          OrchardMap om;
-          {
-            py::gil_scoped_release nogil;
-            om = build_map_from_rows(rows, config);
-          }
-          return shared(std::move(om));
-        },
-        py::arg("rows"), py::arg("config") = MapConfig{});
-  m.def("build_map_from_occupancy",
-        [](const OccupancyGrid& grid, const MapConfig& config) {
-          OrchardMap om;
-          {
-            py::gil_scoped_release nogil;
-            om = build_map_from_occupancy(grid, config);
-          }
-          return shared(std::move(om));
-        },
-        py::arg("occupancy"), py::arg("config") = MapConfig{});
+  m.def(
+      "build_map",
+      [](const Eigen::Ref<const PointCloud>& cloud, const MapConfig& config,
+         const py::object& progress) {
+        const ProgressCallback cb = wrap_progress(progress);
+        OrchardMap om;
+        {
+          py::gil_scoped_release nogil;
+          // The one copy of the points: the stages take an owning PointCloud.
+          const PointCloud pc = cloud;
+          om = build_map(pc, config, cb);
+        }
+        return shared(std::move(om));
+      },
+      py::arg("cloud"), py::arg("config") = MapConfig{}, py::arg("progress") = py::none());
+  m.def(
+      "build_map_from_trees",
+      [](const Eigen::Ref<const Eigen::MatrixXd>& trees, const MapConfig& config) {
+        const std::vector<Trunk> t = trunks_from_array(trees);
+        OrchardMap om;
+        {
+          py::gil_scoped_release nogil;
+          om = build_map_from_trees(t, config);
+        }
+        return shared(std::move(om));
+      },
+      py::arg("trees"), py::arg("config") = MapConfig{});
+  m.def(
+      "build_map_from_rows",
+      [](const std::vector<TreeRow>& rows, const MapConfig& config) {
+        OrchardMap om;
+        {
+          py::gil_scoped_release nogil;
+          om = build_map_from_rows(rows, config);
+        }
+        return shared(std::move(om));
+      },
+      py::arg("rows"), py::arg("config") = MapConfig{});
+  m.def(
+      "build_map_from_occupancy",
+      [](const OccupancyGrid& grid, const MapConfig& config) {
+        OrchardMap om;
+        {
+          py::gil_scoped_release nogil;
+          om = build_map_from_occupancy(grid, config);
+        }
+        return shared(std::move(om));
+      },
+      py::arg("occupancy"), py::arg("config") = MapConfig{});
   m.def("save_map", &save_map, py::arg("map"), py::arg("dir"),
         py::call_guard<py::gil_scoped_release>());
-  m.def("load_map", [](const std::string& dir) {
+  m.def(
+      "load_map",
+      [](const std::string& dir) {
         OrchardMap om;
         {
           py::gil_scoped_release nogil;
           om = load_map(dir);
         }
         return shared(std::move(om));
-      }, py::arg("dir"));
-  m.def("build_occupancy",
-        [](const Eigen::Ref<const PointCloud>& cloud, const GroundModel& ground,
-           const GridConfig& config) {
-          py::gil_scoped_release nogil;
-          return build_occupancy(cloud, ground, config);
-        },
-        py::arg("cloud"), py::arg("ground"), py::arg("config") = GridConfig{});
+      },
+      py::arg("dir"));
+  m.def(
+      "build_occupancy",
+      [](const Eigen::Ref<const PointCloud>& cloud, const GroundModel& ground,
+         const GridConfig& config) {
+        py::gil_scoped_release nogil;
+        return build_occupancy(cloud, ground, config);
+      },
+      py::arg("cloud"), py::arg("ground"), py::arg("config") = GridConfig{});
   m.def("build_costmap", &build_costmap, py::arg("occupancy"),
         py::arg("d_max_m") = GridConfig{}.d_max_m, py::call_guard<py::gil_scoped_release>());
   m.def("linear_cost", &linear_cost, py::arg("d_m"), py::arg("d_max_m"));

@@ -83,8 +83,7 @@ std::string json_escape(const std::string& s) {
   return out;
 }
 
-void print_summary(const OrchardMap& m, const MapArgs& a, const std::string& kind,
-                   double wall_s) {
+void print_summary(const OrchardMap& m, const MapArgs& a, const std::string& kind, double wall_s) {
   const BuildReport& r = m.report;
   const GridGeometry& g = m.occupancy.geometry;
   const OccupancyStats st = occupancy_stats(m.occupancy);
@@ -117,9 +116,9 @@ void print_summary(const OrchardMap& m, const MapArgs& a, const std::string& kin
     std::printf(")");
   }
   std::printf("\n");
-  std::printf("grid:       %d x %d cells at %g m: %.1f %% occupied, %.1f %% free, %.1f %% unknown\n",
-              g.width, g.height, g.resolution_m, 100.0 * st.occupied, 100.0 * st.free,
-              100.0 * st.unknown);
+  std::printf(
+      "grid:       %d x %d cells at %g m: %.1f %% occupied, %.1f %% free, %.1f %% unknown\n",
+      g.width, g.height, g.resolution_m, 100.0 * st.occupied, 100.0 * st.free, 100.0 * st.unknown);
   std::printf("stages:    ");
   for (std::size_t i = 0; i < r.stage_ms.size(); ++i) {
     std::printf("%s %s %.1f ms", i ? "," : "", r.stage_ms[i].first.c_str(), r.stage_ms[i].second);
@@ -216,8 +215,9 @@ void add_map_commands(CLI::App& app) {
   cmd->callback([args] { run_map(*args); });
 
   auto config = std::make_shared<std::string>();
-  auto* dump = app.add_subcommand("dump-config", "Print every map parameter as YAML (the defaults, "
-                                                 "or the values of --config)");
+  auto* dump = app.add_subcommand("dump-config",
+                                  "Print every map parameter as YAML (the defaults, "
+                                  "or the values of --config)");
   dump->add_option("--config", *config, "a config YAML to read and print in full");
   dump->callback([config] {
     const MapConfig c = config->empty() ? MapConfig{} : load_map_config(*config);

@@ -26,9 +26,7 @@ std::string num(double v) {
 }
 
 void check_config(const GridConfig& c) {
-  auto bad = [](const std::string& what) {
-    throw std::invalid_argument("grid config: " + what);
-  };
+  auto bad = [](const std::string& what) { throw std::invalid_argument("grid config: " + what); };
   if (!(std::isfinite(c.resolution_m) && c.resolution_m > 0.0)) {
     bad("resolution_m must be a positive number of metres, got " + num(c.resolution_m));
   }
@@ -75,8 +73,8 @@ GridGeometry make_geometry(double lo_x, double lo_y, double hi_x, double hi_y,
   const double h = std::floor((hi_y + c.margin_m - g.origin_y_m) / res) + 1.0;
   if (!(w * h <= kMaxCells)) {
     throw std::invalid_argument("grid config: an extent of " + num(hi_x - lo_x) + " x " +
-                                num(hi_y - lo_y) + " m at resolution_m " + num(res) +
-                                " needs " + num(w * h) + " cells (limit " + num(kMaxCells) +
+                                num(hi_y - lo_y) + " m at resolution_m " + num(res) + " needs " +
+                                num(w * h) + " cells (limit " + num(kMaxCells) +
                                 "); use a coarser resolution");
   }
   g.width = static_cast<int>(w);
@@ -196,8 +194,8 @@ CostMap build_costmap(const OccupancyGrid& occupancy, double d_max_m) {
   if (g.size() == 0 || occupancy.data.size() != g.size()) {
     throw std::invalid_argument("cost map: the occupancy grid is empty or its data (" +
                                 std::to_string(occupancy.data.size()) +
-                                " cells) does not match its size " + std::to_string(g.width) +
-                                "x" + std::to_string(g.height));
+                                " cells) does not match its size " + std::to_string(g.width) + "x" +
+                                std::to_string(g.height));
   }
   if (!(g.resolution_m > 0.0)) {
     throw std::invalid_argument("cost map: the occupancy grid's resolution must be positive");

@@ -18,7 +18,8 @@
 namespace agronav {
 namespace {
 
-#if (defined(__x86_64__) || defined(__aarch64__)) && (defined(__GLIBCXX__) || defined(_LIBCPP_VERSION))
+#if (defined(__x86_64__) || defined(__aarch64__)) && \
+    (defined(__GLIBCXX__) || defined(_LIBCPP_VERSION))
 // Every member of every config struct has a key in fields_of() below. These sizes (LP64) catch a
 // member added to a struct but not to the table: add its key there, then update the size here.
 static_assert(sizeof(GroundConfig) == 56, "GroundConfig changed: add the member to fields_of()");

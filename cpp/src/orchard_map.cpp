@@ -10,14 +10,14 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
-#include <limits>
-#include <type_traits>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <utility>
 
 #include "agronav/ground.hpp"
@@ -132,8 +132,8 @@ void rasterized_grids(OrchardMap* m, StageRunner* s) {
                    [&] { return build_costmap(m->occupancy, m->config.grid.d_max_m); });
 }
 
-OrchardMap build_from_finite(const PointCloud& cloud, std::size_t input_points,
-                             std::size_t dropped, double filter_ms, const MapConfig& config,
+OrchardMap build_from_finite(const PointCloud& cloud, std::size_t input_points, std::size_t dropped,
+                             double filter_ms, const MapConfig& config,
                              const ProgressCallback& progress) {
   OrchardMap m;
   m.config = config;
@@ -159,7 +159,8 @@ OrchardMap build_from_finite(const PointCloud& cloud, std::size_t input_points,
   rows_and_graph(&m, &s);
   m.occupancy =
       s.run("occupancy", "occupancy", [&] { return build_occupancy(cloud, ground, config.grid); });
-  m.cost = s.run("cost", "cost map", [&] { return build_costmap(m.occupancy, config.grid.d_max_m); });
+  m.cost =
+      s.run("cost", "cost map", [&] { return build_costmap(m.occupancy, config.grid.d_max_m); });
   fill_counts(&m);
   s.done();
   return m;
@@ -436,11 +437,12 @@ OrchardMap build_map_from_occupancy(const OccupancyGrid& occupancy, const MapCon
   if (occupancy.geometry.size() == 0 || occupancy.data.size() != occupancy.geometry.size()) {
     throw std::invalid_argument("occupancy map: the grid is empty or inconsistent");
   }
-  m.trunks = s.run("trunks", "pole extraction",
-                   [&] { return extract_poles(occupancy, config.poles); });
+  m.trunks =
+      s.run("trunks", "pole extraction", [&] { return extract_poles(occupancy, config.poles); });
   rows_and_graph(&m, &s);
   m.occupancy = occupancy;
-  m.cost = s.run("cost", "cost map", [&] { return build_costmap(m.occupancy, config.grid.d_max_m); });
+  m.cost =
+      s.run("cost", "cost map", [&] { return build_costmap(m.occupancy, config.grid.d_max_m); });
   fill_counts(&m);
   s.done();
   return m;
@@ -513,8 +515,8 @@ OrchardMap load_map(const std::string& dir) {
   if (!fs::is_directory(d, ec)) {
     throw std::invalid_argument("map directory '" + dir + "': no such directory");
   }
-  for (const char* f : {kAgronavYaml, kOccupancyYaml, kCostImage, kTrunksCsv, kRowsGeojson,
-                        kGraphGeojson}) {
+  for (const char* f :
+       {kAgronavYaml, kOccupancyYaml, kCostImage, kTrunksCsv, kRowsGeojson, kGraphGeojson}) {
     if (!fs::is_regular_file(d / f, ec)) {
       throw std::invalid_argument("map directory '" + dir + "': missing file '" + f + "'");
     }
@@ -524,14 +526,12 @@ OrchardMap load_map(const std::string& dir) {
     try {
       f((d / file).string());
     } catch (const std::exception& e) {
-      throw std::invalid_argument("map directory '" + dir + "': file '" + file + "': " +
-                                  e.what());
+      throw std::invalid_argument("map directory '" + dir + "': file '" + file + "': " + e.what());
     }
   };
   step(kOccupancyYaml, [&](const std::string& p) { m.occupancy = read_nav2_map(p); });
-  step(kCostImage, [&](const std::string& p) {
-    m.cost = read_cost_image(p, m.occupancy.geometry);
-  });
+  step(kCostImage,
+       [&](const std::string& p) { m.cost = read_cost_image(p, m.occupancy.geometry); });
   step(kTrunksCsv, [&](const std::string& p) { m.trunks = parse_trunks_csv(read_text(p)); });
   step(kRowsGeojson, [&](const std::string& p) { m.rows = read_rows_geojson(p); });
   step(kGraphGeojson, [&](const std::string& p) { m.graph = read_route_graph_geojson(p); });
@@ -552,19 +552,19 @@ std::string report_to_json(const BuildReport& r) {
   nlohmann::ordered_json stages = nlohmann::ordered_json::object();
   for (const auto& [name, ms] : r.stage_ms) stages[name] = ms;
   const nlohmann::ordered_json j = {{"input_kind", r.input_kind},
-                            {"input_points", r.input_points},
-                            {"dropped_points", r.dropped_points},
-                            {"trunks", r.trunks},
-                            {"trunk_clusters", r.trunk_clusters},
-                            {"trunk_rejected", r.trunk_rejected},
-                            {"rows", r.rows},
-                            {"corridors", r.corridors},
-                            {"nodes", r.nodes},
-                            {"edges", r.edges},
-                            {"components", r.components},
-                            {"component_sizes", r.component_sizes},
-                            {"stage_ms", stages},
-                            {"total_ms", r.total_ms}};
+                                    {"input_points", r.input_points},
+                                    {"dropped_points", r.dropped_points},
+                                    {"trunks", r.trunks},
+                                    {"trunk_clusters", r.trunk_clusters},
+                                    {"trunk_rejected", r.trunk_rejected},
+                                    {"rows", r.rows},
+                                    {"corridors", r.corridors},
+                                    {"nodes", r.nodes},
+                                    {"edges", r.edges},
+                                    {"components", r.components},
+                                    {"component_sizes", r.component_sizes},
+                                    {"stage_ms", stages},
+                                    {"total_ms", r.total_ms}};
   return j.dump();
 }
 

@@ -73,9 +73,9 @@ TEST(Costmap, ValuesAtKnownDistancesFollowTheLinearFormula) {
     }
     EXPECT_EQ(cm.at(oc, orow), cost::kLethal);
     if (d_max == 1.0) {
-      EXPECT_EQ(cm.at(oc + 1, orow), 241);  // d = 0.05 m: 254 · 0.95 = 241.3 → 241
-      EXPECT_EQ(cm.at(oc + 10, orow), 127);  // d = 0.5 m: 127
-      EXPECT_EQ(cm.at(oc + 20, orow), 0);    // d = d_max
+      EXPECT_EQ(cm.at(oc + 1, orow), 241);      // d = 0.05 m: 254 · 0.95 = 241.3 → 241
+      EXPECT_EQ(cm.at(oc + 10, orow), 127);     // d = 0.5 m: 127
+      EXPECT_EQ(cm.at(oc + 20, orow), 0);       // d = d_max
       EXPECT_EQ(cm.at(oc + 12, orow + 16), 0);  // d = 1.0 m exactly (3-4-5)
     }
   }

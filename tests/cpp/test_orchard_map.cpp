@@ -196,10 +196,10 @@ TEST(MapConfigYaml, EveryKeySetsItsOwnMember) {
     }
     const std::size_t colon = l.find(':');
     const std::string key = l.substr(2, colon - 2), value = l.substr(colon + 2);
-    const std::string changed =
-        value == "[]" ? "[[1.5, 2.5], [3.5, 4.5], [5.5, 0.5]]"
-        : value.find('.') == std::string::npos ? std::to_string(std::stoi(value) + 7)
-                                                 : std::to_string(std::stod(value) + 0.125);
+    const std::string changed = value == "[]" ? "[[1.5, 2.5], [3.5, 4.5], [5.5, 0.5]]"
+                                : value.find('.') == std::string::npos
+                                    ? std::to_string(std::stoi(value) + 7)
+                                    : std::to_string(std::stod(value) + 0.125);
     const std::string dump =
         dump_map_config(parse_map_config(section + ":\n  " + key + ": " + changed + "\n", key));
     std::istringstream out(dump);
@@ -326,9 +326,9 @@ TEST(MapDirectory, SaveThenLoadGivesTheSameMap) {
   const OrchardMap m = hand_made_map();
   const std::string out = dir / "orchard";
   save_map(m, out);
-  EXPECT_EQ(entries(out), (std::vector<std::string>{"agronav.yaml", "costmap.pgm", "graph.geojson",
-                                                    "map.pgm", "map.yaml", "rows.geojson",
-                                                    "trunks.csv"}));
+  EXPECT_EQ(entries(out),
+            (std::vector<std::string>{"agronav.yaml", "costmap.pgm", "graph.geojson", "map.pgm",
+                                      "map.yaml", "rows.geojson", "trunks.csv"}));
   EXPECT_EQ(entries(dir.path()), std::vector<std::string>{"orchard"});  // no temporaries left
   const OrchardMap back = load_map(out);
   expect_maps_equal(m, back);
@@ -548,7 +548,8 @@ TEST(BuildMapFrom, ADisconnectedGraphIsReportedNotHidden) {
 }  // namespace
 }  // namespace agronav
 
-// ---- end to end on a synthetic orchard -----------------------------------------------------------
+// ---- end to end on a synthetic orchard
+// -----------------------------------------------------------
 
 namespace agronav {
 namespace {

@@ -12,21 +12,21 @@ namespace agronav {
 
 /// Settings of the occupancy grid and the linear cost map.
 struct GridConfig {
-  double resolution_m = 0.05;        ///< cell size [m]
-  double obstacle_min_m = 0.3;       ///< lower edge of the obstacle band above local ground;
-                                     ///< grass and clutter below it are traversable [m]
-  double obstacle_max_m = 2.0;       ///< upper edge of the obstacle band above local ground [m]
-  double max_ground_depth_m = 0.5;    ///< points deeper below the local ground are noise and
-                                     ///< ignored (they do not make a cell seen) [m]
-  double margin_m = 2.0;             ///< border added around the data's extent (unknown) [m]
-  double d_max_m = 1.0;              ///< cost falls linearly from 254 to 0 at this distance [m]
-  int min_obstacle_points = 1;       ///< band points in a cell that make it occupied
-  int min_blob_points = 3;           ///< occupied 8-connected blobs with fewer band points in all
-                                     ///< are stray returns and are cleared (1 keeps every blob)
-  double seen_dilation_m = 0.1;      ///< "seen" grown by this radius: ground-sampling gaps are
-                                     ///< free, not unknown (0 turns it off) [m]
-  double trunk_radius_m = 0.1;       ///< disc drawn for a tree given without a radius [m]
-  double line_half_width_m = 0.15;   ///< half width of a surveyed tree line drawn as occupied [m]
+  double resolution_m = 0.05;       ///< cell size [m]
+  double obstacle_min_m = 0.3;      ///< lower edge of the obstacle band above local ground;
+                                    ///< grass and clutter below it are traversable [m]
+  double obstacle_max_m = 2.0;      ///< upper edge of the obstacle band above local ground [m]
+  double max_ground_depth_m = 0.5;  ///< points deeper below the local ground are noise and
+                                    ///< ignored (they do not make a cell seen) [m]
+  double margin_m = 2.0;            ///< border added around the data's extent (unknown) [m]
+  double d_max_m = 1.0;             ///< cost falls linearly from 254 to 0 at this distance [m]
+  int min_obstacle_points = 1;      ///< band points in a cell that make it occupied
+  int min_blob_points = 3;          ///< occupied 8-connected blobs with fewer band points in all
+                                    ///< are stray returns and are cleared (1 keeps every blob)
+  double seen_dilation_m = 0.1;     ///< "seen" grown by this radius: ground-sampling gaps are
+                                    ///< free, not unknown (0 turns it off) [m]
+  double trunk_radius_m = 0.1;      ///< disc drawn for a tree given without a radius [m]
+  double line_half_width_m = 0.15;  ///< half width of a surveyed tree line drawn as occupied [m]
 };
 
 /// The occupancy value at or above which a cell counts as an obstacle for the cost map (as

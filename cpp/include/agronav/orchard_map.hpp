@@ -20,11 +20,11 @@ namespace agronav {
 /// section per member: trunks (ground apart, as its own section `ground`), rows, grid, graph,
 /// poles.
 struct MapConfig {
-  TrunkDetectorConfig trunks;   ///< trunk detection, and `trunks.ground` the ground estimate
-  RowFitConfig rows;            ///< row fitting
-  GridConfig grid;              ///< occupancy and cost
-  GraphConfig graph;            ///< the topological graph
-  PoleConfig poles;             ///< trunks and poles found in a Nav2 occupancy map
+  TrunkDetectorConfig trunks;  ///< trunk detection, and `trunks.ground` the ground estimate
+  RowFitConfig rows;           ///< row fitting
+  GridConfig grid;             ///< occupancy and cost
+  GraphConfig graph;           ///< the topological graph
+  PoleConfig poles;            ///< trunks and poles found in a Nav2 occupancy map
 };
 
 /// Figures of one map build.
@@ -40,9 +40,9 @@ struct BuildReport {
   std::size_t nodes = 0;             ///< graph nodes
   std::size_t edges = 0;             ///< graph edges (undirected)
   std::size_t components = 0;        ///< connected components of the graph (1 = connected)
-  std::vector<std::size_t> component_sizes;  ///< nodes per component, largest first
+  std::vector<std::size_t> component_sizes;              ///< nodes per component, largest first
   std::vector<std::pair<std::string, double>> stage_ms;  ///< wall time per stage [ms]
-  double total_ms = 0.0;             ///< wall time of the whole build [ms]
+  double total_ms = 0.0;                                 ///< wall time of the whole build [ms]
 };
 
 /// The offline product: occupancy, cost, trunks, rows, graph and the parameters used.
@@ -79,8 +79,7 @@ OrchardMap build_map_from_rows(const std::vector<TreeRow>& rows, const MapConfig
 
 /// The same from an existing Nav2 occupancy map: trunks and poles by extract_poles, rows, graph;
 /// the occupancy is the given grid, the cost computed from it.
-OrchardMap build_map_from_occupancy(const OccupancyGrid& occupancy,
-                                    const MapConfig& config = {});
+OrchardMap build_map_from_occupancy(const OccupancyGrid& occupancy, const MapConfig& config = {});
 
 /// Version of the map directory layout written by save_map (agronav.yaml `format_version`).
 constexpr int kMapFormatVersion = 1;
