@@ -228,6 +228,31 @@ CostMap build_costmap(const OccupancyGrid& occupancy, double d_max_m) {
   return out;
 }
 
+void mark_trunks(OccupancyGrid* grid, const std::vector<Trunk>& trunks, double default_radius_m) {
+  const GridGeometry& g = grid->geometry;
+  const double res = g.resolution_m;
+  for (const Trunk& t : trunks) {
+    if (!t.center_m.allFinite()) continue;
+    const double rad = t.radius_m > 0.0 ? t.radius_m : default_radius_m;
+    const auto centre = g.world_to_cell(t.center_m.x(), t.center_m.y());
+    if (centre) grid->at(centre->x(), centre->y()) = occupancy::kOccupied;
+    auto cell_of = [&](double v, double origin) {
+      return static_cast<int>(std::floor((v - origin) / res));
+    };
+    const int c0 = std::max(0, cell_of(t.center_m.x() - rad, g.origin_x_m));
+    const int c1 = std::min(g.width - 1, cell_of(t.center_m.x() + rad, g.origin_x_m));
+    const int r0 = std::max(0, cell_of(t.center_m.y() - rad, g.origin_y_m));
+    const int r1 = std::min(g.height - 1, cell_of(t.center_m.y() + rad, g.origin_y_m));
+    for (int r = r0; r <= r1; ++r) {
+      for (int c = c0; c <= c1; ++c) {
+        if ((g.cell_center(c, r) - t.center_m).squaredNorm() <= rad * rad) {
+          grid->at(c, r) = occupancy::kOccupied;
+        }
+      }
+    }
+  }
+}
+
 OccupancyGrid rasterize_occupancy(const std::vector<Trunk>& trunks,
                                   const std::vector<Polyline2D>& lines,
                                   const Eigen::Vector2d& extent_min,
@@ -270,27 +295,7 @@ OccupancyGrid rasterize_occupancy(const std::vector<Trunk>& trunks,
     }
   }
 
-  // Trunks: a disc each, at least the cell that holds the centre.
-  for (const Trunk& t : trunks) {
-    if (!t.center_m.allFinite()) continue;
-    const double rad = t.radius_m > 0.0 ? t.radius_m : config.trunk_radius_m;
-    const auto centre = g.world_to_cell(t.center_m.x(), t.center_m.y());
-    if (centre) grid.at(centre->x(), centre->y()) = occupancy::kOccupied;
-    auto cell_of = [&](double v, double origin) {
-      return static_cast<int>(std::floor((v - origin) / res));
-    };
-    const int c0 = std::max(0, cell_of(t.center_m.x() - rad, g.origin_x_m));
-    const int c1 = std::min(g.width - 1, cell_of(t.center_m.x() + rad, g.origin_x_m));
-    const int r0 = std::max(0, cell_of(t.center_m.y() - rad, g.origin_y_m));
-    const int r1 = std::min(g.height - 1, cell_of(t.center_m.y() + rad, g.origin_y_m));
-    for (int r = r0; r <= r1; ++r) {
-      for (int c = c0; c <= c1; ++c) {
-        if ((g.cell_center(c, r) - t.center_m).squaredNorm() <= rad * rad) {
-          grid.at(c, r) = occupancy::kOccupied;
-        }
-      }
-    }
-  }
+  mark_trunks(&grid, trunks, config.trunk_radius_m);
   return grid;
 }
 

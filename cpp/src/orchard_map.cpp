@@ -157,8 +157,11 @@ OrchardMap build_from_finite(const PointCloud& cloud, std::size_t input_points, 
   m.report.trunk_clusters = stats.clusters;
   m.report.trunk_rejected = stats.rejected;
   rows_and_graph(&m, &s);
-  m.occupancy =
-      s.run("occupancy", "occupancy", [&] { return build_occupancy(cloud, ground, config.grid); });
+  m.occupancy = s.run("occupancy", "occupancy", [&] {
+    OccupancyGrid grid = build_occupancy(cloud, ground, config.grid);
+    mark_trunks(&grid, m.trunks, config.grid.trunk_radius_m);  // solid, not hollow rings
+    return grid;
+  });
   m.cost =
       s.run("cost", "cost map", [&] { return build_costmap(m.occupancy, config.grid.d_max_m); });
   fill_counts(&m);

@@ -586,7 +586,7 @@ TEST(BuildMapSynthetic, DefaultOrchardMatchesTheTruth) {
   std::size_t lethal_trunks = 0;
   for (const auto& tree : truth.trees) {
     const auto cell = m.cost.geometry.world_to_cell(tree.center_m.x(), tree.center_m.y());
-    lethal_trunks += cell && m.cost.at(cell->x(), cell->y()) >= 200;
+    lethal_trunks += cell && m.cost.at(cell->x(), cell->y()) == cost::kLethal;  // solid trunks
   }
   EXPECT_GE(lethal_trunks, static_cast<std::size_t>(0.98 * truth.trees.size()));
 

@@ -195,3 +195,28 @@ def test_cli_dump_config_reads_back(tmp_path: Path):
     assert text == agronav.dump_config()
     (tmp_path / "c.yaml").write_text(text)
     assert agronav.dump_config(agronav.load_map_config(tmp_path / "c.yaml")) == text
+
+
+def test_synthetic_orchard_map_matches_its_truth(tmp_path: Path):
+    spec = agronav.orchard_preset("default")
+    spec.point_spacing_m = 0.15  # coarse: a test, not a benchmark
+    orchard = agronav.simulate_orchard(spec)
+    m = agronav.build_map(orchard.cloud)
+    truth = orchard.truth
+    d = np.linalg.norm(truth.trees[:, None, :2] - m.trunks[None, :, :2], axis=2)
+    recall = np.mean(d.min(axis=1) < 0.3)
+    precision = np.mean(d.min(axis=0) < 0.3)
+    assert recall >= 0.98 and precision >= 0.98
+    assert len(m.rows) == len(truth.rows)
+    assert m.report.corridors == len(truth.corridors)
+    assert m.report.components == 1
+    # Trunk cells are lethal in the cost map, as the Nav2 convention says.
+    geo = m.cost.geometry
+    cost = m.cost.data
+    cells = [geo.world_to_cell(x, y) for x, y, _ in truth.trees]
+    lethal = np.mean([cost[r, c] == 254 for c, r in cells if (c, r) is not None])
+    assert lethal >= 0.98
+    m.save(tmp_path / "m")
+    back = agronav.load_map(tmp_path / "m")
+    assert np.array_equal(back.cost.data, cost)
+    assert back.report.components == 1

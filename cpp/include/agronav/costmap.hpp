@@ -49,6 +49,11 @@ constexpr int kOccupiedMin = 65;
 OccupancyGrid build_occupancy(const Eigen::Ref<const PointCloud>& cloud, const GroundModel& ground,
                               const GridConfig& config = {});
 
+/// Marks a disc per trunk occupied (its radius, or `default_radius_m` when it has none; at least
+/// the cell that holds its centre). A cloud shows a trunk's surface, never its inside: build_map
+/// fills the detected trunks so that they are solid in the occupancy and lethal in the cost.
+void mark_trunks(OccupancyGrid* grid, const std::vector<Trunk>& trunks, double default_radius_m);
+
 /// Linear cost with d the Euclidean distance from the centre of a cell to the centre of the
 /// nearest occupied cell (occupancy ≥ kOccupiedMin) by OpenCV's exact distance transform:
 ///   cost = 254 (lethal)                                   at occupied cells (d = 0),
