@@ -146,6 +146,13 @@ struct Planner::Impl {
   std::vector<char> edge_ok;
   std::vector<int> component;
   std::size_t n_usable = 0;
+  bool has_unknown = false;  // the cost map holds unknown cells
+  /// Bridges around blocked stretches of the graph: arc id edges.size() + i, polyline from node.
+  struct Bridge {
+    int from;
+    Polyline2D line;
+  };
+  std::vector<Bridge> bridges;
 
   // Uniform bucket grid over the usable edges.
   double bucket_m = 1.0;
@@ -172,6 +179,7 @@ struct Planner::Impl {
     smoothing.max_repair_iterations = config.max_repair_iterations;
     smoothing.lethal_from = config.lethal_from;
     smoothing.allow_unknown = config.allow_unknown;
+    has_unknown = std::find(cost.data.begin(), cost.data.end(), cost::kUnknown) != cost.data.end();
     build_graph();
     build_buckets();
   }
@@ -194,7 +202,13 @@ struct Planner::Impl {
     const TopoGraph& g = graph();
     const int n = static_cast<int>(g.nodes.size());
     edge_ok.assign(g.edges.size(), 0);
-    std::vector<int> degree(n, 0);
+    // Adjacency as a list of (a, b, weight, edge id); ids ≥ edges.size() are bridges.
+    struct Arc {
+      int a, b;
+      double w;
+      int id;
+    };
+    std::vector<Arc> arcs;
     for (std::size_t e = 0; e < g.edges.size(); ++e) {
       const auto& ed = g.edges[e];
       if (ed.a < 0 || ed.b < 0 || ed.a >= n || ed.b >= n || ed.a == ed.b) {
@@ -206,8 +220,14 @@ struct Planner::Impl {
       if (!free) continue;
       edge_ok[e] = 1;
       ++n_usable;
-      ++degree[ed.a];
-      ++degree[ed.b];
+      // weight = Euclidean length
+      arcs.push_back({ed.a, ed.b, (g.nodes[ed.a] - g.nodes[ed.b]).norm(), static_cast<int>(e)});
+    }
+    build_bridges(&arcs);
+    std::vector<int> degree(n, 0);
+    for (const Arc& a : arcs) {
+      ++degree[a.a];
+      ++degree[a.b];
     }
     offsets.assign(n + 1, 0);
     for (int i = 0; i < n; ++i) offsets[i + 1] = offsets[i] + degree[i];
@@ -215,16 +235,13 @@ struct Planner::Impl {
     nbr_edge.resize(offsets[n]);
     weight.resize(offsets[n]);
     std::vector<int> fill(offsets.begin(), offsets.end() - 1);
-    for (std::size_t e = 0; e < g.edges.size(); ++e) {
-      if (!edge_ok[e]) continue;
-      const auto& ed = g.edges[e];
-      const double len = (g.nodes[ed.a] - g.nodes[ed.b]).norm();  // weight = Euclidean length
-      nbr[fill[ed.a]] = ed.b;
-      nbr_edge[fill[ed.a]] = static_cast<int>(e);
-      weight[fill[ed.a]++] = len;
-      nbr[fill[ed.b]] = ed.a;
-      nbr_edge[fill[ed.b]] = static_cast<int>(e);
-      weight[fill[ed.b]++] = len;
+    for (const Arc& a : arcs) {
+      nbr[fill[a.a]] = a.b;
+      nbr_edge[fill[a.a]] = a.id;
+      weight[fill[a.a]++] = a.w;
+      nbr[fill[a.b]] = a.a;
+      nbr_edge[fill[a.b]] = a.id;
+      weight[fill[a.b]++] = a.w;
     }
     component.assign(n, -1);
     int next = 0;
@@ -244,6 +261,63 @@ struct Planner::Impl {
         }
       }
       ++next;
+    }
+  }
+
+  /// Where graph edges touch obstacle cells (a connector through a canopy, say), the blocked
+  /// stretch is bridged by a Theta* path on the cost map between the free nodes at its ends,
+  /// computed once here; a bridge much longer than the stretch it replaces is dropped.
+  template <typename Arcs>
+  void build_bridges(Arcs* arcs) {
+    const TopoGraph& g = graph();
+    const int n = static_cast<int>(g.nodes.size());
+    std::vector<int> parent(n);
+    for (int i = 0; i < n; ++i) parent[i] = i;
+    auto find = [&](int x) {
+      while (parent[x] != x) x = parent[x] = parent[parent[x]];
+      return x;
+    };
+    std::vector<char> touches_blocked(n, 0), has_usable(n, 0);
+    for (std::size_t e = 0; e < g.edges.size(); ++e) {
+      const auto& ed = g.edges[e];
+      if (edge_ok[e]) {
+        has_usable[ed.a] = has_usable[ed.b] = 1;
+      } else {
+        touches_blocked[ed.a] = touches_blocked[ed.b] = 1;
+        parent[find(ed.a)] = find(ed.b);
+      }
+    }
+    std::vector<std::vector<int>> groups(n);
+    for (int v = 0; v < n; ++v) {
+      if (touches_blocked[v] && has_usable[v] && !blocked_point(g.nodes[v])) {
+        groups[find(v)].push_back(v);
+      }
+    }
+    const GridGeometry& geo = map->cost.geometry;
+    const int margin = static_cast<int>(std::ceil(2.0 / geo.resolution_m));
+    for (const auto& ends : groups) {
+      if (ends.size() < 2 || ends.size() > 6) continue;
+      for (std::size_t i = 0; i < ends.size(); ++i) {
+        for (std::size_t j = i + 1; j < ends.size(); ++j) {
+          const Eigen::Vector2d a = g.nodes[ends[i]], b = g.nodes[ends[j]];
+          const auto ca = geo.world_to_cell(a.x(), a.y()), cb = geo.world_to_cell(b.x(), b.y());
+          if (!ca || !cb) continue;
+          const auto cells = theta_star(map->cost, *ca, *cb, theta, window_around(geo, *ca, *cb, margin));
+          if (!cells) continue;
+          Polyline2D line{a};
+          for (std::size_t k = 1; k + 1 < cells->size(); ++k) {
+            line.push_back(geo.cell_center((*cells)[k].x(), (*cells)[k].y()));
+          }
+          line.push_back(b);
+          line = safe_simplify(line, 0.75 * geo.resolution_m, config.allow_unknown);
+          double len = 0.0;
+          for (std::size_t k = 1; k < line.size(); ++k) len += (line[k] - line[k - 1]).norm();
+          if (len > 1.5 * (b - a).norm() + 2.0) continue;
+          const int id = static_cast<int>(g.edges.size() + bridges.size());
+          bridges.push_back({ends[i], std::move(line)});
+          arcs->push_back({ends[i], ends[j], len, id});
+        }
+      }
     }
   }
 
@@ -293,16 +367,19 @@ struct Planner::Impl {
     return std::clamp(static_cast<int>(std::floor((y - bucket_origin.y()) / bucket_m)), 0, by - 1);
   }
 
-  /// Nearest point on the nearest usable edge within max_snap_distance_m.
-  Snap snap(const Eigen::Vector2d& p) const {
+  /// The nearest point on the nearest usable edge within max_snap_distance_m, and every other
+  /// edge point within kSnapTie_m of that distance (overlapping or parallel edges), best first.
+  static constexpr double kSnapTie_m = 0.05;
+  std::vector<Snap> snap(const Eigen::Vector2d& p) const {
+    std::vector<Snap> found;
     Snap best;
-    if (n_usable == 0) return best;
+    if (n_usable == 0) return found;
     const TopoGraph& g = graph();
     const double max_d = config.max_snap_distance_m;
     // Distance from p to the bucket grid's box (0 inside).
     const Eigen::Vector2d box_hi = bucket_origin + Eigen::Vector2d(bx, by) * bucket_m;
     const double outside = (p - p.cwiseMax(bucket_origin).cwiseMin(box_hi)).norm();
-    if (outside > max_d) return best;
+    if (outside > max_d) return found;
     const double fx = (p.x() - bucket_origin.x()) / bucket_m;
     const double fy = (p.y() - bucket_origin.y()) / bucket_m;
     const int cx = static_cast<int>(std::floor(fx)), cy = static_cast<int>(std::floor(fy));
@@ -310,7 +387,7 @@ struct Planner::Impl {
     for (int ring = 0; ring <= max_ring; ++ring) {
       // Every bucket not yet visited is at least (ring − 1)·bucket_m + in-bucket offset away.
       const double ring_min = std::max(0.0, (ring - 1) * bucket_m);
-      if (ring_min > std::min(best.distance, max_d)) break;
+      if (ring_min > std::min(best.distance + kSnapTie_m, max_d)) break;
       for (int y = cy - ring; y <= cy + ring; ++y) {
         if (y < 0 || y >= by) continue;
         const bool edge_row = (y == cy - ring || y == cy + ring);
@@ -324,34 +401,55 @@ struct Planner::Impl {
               const double t = l2 > 0.0 ? std::clamp((p - a).dot(d) / l2, 0.0, 1.0) : 0.0;
               const Eigen::Vector2d q = a + t * d;
               const double dist = (p - q).norm();
-              if (dist < best.distance) best = {e, t, q, dist};
+              if (dist <= std::min(best.distance, max_d) + kSnapTie_m) {
+                found.push_back({e, t, q, dist});
+                if (dist < best.distance) best = found.back();
+              }
             }
           }
           if (ring == 0) break;
         }
       }
     }
-    if (best.distance > max_d) return Snap{};
-    return best;
+    std::vector<Snap> out;
+    for (const Snap& c : found) {
+      if (c.distance > max_d || c.distance > best.distance + kSnapTie_m) continue;
+      bool dup = false;  // an edge can sit in several buckets
+      for (const Snap& o : out) dup = dup || o.edge == c.edge;
+      if (!dup) out.push_back(c);
+    }
+    std::sort(out.begin(), out.end(),
+              [](const Snap& x, const Snap& y) { return x.distance < y.distance; });
+    if (out.size() > 8) out.resize(8);
+    return out;
   }
 
   int snap_component(const Snap& s) const { return component[graph().edges[s.edge].a]; }
 
-  /// Shortest route along the graph between two snap points (virtual nodes on their edges).
-  bool graph_route(const Snap& from, const Snap& to, Polyline2D* out) const {
+  /// Shortest route along the graph from any of the `from` snap points to any of the `to` ones
+  /// (virtual nodes on their edges), Dijkstra with early exit. *to_index is the target reached.
+  bool graph_route(const std::vector<Snap>& from, const std::vector<Snap>& to, Polyline2D* out,
+                   std::size_t* to_index) const {
     const TopoGraph& g = graph();
-    const auto& ef = g.edges[from.edge];
-    const auto& et = g.edges[to.edge];
-    const double lf = (g.nodes[ef.b] - g.nodes[ef.a]).norm();
-    const double lt = (g.nodes[et.b] - g.nodes[et.a]).norm();
+    auto edge_len = [&](int e) { return (g.nodes[g.edges[e].b] - g.nodes[g.edges[e].a]).norm(); };
     double best = std::numeric_limits<double>::infinity();
-    int best_end = -2;  // −1: along the shared edge directly
-    if (from.edge == to.edge) {
-      best = std::abs(from.t - to.t) * lf;
-      best_end = -1;
+    int best_end = -2;            // a node, or −1: along a shared edge directly
+    std::size_t best_from = 0, best_to = 0;
+    for (std::size_t i = 0; i < from.size(); ++i) {
+      for (std::size_t j = 0; j < to.size(); ++j) {
+        if (from[i].edge != to[j].edge) continue;
+        const double d = std::abs(from[i].t - to[j].t) * edge_len(from[i].edge);
+        if (d < best) {
+          best = d;
+          best_end = -1;
+          best_from = i;
+          best_to = j;
+        }
+      }
     }
     GraphScratch& s = graph_scratch();
     s.ensure(g.nodes.size());
+    // prev ≥ 0: the CSR arc we came by; prev = −1 − i: straight from source snap i.
     auto relax = [&](int v, double d, int p) {
       if (d < s.dist[v]) {
         if (!std::isfinite(s.dist[v])) s.touched.push_back(v);
@@ -361,8 +459,12 @@ struct Planner::Impl {
         std::push_heap(s.heap.begin(), s.heap.end(), std::greater<HeapItem>());
       }
     };
-    relax(ef.a, from.t * lf, -1);
-    relax(ef.b, (1.0 - from.t) * lf, -1);
+    for (std::size_t i = 0; i < from.size(); ++i) {
+      const auto& ef = g.edges[from[i].edge];
+      const double lf = edge_len(from[i].edge);
+      relax(ef.a, from[i].t * lf, -1 - static_cast<int>(i));
+      relax(ef.b, (1.0 - from[i].t) * lf, -1 - static_cast<int>(i));
+    }
     while (!s.heap.empty()) {
       std::pop_heap(s.heap.begin(), s.heap.end(), std::greater<HeapItem>());
       const HeapItem top = s.heap.back();
@@ -370,62 +472,131 @@ struct Planner::Impl {
       if (top.d > s.dist[top.node]) continue;
       if (top.d >= best) break;  // early exit: nothing left can improve the target
       const int u = top.node;
-      if (u == et.a && top.d + to.t * lt < best) {
-        best = top.d + to.t * lt;
-        best_end = u;
+      for (std::size_t j = 0; j < to.size(); ++j) {
+        const auto& et = g.edges[to[j].edge];
+        const double lt = edge_len(to[j].edge);
+        if (u == et.a && top.d + to[j].t * lt < best) {
+          best = top.d + to[j].t * lt;
+          best_end = u;
+          best_to = j;
+        }
+        if (u == et.b && top.d + (1.0 - to[j].t) * lt < best) {
+          best = top.d + (1.0 - to[j].t) * lt;
+          best_end = u;
+          best_to = j;
+        }
       }
-      if (u == et.b && top.d + (1.0 - to.t) * lt < best) {
-        best = top.d + (1.0 - to.t) * lt;
-        best_end = u;
-      }
-      for (int k = offsets[u]; k < offsets[u + 1]; ++k) relax(nbr[k], top.d + weight[k], u);
+      for (int k = offsets[u]; k < offsets[u + 1]; ++k) relax(nbr[k], top.d + weight[k], k);
     }
     const bool found = best_end != -2;
     if (found) {
-      out->clear();
-      out->push_back(from.point);
+      // Walk back to the source, collecting the arcs.
+      std::vector<int> arcs;
       if (best_end >= 0) {
-        const std::size_t first = out->size();
-        for (int v = best_end; v >= 0; v = s.prev[v]) out->push_back(g.nodes[v]);
-        std::reverse(out->begin() + static_cast<std::ptrdiff_t>(first), out->end());
+        int v = best_end;
+        while (s.prev[v] >= 0) {
+          const int k = s.prev[v];
+          arcs.push_back(k);
+          // the arc k is stored at its tail u: find u by the CSR row that holds k
+          v = arc_tail(k);
+        }
+        best_from = static_cast<std::size_t>(-1 - s.prev[v]);
+        std::reverse(arcs.begin(), arcs.end());
+        out->clear();
+        out->push_back(from[best_from].point);
+        out->push_back(g.nodes[v]);
+        for (const int k : arcs) {
+          const int head = nbr[k];
+          const int id = nbr_edge[k];
+          if (id >= static_cast<int>(g.edges.size())) {
+            const Bridge& br = bridges[id - g.edges.size()];
+            if (br.from == head) {  // walked against the bridge's direction
+              for (auto it = br.line.rbegin() + 1; it != br.line.rend(); ++it) out->push_back(*it);
+            } else {
+              for (auto it = br.line.begin() + 1; it != br.line.end(); ++it) out->push_back(*it);
+            }
+          } else {
+            out->push_back(g.nodes[head]);
+          }
+        }
+      } else {
+        out->clear();
+        out->push_back(from[best_from].point);
       }
-      out->push_back(to.point);
+      out->push_back(to[best_to].point);
+      *to_index = best_to;
     }
     s.reset();
     return found;
   }
 
-  /// Theta* between two map points, in a window around them that grows on failure.
+  /// The node whose CSR row holds arc k.
+  int arc_tail(int k) const {
+    const auto it = std::upper_bound(offsets.begin(), offsets.end(), k);
+    return static_cast<int>(it - offsets.begin()) - 1;
+  }
+
+  /// A grid leg between two map points: Theta* (or A*) in a window around them that grows on
+  /// failure, then the whole grid. With may_use_unknown (legs the graph cannot serve, and the
+  /// baselines) and config.fallback_allow_unknown, a leg that finds no path over known cells is
+  /// searched again with unknown cells passable (Nav2's allow_unknown); *used_unknown says so.
   bool grid_leg(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double margin_m, bool use_astar,
-                Polyline2D* out) const {
+                bool may_use_unknown, Polyline2D* out, bool* used_unknown = nullptr) const {
     const GridGeometry& geo = map->cost.geometry;
     const auto ca = geo.world_to_cell(a.x(), a.y());
     const auto cb = geo.world_to_cell(b.x(), b.y());
     if (!ca || !cb) return false;
-    std::optional<CellPath> cells;
     const int full = std::max(geo.width, geo.height);
-    int margin = static_cast<int>(std::min<double>(full, std::ceil(margin_m / geo.resolution_m)));
-    for (int attempt = 0; attempt < 3 && !cells; ++attempt) {
-      const CellWindow w = attempt == 2 ? full_window(geo) : window_around(geo, *ca, *cb, margin);
-      cells = use_astar ? astar(map->cost, *ca, *cb, astar_cfg, w)
-                        : theta_star(map->cost, *ca, *cb, theta, w);
-      if (margin >= full) break;
-      margin *= 4;
+    const int m1 = static_cast<int>(std::min<double>(full, std::ceil(margin_m / geo.resolution_m)));
+    const int m2 = std::min(full, 4 * m1);
+    struct Attempt {
+      bool unknown;
+      int margin;  // >= full: the whole grid
+    };
+    std::vector<Attempt> attempts{{false, m1}};
+    if (m2 > m1) attempts.push_back({false, m2});
+    const bool retry_unknown =
+        may_use_unknown && config.fallback_allow_unknown && !config.allow_unknown && has_unknown;
+    if (!retry_unknown) {
+      if (m2 < full) attempts.push_back({false, full});
+    } else {
+      attempts.push_back({true, m1});
+      if (m2 > m1) attempts.push_back({true, m2});
+      if (m2 < full) attempts.push_back({true, full});
+    }
+    std::optional<CellPath> cells;
+    bool unknown = false;
+    for (const Attempt& t : attempts) {
+      const CellWindow w = t.margin >= full ? full_window(geo) : window_around(geo, *ca, *cb, t.margin);
+      if (use_astar) {
+        AStarConfig c = astar_cfg;
+        c.allow_unknown = c.allow_unknown || t.unknown;
+        cells = astar(map->cost, *ca, *cb, c, w);
+      } else {
+        ThetaStarConfig c = theta;
+        c.allow_unknown = c.allow_unknown || t.unknown;
+        cells = theta_star(map->cost, *ca, *cb, c, w);
+      }
+      if (cells) {
+        unknown = t.unknown;
+        break;
+      }
     }
     if (!cells) return false;
+    if (used_unknown) *used_unknown = unknown;
     Polyline2D raw{a};
     for (std::size_t i = 1; i + 1 < cells->size(); ++i) {
       raw.push_back(geo.cell_center((*cells)[i].x(), (*cells)[i].y()));
     }
     raw.push_back(b);
-    *out = safe_simplify(raw, 0.75 * geo.resolution_m);
+    *out = safe_simplify(raw, 0.75 * geo.resolution_m, config.allow_unknown || unknown);
     return true;
   }
 
   /// Douglas–Peucker that also splits wherever the shortcut would touch an obstacle cell: it
   /// removes the cell-centre staircase and the sub-cell jogs at the exact end points of a grid
   /// path without ever making it less safe.
-  Polyline2D safe_simplify(const Polyline2D& line, double tol) const {
+  Polyline2D safe_simplify(const Polyline2D& line, double tol, bool allow_unknown) const {
     if (line.size() <= 2) return line;
     std::vector<char> keep(line.size(), 0);
     keep.front() = keep.back() = 1;
@@ -448,7 +619,7 @@ struct Planner::Impl {
         }
       }
       if (worst > tol ||
-          !segment_is_free(map->cost, line[i], line[j], config.lethal_from, config.allow_unknown)) {
+          !segment_is_free(map->cost, line[i], line[j], config.lethal_from, allow_unknown)) {
         keep[wi] = 1;
         stack.push_back({i, wi});
         stack.push_back({wi, j});
@@ -532,11 +703,14 @@ PlanResult Planner::Impl::plan(const Pose2D& start, const Pose2D& goal,
     const auto t0 = Clock::now();
     for (int leg = 0; leg < n_legs; ++leg) {
       // The baselines search the whole map for every leg.
-      if (!grid_leg(points[leg], points[leg + 1], 1e9, method == PlanMethod::kAStar, &piece)) {
+      bool unknown = false;
+      if (!grid_leg(points[leg], points[leg + 1], 1e9, method == PlanMethod::kAStar, true, &piece,
+                    &unknown)) {
         r.times.grid_search_ms = ms_since(t0);
         return fail(PlanStatus::kNoValidPath,
                     std::string(to_string(method)) + ": no path for leg " + std::to_string(leg));
       }
+      if (unknown) r.unknown_legs.push_back(leg);
       append(&route, piece);
     }
     r.times.grid_search_ms = ms_since(t0);
@@ -554,58 +728,100 @@ PlanResult Planner::Impl::plan(const Pose2D& start, const Pose2D& goal,
     return fail(PlanStatus::kNoValidPath, "ransac baseline not available");
 #endif
   } else {
-    // 1. Snap every point to the graph.
+    // 1. Snap every point to the graph (candidates: the nearest edge point and near-ties).
     auto t0 = Clock::now();
-    std::vector<Snap> snaps(points.size());
-    for (std::size_t i = 0; i < points.size(); ++i) snaps[i] = snap(points[i]);
+    std::vector<std::vector<Snap>> cands(points.size());
+    for (std::size_t i = 0; i < points.size(); ++i) cands[i] = snap(points[i]);
     r.times.snap_ms = ms_since(t0);
-    auto on_graph = [&](std::size_t i) { return snaps[i].edge >= 0; };
+    const std::size_t last = points.size() - 1;
+    auto on_graph = [&](std::size_t i) { return !cands[i].empty(); };
 
-    // 2. Entry: start → its snap point.
-    t0 = Clock::now();
-    Polyline2D entry, exit_piece;
-    if (on_graph(0) && !grid_leg(ps, snaps[0].point, config.entry_window_margin_m, false, &entry)) {
-      r.times.entry_exit_ms = ms_since(t0);
-      return fail(PlanStatus::kNoValidPath, "no path from the start to the graph");
-    }
-    if (on_graph(points.size() - 1) &&
-        !grid_leg(snaps.back().point, pg, config.entry_window_margin_m, false, &exit_piece)) {
-      r.times.entry_exit_ms = ms_since(t0);
-      return fail(PlanStatus::kNoValidPath, "no path from the graph to the goal");
-    }
-    r.times.entry_exit_ms = ms_since(t0);
-    append(&route, entry.empty() ? Polyline2D{ps} : entry);
-
-    // 3. Legs: Dijkstra on the graph where both ends are on the same component, else grid.
-    auto anchor = [&](std::size_t i) -> Eigen::Vector2d {
-      return on_graph(i) ? snaps[i].point : points[i];
-    };
+    // 2. Legs: Dijkstra on the graph where both ends are on one component, else the grid.
+    std::vector<Snap> chosen(points.size());  // the snap each point was routed through
+    std::vector<char> has_chosen(points.size(), 0);
+    std::vector<Polyline2D> pieces(n_legs);
+    bool need_entry = on_graph(0), need_exit = on_graph(last);
     for (int leg = 0; leg < n_legs; ++leg) {
       const std::size_t a = leg, b = leg + 1;
       bool served = false;
-      if (on_graph(a) && on_graph(b) && snap_component(snaps[a]) == snap_component(snaps[b])) {
-        t0 = Clock::now();
-        served = graph_route(snaps[a], snaps[b], &piece);
-        r.times.graph_search_ms += ms_since(t0);
+      if (on_graph(a) && on_graph(b)) {
+        const std::vector<Snap> from = has_chosen[a] ? std::vector<Snap>{chosen[a]} : cands[a];
+        std::vector<Snap> to;
+        for (const Snap& c : cands[b]) {
+          for (const Snap& f : from) {
+            if (snap_component(f) == snap_component(c)) {
+              to.push_back(c);
+              break;
+            }
+          }
+        }
+        if (!to.empty()) {
+          t0 = Clock::now();
+          std::size_t ti = 0;
+          served = graph_route(from, to, &pieces[leg], &ti);
+          r.times.graph_search_ms += ms_since(t0);
+          if (served) {
+            if (!has_chosen[a]) {  // the source the route left from
+              for (const Snap& f : from) {
+                if ((f.point - pieces[leg].front()).norm() < 1e-12) chosen[a] = f;
+              }
+              has_chosen[a] = 1;
+            }
+            chosen[b] = to[ti];
+            has_chosen[b] = 1;
+          }
+        }
       }
       if (!served) {
+        // A grid leg from the point the previous leg reached (or the start itself) to b's snap
+        // point (or b itself when it is off the graph, or the goal).
+        if (a == 0) need_entry = false;
+        if (b == last) need_exit = false;
+        const Eigen::Vector2d pa = a == 0 ? ps : (has_chosen[a] ? chosen[a].point : points[a]);
+        Eigen::Vector2d pb = points[b];
+        if (b != last && on_graph(b)) {
+          chosen[b] = cands[b].front();
+          has_chosen[b] = 1;
+          pb = chosen[b].point;
+        }
         t0 = Clock::now();
-        const bool ok = grid_leg(anchor(a), anchor(b), config.fallback_window_margin_m, false, &piece);
+        bool unknown = false;
+        const bool ok = grid_leg(pa, pb, config.fallback_window_margin_m, false, true,
+                                 &pieces[leg], &unknown);
         r.times.grid_search_ms += ms_since(t0);
         if (!ok) {
           return fail(PlanStatus::kNoValidPath,
                       "no path for leg " + std::to_string(leg) + " on the graph or the cost map");
         }
         r.fallback_legs.push_back(leg);
+        if (unknown) r.unknown_legs.push_back(leg);
       }
-      append(&route, piece);
     }
-    append(&route, exit_piece.empty() ? Polyline2D{pg} : exit_piece);
+
+    // 3. Entry (start → its snap point) and exit (the goal's snap point → goal) by Theta*.
+    t0 = Clock::now();
+    Polyline2D entry{ps}, exit_piece{pg};
+    if (need_entry &&
+        !grid_leg(ps, chosen[0].point, config.entry_window_margin_m, false, false, &entry)) {
+      r.times.entry_exit_ms = ms_since(t0);
+      return fail(PlanStatus::kNoValidPath, "no path from the start to the graph");
+    }
+    if (need_exit &&
+        !grid_leg(chosen[last].point, pg, config.entry_window_margin_m, false, false, &exit_piece)) {
+      r.times.entry_exit_ms = ms_since(t0);
+      return fail(PlanStatus::kNoValidPath, "no path from the graph to the goal");
+    }
+    r.times.entry_exit_ms = ms_since(t0);
+    append(&route, entry);
+    for (const Polyline2D& p : pieces) append(&route, p);
+    append(&route, exit_piece);
 
     // 4. Smoothing, resampling and the safety check.
     t0 = Clock::now();
     SmoothingReport rep;
-    r.poses = smooth_path(route, map->cost, smoothing, &rep);
+    SmoothingConfig sc = smoothing;
+    sc.allow_unknown = sc.allow_unknown || !r.unknown_legs.empty();
+    r.poses = smooth_path(route, map->cost, sc, &rep);
     r.times.smoothing_ms = ms_since(t0);
     r.repair_iterations = rep.repair_iterations;
     r.local_fallbacks = rep.local_fallbacks;
@@ -629,6 +845,10 @@ PlanResult Planner::Impl::plan(const Pose2D& start, const Pose2D& goal,
   if (!r.fallback_legs.empty()) {
     msg << "; legs planned on the cost map (not served by the graph):";
     for (const int l : r.fallback_legs) msg << " " << l;
+  }
+  if (!r.unknown_legs.empty()) {
+    msg << "; legs crossing unknown (unmapped) cells:";
+    for (const int l : r.unknown_legs) msg << " " << l;
   }
   if (r.local_fallbacks > 0) {
     msg << "; smoothing kept the unsmoothed route on " << r.local_fallbacks

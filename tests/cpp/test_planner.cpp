@@ -496,7 +496,13 @@ TEST(SyntheticTwoBlocks, CrossBlockLegIsPlannedOnTheGridAndFlagged) {
   EXPECT_EQ(r.fallback_legs, std::vector<int>{4}) << r.message;  // via[3] (A) → via[4] (B)
   EXPECT_NE(r.message.find("legs planned on the cost map"), std::string::npos);
   expect_endpoints(r, start, goal);
-  EXPECT_TRUE(poses_are_free(r.poses, map->cost));
+  // The blocks lie apart with unmapped ground between them: the cross-block leg may cross
+  // unknown cells (and says so), never a lethal one.
+  for (const int l : r.unknown_legs) EXPECT_EQ(l, 4);
+  if (!r.unknown_legs.empty()) {
+    EXPECT_NE(r.message.find("unknown"), std::string::npos);
+  }
+  EXPECT_TRUE(poses_are_free(r.poses, map->cost, cost::kInscribed, !r.unknown_legs.empty()));
   // The error bound in the corridors the graph served: from 20 % to 80 % of each (the cross-block
   // leg leaves block A at 20 % of its second corridor, the 80 % via point, and enters B likewise).
   for (const int c : {ra[0], rb[1]}) {

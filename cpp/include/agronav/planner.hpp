@@ -41,6 +41,8 @@ struct PlannerConfig {
   int max_repair_iterations = 4;     ///< halvings of the control spacing where unsafe
   std::uint8_t lethal_from = 253;    ///< cells with cost ≥ this are obstacles (Nav2: inscribed)
   bool allow_unknown = false;        ///< treat unknown (255) cells as passable
+  bool fallback_allow_unknown = true;  ///< grid legs the graph cannot serve (and the baselines)
+                                       ///< may cross unknown cells when known ones give no path
   double w_euc_cost = 1.0;           ///< Theta*'s weight of the Euclidean step length
   double w_traversal_cost = 2.0;     ///< Theta*'s weight of (cost / 252)² per step
 };
@@ -65,6 +67,7 @@ struct PlanResult {
   double length_m = 0.0;
   StageTimes times;
   std::vector<int> fallback_legs;    ///< legs (0 = start → first via) planned on the grid
+  std::vector<int> unknown_legs;     ///< grid legs that had to cross unknown (unmapped) cells
   std::vector<Eigen::Vector2d> route;  ///< the joined waypoints before smoothing [m]
   int repair_iterations = 0;         ///< smoothing refinements the safety check needed
   int local_fallbacks = 0;           ///< stretches where the unsmoothed route was kept
