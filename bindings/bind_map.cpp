@@ -56,6 +56,8 @@ void bind_map(py::module_& m) {
       .def_readwrite("d_max_m", &GridConfig::d_max_m, "cost reaches 0 at this distance [m]")
       .def_readwrite("min_obstacle_points", &GridConfig::min_obstacle_points,
                      "band points in a cell that make it occupied")
+      .def_readwrite("min_blob_points", &GridConfig::min_blob_points,
+                     "occupied blobs with fewer band points in all are cleared as stray returns")
       .def_readwrite("seen_dilation_m", &GridConfig::seen_dilation_m,
                      "radius by which the seen mask grows over ground-sampling gaps [m]")
       .def_readwrite("trunk_radius_m", &GridConfig::trunk_radius_m,
@@ -85,6 +87,8 @@ void bind_map(py::module_& m) {
       .def_readonly("input_points", &BuildReport::input_points)
       .def_readonly("dropped_points", &BuildReport::dropped_points)
       .def_readonly("trunks", &BuildReport::trunks)
+      .def_readonly("trunk_clusters", &BuildReport::trunk_clusters)
+      .def_readonly("trunk_rejected", &BuildReport::trunk_rejected)
       .def_readonly("rows", &BuildReport::rows)
       .def_readonly("corridors", &BuildReport::corridors)
       .def_readonly("nodes", &BuildReport::nodes)

@@ -99,7 +99,12 @@ void print_summary(const OrchardMap& m, const MapArgs& a, const std::string& kin
   } else {
     std::printf("input:      Nav2 map '%s': %zu cells\n", a.input.c_str(), r.input_points);
   }
-  std::printf("trunks:     %zu\n", r.trunks);
+  if (kind == "cloud") {
+    std::printf("trunks:     %zu (of %zu clusters in the trunk band, %zu rejected)\n", r.trunks,
+                r.trunk_clusters, r.trunk_rejected);
+  } else {
+    std::printf("trunks:     %zu\n", r.trunks);
+  }
   std::printf("rows:       %zu\n", r.rows);
   std::printf("corridors:  %zu\n", r.corridors);
   std::printf("graph:      %zu nodes, %zu edges, %zu component%s", r.nodes, r.edges, r.components,
@@ -136,16 +141,12 @@ void run_map(const MapArgs& a) {
   // Stage lines on stderr once the job has run for more than a second.
   bool shown = false;
   auto progress = [&](const std::string& stage, double fraction) {
-    if (a.quiet) return;
+    if (a.quiet || stage == "done") return;
     const double t = seconds_since(t0);
     if (t < 1.0 && !shown) return;
     shown = true;
-    if (stage == "done") {
-      std::fprintf(stderr, "agronav_plan map: [%6.1f s] build done\n", t);
-    } else {
-      std::fprintf(stderr, "agronav_plan map: [%6.1f s] %3.0f %% %s ...\n", t, 100.0 * fraction,
-                   stage.c_str());
-    }
+    std::fprintf(stderr, "agronav_plan map: [%6.1f s] %3.0f %% %s ...\n", t, 100.0 * fraction,
+                 stage.c_str());
   };
 
   OrchardMap m;

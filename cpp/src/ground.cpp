@@ -27,11 +27,13 @@ double GroundModel::height_at(double x_m, double y_m) const {
          ty * ((1 - tx) * z(ix, iy1) + tx * z(ix1, iy1));
 }
 
-GroundModel estimate_ground(const PointCloud& cloud, const GroundConfig& config) {
+GroundModel estimate_ground(const Eigen::Ref<const PointCloud>& cloud, const GroundConfig& config) {
   if (!(config.cell_m > 0.0) || !std::isfinite(config.cell_m)) {
     throw std::invalid_argument("GroundConfig.cell_m must be positive");
   }
-  if (!(config.max_slope >= 0.0)) throw std::invalid_argument("GroundConfig.max_slope must be >= 0");
+  if (!(config.max_slope >= 0.0)) {
+    throw std::invalid_argument("GroundConfig.max_slope must be >= 0");
+  }
   if (!(config.percentile >= 0.0 && config.percentile <= 1.0)) {
     throw std::invalid_argument("GroundConfig.percentile must be in [0, 1]");
   }
@@ -39,11 +41,16 @@ GroundModel estimate_ground(const PointCloud& cloud, const GroundConfig& config)
   if (!(config.outlier_margin_m >= 0.0)) {
     throw std::invalid_argument("GroundConfig.outlier_margin_m must be >= 0");
   }
+  if (!(config.refine_band_m >= 0.0)) {
+    throw std::invalid_argument("GroundConfig.refine_band_m must be >= 0");
+  }
   if (config.smoothing_passes < 0) {
     throw std::invalid_argument("GroundConfig.smoothing_passes must be >= 0");
   }
   const Eigen::Index n = cloud.rows();
-  if (n == 0) throw std::invalid_argument("cloud: is empty (no points to estimate the ground from)");
+  if (n == 0) {
+    throw std::invalid_argument("cloud: is empty (no points to estimate the ground from)");
+  }
 
   // Bounds of the finite points.
   float xmin = std::numeric_limits<float>::max(), ymin = xmin;
@@ -101,8 +108,6 @@ GroundModel estimate_ground(const PointCloud& cloud, const GroundConfig& config)
       if (cell_of[i] != kNone) zs[fill[cell_of[i]]++] = cloud(i, 2);
     }
   }
-  cell_of.clear();
-  cell_of.shrink_to_fit();
 
   // The low percentile per supported cell.
   const float kNan = std::numeric_limits<float>::quiet_NaN();
@@ -229,7 +234,30 @@ GroundModel estimate_ground(const PointCloud& cloud, const GroundConfig& config)
     kept.swap(tmp);
   }
   g.z_m = std::move(kept);
+
+  // Refinement: the low percentile sits below the mean ground (noise, slope within a cell); each
+  // cell moves by the mean residual of the points near the first estimate.
+  if (config.refine_band_m > 0.0) {
+    std::vector<double> sum(cells, 0.0);
+    std::vector<std::uint32_t> cnt(cells, 0);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      if (cell_of[i] == kNone) continue;
+      const double r = cloud(i, 2) - g.height_at(cloud(i, 0), cloud(i, 1));
+      if (std::abs(r) > config.refine_band_m) continue;
+      sum[cell_of[i]] += r;
+      ++cnt[cell_of[i]];
+    }
+    for (std::size_t c = 0; c < cells; ++c) {
+      if (cnt[c] >= static_cast<std::uint32_t>(config.min_points)) {
+        g.z_m[c] += static_cast<float>(sum[c] / cnt[c]);
+      }
+    }
+  }
   return g;
+}
+
+GroundModel estimate_ground(const PointCloud& cloud, const GroundConfig& config) {
+  return estimate_ground(Eigen::Ref<const PointCloud>(cloud), config);
 }
 
 }  // namespace agronav

@@ -11,7 +11,7 @@ from __future__ import annotations
 from importlib.metadata import PackageNotFoundError
 from importlib.metadata import version as _dist_version
 
-from . import _core
+from . import _core, metrics
 from ._core import CloudInfo, CostMap, GridGeometry, MapMetadata, OccupancyGrid
 from .io import (
     inspect_cloud,
@@ -21,6 +21,21 @@ from .io import (
     write_cloud_pcd,
     write_cost_image,
     write_nav2_map,
+)
+from .synthetic import (
+    GroundConfig,
+    GroundModel,
+    OrchardBlockSpec,
+    OrchardSpec,
+    SyntheticOrchard,
+    TrunkDetectorConfig,
+    TrunkStats,
+    detect_trunks,
+    estimate_ground,
+    orchard_ground_height,
+    orchard_preset,
+    orchard_preset_names,
+    simulate_orchard,
 )
 from .map import (
     BuildReport,
@@ -48,6 +63,13 @@ from .planner import (
     astar,
     theta_star,
 )
+from .metrics import (
+    PathMetrics,
+    PathMetricsConfig,
+    RansacConfig,
+    evaluate_path,
+    ransac_midline_plan,
+)
 
 try:
     __version__: str = _dist_version("agronav")
@@ -56,36 +78,55 @@ except PackageNotFoundError:  # running from a source tree with a built _core on
 
 __all__ = [
     "BuildReport",
+    "CloudInfo",
+    "CostMap",
     "GridConfig",
+    "GridGeometry",
+    "GroundConfig",
+    "GroundModel",
     "MapConfig",
+    "MapMetadata",
+    "OccupancyGrid",
+    "OrchardBlockSpec",
     "OrchardMap",
+    "OrchardSpec",
+    "PathMetrics",
+    "PathMetricsConfig",
+    "PlanResult",
+    "PlanStatus",
+    "Planner",
+    "PlannerConfig",
+    "RansacConfig",
+    "StageTimes",
+    "SyntheticOrchard",
+    "TrunkDetectorConfig",
+    "TrunkStats",
+    "__version__",
+    "astar",
     "build_costmap",
     "build_map",
     "build_map_from_occupancy",
     "build_map_from_rows",
     "build_map_from_trees",
     "build_occupancy",
+    "detect_trunks",
     "dump_config",
+    "estimate_ground",
+    "evaluate_path",
+    "inspect_cloud",
     "linear_cost",
     "load_map",
     "load_map_config",
-    "save_map",
-    "CloudInfo",
-    "CostMap",
-    "GridGeometry",
-    "MapMetadata",
-    "OccupancyGrid",
-    "PlanResult",
-    "PlanStatus",
-    "Planner",
-    "PlannerConfig",
-    "StageTimes",
-    "__version__",
-    "astar",
-    "inspect_cloud",
+    "metrics",
+    "orchard_ground_height",
+    "orchard_preset",
+    "orchard_preset_names",
+    "ransac_midline_plan",
     "read_cloud",
     "read_cost_image",
     "read_nav2_map",
+    "save_map",
+    "simulate_orchard",
     "theta_star",
     "write_cloud_pcd",
     "write_cost_image",
