@@ -153,6 +153,17 @@ struct Planner::Impl {
     Polyline2D line;
   };
   std::vector<Bridge> bridges;
+  /// Runs of degree-2 nodes between junctions; the search graph's arcs are these chains.
+  struct Chain {
+    int u = -1, v = -1;
+    double length = 0.0;
+    Polyline2D pts;           // from u to v
+    std::vector<double> s;    // arc length of each point from u
+  };
+  std::vector<Chain> chains;
+  std::vector<int> edge_chain;    // chain of each usable edge
+  std::vector<double> edge_sa;    // chain position of the edge's node a
+  std::vector<int> edge_dir;      // +1: node b lies further along the chain
 
   // Uniform bucket grid over the usable edges.
   double bucket_m = 1.0;
@@ -262,6 +273,146 @@ struct Planner::Impl {
       }
       ++next;
     }
+    build_chains();
+  }
+
+  /// Contracts every run of degree-2 nodes into one chain between junction nodes (the graph is
+  /// bisected to L_max, so most nodes have degree 2), then replaces the CSR by the chain graph:
+  /// Dijkstra then settles junctions only, and a snap point is a position along its chain.
+  void build_chains() {
+    const TopoGraph& g = graph();
+    const int n = static_cast<int>(g.nodes.size());
+    const int n_edges = static_cast<int>(g.edges.size());
+    std::vector<char> junction(n, 0);
+    for (int v = 0; v < n; ++v) junction[v] = (offsets[v + 1] - offsets[v]) != 2;
+    std::vector<char> used(nbr.size(), 0);
+    edge_chain.assign(g.edges.size(), -1);
+    edge_sa.assign(g.edges.size(), 0.0);
+    edge_dir.assign(g.edges.size(), 1);
+    auto reverse_arc = [&](int k, int from) {
+      const int v = nbr[k];
+      for (int q = offsets[v]; q < offsets[v + 1]; ++q) {
+        if (nbr_edge[q] == nbr_edge[k] && nbr[q] == from && !used[q]) return q;
+      }
+      return -1;
+    };
+    auto walk = [&](int u, int k) {
+      Chain c;
+      c.u = u;
+      c.pts.push_back(g.nodes[u]);
+      c.s.push_back(0.0);
+      const int id = static_cast<int>(chains.size());
+      int x = u;
+      while (true) {
+        used[k] = 1;
+        const int back = reverse_arc(k, x);
+        if (back >= 0) used[back] = 1;
+        const int y = nbr[k], e = nbr_edge[k];
+        const double s0 = c.s.back();
+        if (e >= n_edges) {
+          const Bridge& br = bridges[e - n_edges];
+          const Polyline2D& line = br.line;
+          auto add = [&](const Eigen::Vector2d& p) {
+            c.s.push_back(c.s.back() + (p - c.pts.back()).norm());
+            c.pts.push_back(p);
+          };
+          if (br.from == x) {
+            for (std::size_t i = 1; i < line.size(); ++i) add(line[i]);
+          } else {
+            for (std::size_t i = line.size() - 1; i-- > 0;) add(line[i]);
+          }
+        } else {
+          const double len = (g.nodes[y] - g.nodes[x]).norm();
+          edge_chain[e] = id;
+          const bool fwd = g.edges[e].a == x;
+          edge_sa[e] = fwd ? s0 : s0 + len;
+          edge_dir[e] = fwd ? 1 : -1;
+          c.s.push_back(s0 + len);
+          c.pts.push_back(g.nodes[y]);
+        }
+        if (junction[y] || y == u) {
+          c.v = y;
+          break;
+        }
+        int next = -1;
+        for (int q = offsets[y]; q < offsets[y + 1]; ++q) {
+          if (!used[q]) next = q;
+        }
+        if (next < 0) {
+          c.v = y;
+          break;
+        }
+        x = y;
+        k = next;
+      }
+      c.length = c.s.back();
+      chains.push_back(std::move(c));
+    };
+    for (int u = 0; u < n; ++u) {
+      if (!junction[u]) continue;
+      for (int k = offsets[u]; k < offsets[u + 1]; ++k) {
+        if (!used[k]) walk(u, k);
+      }
+    }
+    for (int u = 0; u < n; ++u) {  // loops without a junction
+      for (int k = offsets[u]; k < offsets[u + 1]; ++k) {
+        if (!used[k]) {
+          junction[u] = 1;
+          walk(u, k);
+        }
+      }
+    }
+    // The chain graph as CSR over the node ids (only junctions have arcs).
+    std::vector<int> degree(n, 0);
+    for (const Chain& c : chains) {
+      ++degree[c.u];
+      ++degree[c.v];
+    }
+    offsets.assign(n + 1, 0);
+    for (int i = 0; i < n; ++i) offsets[i + 1] = offsets[i] + degree[i];
+    nbr.assign(offsets[n], 0);
+    nbr_edge.assign(offsets[n], 0);
+    weight.assign(offsets[n], 0.0);
+    std::vector<int> fill(offsets.begin(), offsets.end() - 1);
+    for (std::size_t ci = 0; ci < chains.size(); ++ci) {
+      const Chain& c = chains[ci];
+      nbr[fill[c.u]] = c.v;
+      nbr_edge[fill[c.u]] = static_cast<int>(ci);
+      weight[fill[c.u]++] = c.length;
+      nbr[fill[c.v]] = c.u;
+      nbr_edge[fill[c.v]] = static_cast<int>(ci);
+      weight[fill[c.v]++] = c.length;
+    }
+  }
+
+  /// Position of a snap point along its chain [m].
+  double chain_pos(const Snap& sn) const {
+    const double len = (graph().nodes[graph().edges[sn.edge].b] - graph().nodes[graph().edges[sn.edge].a]).norm();
+    return edge_sa[sn.edge] + edge_dir[sn.edge] * sn.t * len;
+  }
+
+  /// Appends the points of chain c strictly between positions s0 and s1 (either order), then the
+  /// point at s1.
+  void append_chain(int ci, double s0, double s1, Polyline2D* out) const {
+    const Chain& c = chains[ci];
+    auto at = [&](double sv) {
+      const auto it = std::upper_bound(c.s.begin(), c.s.end(), sv);
+      std::size_t i = static_cast<std::size_t>(std::max<std::ptrdiff_t>(1, it - c.s.begin()));
+      i = std::min(i, c.s.size() - 1);
+      const double len = c.s[i] - c.s[i - 1];
+      const double t = len > 0.0 ? std::clamp((sv - c.s[i - 1]) / len, 0.0, 1.0) : 0.0;
+      return Eigen::Vector2d(c.pts[i - 1] + t * (c.pts[i] - c.pts[i - 1]));
+    };
+    if (s1 >= s0) {
+      for (std::size_t i = 0; i < c.s.size(); ++i) {
+        if (c.s[i] > s0 && c.s[i] < s1) out->push_back(c.pts[i]);
+      }
+    } else {
+      for (std::size_t i = c.s.size(); i-- > 0;) {
+        if (c.s[i] < s0 && c.s[i] > s1) out->push_back(c.pts[i]);
+      }
+    }
+    out->push_back(at(s1));
   }
 
   /// Where graph edges touch obstacle cells (a connector through a canopy, say), the blocked
@@ -427,18 +578,19 @@ struct Planner::Impl {
   int snap_component(const Snap& s) const { return component[graph().edges[s.edge].a]; }
 
   /// Shortest route along the graph from any of the `from` snap points to any of the `to` ones
-  /// (virtual nodes on their edges), Dijkstra with early exit. *to_index is the target reached.
+  /// (virtual nodes on their chains), Dijkstra with early exit. *to_index is the target reached.
   bool graph_route(const std::vector<Snap>& from, const std::vector<Snap>& to, Polyline2D* out,
                    std::size_t* to_index) const {
-    const TopoGraph& g = graph();
-    auto edge_len = [&](int e) { return (g.nodes[g.edges[e].b] - g.nodes[g.edges[e].a]).norm(); };
+    std::vector<std::pair<int, double>> src(from.size()), dst(to.size());  // (chain, position)
+    for (std::size_t i = 0; i < from.size(); ++i) src[i] = {edge_chain[from[i].edge], chain_pos(from[i])};
+    for (std::size_t j = 0; j < to.size(); ++j) dst[j] = {edge_chain[to[j].edge], chain_pos(to[j])};
     double best = std::numeric_limits<double>::infinity();
-    int best_end = -2;            // a node, or −1: along a shared edge directly
+    int best_end = -2;  // the junction the target chain is entered from, or −1: along one chain
     std::size_t best_from = 0, best_to = 0;
-    for (std::size_t i = 0; i < from.size(); ++i) {
-      for (std::size_t j = 0; j < to.size(); ++j) {
-        if (from[i].edge != to[j].edge) continue;
-        const double d = std::abs(from[i].t - to[j].t) * edge_len(from[i].edge);
+    for (std::size_t i = 0; i < src.size(); ++i) {
+      for (std::size_t j = 0; j < dst.size(); ++j) {
+        if (src[i].first != dst[j].first) continue;
+        const double d = std::abs(src[i].second - dst[j].second);
         if (d < best) {
           best = d;
           best_end = -1;
@@ -448,8 +600,8 @@ struct Planner::Impl {
       }
     }
     GraphScratch& s = graph_scratch();
-    s.ensure(g.nodes.size());
-    // prev ≥ 0: the CSR arc we came by; prev = −1 − i: straight from source snap i.
+    s.ensure(graph().nodes.size());
+    // prev ≥ 0: the CSR arc (chain) we came by; prev = −1 − i: straight from source snap i.
     auto relax = [&](int v, double d, int p) {
       if (d < s.dist[v]) {
         if (!std::isfinite(s.dist[v])) s.touched.push_back(v);
@@ -459,11 +611,10 @@ struct Planner::Impl {
         std::push_heap(s.heap.begin(), s.heap.end(), std::greater<HeapItem>());
       }
     };
-    for (std::size_t i = 0; i < from.size(); ++i) {
-      const auto& ef = g.edges[from[i].edge];
-      const double lf = edge_len(from[i].edge);
-      relax(ef.a, from[i].t * lf, -1 - static_cast<int>(i));
-      relax(ef.b, (1.0 - from[i].t) * lf, -1 - static_cast<int>(i));
+    for (std::size_t i = 0; i < src.size(); ++i) {
+      const Chain& c = chains[src[i].first];
+      relax(c.u, src[i].second, -1 - static_cast<int>(i));
+      relax(c.v, c.length - src[i].second, -1 - static_cast<int>(i));
     }
     while (!s.heap.empty()) {
       std::pop_heap(s.heap.begin(), s.heap.end(), std::greater<HeapItem>());
@@ -472,16 +623,15 @@ struct Planner::Impl {
       if (top.d > s.dist[top.node]) continue;
       if (top.d >= best) break;  // early exit: nothing left can improve the target
       const int u = top.node;
-      for (std::size_t j = 0; j < to.size(); ++j) {
-        const auto& et = g.edges[to[j].edge];
-        const double lt = edge_len(to[j].edge);
-        if (u == et.a && top.d + to[j].t * lt < best) {
-          best = top.d + to[j].t * lt;
+      for (std::size_t j = 0; j < dst.size(); ++j) {
+        const Chain& c = chains[dst[j].first];
+        if (u == c.u && top.d + dst[j].second < best) {
+          best = top.d + dst[j].second;
           best_end = u;
           best_to = j;
         }
-        if (u == et.b && top.d + (1.0 - to[j].t) * lt < best) {
-          best = top.d + (1.0 - to[j].t) * lt;
+        if (u == c.v && top.d + (c.length - dst[j].second) < best) {
+          best = top.d + (c.length - dst[j].second);
           best_end = u;
           best_to = j;
         }
@@ -490,40 +640,35 @@ struct Planner::Impl {
     }
     const bool found = best_end != -2;
     if (found) {
-      // Walk back to the source, collecting the arcs.
-      std::vector<int> arcs;
-      if (best_end >= 0) {
+      out->clear();
+      if (best_end == -1) {
+        out->push_back(from[best_from].point);
+        append_chain(src[best_from].first, src[best_from].second, dst[best_to].second, out);
+      } else {
+        std::vector<int> arcs;  // chains walked, from the source side
         int v = best_end;
         while (s.prev[v] >= 0) {
-          const int k = s.prev[v];
-          arcs.push_back(k);
-          // the arc k is stored at its tail u: find u by the CSR row that holds k
-          v = arc_tail(k);
+          arcs.push_back(s.prev[v]);
+          v = arc_tail(s.prev[v]);
         }
         best_from = static_cast<std::size_t>(-1 - s.prev[v]);
         std::reverse(arcs.begin(), arcs.end());
-        out->clear();
+        // Source chain: from the snap point to the junction v the route leaves it by.
+        const Chain& cf = chains[src[best_from].first];
         out->push_back(from[best_from].point);
-        out->push_back(g.nodes[v]);
+        append_chain(src[best_from].first, src[best_from].second, v == cf.u ? 0.0 : cf.length, out);
         for (const int k : arcs) {
-          const int head = nbr[k];
-          const int id = nbr_edge[k];
-          if (id >= static_cast<int>(g.edges.size())) {
-            const Bridge& br = bridges[id - g.edges.size()];
-            if (br.from == head) {  // walked against the bridge's direction
-              for (auto it = br.line.rbegin() + 1; it != br.line.rend(); ++it) out->push_back(*it);
-            } else {
-              for (auto it = br.line.begin() + 1; it != br.line.end(); ++it) out->push_back(*it);
-            }
-          } else {
-            out->push_back(g.nodes[head]);
-          }
+          const int ci = nbr_edge[k];
+          const Chain& c = chains[ci];
+          const bool fwd = arc_tail(k) == c.u && nbr[k] == c.v;
+          append_chain(ci, fwd ? 0.0 : c.length, fwd ? c.length : 0.0, out);
         }
-      } else {
-        out->clear();
-        out->push_back(from[best_from].point);
+        // Target chain: from the junction it is entered by to the snap point.
+        const Chain& ct = chains[dst[best_to].first];
+        append_chain(dst[best_to].first, best_end == ct.u ? 0.0 : ct.length, dst[best_to].second,
+                     out);
       }
-      out->push_back(to[best_to].point);
+      out->back() = to[best_to].point;
       *to_index = best_to;
     }
     s.reset();
