@@ -7,11 +7,11 @@ route is planned by ``method="agronav"``, ``"thetastar"`` and ``"astar"`` throug
 Planner (same map, same cost map, same via points). Prints the medians, the ratios and the peak
 RSS of the process.
 
-    python benchmarks/query.py [--queries 200] [--source trees|cloud] [--seed 1]
+    python benchmarks/query.py [--queries 200] [--source cloud|trees] [--seed 1]
 
-``--source cloud`` builds the map from the synthetic point cloud of the "default" preset (the
-whole offline pipeline); ``trees`` (the default) builds it from the tree positions of the same
-layout, which is faster to set up and gives the same corridors.
+``--source cloud`` (the default) builds the map from the synthetic point cloud of the "default"
+preset (the whole offline pipeline: 8 x 40 trees at 4.0 m x 2.5 m with slope, undulation and
+clutter); ``trees`` builds it from the tree positions of the same layout.
 """
 
 from __future__ import annotations
@@ -60,7 +60,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--queries", type=int, default=200, help="routes (>= 100)")
     ap.add_argument("--grid-queries", type=int, default=100, help="routes for each grid planner")
-    ap.add_argument("--source", choices=["trees", "cloud"], default="trees")
+    ap.add_argument("--source", choices=["trees", "cloud"], default="cloud")
     ap.add_argument("--seed", type=int, default=1)
     args = ap.parse_args()
 
@@ -69,9 +69,8 @@ def main() -> None:
     planner = agronav.Planner(orchard_map)
     setup_s = time.perf_counter() - t0
     geo = orchard_map.cost.geometry
-    print(f"map ({args.source}): {geo.width} x {geo.height} cells at {geo.resolution_m} m, "
-          f"{len(orchard_map.graph.nodes)} graph nodes, {planner.usable_edges} usable edges "
-          f"(built in {setup_s:.1f} s)")
+    print(f"map ({args.source}): {orchard_map!r}, cost map {geo.width} x {geo.height} cells at "
+          f"{geo.resolution_m} m, {planner.usable_edges} usable edges (built in {setup_s:.1f} s)")
 
     rng = np.random.default_rng(args.seed)
     routes = [random_route(rng) for _ in range(max(args.queries, args.grid_queries))]

@@ -455,12 +455,7 @@ struct Planner::Impl {
           if (!ca || !cb) continue;
           const auto cells = theta_star(map->cost, *ca, *cb, theta, window_around(geo, *ca, *cb, margin));
           if (!cells) continue;
-          Polyline2D line{a};
-          for (std::size_t k = 1; k + 1 < cells->size(); ++k) {
-            line.push_back(geo.cell_center((*cells)[k].x(), (*cells)[k].y()));
-          }
-          line.push_back(b);
-          line = safe_simplify(line, 0.75 * geo.resolution_m, config.allow_unknown);
+          Polyline2D line = cells_to_polyline(a, b, *cells, config.allow_unknown);
           double len = 0.0;
           for (std::size_t k = 1; k < line.size(); ++k) len += (line[k] - line[k - 1]).norm();
           if (len > 1.5 * (b - a).norm() + 2.0) continue;
@@ -729,13 +724,35 @@ struct Planner::Impl {
     }
     if (!cells) return false;
     if (used_unknown) *used_unknown = unknown;
+    *out = cells_to_polyline(a, b, *cells, config.allow_unknown || unknown);
+    return true;
+  }
+
+  /// The grid path as a polyline from the exact point a to the exact point b. Theta* guarantees
+  /// free sight between the cell centres of its vertices; the pieces from a and to b start inside
+  /// the end cells, so where such a piece is not free the end cell's centre is kept in between.
+  Polyline2D cells_to_polyline(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                               const CellPath& cells, bool allow_unknown) const {
+    const GridGeometry& geo = map->cost.geometry;
+    Polyline2D mid;
+    for (std::size_t i = 1; i + 1 < cells.size(); ++i) {
+      mid.push_back(geo.cell_center(cells[i].x(), cells[i].y()));
+    }
+    const Eigen::Vector2d ca = geo.cell_center(cells.front().x(), cells.front().y());
+    const Eigen::Vector2d cb = geo.cell_center(cells.back().x(), cells.back().y());
     Polyline2D raw{a};
-    for (std::size_t i = 1; i + 1 < cells->size(); ++i) {
-      raw.push_back(geo.cell_center((*cells)[i].x(), (*cells)[i].y()));
+    const Eigen::Vector2d first = mid.empty() ? b : mid.front();
+    if (cells.size() > 1 &&
+        !segment_is_free(map->cost, a, first, config.lethal_from, allow_unknown)) {
+      raw.push_back(ca);
+    }
+    raw.insert(raw.end(), mid.begin(), mid.end());
+    if (cells.size() > 1 &&
+        !segment_is_free(map->cost, raw.back(), b, config.lethal_from, allow_unknown)) {
+      raw.push_back(cb);
     }
     raw.push_back(b);
-    *out = safe_simplify(raw, 0.75 * geo.resolution_m, config.allow_unknown || unknown);
-    return true;
+    return safe_simplify(raw, 0.75 * geo.resolution_m, allow_unknown);
   }
 
   /// Douglas–Peucker that also splits wherever the shortcut would touch an obstacle cell: it

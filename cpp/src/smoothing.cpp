@@ -245,7 +245,7 @@ std::vector<Pose2D> smooth_path(const Polyline2D& route_in, const CostMap& cost,
   const std::vector<double> cum = arc_lengths(simp);
   const double total = cum.back();
   const double step = cfg.resample_step_m;
-  const double sample_step = std::min(step * 0.5, cfg.control_spacing_m * 0.25);
+  const double sample_step = std::min(step, cfg.control_spacing_m * 0.25);
 
   // Refinement level along the route, in bins of a quarter metre: spacing = base / 2^level.
   constexpr double kBin = 0.25;

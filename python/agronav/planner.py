@@ -144,7 +144,7 @@ class Planner:
         Raises ``ValueError`` for non-finite input or an unknown method. A query that cannot be
         answered returns a result with ``ok == False`` and its status.
         """
-        via_arr = None if via is None else np.asarray(via, dtype=np.float64).reshape(-1, 2)
+        via_arr = None if via is None else np.asarray(via, dtype=np.float64)
         return PlanResult(
             self._p.plan(
                 np.asarray(start, dtype=np.float64),

@@ -37,8 +37,8 @@ def serpentine(first: int, count: int = 3):
         y = corridor_y(first + k)
         a, b = (0.2, 0.8) if k % 2 == 0 else (0.8, 0.2)
         via += [(a * LENGTH, y + 0.3), (b * LENGTH, y - 0.2)]
-    start = (-3.5, corridor_y(first) - 0.5, 0.0)
-    gx = LENGTH + 3.5 if count % 2 == 1 else -3.5
+    start = (-2.5, corridor_y(first) - 0.5, 0.0)
+    gx = LENGTH + 2.5 if count % 2 == 1 else -2.5
     goal = (gx, corridor_y(first + count - 1) + 0.4, np.pi)
     return start, goal, np.array(via)
 
