@@ -86,7 +86,8 @@ std::vector<Sample> spline_samples(const Polyline2D& ctrl, const std::vector<dou
 }
 
 /// Resamples samples every step by arc length of the curve, the ends exact.
-std::vector<Sample> resample_samples(const std::vector<Sample>& in, double step) {
+std::vector<Sample> resample_samples(const std::vector<Sample>& in, double step,
+                                     bool keep_corners = false) {
   std::vector<Sample> out;
   if (in.empty()) return out;
   out.push_back(in.front());
@@ -100,6 +101,16 @@ std::vector<Sample> resample_samples(const std::vector<Sample>& in, double step)
       next += step;
     }
     acc += len;
+    // A corner of a polyline is kept as a pose (chords across it would cut it), and the spacing
+    // restarts there: the interval before a corner may be shorter than step.
+    if (keep_corners && i + 1 < in.size()) {
+      const Eigen::Vector2d d0 = in[i].p - in[i - 1].p, d1 = in[i + 1].p - in[i].p;
+      const double n0 = d0.norm(), n1 = d1.norm();
+      if (n0 > 0.0 && n1 > 0.0 && d0.dot(d1) < 0.9998 * n0 * n1) {  // turns by more than ~1°
+        if ((out.back().p - in[i].p).norm() > 1e-9) out.push_back(in[i]);
+        next = acc + step;
+      }
+    }
   }
   // The last point exactly at the end.
   if ((out.back().p - in.back().p).norm() > 1e-12 || out.size() == 1) out.push_back(in.back());
@@ -166,7 +177,9 @@ std::vector<double> unsafe_places(const std::vector<Sample>& pts, const Polyline
 
 }  // namespace
 
-Polyline2D simplify_polyline(const Polyline2D& line, double tolerance_m) {
+namespace {
+template <typename Keep>
+Polyline2D simplify_if(const Polyline2D& line, double tolerance_m, Keep&& shortcut_ok) {
   if (line.size() <= 2) return line;
   std::vector<char> keep(line.size(), 0);
   keep.front() = keep.back() = 1;
@@ -188,7 +201,7 @@ Polyline2D simplify_polyline(const Polyline2D& line, double tolerance_m) {
         wi = i;
       }
     }
-    if (worst > tolerance_m) {
+    if (worst > tolerance_m || !shortcut_ok(line[a], line[b])) {
       keep[wi] = 1;
       stack.push_back({a, wi});
       stack.push_back({wi, b});
@@ -200,6 +213,11 @@ Polyline2D simplify_polyline(const Polyline2D& line, double tolerance_m) {
   }
   return out;
 }
+}  // namespace
+
+Polyline2D simplify_polyline(const Polyline2D& line, double tolerance_m) {
+  return simplify_if(line, tolerance_m, [](const Eigen::Vector2d&, const Eigen::Vector2d&) { return true; });
+}
 
 std::vector<Pose2D> resample_polyline(const Polyline2D& line, double step_m) {
   if (!(step_m > 0.0)) throw std::invalid_argument("resample_polyline: step_m must be positive");
@@ -209,7 +227,7 @@ std::vector<Pose2D> resample_polyline(const Polyline2D& line, double step_m) {
   in.reserve(clean.size());
   const std::vector<double> cum = arc_lengths(clean);
   for (std::size_t i = 0; i < clean.size(); ++i) in.push_back({clean[i], cum[i]});
-  return to_poses(resample_samples(in, step_m));
+  return to_poses(resample_samples(in, step_m, true));
 }
 
 Polyline2D cubic_bspline(const Polyline2D& control, double sample_step_m) {
@@ -241,7 +259,11 @@ std::vector<Pose2D> smooth_path(const Polyline2D& route_in, const CostMap& cost,
   if (route.empty()) throw std::invalid_argument("smoothing: the route is empty");
   if (route.size() == 1) return {Pose2D{route[0].x(), route[0].y(), 0.0}};
 
-  const Polyline2D simp = simplify_polyline(route, cfg.simplify_tolerance_m);
+  // Douglas–Peucker that never shortcuts over an obstacle cell: the unsmoothed fallback is safe.
+  const Polyline2D simp =
+      simplify_if(route, cfg.simplify_tolerance_m, [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+        return segment_is_free(cost, a, b, cfg.lethal_from, cfg.allow_unknown);
+      });
   const std::vector<double> cum = arc_lengths(simp);
   const double total = cum.back();
   const double step = cfg.resample_step_m;
@@ -321,7 +343,7 @@ std::vector<Pose2D> smooth_path(const Polyline2D& route_in, const CostMap& cost,
       if (clean.empty() || (h.p - clean.back().p).norm() > 1e-9) clean.push_back(h);
     }
     clean.back() = {simp.back(), total};
-    pts = resample_samples(clean, step);
+    pts = resample_samples(clean, step, true);
     unsafe_places(pts, simp, cum, cost, cfg, false, &lethal);
   }
   rep.safe = !lethal;

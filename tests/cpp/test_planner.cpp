@@ -272,6 +272,34 @@ TEST(Planner, EdgesThroughObstaclesAreNotUsed) {
   expect_endpoints(r, s, g);
 }
 
+TEST(Planner, IsolatedHolesOnTheCenterlineAreBridged) {
+  // Single unknown or lethal cells on a corridor's centerline (holes in the ground data, a
+  // stray return): the edges there are left out and bridged; the path goes around, never over.
+  BlockScene b;
+  b.rows = 3;
+  b.trees = 12;
+  Scene scene = test::make_scene({b});
+  const GridGeometry& g = scene.map->cost.geometry;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> ux(1.0, 26.0), uy(-0.12, 0.12), u(-0.3, 0.3);
+  for (int k = 0; k < 60; ++k) {
+    const auto c = g.world_to_cell(ux(rng), (k % 2 == 0 ? 2.0 : 6.0) + uy(rng));
+    scene.map->cost.at(c->x(), c->y()) = (k % 3 == 0) ? cost::kLethal : cost::kUnknown;
+  }
+  const Planner planner(scene.map);
+  EXPECT_GT(planner.blocked_edges(), 0u);
+  for (int q = 0; q < 20; ++q) {
+    Route route = test::serpentine(b, 0, 0, 2);
+    for (auto& v : route.via) v.y() += u(rng);
+    const PlanResult r = planner.plan(route.start, route.goal, route.via);
+    ASSERT_TRUE(r.ok()) << r.message;
+    EXPECT_TRUE(poses_are_free(r.poses, scene.map->cost)) << "query " << q;
+    const auto m = test::row_metrics(scene.truth, route.corridors, r.poses);
+    EXPECT_LE(m.mean_error, 0.05);
+    EXPECT_LE(m.max_error, 0.20);
+  }
+}
+
 TEST(Smoothing, RepairsWhereTheCurveWouldCutIntoAnObstacle) {
   // An L-shaped route around the corner of a wall; the B-spline cuts the corner towards it.
   GridGeometry geo;
