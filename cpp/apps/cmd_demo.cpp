@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "agronav/metrics.hpp"
 #include "agronav/orchard_map.hpp"
 #include "agronav/planner.hpp"
 #include "agronav/synthetic.hpp"
@@ -44,18 +45,6 @@ Eigen::Vector2d at_fraction(const Polyline2D& line, double f) {
     want -= len;
   }
   return line.front();
-}
-
-double distance_to_path(const Eigen::Vector2d& q, const std::vector<Pose2D>& path) {
-  double best = 1e18;
-  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
-    const Eigen::Vector2d a(path[i].x, path[i].y), b(path[i + 1].x, path[i + 1].y);
-    const Eigen::Vector2d d = b - a;
-    const double l2 = d.squaredNorm();
-    const double t = l2 > 0 ? std::clamp((q - a).dot(d) / l2, 0.0, 1.0) : 0.0;
-    best = std::min(best, (q - (a + t * d)).norm());
-  }
-  return best;
 }
 
 }  // namespace
@@ -125,17 +114,9 @@ void add_demo_command(CLI::App& app) {
     for (int i = 0; i < 50; ++i) times.push_back(planner.plan(start, goal, via).times.total_ms);
     std::sort(times.begin(), times.end());
 
-    // Row-center error: 11 reference points per traversed corridor, distance to the path.
-    double sum = 0.0, worst = 0.0;
-    int n = 0;
-    for (const int c : traversed) {
-      for (int k = 0; k <= 10; ++k) {
-        const double e = distance_to_path(at_fraction(corridors[c].centerline, k / 10.0), r.poses);
-        sum += e;
-        worst = std::max(worst, e);
-        ++n;
-      }
-    }
+    // Row-center error (the paper's metric, agronav/metrics.hpp): 11 reference points per
+    // traversed corridor, distance to the path; clearance and row crossings at the same time.
+    const PathMetrics m = evaluate_path(path_points(r.poses), orchard.truth, traversed);
     const fs::path csv = dir / "path.csv", png = dir / "demo.png";
     write_path_csv(r.poses, csv.string());
     render_png(*map, &r.poses, &start, &goal, png.string());
@@ -147,8 +128,9 @@ void add_demo_command(CLI::App& app) {
                 "smoothing %.3f)\n",
                 times[times.size() / 2], r.times.snap_ms, r.times.graph_search_ms,
                 r.times.entry_exit_ms, r.times.smoothing_ms);
-    std::printf("  row error: mean %.3f m, max %.3f m over %d reference points (3 corridors)\n",
-                sum / n, worst, n);
+    std::printf("  row error: mean %.3f m, max %.3f m over %d reference points (3 corridors); "
+                "clearance min %.2f m; %d row crossings\n",
+                m.error.mean, m.error.max, m.error.count, m.clearance.min, m.row_crossings);
     std::printf("  wrote:     %s/, %s, %s\n", map_dir.string().c_str(), csv.string().c_str(),
                 png.string().c_str());
   });
