@@ -51,8 +51,9 @@ Eigen::Vector2d at_fraction(const Polyline2D& line, double f) {
 
 void add_demo_command(CLI::App& app) {
   auto* cmd = app.add_subcommand(
-      "demo", "The whole job: synthesize the default orchard, build its map, plan a serpentine "
-              "route through three corridors, write map, path and PNG");
+      "demo",
+      "The whole job: synthesize the default orchard, build its map, plan a serpentine "
+      "route through three corridors, write map, path and PNG");
   auto out_dir = std::make_shared<std::string>("agronav-demo");
   cmd->add_option("-o,--output", *out_dir, "output directory (default ./agronav-demo)");
   cmd->callback([out_dir] {
@@ -69,9 +70,10 @@ void add_demo_command(CLI::App& app) {
                 orchard.truth.rows.size(), ms_since(t0));
     t0 = Clock::now();
     auto map = std::make_shared<const OrchardMap>(build_map(orchard.cloud));
-    std::printf("  map:       %zu trunks, %zu rows, %zu corridors, %zu nodes, %zu edges (%.0f ms)\n",
-                map->trunks.size(), map->rows.size(), map->graph.corridors.size(),
-                map->graph.nodes.size(), map->graph.edges.size(), ms_since(t0));
+    std::printf(
+        "  map:       %zu trunks, %zu rows, %zu corridors, %zu nodes, %zu edges (%.0f ms)\n",
+        map->trunks.size(), map->rows.size(), map->graph.corridors.size(), map->graph.nodes.size(),
+        map->graph.edges.size(), ms_since(t0));
     const fs::path map_dir = dir / "map";
     save_map(*map, map_dir.string());
     {
@@ -82,7 +84,8 @@ void add_demo_command(CLI::App& app) {
     // A serpentine through three corridors of the middle of the block: two via points per
     // corridor (at 20 % and 80 % of its length) choose it and its direction.
     const auto& corridors = orchard.truth.corridors;
-    if (corridors.size() < 3) throw std::runtime_error("demo: the orchard has fewer than 3 corridors");
+    if (corridors.size() < 3)
+      throw std::runtime_error("demo: the orchard has fewer than 3 corridors");
     const int first = static_cast<int>(corridors.size()) / 2 - 1;
     std::vector<Eigen::Vector2d> via;
     std::vector<int> traversed;
@@ -120,17 +123,20 @@ void add_demo_command(CLI::App& app) {
     const fs::path csv = dir / "path.csv", png = dir / "demo.png";
     write_path_csv(r.poses, csv.string());
     render_png(*map, &r.poses, &start, &goal, png.string());
-    std::printf("  route:     start (%.2f, %.2f) -> 6 via points in corridors %d-%d -> goal "
-                "(%.2f, %.2f)\n",
-                start.x, start.y, first, first + 2, goal.x, goal.y);
+    std::printf(
+        "  route:     start (%.2f, %.2f) -> 6 via points in corridors %d-%d -> goal "
+        "(%.2f, %.2f)\n",
+        start.x, start.y, first, first + 2, goal.x, goal.y);
     std::printf("  path:      %zu poses every 0.05 m, length %.2f m\n", r.poses.size(), r.length_m);
-    std::printf("  query:     %.3f ms median of 50 (snap %.3f, graph %.3f, entry/exit %.3f, "
-                "smoothing %.3f)\n",
-                times[times.size() / 2], r.times.snap_ms, r.times.graph_search_ms,
-                r.times.entry_exit_ms, r.times.smoothing_ms);
-    std::printf("  row error: mean %.3f m, max %.3f m over %d reference points (3 corridors); "
-                "clearance min %.2f m; %d row crossings\n",
-                m.error.mean, m.error.max, m.error.count, m.clearance.min, m.row_crossings);
+    std::printf(
+        "  query:     %.3f ms median of 50 (snap %.3f, graph %.3f, entry/exit %.3f, "
+        "smoothing %.3f)\n",
+        times[times.size() / 2], r.times.snap_ms, r.times.graph_search_ms, r.times.entry_exit_ms,
+        r.times.smoothing_ms);
+    std::printf(
+        "  row error: mean %.3f m, max %.3f m over %d reference points (3 corridors); "
+        "clearance min %.2f m; %d row crossings\n",
+        m.error.mean, m.error.max, m.error.count, m.clearance.min, m.row_crossings);
     std::printf("  wrote:     %s/, %s, %s\n", map_dir.string().c_str(), csv.string().c_str(),
                 png.string().c_str());
   });

@@ -94,12 +94,14 @@ std::string json_escape(const std::string& s) {
 }
 
 void print_json(const PlanResult& r, PlanMethod method) {
-  std::printf("{\"status\": \"%s\", \"message\": \"%s\", \"planner\": \"%s\", \"length_m\": %.4f,\n",
-              to_string(r.status), json_escape(r.message).c_str(), to_string(method), r.length_m);
-  std::printf(" \"times_ms\": {\"snap\": %.4f, \"graph_search\": %.4f, \"entry_exit\": %.4f, "
-              "\"smoothing\": %.4f, \"grid_search\": %.4f, \"total\": %.4f},\n",
-              r.times.snap_ms, r.times.graph_search_ms, r.times.entry_exit_ms, r.times.smoothing_ms,
-              r.times.grid_search_ms, r.times.total_ms);
+  std::printf(
+      "{\"status\": \"%s\", \"message\": \"%s\", \"planner\": \"%s\", \"length_m\": %.4f,\n",
+      to_string(r.status), json_escape(r.message).c_str(), to_string(method), r.length_m);
+  std::printf(
+      " \"times_ms\": {\"snap\": %.4f, \"graph_search\": %.4f, \"entry_exit\": %.4f, "
+      "\"smoothing\": %.4f, \"grid_search\": %.4f, \"total\": %.4f},\n",
+      r.times.snap_ms, r.times.graph_search_ms, r.times.entry_exit_ms, r.times.smoothing_ms,
+      r.times.grid_search_ms, r.times.total_ms);
   std::printf(" \"fallback_legs\": [");
   for (std::size_t i = 0; i < r.fallback_legs.size(); ++i) {
     std::printf("%s%d", i ? ", " : "", r.fallback_legs[i]);
@@ -234,10 +236,11 @@ void add_plan_commands(CLI::App& app) {
     } else if (r.ok()) {
       std::printf("status:   OK (%s)\n", to_string(method));
       std::printf("path:     %zu poses, %.2f m\n", r.poses.size(), r.length_m);
-      std::printf("time:     %.3f ms (snap %.3f, graph %.3f, entry/exit %.3f, smoothing %.3f, "
-                  "grid %.3f)\n",
-                  r.times.total_ms, r.times.snap_ms, r.times.graph_search_ms,
-                  r.times.entry_exit_ms, r.times.smoothing_ms, r.times.grid_search_ms);
+      std::printf(
+          "time:     %.3f ms (snap %.3f, graph %.3f, entry/exit %.3f, smoothing %.3f, "
+          "grid %.3f)\n",
+          r.times.total_ms, r.times.snap_ms, r.times.graph_search_ms, r.times.entry_exit_ms,
+          r.times.smoothing_ms, r.times.grid_search_ms);
       std::printf("message:  %s\n", r.message.c_str());
     }
     if (!r.ok()) {

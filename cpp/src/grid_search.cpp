@@ -173,8 +173,8 @@ double astar_path_cost(const CostMap& cost, const CellPath& path, const AStarCon
   for (std::size_t i = 1; i < path.size(); ++i) {
     const Eigen::Vector2i d = path[i] - path[i - 1];
     if (std::abs(d.x()) > 1 || std::abs(d.y()) > 1 || (d.x() == 0 && d.y() == 0)) {
-      throw std::invalid_argument("astar_path_cost: path cells " + std::to_string(i - 1) +
-                                  " and " + std::to_string(i) + " are not 8-neighbours");
+      throw std::invalid_argument("astar_path_cost: path cells " + std::to_string(i - 1) + " and " +
+                                  std::to_string(i) + " are not 8-neighbours");
     }
     const double v = table[cost.at(path[i].x(), path[i].y())];
     if (v < 0.0) return std::numeric_limits<double>::infinity();
@@ -326,8 +326,7 @@ std::optional<CellPath> theta_star(const CostMap& cost, const Eigen::Vector2i& s
       if (diagonal && (!passable(nc, ur) || !passable(uc, nr))) continue;
       const std::int32_t v = win.local(nc, nr);
       if (s.closed[v] == gen) continue;
-      const double gv =
-          gu + w_euc * (diagonal ? kSqrt2 : 1.0) + table[data[win.global(nc, nr)]];
+      const double gv = gu + w_euc * (diagonal ? kSqrt2 : 1.0) + table[data[win.global(nc, nr)]];
       if (s.seen[v] != gen || gv < s.g[v]) {
         s.seen[v] = gen;
         s.g[v] = gv;

@@ -25,23 +25,34 @@ namespace agronav {
 
 const char* to_string(PlanStatus status) {
   switch (status) {
-    case PlanStatus::kOk: return "OK";
-    case PlanStatus::kStartOutsideMap: return "START_OUTSIDE_MAP";
-    case PlanStatus::kGoalOutsideMap: return "GOAL_OUTSIDE_MAP";
-    case PlanStatus::kStartOccupied: return "START_OCCUPIED";
-    case PlanStatus::kGoalOccupied: return "GOAL_OCCUPIED";
-    case PlanStatus::kInvalidVia: return "INVALID_VIA";
-    case PlanStatus::kNoValidPath: return "NO_VALID_PATH";
+    case PlanStatus::kOk:
+      return "OK";
+    case PlanStatus::kStartOutsideMap:
+      return "START_OUTSIDE_MAP";
+    case PlanStatus::kGoalOutsideMap:
+      return "GOAL_OUTSIDE_MAP";
+    case PlanStatus::kStartOccupied:
+      return "START_OCCUPIED";
+    case PlanStatus::kGoalOccupied:
+      return "GOAL_OCCUPIED";
+    case PlanStatus::kInvalidVia:
+      return "INVALID_VIA";
+    case PlanStatus::kNoValidPath:
+      return "NO_VALID_PATH";
   }
   return "UNKNOWN";
 }
 
 const char* to_string(PlanMethod method) {
   switch (method) {
-    case PlanMethod::kAgronav: return "agronav";
-    case PlanMethod::kAStar: return "astar";
-    case PlanMethod::kThetaStar: return "thetastar";
-    case PlanMethod::kRansac: return "ransac";
+    case PlanMethod::kAgronav:
+      return "agronav";
+    case PlanMethod::kAStar:
+      return "astar";
+    case PlanMethod::kThetaStar:
+      return "thetastar";
+    case PlanMethod::kRansac:
+      return "ransac";
   }
   return "unknown";
 }
@@ -51,8 +62,7 @@ PlanMethod plan_method_from_string(const std::string& s) {
   if (s == "astar") return PlanMethod::kAStar;
   if (s == "thetastar" || s == "theta_star") return PlanMethod::kThetaStar;
   if (s == "ransac") return PlanMethod::kRansac;
-  throw std::invalid_argument("method '" + s +
-                              "' is not one of agronav, astar, thetastar, ransac");
+  throw std::invalid_argument("method '" + s + "' is not one of agronav, astar, thetastar, ransac");
 }
 
 void validate(const PlannerConfig& c) {
@@ -157,13 +167,13 @@ struct Planner::Impl {
   struct Chain {
     int u = -1, v = -1;
     double length = 0.0;
-    Polyline2D pts;           // from u to v
-    std::vector<double> s;    // arc length of each point from u
+    Polyline2D pts;         // from u to v
+    std::vector<double> s;  // arc length of each point from u
   };
   std::vector<Chain> chains;
-  std::vector<int> edge_chain;    // chain of each usable edge
-  std::vector<double> edge_sa;    // chain position of the edge's node a
-  std::vector<int> edge_dir;      // +1: node b lies further along the chain
+  std::vector<int> edge_chain;  // chain of each usable edge
+  std::vector<double> edge_sa;  // chain position of the edge's node a
+  std::vector<int> edge_dir;    // +1: node b lies further along the chain
 
   // Uniform bucket grid over the usable edges.
   double bucket_m = 1.0;
@@ -226,8 +236,8 @@ struct Planner::Impl {
         throw std::invalid_argument("Planner: graph edge " + std::to_string(e) +
                                     " names a node that does not exist");
       }
-      const bool free = segment_is_free(map->cost, g.nodes[ed.a], g.nodes[ed.b],
-                                        config.lethal_from, config.allow_unknown);
+      const bool free = segment_is_free(map->cost, g.nodes[ed.a], g.nodes[ed.b], config.lethal_from,
+                                        config.allow_unknown);
       if (!free) continue;
       edge_ok[e] = 1;
       ++n_usable;
@@ -387,7 +397,8 @@ struct Planner::Impl {
 
   /// Position of a snap point along its chain [m].
   double chain_pos(const Snap& sn) const {
-    const double len = (graph().nodes[graph().edges[sn.edge].b] - graph().nodes[graph().edges[sn.edge].a]).norm();
+    const double len =
+        (graph().nodes[graph().edges[sn.edge].b] - graph().nodes[graph().edges[sn.edge].a]).norm();
     return edge_sa[sn.edge] + edge_dir[sn.edge] * sn.t * len;
   }
 
@@ -453,7 +464,8 @@ struct Planner::Impl {
           const Eigen::Vector2d a = g.nodes[ends[i]], b = g.nodes[ends[j]];
           const auto ca = geo.world_to_cell(a.x(), a.y()), cb = geo.world_to_cell(b.x(), b.y());
           if (!ca || !cb) continue;
-          const auto cells = theta_star(map->cost, *ca, *cb, theta, window_around(geo, *ca, *cb, margin));
+          const auto cells =
+              theta_star(map->cost, *ca, *cb, theta, window_around(geo, *ca, *cb, margin));
           if (!cells) continue;
           Polyline2D line = cells_to_polyline(a, b, *cells, config.allow_unknown);
           double len = 0.0;
@@ -577,7 +589,8 @@ struct Planner::Impl {
   bool graph_route(const std::vector<Snap>& from, const std::vector<Snap>& to, Polyline2D* out,
                    std::size_t* to_index) const {
     std::vector<std::pair<int, double>> src(from.size()), dst(to.size());  // (chain, position)
-    for (std::size_t i = 0; i < from.size(); ++i) src[i] = {edge_chain[from[i].edge], chain_pos(from[i])};
+    for (std::size_t i = 0; i < from.size(); ++i)
+      src[i] = {edge_chain[from[i].edge], chain_pos(from[i])};
     for (std::size_t j = 0; j < to.size(); ++j) dst[j] = {edge_chain[to[j].edge], chain_pos(to[j])};
     double best = std::numeric_limits<double>::infinity();
     int best_end = -2;  // the junction the target chain is entered from, or −1: along one chain
@@ -707,7 +720,8 @@ struct Planner::Impl {
     std::optional<CellPath> cells;
     bool unknown = false;
     for (const Attempt& t : attempts) {
-      const CellWindow w = t.margin >= full ? full_window(geo) : window_around(geo, *ca, *cb, t.margin);
+      const CellWindow w =
+          t.margin >= full ? full_window(geo) : window_around(geo, *ca, *cb, t.margin);
       if (use_astar) {
         AStarConfig c = astar_cfg;
         c.allow_unknown = c.allow_unknown || t.unknown;
@@ -838,10 +852,12 @@ PlanResult Planner::Impl::plan(const Pose2D& start, const Pose2D& goal,
     return fail(PlanStatus::kGoalOutsideMap, "goal " + fmt(pg) + " lies outside the map");
   }
   if (blocked_point(ps)) {
-    return fail(PlanStatus::kStartOccupied, "start " + fmt(ps) + " is in an obstacle or unknown cell");
+    return fail(PlanStatus::kStartOccupied,
+                "start " + fmt(ps) + " is in an obstacle or unknown cell");
   }
   if (blocked_point(pg)) {
-    return fail(PlanStatus::kGoalOccupied, "goal " + fmt(pg) + " is in an obstacle or unknown cell");
+    return fail(PlanStatus::kGoalOccupied,
+                "goal " + fmt(pg) + " is in an obstacle or unknown cell");
   }
   for (std::size_t i = 0; i < via.size(); ++i) {
     if (!geo.world_to_cell(via[i].x(), via[i].y())) {
@@ -948,8 +964,8 @@ PlanResult Planner::Impl::plan(const Pose2D& start, const Pose2D& goal,
         }
         t0 = Clock::now();
         bool unknown = false;
-        const bool ok = grid_leg(pa, pb, config.fallback_window_margin_m, false, true,
-                                 &pieces[leg], &unknown);
+        const bool ok =
+            grid_leg(pa, pb, config.fallback_window_margin_m, false, true, &pieces[leg], &unknown);
         r.times.grid_search_ms += ms_since(t0);
         if (!ok) {
           return fail(PlanStatus::kNoValidPath,
@@ -968,8 +984,8 @@ PlanResult Planner::Impl::plan(const Pose2D& start, const Pose2D& goal,
       r.times.entry_exit_ms = ms_since(t0);
       return fail(PlanStatus::kNoValidPath, "no path from the start to the graph");
     }
-    if (need_exit &&
-        !grid_leg(chosen[last].point, pg, config.entry_window_margin_m, false, false, &exit_piece)) {
+    if (need_exit && !grid_leg(chosen[last].point, pg, config.entry_window_margin_m, false, false,
+                               &exit_piece)) {
       r.times.entry_exit_ms = ms_since(t0);
       return fail(PlanStatus::kNoValidPath, "no path from the graph to the goal");
     }

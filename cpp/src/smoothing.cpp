@@ -29,7 +29,8 @@ Polyline2D dedupe(const Polyline2D& line) {
 
 std::vector<double> arc_lengths(const Polyline2D& line) {
   std::vector<double> cum(line.size(), 0.0);
-  for (std::size_t i = 1; i < line.size(); ++i) cum[i] = cum[i - 1] + (line[i] - line[i - 1]).norm();
+  for (std::size_t i = 1; i < line.size(); ++i)
+    cum[i] = cum[i - 1] + (line[i] - line[i - 1]).norm();
   return cum;
 }
 
@@ -96,8 +97,8 @@ std::vector<Sample> resample_samples(const std::vector<Sample>& in, double step,
     const double len = (in[i].p - in[i - 1].p).norm();
     while (len > 0.0 && acc + len >= next) {
       const double t = (next - acc) / len;
-      out.push_back({in[i - 1].p + t * (in[i].p - in[i - 1].p),
-                     in[i - 1].s + t * (in[i].s - in[i - 1].s)});
+      out.push_back(
+          {in[i - 1].p + t * (in[i].p - in[i - 1].p), in[i - 1].s + t * (in[i].s - in[i - 1].s)});
       next += step;
     }
     acc += len;
@@ -157,9 +158,9 @@ std::vector<double> unsafe_places(const std::vector<Sample>& pts, const Polyline
   for (std::size_t i = 0; i < pts.size(); ++i) {
     bool is_bad = false;
     if (i > 0) {
-      const bool free = for_each_segment_cell(
-          cost.geometry, pts[i - 1].p, pts[i].p,
-          [&](int c, int r) { return !cell_blocked(cost, c, r, cfg); });
+      const bool free =
+          for_each_segment_cell(cost.geometry, pts[i - 1].p, pts[i].p,
+                                [&](int c, int r) { return !cell_blocked(cost, c, r, cfg); });
       if (!free) {
         is_bad = true;
         *lethal = true;
@@ -216,7 +217,8 @@ Polyline2D simplify_if(const Polyline2D& line, double tolerance_m, Keep&& shortc
 }  // namespace
 
 Polyline2D simplify_polyline(const Polyline2D& line, double tolerance_m) {
-  return simplify_if(line, tolerance_m, [](const Eigen::Vector2d&, const Eigen::Vector2d&) { return true; });
+  return simplify_if(line, tolerance_m,
+                     [](const Eigen::Vector2d&, const Eigen::Vector2d&) { return true; });
 }
 
 std::vector<Pose2D> resample_polyline(const Polyline2D& line, double step_m) {
@@ -231,7 +233,8 @@ std::vector<Pose2D> resample_polyline(const Polyline2D& line, double step_m) {
 }
 
 Polyline2D cubic_bspline(const Polyline2D& control, double sample_step_m) {
-  if (!(sample_step_m > 0.0)) throw std::invalid_argument("cubic_bspline: sample_step_m must be positive");
+  if (!(sample_step_m > 0.0))
+    throw std::invalid_argument("cubic_bspline: sample_step_m must be positive");
   const Polyline2D clean = dedupe(control);
   if (clean.empty()) return {};
   const std::vector<Sample> samples = spline_samples(clean, arc_lengths(clean), sample_step_m);
@@ -260,8 +263,8 @@ std::vector<Pose2D> smooth_path(const Polyline2D& route_in, const CostMap& cost,
   if (route.size() == 1) return {Pose2D{route[0].x(), route[0].y(), 0.0}};
 
   // Douglas–Peucker that never shortcuts over an obstacle cell: the unsmoothed fallback is safe.
-  const Polyline2D simp =
-      simplify_if(route, cfg.simplify_tolerance_m, [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  const Polyline2D simp = simplify_if(
+      route, cfg.simplify_tolerance_m, [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
         return segment_is_free(cost, a, b, cfg.lethal_from, cfg.allow_unknown);
       });
   const std::vector<double> cum = arc_lengths(simp);
@@ -350,8 +353,8 @@ std::vector<Pose2D> smooth_path(const Polyline2D& route_in, const CostMap& cost,
   return to_poses(pts);
 }
 
-bool poses_are_free(const std::vector<Pose2D>& poses, const CostMap& cost,
-                    std::uint8_t lethal_from, bool allow_unknown) {
+bool poses_are_free(const std::vector<Pose2D>& poses, const CostMap& cost, std::uint8_t lethal_from,
+                    bool allow_unknown) {
   for (std::size_t i = 0; i < poses.size(); ++i) {
     const Eigen::Vector2d a(poses[i == 0 ? 0 : i - 1].x, poses[i == 0 ? 0 : i - 1].y);
     const Eigen::Vector2d b(poses[i].x, poses[i].y);

@@ -25,7 +25,7 @@ struct BlockScene {
   Eigen::Vector2d origin = Eigen::Vector2d::Zero();
   double density = 1.0;
   double noise = 0.0;
-  double headland = 2.0;   ///< corridor graph extends this far beyond the rows' ends [m]
+  double headland = 2.0;  ///< corridor graph extends this far beyond the rows' ends [m]
 };
 
 struct SceneTruth {
@@ -49,8 +49,8 @@ inline void add_block(const BlockScene& b, std::mt19937& rng, SceneTruth* truth,
   std::normal_distribution<double> n01(0.0, 1.0);
   const double len = (b.trees - 1) * b.tree_spacing;
   for (int r = 0; r < b.rows; ++r) {
-    truth->rows.push_back({block_point(b, 0, r * b.row_spacing),
-                           block_point(b, len, r * b.row_spacing)});
+    truth->rows.push_back(
+        {block_point(b, 0, r * b.row_spacing), block_point(b, len, r * b.row_spacing)});
     for (int t = 0; t < b.trees; ++t) {
       if (u01(rng) >= b.density) continue;
       truth->trees.push_back(block_point(b, t * b.tree_spacing + b.noise * n01(rng),

@@ -94,9 +94,12 @@ BlockScene rotated() {
 }
 
 INSTANTIATE_TEST_SUITE_P(Blocks, SerpentineTest,
-                         ::testing::Values(SceneCase{"dense", dense()}, SceneCase{"sparse", sparse()},
+                         ::testing::Values(SceneCase{"dense", dense()},
+                                           SceneCase{"sparse", sparse()},
                                            SceneCase{"rotated", rotated()}),
-                         [](const ::testing::TestParamInfo<SceneCase>& p) { return std::string(p.param.name); });
+                         [](const ::testing::TestParamInfo<SceneCase>& p) {
+                           return std::string(p.param.name);
+                         });
 
 class StatusTest : public ::testing::Test {
  protected:
@@ -248,7 +251,8 @@ TEST(Planner, CrossBlockLegAndFarViaFallBackToTheGridAndAreFlagged) {
   EXPECT_EQ(r.fallback_legs, (std::vector<int>{1, 2}));
   // The path turns back at the via point; smoothing rounds that turn by about a quarter of the
   // control spacing.
-  EXPECT_LT(test::point_polyline_distance(far, r.poses), 0.3 * PlannerConfig{}.smoothing_spacing_m + 0.05);
+  EXPECT_LT(test::point_polyline_distance(far, r.poses),
+            0.3 * PlannerConfig{}.smoothing_spacing_m + 0.05);
   EXPECT_TRUE(poses_are_free(r.poses, scene.map->cost));
 }
 
@@ -309,7 +313,8 @@ TEST(Smoothing, RepairsWhereTheCurveWouldCutIntoAnObstacle) {
   for (int r = 0; r < 200; ++r) {
     for (int c = 0; c < 200; ++c) {
       const Eigen::Vector2d p = geo.cell_center(c, r);
-      if (p.x() < 4.8 && p.y() > 5.2) cost.at(c, r) = cost::kLethal;  // the wall's corner (4.8, 5.2)
+      if (p.x() < 4.8 && p.y() > 5.2)
+        cost.at(c, r) = cost::kLethal;  // the wall's corner (4.8, 5.2)
     }
   }
   const Polyline2D route{{1.0, 5.0}, {5.0, 5.0}, {5.0, 9.0}};
@@ -358,7 +363,6 @@ TEST(Planner, PlanIsThreadSafe) {
     for (std::size_t k = 0; k < s1.poses.size(); ++k) ASSERT_EQ(c[i].poses[k].y, s1.poses[k].y);
   }
 }
-
 
 // ---- The whole pipeline on synthetic orchards (simulate → build_map → plan) -----------------
 
@@ -429,7 +433,8 @@ Metrics measure(const OrchardTruth& t, const std::vector<int>& corridors,
       ++n;
       const Eigen::Vector2d p(path[near].x, path[near].y);
       double clearance = 1e9;
-      for (const auto& tree : t.trees) clearance = std::min(clearance, (p - tree.center_m).norm() - tree.radius_m);
+      for (const auto& tree : t.trees)
+        clearance = std::min(clearance, (p - tree.center_m).norm() - tree.radius_m);
       m.min_clearance_margin =
           std::min(m.min_clearance_margin, clearance - (t.corridors[c].spacing_m / 2 - 0.25));
     }

@@ -26,8 +26,8 @@ namespace agronav {
 /// neighbours are passable. Heuristic: the octile distance (admissible and consistent, since every
 /// step costs at least its length), so the returned path has minimal cost under this model.
 struct AStarConfig {
-  bool allow_unknown = false;        ///< treat 255 cells as traversable (at NavFn's cost 253)
-  std::uint8_t lethal_from = 253;    ///< cells with cost ≥ this are blocked
+  bool allow_unknown = false;      ///< treat 255 cells as traversable (at NavFn's cost 253)
+  std::uint8_t lethal_from = 253;  ///< cells with cost ≥ this are blocked
 };
 
 /// Theta* with nav2_theta_star_planner's semantics (the rolling version with PR #5865's raw
@@ -41,10 +41,10 @@ struct AStarConfig {
 /// neighbours are free (the fix for Nav2 issue #5863, where Theta* clipped lethal cells).
 /// Heuristic: min(w_euc_cost, 1)·Euclidean distance, as Nav2.
 struct ThetaStarConfig {
-  double w_euc_cost = 1.0;           ///< weight of the Euclidean step length [per cell]
-  double w_traversal_cost = 2.0;     ///< weight of (cost / 252)² per step
-  bool allow_unknown = false;        ///< treat 255 cells as traversable (charged as 253)
-  std::uint8_t lethal_from = 253;    ///< cells with cost ≥ this are blocked
+  double w_euc_cost = 1.0;         ///< weight of the Euclidean step length [per cell]
+  double w_traversal_cost = 2.0;   ///< weight of (cost / 252)² per step
+  bool allow_unknown = false;      ///< treat 255 cells as traversable (charged as 253)
+  std::uint8_t lethal_from = 253;  ///< cells with cost ≥ this are blocked
 };
 
 /// A path of cells (col, row) from start to goal, or nothing when none exists. A* returns every
@@ -55,8 +55,8 @@ using CellPath = std::vector<Eigen::Vector2i>;
 struct CellWindow {
   int col_min = 0;
   int row_min = 0;
-  int col_max = -1;                  ///< inclusive
-  int row_max = -1;                  ///< inclusive
+  int col_max = -1;  ///< inclusive
+  int row_max = -1;  ///< inclusive
 };
 
 /// The whole grid as a window.

@@ -31,20 +31,20 @@ PlanMethod plan_method_from_string(const std::string& s);
 
 /// Settings of the online stage.
 struct PlannerConfig {
-  double resample_step_m = 0.05;     ///< spacing of the output poses [m]
-  double max_snap_distance_m = 5.0;  ///< farther from every usable edge, a point is off-graph [m]
+  double resample_step_m = 0.05;       ///< spacing of the output poses [m]
+  double max_snap_distance_m = 5.0;    ///< farther from every usable edge, a point is off-graph [m]
   double entry_window_margin_m = 3.0;  ///< margin of the local Theta* window for entry/exit [m]
   double fallback_window_margin_m = 10.0;  ///< margin of the first window of a grid leg [m]
-  double smoothing_spacing_m = 1.0;  ///< B-spline control-point spacing along the route [m]
-  double simplify_tolerance_m = 0.01;  ///< route simplification before smoothing [m]
-  int smoothing_cost_margin = 40;    ///< smoothed cost may exceed the route's by this [levels]
-  int max_repair_iterations = 4;     ///< halvings of the control spacing where unsafe
-  std::uint8_t lethal_from = 253;    ///< cells with cost ≥ this are obstacles (Nav2: inscribed)
-  bool allow_unknown = false;        ///< treat unknown (255) cells as passable
+  double smoothing_spacing_m = 1.0;        ///< B-spline control-point spacing along the route [m]
+  double simplify_tolerance_m = 0.01;      ///< route simplification before smoothing [m]
+  int smoothing_cost_margin = 40;      ///< smoothed cost may exceed the route's by this [levels]
+  int max_repair_iterations = 4;       ///< halvings of the control spacing where unsafe
+  std::uint8_t lethal_from = 253;      ///< cells with cost ≥ this are obstacles (Nav2: inscribed)
+  bool allow_unknown = false;          ///< treat unknown (255) cells as passable
   bool fallback_allow_unknown = true;  ///< grid legs the graph cannot serve (and the baselines)
                                        ///< may cross unknown cells when known ones give no path
-  double w_euc_cost = 1.0;           ///< Theta*'s weight of the Euclidean step length
-  double w_traversal_cost = 2.0;     ///< Theta*'s weight of (cost / 252)² per step
+  double w_euc_cost = 1.0;             ///< Theta*'s weight of the Euclidean step length
+  double w_traversal_cost = 2.0;       ///< Theta*'s weight of (cost / 252)² per step
 };
 
 /// Throws std::invalid_argument naming the first bad member.
@@ -56,21 +56,21 @@ struct StageTimes {
   double graph_search_ms = 0.0;
   double entry_exit_ms = 0.0;
   double smoothing_ms = 0.0;
-  double grid_search_ms = 0.0;       ///< grid legs: fallback legs, or every leg of a baseline
+  double grid_search_ms = 0.0;  ///< grid legs: fallback legs, or every leg of a baseline
   double total_ms = 0.0;
 };
 
 struct PlanResult {
   PlanStatus status = PlanStatus::kNoValidPath;
   std::string message;
-  std::vector<Pose2D> poses;         ///< every resample_step_m along the path
+  std::vector<Pose2D> poses;  ///< every resample_step_m along the path
   double length_m = 0.0;
   StageTimes times;
-  std::vector<int> fallback_legs;    ///< legs (0 = start → first via) planned on the grid
-  std::vector<int> unknown_legs;     ///< grid legs that had to cross unknown (unmapped) cells
+  std::vector<int> fallback_legs;      ///< legs (0 = start → first via) planned on the grid
+  std::vector<int> unknown_legs;       ///< grid legs that had to cross unknown (unmapped) cells
   std::vector<Eigen::Vector2d> route;  ///< the joined waypoints before smoothing [m]
-  int repair_iterations = 0;         ///< smoothing refinements the safety check needed
-  int local_fallbacks = 0;           ///< stretches where the unsmoothed route was kept
+  int repair_iterations = 0;           ///< smoothing refinements the safety check needed
+  int local_fallbacks = 0;             ///< stretches where the unsmoothed route was kept
 
   bool ok() const { return status == PlanStatus::kOk; }
 };

@@ -13,20 +13,20 @@ namespace agronav {
 
 /// Settings of smooth_path.
 struct SmoothingConfig {
-  double control_spacing_m = 1.0;     ///< B-spline control-point spacing along the route [m]
-  double simplify_tolerance_m = 0.01; ///< Douglas–Peucker tolerance before placing controls [m]
-  double resample_step_m = 0.05;      ///< spacing of the output poses [m]
-  int cost_margin = 40;               ///< smoothed cost may exceed the route's by this [levels]
-  int max_repair_iterations = 4;      ///< halvings of the control spacing where unsafe
-  std::uint8_t lethal_from = 253;     ///< cells with cost ≥ this are obstacles
-  bool allow_unknown = false;         ///< treat 255 cells as passable
+  double control_spacing_m = 1.0;      ///< B-spline control-point spacing along the route [m]
+  double simplify_tolerance_m = 0.01;  ///< Douglas–Peucker tolerance before placing controls [m]
+  double resample_step_m = 0.05;       ///< spacing of the output poses [m]
+  int cost_margin = 40;                ///< smoothed cost may exceed the route's by this [levels]
+  int max_repair_iterations = 4;       ///< halvings of the control spacing where unsafe
+  std::uint8_t lethal_from = 253;      ///< cells with cost ≥ this are obstacles
+  bool allow_unknown = false;          ///< treat 255 cells as passable
 };
 
 /// What smooth_path did to stay safe.
 struct SmoothingReport {
-  int repair_iterations = 0;          ///< refinement rounds that were needed
-  int local_fallbacks = 0;            ///< stretches replaced by the unsmoothed route
-  bool safe = true;                   ///< false: the output still touches an obstacle cell
+  int repair_iterations = 0;  ///< refinement rounds that were needed
+  int local_fallbacks = 0;    ///< stretches replaced by the unsmoothed route
+  bool safe = true;           ///< false: the output still touches an obstacle cell
 };
 
 /// Douglas–Peucker simplification; keeps the first and last point.
