@@ -65,6 +65,7 @@ std::string config_repr(const PlannerConfig& c) {
      << ", max_repair_iterations=" << c.max_repair_iterations
      << ", lethal_from=" << static_cast<int>(c.lethal_from)
      << ", allow_unknown=" << (c.allow_unknown ? "True" : "False")
+     << ", fallback_allow_unknown=" << (c.fallback_allow_unknown ? "True" : "False")
      << ", w_euc_cost=" << c.w_euc_cost << ", w_traversal_cost=" << c.w_traversal_cost << ")";
   return os.str();
 }
@@ -108,6 +109,9 @@ void bind_planner(py::module_& m) {
                      "cells with cost >= this are obstacles")
       .def_readwrite("allow_unknown", &PlannerConfig::allow_unknown,
                      "treat unknown (255) cells as passable")
+      .def_readwrite("fallback_allow_unknown", &PlannerConfig::fallback_allow_unknown,
+                     "grid legs the graph cannot serve (and the baselines) may cross unknown "
+                     "cells when known ones give no path")
       .def_readwrite("w_euc_cost", &PlannerConfig::w_euc_cost,
                      "Theta* weight of the Euclidean step length")
       .def_readwrite("w_traversal_cost", &PlannerConfig::w_traversal_cost,
@@ -149,6 +153,7 @@ void bind_planner(py::module_& m) {
       .def_readonly("length_m", &PlanResult::length_m)
       .def_readonly("times", &PlanResult::times)
       .def_readonly("fallback_legs", &PlanResult::fallback_legs)
+      .def_readonly("unknown_legs", &PlanResult::unknown_legs)
       .def_readonly("repair_iterations", &PlanResult::repair_iterations)
       .def_readonly("local_fallbacks", &PlanResult::local_fallbacks);
 

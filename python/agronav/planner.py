@@ -45,6 +45,7 @@ class PlanResult:
         times: per-stage wall times [ms] (:class:`StageTimes`).
         fallback_legs: legs (0 = start to the first via point) planned on the cost map because
             the graph could not serve them.
+        unknown_legs: those of them that had to cross unknown (unmapped) cells.
     """
 
     __slots__ = ("_r", "poses", "route")
@@ -79,6 +80,11 @@ class PlanResult:
     @property
     def fallback_legs(self) -> list[int]:
         return list(self._r.fallback_legs)
+
+    @property
+    def unknown_legs(self) -> list[int]:
+        """Grid legs that had to cross unknown (unmapped) cells."""
+        return list(self._r.unknown_legs)
 
     @property
     def repair_iterations(self) -> int:

@@ -168,3 +168,29 @@ def test_grid_planners_on_a_cost_map():
     assert agronav.astar(agronav.CostMap(geo, data), (5, 5), (35, 5)) is None
     with pytest.raises(ValueError, match="goal"):
         agronav.theta_star(cost, (5, 5), (99, 5))
+
+
+def test_cross_block_leg_falls_back_to_the_grid_and_is_flagged():
+    # Two 4 x 10 blocks, the second 20 m east of the first and turned by 30 degrees.
+    x, y = np.meshgrid(np.arange(10) * TREE_SP, np.arange(4) * ROW_SP)
+    a = np.column_stack([x.ravel(), y.ravel()])
+    th = np.radians(30.0)
+    rot = np.array([[np.cos(th), -np.sin(th)], [np.sin(th), np.cos(th)]])
+    b = a @ rot.T + np.array([45.0, 0.0])
+    trees = np.vstack([a, b])
+    m = agronav.build_map_from_trees(np.column_stack([trees, np.full(len(trees), 0.1)]))
+    p = agronav.Planner(m)
+    u = rot[:, 0]
+    n = rot[:, 1]
+    len_b = 9 * TREE_SP
+    via = [
+        (0.2 * 22.5, corridor_y(0)),
+        (0.8 * 22.5, corridor_y(0)),
+        tuple(np.array([45.0, 0.0]) + 0.2 * len_b * u + corridor_y(1) * n),
+        tuple(np.array([45.0, 0.0]) + 0.8 * len_b * u + corridor_y(1) * n),
+    ]
+    r = p.plan((-1.5, corridor_y(0), 0.0), (*via[-1], 0.0), via=via)
+    assert r.ok, r.message
+    assert r.fallback_legs == [2]
+    assert "cost map" in r.message
+    assert np.hypot(*(r.poses[-1, :2] - np.array(via[-1]))) < 0.01
