@@ -76,14 +76,24 @@ struct PlanResult {
 };
 
 /// The row-centered planner over a built OrchardMap. Immutable after construction; plan() is
-/// const and safe to call from several threads at once.
+/// const and safe to call from several threads at once (its scratch buffers are per thread).
 class Planner {
  public:
+  /// Precomputes everything query-independent: graph edges checked against the cost map (an
+  /// edge touching an obstacle cell is left out and the blocked stretch bridged by a Theta* path),
+  /// the chain-contracted CSR graph, its components and a bucket grid over the edges. Throws
+  /// std::invalid_argument for a null map, an empty cost map, a bad graph or a bad config.
   explicit Planner(std::shared_ptr<const OrchardMap> map, PlannerConfig config = {});
   ~Planner();
   Planner(Planner&&) noexcept;
   Planner& operator=(Planner&&) noexcept;
 
+  /// A path from start to goal through the via points in order. kAgronav: snap to the graph,
+  /// Dijkstra leg by leg, Theta* entry/exit and grid fallback legs, B-spline smoothing with the
+  /// safety check, poses every resample_step_m with yaw from the tangent, the first at the start
+  /// and the last at the goal. kAStar / kThetaStar: each leg by that grid planner on the whole
+  /// cost map, not smoothed. kRansac: the evaluation stage's RANSAC midline baseline. The result's
+  /// status says why there is no path; non-finite input throws std::invalid_argument.
   PlanResult plan(const Pose2D& start, const Pose2D& goal,
                   const std::vector<Eigen::Vector2d>& via = {},
                   PlanMethod method = PlanMethod::kAgronav) const;
