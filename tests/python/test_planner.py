@@ -3,7 +3,10 @@
 
 from __future__ import annotations
 
+import json
+import subprocess
 import threading
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -194,3 +197,50 @@ def test_cross_block_leg_falls_back_to_the_grid_and_is_flagged():
     assert r.fallback_legs == [2]
     assert "cost map" in r.message
     assert np.hypot(*(r.poses[-1, :2] - np.array(via[-1]))) < 0.01
+
+
+def _cli() -> Path:
+    root = Path(__file__).resolve().parents[2]
+    for exe in (root / "build" / "agronav_plan", root / "install" / "bin" / "agronav_plan"):
+        if exe.is_file():
+            return exe
+    pytest.skip("agronav_plan is not built in ./build nor installed in ./install")
+
+
+def test_cli_plan_render_and_exit_codes(orchard_map, tmp_path: Path):
+    exe = _cli()
+    orchard_map.save(str(tmp_path / "m"))
+    start, goal, via = serpentine(1)
+    args = [exe, "plan", tmp_path / "m", "--start", ",".join(map(str, start)),
+            "--goal", ",".join(map(str, goal))]
+    for v in via:
+        args += ["--via", f"{v[0]},{v[1]}"]
+    r = subprocess.run([*args, "-o", tmp_path / "p.csv"], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert "OK" in r.stdout
+    csv = np.loadtxt(tmp_path / "p.csv", delimiter=",", skiprows=1)
+    assert (tmp_path / "p.csv").read_text().splitlines()[0] == "x,y,yaw,s"
+    assert np.hypot(*(csv[0, :2] - start[:2])) < 0.01
+    assert np.hypot(*(csv[-1, :2] - goal[:2])) < 0.01
+    np.testing.assert_allclose(np.diff(csv[:, 3]),
+                               np.linalg.norm(np.diff(csv[:, :2], axis=0), axis=1), atol=2e-4)
+    doc = json.loads(subprocess.run([*args, "--json", "--planner", "thetastar"],
+                                    capture_output=True, text=True, check=True).stdout)
+    assert doc["status"] == "OK" and doc["planner"] == "thetastar" and len(doc["poses"]) > 10
+    # No path: exit 1 and the status.
+    trunk = orchard_map.trunks[7, :2]
+    r = subprocess.run([*args[:6], f"{trunk[0]},{trunk[1]},0"], capture_output=True, text=True)
+    assert r.returncode == 1 and "GOAL_OCCUPIED" in r.stdout
+    # Bad input: exit 2, one line naming the argument.
+    bad_start = list(args)
+    bad_start[4] = "1,x"
+    for bad, named in ((bad_start, "--start"), ([*args, "--planner", "foo"], "--planner"),
+                       ([*args, "--via", "3"], "--via")):
+        r = subprocess.run(bad, capture_output=True, text=True)
+        assert r.returncode == 2, (bad, r.stderr)
+        lines = r.stderr.strip().splitlines()
+        assert len(lines) == 1 and named in lines[0], r.stderr
+    r = subprocess.run([exe, "render", tmp_path / "m", "--path", tmp_path / "p.csv",
+                        "-o", tmp_path / "out.png"], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert (tmp_path / "out.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
