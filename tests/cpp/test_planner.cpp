@@ -276,6 +276,22 @@ TEST(Planner, EdgesThroughObstaclesAreNotUsed) {
   expect_endpoints(r, s, g);
 }
 
+TEST(Planner, WithoutAGraphEveryLegIsAGridLeg) {
+  BlockScene b;
+  b.rows = 3;
+  b.trees = 8;
+  Scene scene = test::make_scene({b});
+  scene.map->graph = TopoGraph{};
+  const Planner planner(scene.map);
+  EXPECT_EQ(planner.usable_edges(), 0u);
+  const Route route = test::serpentine(b, 0, 0, 1);
+  const PlanResult r = planner.plan(route.start, route.goal, route.via);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_EQ(r.fallback_legs, (std::vector<int>{0, 1, 2}));
+  expect_endpoints(r, route.start, route.goal);
+  EXPECT_TRUE(poses_are_free(r.poses, scene.map->cost));
+}
+
 TEST(Planner, IsolatedHolesOnTheCenterlineAreBridged) {
   // Single unknown or lethal cells on a corridor's centerline (holes in the ground data, a
   // stray return): the edges there are left out and bridged; the path goes around, never over.
