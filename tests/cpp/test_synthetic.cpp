@@ -89,10 +89,14 @@ TEST(Synthetic, CurvedRowsFollowTheirRadius) {
 }
 
 TEST(Synthetic, PointCountsScaleWithSpacing) {
-  const auto o = simulate_orchard(orchard_preset("default"));
-  EXPECT_GT(o.cloud.rows(), 900000);
+  OrchardSpec spec = orchard_preset("default");
+  const auto o = simulate_orchard(spec);
+  EXPECT_GT(o.cloud.rows(), 900000);  // "near 1 M points" (1.12 M)
   EXPECT_LT(o.cloud.rows(), 1300000);
   EXPECT_TRUE(o.cloud.allFinite());
+  spec.point_spacing_m *= 2.0;
+  const auto coarse = simulate_orchard(spec);
+  EXPECT_NEAR(double(coarse.cloud.rows()) / o.cloud.rows(), 0.25, 0.03);
 }
 
 TEST(Synthetic, PresetsAreKnownByName) {
@@ -185,6 +189,19 @@ TEST(Ground, HoleCellsTakeTheNearbyGround) {
   const GroundModel g = estimate_ground(c);
   EXPECT_NEAR(g.height_at(7.0, 2.0), 1.0, 1e-4);
   EXPECT_NEAR(g.height_at(-50.0, 2.0), 1.0, 1e-4);  // clamped at the border
+}
+
+TEST(Ground, FarStrayReturnsDoNotBlowUpTheGrid) {
+  OrchardSpec spec = orchard_preset("small");
+  spec.point_spacing_m = 0.1;
+  const auto o = simulate_orchard(spec);
+  PointCloud c(o.cloud.rows() + 2, 3);
+  c.topRows(o.cloud.rows()) = o.cloud;
+  c.row(o.cloud.rows()) << 40000.0f, -25000.0f, 3.0f;  // a reflection 47 km away
+  c.row(o.cloud.rows() + 1) << -30000.0f, 20000.0f, -8.0f;
+  const GroundModel g = estimate_ground(c);
+  EXPECT_LT(static_cast<double>(g.width) * g.height, 1e5);
+  EXPECT_NEAR(g.height_at(10.0, 5.0), orchard_ground_height(spec, 10.0, 5.0), 0.05);
 }
 
 }  // namespace
