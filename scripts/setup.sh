@@ -28,7 +28,7 @@ if ((${#missing[@]})); then
 fi
 
 echo "== building the C++ library, CLI and tests in $BUILD"
-cmake -S "$ROOT" -B "$BUILD" -G Ninja -Wno-dev -DCMAKE_BUILD_TYPE=Release \
+cmake -S "$ROOT" -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release \
   -DAGRONAV_WERROR="${AGRONAV_WERROR:-OFF}" -DCMAKE_INSTALL_PREFIX="$PREFIX"
 cmake --build "$BUILD"
 cmake --install "$BUILD" >/dev/null

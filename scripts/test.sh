@@ -22,5 +22,5 @@ echo "== examples/consumer against $PREFIX"
 rm -rf "$BUILD/consumer"
 cmake -S "$ROOT/examples/consumer" -B "$BUILD/consumer" -G Ninja -DCMAKE_PREFIX_PATH="$PREFIX" >/dev/null
 cmake --build "$BUILD/consumer" >/dev/null
-"$BUILD/consumer/agronav_consumer" "$ROOT/examples/data/lfuji_frame_0000.pcd"
+"$BUILD/consumer/agronav_consumer"
 echo "== all tests passed"

@@ -1,29 +1,42 @@
 // SPDX-License-Identifier: Apache-2.0
-// Uses an installed agronav through find_package(agronav): reads a Nav2 map or a cloud given on
-// the command line and prints what it holds. Exit 0 on success, 2 on bad input.
-#include <agronav/io.hpp>
+// A robot-side program that uses an installed agronav through find_package(agronav): it builds
+// the map of a small synthetic orchard (or loads a map directory given on the command line) and
+// plans a row-centered route through two corridors. Exit 0 on a path, 1 without, 2 on bad input.
+#include <agronav/orchard_map.hpp>
+#include <agronav/planner.hpp>
+#include <agronav/synthetic.hpp>
 #include <agronav/version.hpp>
 #include <iostream>
+#include <memory>
 #include <stdexcept>
-#include <string>
 
 int main(int argc, char** argv) {
   std::cout << "agronav " << agronav::version() << "\n";
-  if (argc < 2) return 0;
-  const std::string path = argv[1];
   try {
-    if (path.size() > 5 && path.substr(path.size() - 5) == ".yaml") {
-      const agronav::OccupancyGrid grid = agronav::read_nav2_map(path);
-      const agronav::OccupancyStats s = agronav::occupancy_stats(grid);
-      std::cout << "map " << grid.geometry.width << "x" << grid.geometry.height << " cells, "
-                << 100.0 * s.occupied << " % occupied\n";
+    std::shared_ptr<const agronav::OrchardMap> map;
+    if (argc > 1) {
+      map = std::make_shared<agronav::OrchardMap>(agronav::load_map(argv[1]));
     } else {
-      const agronav::PointCloud cloud = agronav::read_cloud(path);
-      std::cout << "cloud " << cloud.rows() << " points\n";
+      const agronav::SyntheticOrchard orchard = agronav::simulate_orchard(agronav::orchard_preset("small"));
+      map = std::make_shared<agronav::OrchardMap>(agronav::build_map(orchard.cloud));
     }
+    const agronav::Planner planner(map);
+    const auto& corridors = map->graph.corridors;
+    if (corridors.size() < 2) {
+      std::cerr << "the map has fewer than two corridors\n";
+      return 2;
+    }
+    // Start at one end of the first corridor, end at the far end of the second: a U-turn.
+    const auto& c0 = corridors[0].centerline;
+    const auto& c1 = corridors[1].centerline;
+    const agronav::Pose2D start{c0.front().x(), c0.front().y(), 0.0};
+    const agronav::Pose2D goal{c1.front().x(), c1.front().y(), 0.0};
+    const agronav::PlanResult r = planner.plan(start, goal, {c0.back(), c1.back()});
+    std::cout << "status " << agronav::to_string(r.status) << ": " << r.poses.size()
+              << " poses, " << r.length_m << " m, " << r.times.total_ms << " ms\n";
+    return r.ok() ? 0 : 1;
   } catch (const std::invalid_argument& e) {
     std::cerr << e.what() << "\n";
     return 2;
   }
-  return 0;
 }
