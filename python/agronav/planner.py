@@ -45,6 +45,7 @@ class PlanResult:
         times: per-stage wall times [ms] (:class:`StageTimes`).
         fallback_legs: legs (0 = start to the first via point) planned on the cost map because
             the graph could not serve them.
+        unknown_legs: those of them that had to cross unknown (unmapped) cells.
     """
 
     __slots__ = ("_r", "poses", "route")
@@ -79,6 +80,11 @@ class PlanResult:
     @property
     def fallback_legs(self) -> list[int]:
         return list(self._r.fallback_legs)
+
+    @property
+    def unknown_legs(self) -> list[int]:
+        """Grid legs that had to cross unknown (unmapped) cells."""
+        return list(self._r.unknown_legs)
 
     @property
     def repair_iterations(self) -> int:
@@ -144,7 +150,7 @@ class Planner:
         Raises ``ValueError`` for non-finite input or an unknown method. A query that cannot be
         answered returns a result with ``ok == False`` and its status.
         """
-        via_arr = None if via is None else np.asarray(via, dtype=np.float64).reshape(-1, 2)
+        via_arr = None if via is None else np.asarray(via, dtype=np.float64)
         return PlanResult(
             self._p.plan(
                 np.asarray(start, dtype=np.float64),

@@ -94,9 +94,12 @@ BlockScene rotated() {
 }
 
 INSTANTIATE_TEST_SUITE_P(Blocks, SerpentineTest,
-                         ::testing::Values(SceneCase{"dense", dense()}, SceneCase{"sparse", sparse()},
+                         ::testing::Values(SceneCase{"dense", dense()},
+                                           SceneCase{"sparse", sparse()},
                                            SceneCase{"rotated", rotated()}),
-                         [](const ::testing::TestParamInfo<SceneCase>& p) { return std::string(p.param.name); });
+                         [](const ::testing::TestParamInfo<SceneCase>& p) {
+                           return std::string(p.param.name);
+                         });
 
 class StatusTest : public ::testing::Test {
  protected:
@@ -248,7 +251,8 @@ TEST(Planner, CrossBlockLegAndFarViaFallBackToTheGridAndAreFlagged) {
   EXPECT_EQ(r.fallback_legs, (std::vector<int>{1, 2}));
   // The path turns back at the via point; smoothing rounds that turn by about a quarter of the
   // control spacing.
-  EXPECT_LT(test::point_polyline_distance(far, r.poses), 0.3 * PlannerConfig{}.smoothing_spacing_m + 0.05);
+  EXPECT_LT(test::point_polyline_distance(far, r.poses),
+            0.3 * PlannerConfig{}.smoothing_spacing_m + 0.05);
   EXPECT_TRUE(poses_are_free(r.poses, scene.map->cost));
 }
 
@@ -272,6 +276,50 @@ TEST(Planner, EdgesThroughObstaclesAreNotUsed) {
   expect_endpoints(r, s, g);
 }
 
+TEST(Planner, WithoutAGraphEveryLegIsAGridLeg) {
+  BlockScene b;
+  b.rows = 3;
+  b.trees = 8;
+  Scene scene = test::make_scene({b});
+  scene.map->graph = TopoGraph{};
+  const Planner planner(scene.map);
+  EXPECT_EQ(planner.usable_edges(), 0u);
+  const Route route = test::serpentine(b, 0, 0, 1);
+  const PlanResult r = planner.plan(route.start, route.goal, route.via);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_EQ(r.fallback_legs, (std::vector<int>{0, 1, 2}));
+  expect_endpoints(r, route.start, route.goal);
+  EXPECT_TRUE(poses_are_free(r.poses, scene.map->cost));
+}
+
+TEST(Planner, IsolatedHolesOnTheCenterlineAreBridged) {
+  // Single unknown or lethal cells on a corridor's centerline (holes in the ground data, a
+  // stray return): the edges there are left out and bridged; the path goes around, never over.
+  BlockScene b;
+  b.rows = 3;
+  b.trees = 12;
+  Scene scene = test::make_scene({b});
+  const GridGeometry& g = scene.map->cost.geometry;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> ux(1.0, 26.0), uy(-0.12, 0.12), u(-0.3, 0.3);
+  for (int k = 0; k < 60; ++k) {
+    const auto c = g.world_to_cell(ux(rng), (k % 2 == 0 ? 2.0 : 6.0) + uy(rng));
+    scene.map->cost.at(c->x(), c->y()) = (k % 3 == 0) ? cost::kLethal : cost::kUnknown;
+  }
+  const Planner planner(scene.map);
+  EXPECT_GT(planner.blocked_edges(), 0u);
+  for (int q = 0; q < 20; ++q) {
+    Route route = test::serpentine(b, 0, 0, 2);
+    for (auto& v : route.via) v.y() += u(rng);
+    const PlanResult r = planner.plan(route.start, route.goal, route.via);
+    ASSERT_TRUE(r.ok()) << r.message;
+    EXPECT_TRUE(poses_are_free(r.poses, scene.map->cost)) << "query " << q;
+    const auto m = test::row_metrics(scene.truth, route.corridors, r.poses);
+    EXPECT_LE(m.mean_error, 0.05);
+    EXPECT_LE(m.max_error, 0.20);
+  }
+}
+
 TEST(Smoothing, RepairsWhereTheCurveWouldCutIntoAnObstacle) {
   // An L-shaped route around the corner of a wall; the B-spline cuts the corner towards it.
   GridGeometry geo;
@@ -281,7 +329,8 @@ TEST(Smoothing, RepairsWhereTheCurveWouldCutIntoAnObstacle) {
   for (int r = 0; r < 200; ++r) {
     for (int c = 0; c < 200; ++c) {
       const Eigen::Vector2d p = geo.cell_center(c, r);
-      if (p.x() < 4.8 && p.y() > 5.2) cost.at(c, r) = cost::kLethal;  // the wall's corner (4.8, 5.2)
+      if (p.x() < 4.8 && p.y() > 5.2)
+        cost.at(c, r) = cost::kLethal;  // the wall's corner (4.8, 5.2)
     }
   }
   const Polyline2D route{{1.0, 5.0}, {5.0, 5.0}, {5.0, 9.0}};
@@ -330,7 +379,6 @@ TEST(Planner, PlanIsThreadSafe) {
     for (std::size_t k = 0; k < s1.poses.size(); ++k) ASSERT_EQ(c[i].poses[k].y, s1.poses[k].y);
   }
 }
-
 
 // ---- The whole pipeline on synthetic orchards (simulate → build_map → plan) -----------------
 
@@ -401,7 +449,8 @@ Metrics measure(const OrchardTruth& t, const std::vector<int>& corridors,
       ++n;
       const Eigen::Vector2d p(path[near].x, path[near].y);
       double clearance = 1e9;
-      for (const auto& tree : t.trees) clearance = std::min(clearance, (p - tree.center_m).norm() - tree.radius_m);
+      for (const auto& tree : t.trees)
+        clearance = std::min(clearance, (p - tree.center_m).norm() - tree.radius_m);
       m.min_clearance_margin =
           std::min(m.min_clearance_margin, clearance - (t.corridors[c].spacing_m / 2 - 0.25));
     }
@@ -496,7 +545,13 @@ TEST(SyntheticTwoBlocks, CrossBlockLegIsPlannedOnTheGridAndFlagged) {
   EXPECT_EQ(r.fallback_legs, std::vector<int>{4}) << r.message;  // via[3] (A) → via[4] (B)
   EXPECT_NE(r.message.find("legs planned on the cost map"), std::string::npos);
   expect_endpoints(r, start, goal);
-  EXPECT_TRUE(poses_are_free(r.poses, map->cost));
+  // The blocks lie apart with unmapped ground between them: the cross-block leg may cross
+  // unknown cells (and says so), never a lethal one.
+  for (const int l : r.unknown_legs) EXPECT_EQ(l, 4);
+  if (!r.unknown_legs.empty()) {
+    EXPECT_NE(r.message.find("unknown"), std::string::npos);
+  }
+  EXPECT_TRUE(poses_are_free(r.poses, map->cost, cost::kInscribed, !r.unknown_legs.empty()));
   // The error bound in the corridors the graph served: from 20 % to 80 % of each (the cross-block
   // leg leaves block A at 20 % of its second corridor, the 80 % via point, and enters B likewise).
   for (const int c : {ra[0], rb[1]}) {

@@ -3,7 +3,10 @@
 
 from __future__ import annotations
 
+import json
+import subprocess
 import threading
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -37,8 +40,8 @@ def serpentine(first: int, count: int = 3):
         y = corridor_y(first + k)
         a, b = (0.2, 0.8) if k % 2 == 0 else (0.8, 0.2)
         via += [(a * LENGTH, y + 0.3), (b * LENGTH, y - 0.2)]
-    start = (-3.5, corridor_y(first) - 0.5, 0.0)
-    gx = LENGTH + 3.5 if count % 2 == 1 else -3.5
+    start = (-2.5, corridor_y(first) - 0.5, 0.0)
+    gx = LENGTH + 2.5 if count % 2 == 1 else -2.5
     goal = (gx, corridor_y(first + count - 1) + 0.4, np.pi)
     return start, goal, np.array(via)
 
@@ -168,3 +171,76 @@ def test_grid_planners_on_a_cost_map():
     assert agronav.astar(agronav.CostMap(geo, data), (5, 5), (35, 5)) is None
     with pytest.raises(ValueError, match="goal"):
         agronav.theta_star(cost, (5, 5), (99, 5))
+
+
+def test_cross_block_leg_falls_back_to_the_grid_and_is_flagged():
+    # Two 4 x 10 blocks, the second 20 m east of the first and turned by 30 degrees.
+    x, y = np.meshgrid(np.arange(10) * TREE_SP, np.arange(4) * ROW_SP)
+    a = np.column_stack([x.ravel(), y.ravel()])
+    th = np.radians(30.0)
+    rot = np.array([[np.cos(th), -np.sin(th)], [np.sin(th), np.cos(th)]])
+    b = a @ rot.T + np.array([45.0, 0.0])
+    trees = np.vstack([a, b])
+    m = agronav.build_map_from_trees(np.column_stack([trees, np.full(len(trees), 0.1)]))
+    p = agronav.Planner(m)
+    u = rot[:, 0]
+    n = rot[:, 1]
+    len_b = 9 * TREE_SP
+    via = [
+        (0.2 * 22.5, corridor_y(0)),
+        (0.8 * 22.5, corridor_y(0)),
+        tuple(np.array([45.0, 0.0]) + 0.2 * len_b * u + corridor_y(1) * n),
+        tuple(np.array([45.0, 0.0]) + 0.8 * len_b * u + corridor_y(1) * n),
+    ]
+    r = p.plan((-1.5, corridor_y(0), 0.0), (*via[-1], 0.0), via=via)
+    assert r.ok, r.message
+    assert r.fallback_legs == [2]
+    assert "cost map" in r.message
+    assert np.hypot(*(r.poses[-1, :2] - np.array(via[-1]))) < 0.01
+
+
+def _cli() -> Path:
+    root = Path(__file__).resolve().parents[2]
+    for exe in (root / "build" / "agronav_plan", root / "install" / "bin" / "agronav_plan"):
+        if exe.is_file():
+            return exe
+    pytest.skip("agronav_plan is not built in ./build nor installed in ./install")
+
+
+def test_cli_plan_render_and_exit_codes(orchard_map, tmp_path: Path):
+    exe = _cli()
+    orchard_map.save(str(tmp_path / "m"))
+    start, goal, via = serpentine(1)
+    args = [exe, "plan", tmp_path / "m", "--start", ",".join(map(str, start)),
+            "--goal", ",".join(map(str, goal))]
+    for v in via:
+        args += ["--via", f"{v[0]},{v[1]}"]
+    r = subprocess.run([*args, "-o", tmp_path / "p.csv"], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert "OK" in r.stdout
+    csv = np.loadtxt(tmp_path / "p.csv", delimiter=",", skiprows=1)
+    assert (tmp_path / "p.csv").read_text().splitlines()[0] == "x,y,yaw,s"
+    assert np.hypot(*(csv[0, :2] - start[:2])) < 0.01
+    assert np.hypot(*(csv[-1, :2] - goal[:2])) < 0.01
+    np.testing.assert_allclose(np.diff(csv[:, 3]),
+                               np.linalg.norm(np.diff(csv[:, :2], axis=0), axis=1), atol=2e-4)
+    doc = json.loads(subprocess.run([*args, "--json", "--planner", "thetastar"],
+                                    capture_output=True, text=True, check=True).stdout)
+    assert doc["status"] == "OK" and doc["planner"] == "thetastar" and len(doc["poses"]) > 10
+    # No path: exit 1 and the status.
+    trunk = orchard_map.trunks[7, :2]
+    r = subprocess.run([*args[:6], f"{trunk[0]},{trunk[1]},0"], capture_output=True, text=True)
+    assert r.returncode == 1 and "GOAL_OCCUPIED" in r.stdout
+    # Bad input: exit 2, one line naming the argument.
+    bad_start = list(args)
+    bad_start[4] = "1,x"
+    for bad, named in ((bad_start, "--start"), ([*args, "--planner", "foo"], "--planner"),
+                       ([*args, "--via", "3"], "--via")):
+        r = subprocess.run(bad, capture_output=True, text=True)
+        assert r.returncode == 2, (bad, r.stderr)
+        lines = r.stderr.strip().splitlines()
+        assert len(lines) == 1 and named in lines[0], r.stderr
+    r = subprocess.run([exe, "render", tmp_path / "m", "--path", tmp_path / "p.csv",
+                        "-o", tmp_path / "out.png"], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert (tmp_path / "out.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
