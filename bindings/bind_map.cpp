@@ -179,9 +179,22 @@ void bind_map(py::module_& m) {
         OrchardMap om;
         {
           py::gil_scoped_release nogil;
-          // The one copy of the points: the stages take an owning PointCloud.
-          const PointCloud pc = cloud;
+          // The one copy of the points (the stages take an owning PointCloud), which also drops
+          // the non-finite ones; the report counts them as build_map would.
+          const Eigen::Index n = cloud.rows();
+          Eigen::Index kept = 0;
+          for (Eigen::Index i = 0; i < n; ++i) kept += cloud.row(i).allFinite();
+          if (kept == 0 && n > 0) {
+            throw std::invalid_argument("cloud: the cloud is empty (all " + std::to_string(n) +
+                                        " points are NaN or infinite)");
+          }
+          PointCloud pc(kept, 3);
+          for (Eigen::Index i = 0, k = 0; i < n; ++i) {
+            if (cloud.row(i).allFinite()) pc.row(k++) = cloud.row(i);
+          }
           om = build_map(pc, config, cb);
+          om.report.input_points = static_cast<std::size_t>(n);
+          om.report.dropped_points = static_cast<std::size_t>(n - kept);
         }
         return shared(std::move(om));
       },

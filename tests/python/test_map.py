@@ -103,6 +103,8 @@ def test_build_map_on_a_hand_made_orchard(tmp_path: Path):
 def test_bad_input_raises_value_error(tmp_path: Path):
     with pytest.raises(ValueError, match="empty"):
         agronav.build_map(np.zeros((0, 3), np.float32))
+    with pytest.raises(ValueError, match=r"empty \(all 4 points are NaN or infinite\)"):
+        agronav.build_map(np.full((4, 3), np.nan, np.float32))
     with pytest.raises(ValueError, match=r"shape \(N, 3\)"):
         agronav.build_map(np.zeros((10, 2), np.float32))
     ground = np.stack(np.meshgrid(np.arange(0, 20, 0.1), np.arange(0, 20, 0.1)), -1).reshape(-1, 2)
