@@ -103,8 +103,8 @@ void bind_eval(py::module_& m) {
       });
 
   m.def("summarize", &summarize, py::arg("values"));
-  m.def("polyline_length",
-        [](const PointsRef& path) { return polyline_length(to_polyline(path, "path")); },
+  m.def("path_length",
+        [](const PointsRef& path) { return path_length(to_polyline(path, "path")); },
         py::arg("path"));
   m.def("reference_points",
         [](const PointsRef& centerline, int count) {

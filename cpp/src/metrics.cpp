@@ -81,13 +81,13 @@ Polyline2D path_points(const std::vector<Pose2D>& poses) {
   return out;
 }
 
-double polyline_length(const Polyline2D& line) {
+double path_length(const Polyline2D& line) {
   double len = 0.0;
   for (std::size_t i = 1; i < line.size(); ++i) len += (line[i] - line[i - 1]).norm();
   return len;
 }
 
-double distance_to_polyline(const Eigen::Vector2d& p, const Polyline2D& line,
+double distance_to_path(const Eigen::Vector2d& p, const Polyline2D& line,
                             Eigen::Vector2d* nearest) {
   if (line.empty()) throw std::invalid_argument("polyline: empty (need at least one point)");
   if (line.size() == 1) {
@@ -113,7 +113,7 @@ std::vector<Eigen::Vector2d> reference_points(const Polyline2D& centerline, int 
                                 std::to_string(count));
   }
   require_finite(centerline, "centerline");
-  const double total = polyline_length(centerline);
+  const double total = path_length(centerline);
   std::vector<Eigen::Vector2d> out;
   out.reserve(count);
   std::size_t seg = 1;
@@ -144,12 +144,12 @@ double corridor_coverage(const Polyline2D& path, const Polyline2D& centerline, d
   if (!(step_m > 0.0)) {
     throw std::invalid_argument("coverage_step_m: must be positive, got " + std::to_string(step_m));
   }
-  const double len = polyline_length(centerline);
+  const double len = path_length(centerline);
   const int n = std::max(2, static_cast<int>(std::ceil(len / step_m)) + 1);
   const auto samples = reference_points(centerline, n);
   int covered = 0;
   for (const auto& s : samples) {
-    if (distance_to_polyline(s, path) <= radius_m) ++covered;
+    if (distance_to_path(s, path) <= radius_m) ++covered;
   }
   return static_cast<double>(covered) / n;
 }
@@ -224,17 +224,17 @@ PathMetrics evaluate_path(const Polyline2D& path, const std::vector<Polyline2D>&
     for (const auto& r : reference_points(c, config.points_per_corridor)) {
       Eigen::Vector2d nearest;
       m.reference_points.push_back(r);
-      m.errors_m.push_back(distance_to_polyline(r, path, &nearest));
+      m.errors_m.push_back(distance_to_path(r, path, &nearest));
       m.clearances_m.push_back(nearest_trunk(nearest, trunks));
     }
   }
   m.error = summarize(m.errors_m);
   m.clearance = summarize(m.clearances_m);
-  m.length_m = polyline_length(path);
+  m.length_m = path_length(path);
   m.min_trunk_distance_m = std::numeric_limits<double>::infinity();
   m.min_trunk_surface_m = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < trunks.size(); ++i) {
-    const double d = distance_to_polyline(trunks[i], path);
+    const double d = distance_to_path(trunks[i], path);
     m.min_trunk_distance_m = std::min(m.min_trunk_distance_m, d);
     const double r = trunk_radii.empty() ? 0.0 : trunk_radii[i];
     m.min_trunk_surface_m = std::min(m.min_trunk_surface_m, d - r);

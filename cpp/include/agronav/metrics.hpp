@@ -51,12 +51,12 @@ struct PathMetrics {
 Polyline2D path_points(const std::vector<Pose2D>& poses);
 
 /// Sum of the segment lengths [m].
-double polyline_length(const Polyline2D& line);
+double path_length(const Polyline2D& line);
 
 /// Distance from `p` to the polyline [m] (a single point counts as a degenerate polyline);
 /// `nearest`, when given, receives the closest point of the polyline. Throws
 /// std::invalid_argument for an empty polyline.
-double distance_to_polyline(const Eigen::Vector2d& p, const Polyline2D& line,
+double distance_to_path(const Eigen::Vector2d& p, const Polyline2D& line,
                             Eigen::Vector2d* nearest = nullptr);
 
 /// `count` points evenly spaced by arc length along `centerline`, from its first to its last
