@@ -159,16 +159,6 @@ void bind_eval(py::module_& m) {
         py::arg("path"), py::arg("centerlines"), py::arg("trunks"), py::arg("trunk_radii"),
         py::arg("rows"), py::arg("config") = PathMetricsConfig{},
         py::arg("corridor_ids") = std::vector<int>{});
-  m.def("evaluate_path_truth",
-        [](const PointsRef& path, const OrchardTruth& truth,
-           const std::optional<std::vector<int>>& corridors, const PathMetricsConfig& config) {
-          const Polyline2D p = to_polyline(path, "path");
-          py::gil_scoped_release release;
-          return evaluate_path(p, truth, corridors, config);
-        },
-        py::arg("path"), py::arg("truth"), py::arg("corridors") = py::none(),
-        py::arg("config") = PathMetricsConfig{});
-
   py::class_<RansacConfig>(m, "RansacConfig", "Settings of the RANSAC midline baseline")
       .def(py::init<>())
       .def_readwrite("window_ahead_m", &RansacConfig::window_ahead_m)

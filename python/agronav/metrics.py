@@ -56,6 +56,7 @@ __all__ = [
     "reference_points",
     "summarize",
     "traversed_corridors",
+    "truth_trunks",
 ]
 
 
@@ -104,6 +105,23 @@ def traversed_corridors(
     )
 
 
+def truth_trunks(truth: Any) -> tuple[np.ndarray, np.ndarray]:
+    """``(T, 2)`` trunk centres [m] and ``(T,)`` radii [m] of an orchard truth.
+
+    ``truth.trees`` may be a ``(T, 3)`` array of x, y, radius or a list of objects with
+    ``center_m`` and ``radius_m``.
+    """
+    trees = truth.trees
+    try:
+        a = np.asarray(trees, dtype=np.float64)
+        if a.ndim == 2 and a.shape[1] >= 3:
+            return np.ascontiguousarray(a[:, :2]), np.ascontiguousarray(a[:, 2])
+    except (TypeError, ValueError):
+        pass
+    xy = np.array([[float(t.center_m[0]), float(t.center_m[1])] for t in trees])
+    return xy.reshape(-1, 2), np.array([float(t.radius_m) for t in trees])
+
+
 def evaluate_path(
     path: ArrayLike,
     truth: Any,
@@ -114,13 +132,32 @@ def evaluate_path(
 
     Args:
         path: ``(N, 2)`` points or ``(N, 3)`` poses [m, rad].
-        truth: the ``OrchardTruth`` of a synthetic orchard.
+        truth: the truth of a synthetic orchard (``simulate_orchard(...).truth``): ``trees``,
+            ``rows[i].line`` and ``corridors[i].centerline`` / ``.spacing_m``.
         corridors: indices into ``truth.corridors`` of the corridors the route traverses; when
             ``None`` they are found from the path (see the module docstring).
         config: the metric settings (11 reference points per corridor by default).
     """
-    ids = None if corridors is None else [int(c) for c in corridors]
-    return _core.evaluate_path_truth(path_xy(path), truth, ids, config or PathMetricsConfig())
+    cfg = config or PathMetricsConfig()
+    xy = path_xy(path)
+    centerlines = [path_xy(c.centerline) for c in truth.corridors]
+    if corridors is None:
+        ids = traversed_corridors(xy, centerlines, [c.spacing_m for c in truth.corridors], cfg)
+    else:
+        ids = [int(c) for c in corridors]
+        for i in ids:
+            if not 0 <= i < len(centerlines):
+                raise ValueError(f"corridors: index {i} outside [0, {len(centerlines)})")
+    trunks, radii = truth_trunks(truth)
+    return _core.evaluate_path_arrays(
+        xy,
+        [centerlines[i] for i in ids],
+        trunks,
+        [float(r) for r in radii],
+        [path_xy(r.line) for r in truth.rows],
+        cfg,
+        ids,
+    )
 
 
 def evaluate_path_arrays(
@@ -178,10 +215,15 @@ def ransac_midline_plan(
     method="ransac")`` runs the same code with the default configuration.
     """
     v = np.zeros((0, 2)) if via is None or len(via) == 0 else path_xy(via)
-    return _core.ransac_midline_plan(
+    result = _core.ransac_midline_plan(
         orchard_map,
         tuple(float(x) for x in start),
         tuple(float(x) for x in goal),
         v,
         config or RansacConfig(),
     )
+    try:
+        from .planner import PlanResult  # the typed result of Planner.plan
+    except ImportError:
+        return result
+    return PlanResult(result)

@@ -91,7 +91,7 @@ def _have(*names: str) -> bool:
     return all(hasattr(agronav, n) for n in names)
 
 
-STAGES = ("simulate_orchard", "OrchardSpec", "build_map", "Planner")
+STAGES = ("simulate_orchard", "orchard_preset", "build_map", "Planner")
 needs_stages = pytest.mark.skipif(
     not _have(*STAGES),
     reason="needs the synthetic orchards, the map build and the planner "
@@ -101,8 +101,7 @@ needs_stages = pytest.mark.skipif(
 
 @needs_stages
 def test_metrics_against_a_simulated_orchard_truth() -> None:
-    spec = agronav.OrchardSpec()
-    orchard = agronav.simulate_orchard(spec)
+    orchard = agronav.simulate_orchard(agronav.orchard_preset("small"))
     truth = orchard.truth
     c = np.asarray(truth.corridors[2].centerline, dtype=np.float64)
     on_center = am.evaluate_path(c, truth, corridors=[2])

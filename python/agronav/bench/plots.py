@@ -10,6 +10,7 @@ from typing import Any
 
 import numpy as np
 
+from ..metrics import truth_trunks
 from .table1 import METHOD_LABELS, METHODS, Report, Scene
 
 COLORS = {
@@ -48,7 +49,7 @@ def _draw_map(ax: Any, scene: Scene) -> None:
         vmax=300,
         interpolation="nearest",
     )
-    trunks = np.array([[t.center_m[0], t.center_m[1]] for t in scene.truth.trees])
+    trunks = truth_trunks(scene.truth)[0]
     ax.plot(trunks[:, 0], trunks[:, 1], "o", ms=2.0, color="saddlebrown", label="trunks")
     for c in scene.truth.corridors:
         line = np.asarray(c.centerline)

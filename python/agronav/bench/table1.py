@@ -226,7 +226,7 @@ def build_scene(
 
 
 def _trunks(truth: Any) -> np.ndarray:
-    return np.array([[float(t.center_m[0]), float(t.center_m[1])] for t in truth.trees])
+    return am.truth_trunks(truth)[0]
 
 
 def run_method(scene: Scene, method: str, k: int, repeats: int) -> RunResult:
