@@ -173,6 +173,8 @@ void bind_eval(py::module_& m) {
       .def_readwrite("max_steps", &RansacConfig::max_steps)
       .def_readwrite("guide_lookahead_m", &RansacConfig::guide_lookahead_m)
       .def_readwrite("resample_step_m", &RansacConfig::resample_step_m)
+      .def_readwrite("lethal_from", &RansacConfig::lethal_from)
+      .def_readwrite("allow_unknown", &RansacConfig::allow_unknown)
       .def_readwrite("seed", &RansacConfig::seed);
 
   py::class_<RowLineFit>(m, "RowLineFit")

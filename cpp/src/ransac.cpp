@@ -187,7 +187,10 @@ struct Follower {
 
   bool free_at(const Eigen::Vector2d& p) const {
     const auto cell = map.cost.geometry.world_to_cell(p.x(), p.y());
-    return cell && walls.at(cell->x(), cell->y()) < cost::kInscribed;
+    if (!cell) return false;
+    const std::uint8_t v = walls.at(cell->x(), cell->y());
+    if (v == cost::kUnknown) return config.allow_unknown;
+    return v < config.lethal_from;
   }
 
   /// Every cell along the segment (sampled at half a cell) is free of obstacles and row lines.
@@ -207,7 +210,10 @@ struct Follower {
     const auto cb = g.world_to_cell(b.x(), b.y());
     if (!ca || !cb) return std::nullopt;
     const auto t0 = Clock::now();
-    const auto cells = theta_star(walls, *ca, *cb);
+    ThetaStarConfig tc;
+    tc.lethal_from = config.lethal_from;
+    tc.allow_unknown = config.allow_unknown;
+    const auto cells = theta_star(walls, *ca, *cb, tc);
     grid_ms += ms_since(t0);
     if (!cells) return std::nullopt;
     Polyline2D out{a};
@@ -372,7 +378,8 @@ PlanResult ransac_midline_plan(const OrchardMap& map, const Pose2D& start, const
   auto status_of = [&](const Eigen::Vector2d& p, PlanStatus outside, PlanStatus occupied) {
     const auto cell = g.world_to_cell(p.x(), p.y());
     if (!cell) return outside;
-    if (map.cost.at(cell->x(), cell->y()) >= cost::kInscribed) return occupied;
+    const std::uint8_t v = map.cost.at(cell->x(), cell->y());
+    if (v >= config.lethal_from && !(v == cost::kUnknown && config.allow_unknown)) return occupied;
     return PlanStatus::kOk;
   };
   std::vector<Eigen::Vector2d> waypoints{{start.x, start.y}};

@@ -29,6 +29,8 @@ struct RansacConfig {
   int max_steps = 20000;              ///< bound on follower iterations per leg
   double guide_lookahead_m = 3.0;     ///< heading taken from the grid route this far ahead [m]
   double resample_step_m = 0.05;      ///< spacing of the output poses [m]
+  std::uint8_t lethal_from = 253;     ///< cells with cost ≥ this are obstacles (Nav2: inscribed)
+  bool allow_unknown = false;         ///< the grid planner may cross unknown (255) cells
   std::uint64_t seed = 42;            ///< RANSAC sampling seed: the same seed, the same path
 };
 

@@ -79,6 +79,7 @@ class Scene:
     routes: list[Route]
     repeats: int
     build_s: float = 0.0
+    lethal_from: int = 253
 
 
 @dataclass
@@ -189,6 +190,18 @@ def _spec(
     return spec
 
 
+def lethal_from(orchard_map: Any, robot_radius_m: float) -> int:
+    """The first blocked cost value for a round robot of the given radius on a linear cost map.
+
+    The map's cost is 254·(1 − d/d_max) at distance d from an obstacle, so cells nearer than the
+    robot's radius (Nav2's inscribed radius) cost more than 254·(1 − r/d_max).
+    """
+    d_max = float(orchard_map.config.grid.d_max_m)
+    if robot_radius_m <= 0.0:
+        return 253
+    return int(min(253, max(1, round(254.0 * (1.0 - robot_radius_m / d_max)))))
+
+
 def build_scene(
     name: str,
     title: str,
@@ -201,12 +214,16 @@ def build_scene(
     seed: int = 7,
     curve_radius_m: float = 0.0,
     blocks: int = 1,
+    robot_radius_m: float = 0.45,
 ) -> Scene:
     """Simulates the orchard, builds its map from the cloud and sets up the routes."""
     t0 = time.perf_counter()
     orchard = agronav.simulate_orchard(_spec(rows, trees, density, seed, curve_radius_m, blocks))
     orchard_map = agronav.build_map(orchard.cloud)
-    planner = agronav.Planner(orchard_map)
+    lethal = lethal_from(orchard_map, robot_radius_m)
+    pcfg = agronav.PlannerConfig()
+    pcfg.lethal_from = lethal
+    planner = agronav.Planner(orchard_map, pcfg)
     build_s = time.perf_counter() - t0
     return Scene(
         name=name,
@@ -218,6 +235,7 @@ def build_scene(
         routes=serpentine_routes(orchard.truth, routes),
         repeats=repeats,
         build_s=build_s,
+        lethal_from=lethal,
     )
 
 
@@ -238,7 +256,9 @@ def run_method(scene: Scene, method: str, k: int, repeats: int) -> RunResult:
         t0 = time.perf_counter()
         if method == "ransac":
             # The same C++ function Planner.plan(method="ransac") dispatches to.
-            result = am.ransac_midline_plan(scene.orchard_map, r.start, r.goal, r.via)
+            rcfg = am.RansacConfig()
+            rcfg.lethal_from = scene.lethal_from
+            result = am.ransac_midline_plan(scene.orchard_map, r.start, r.goal, r.via, rcfg)
         else:
             result = scene.planner.plan(r.start, r.goal, r.via, method=method)
         times.append((time.perf_counter() - t0) * 1e3)
@@ -314,45 +334,55 @@ def _cells(scene: Scene, route: Route) -> list[tuple[int, int]]:
     return cells
 
 
-def _navfn_weights(cost: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """NavFn's cell cost (50 + 0.8 c) / 50 for free cells, and the blocked mask (c >= 253)."""
-    blocked = cost >= 253
+def _navfn_weights(cost: np.ndarray, lethal_from: int) -> tuple[np.ndarray, np.ndarray]:
+    """NavFn's cell cost (50 + 0.8 c) / 50 for passable cells, and the blocked mask."""
+    blocked = cost >= lethal_from
     w = (50.0 + 0.8 * np.minimum(cost, 252).astype(np.float64)) / 50.0
     return w, blocked
 
 
-def peer_planners() -> dict[str, Callable[[np.ndarray, list[tuple[int, int]]], bool]]:
-    """The installed peers: name → function(cost (H, W) uint8, cells [(col, row)]) → success."""
-    peers: dict[str, Callable[[np.ndarray, list[tuple[int, int]]], bool]] = {}
+Solver = Callable[[tuple[int, int], tuple[int, int]], bool]
+
+
+def peer_planners() -> dict[str, Callable[[np.ndarray, int], Solver]]:
+    """The installed peers: name → prepare(cost (H, W) uint8, lethal_from) → solve(a, b).
+
+    ``prepare`` converts the cost map into the peer's input once (not timed); ``solve`` plans
+    between two cells ``(col, row)`` and says whether it found a path (timed).
+    """
+    peers: dict[str, Callable[[np.ndarray, int], Solver]] = {}
     try:
         import pyastar2d  # type: ignore[import-not-found]
 
-        def run_pyastar2d(cost: np.ndarray, cells: list[tuple[int, int]]) -> bool:
-            w, blocked = _navfn_weights(cost)
-            w = w.astype(np.float32)
-            w[blocked] = np.inf
-            ok = True
-            for (c0, r0), (c1, r1) in zip(cells, cells[1:]):
-                ok &= pyastar2d.astar_path(w, (r0, c0), (r1, c1), allow_diagonal=True) is not None
-            return ok
+        def prep_pyastar2d(cost: np.ndarray, lethal_from: int) -> Solver:
+            w, blocked = _navfn_weights(cost, lethal_from)
+            w32 = w.astype(np.float32)
+            w32[blocked] = np.inf
 
-        peers["pyastar2d (A*)"] = run_pyastar2d
+            def solve(a: tuple[int, int], b: tuple[int, int]) -> bool:
+                path = pyastar2d.astar_path(w32, (a[1], a[0]), (b[1], b[0]), allow_diagonal=True)
+                return path is not None
+
+            return solve
+
+        peers["pyastar2d (A*)"] = prep_pyastar2d
     except ImportError:
         pass
     try:
         import tcod.path  # type: ignore[import-not-found]
 
-        def run_tcod(cost: np.ndarray, cells: list[tuple[int, int]]) -> bool:
-            w, blocked = _navfn_weights(cost)
+        def prep_tcod(cost: np.ndarray, lethal_from: int) -> Solver:
+            w, blocked = _navfn_weights(cost, lethal_from)
             icost = np.round(w * 50).astype(np.int32)  # integer costs: 50 + 0.8 c
             icost[blocked] = 0
             astar = tcod.path.AStar(icost, diagonal=1.41)
-            ok = True
-            for (c0, r0), (c1, r1) in zip(cells, cells[1:]):
-                ok &= len(astar.get_path(r0, c0, r1, c1)) > 0
-            return ok
 
-        peers["tcod.path (A*)"] = run_tcod
+            def solve(a: tuple[int, int], b: tuple[int, int]) -> bool:
+                return len(astar.get_path(a[1], a[0], b[1], b[0])) > 0
+
+            return solve
+
+        peers["tcod.path (A*)"] = prep_tcod
     except ImportError:
         pass
     try:
@@ -360,35 +390,36 @@ def peer_planners() -> dict[str, Callable[[np.ndarray, list[tuple[int, int]]], b
         from pathplanning.core.contracts import DiscreteProblem  # type: ignore[import-not-found]
         from pathplanning.spaces import TerrainCostGrid2D  # type: ignore[import-not-found]
 
-        def run_pathplanning(cost: np.ndarray, cells: list[tuple[int, int]]) -> bool:
-            w, blocked = _navfn_weights(cost)
+        def prep_pathplanning(cost: np.ndarray, lethal_from: int) -> Solver:
+            w, blocked = _navfn_weights(cost, lethal_from)
             grid = TerrainCostGrid2D(w, occupancy=blocked)
-            ok = True
-            for a, b in zip(cells, cells[1:]):
-                res = plan_discrete(
-                    DiscreteProblem(graph=grid, start=a, goal=b), planner="theta_star"
-                )
-                ok &= bool(res.success)
-            return ok
 
-        peers["pathplanning (Theta*)"] = run_pathplanning
+            def solve(a: tuple[int, int], b: tuple[int, int]) -> bool:
+                problem = DiscreteProblem(graph=grid, start=a, goal=b)
+                return bool(plan_discrete(problem, planner="theta_star").success)
+
+            return solve
+
+        peers["pathplanning (Theta*)"] = prep_pathplanning
     except ImportError:
         pass
     return peers
 
 
-def time_peers(scene: Scene, repeats: int) -> dict[str, tuple[float, int]]:
+def time_peers(scene: Scene, repeats: int, lethal_from: int) -> dict[str, tuple[float, int]]:
     """Mean wall time [ms] per route of each installed peer, and how many routes it solved."""
     cost = np.asarray(scene.orchard_map.cost.data)
     out = {}
-    for name, fn in peer_planners().items():
+    for name, prepare in peer_planners().items():
+        solve = prepare(cost, lethal_from)
         times, solved = [], 0
         for route in scene.routes:
             cells = _cells(scene, route)
             t_route = []
+            ok = True
             for _ in range(max(1, repeats)):
                 t0 = time.perf_counter()
-                ok = fn(cost, cells)
+                ok = all([solve(a, b) for a, b in zip(cells, cells[1:])])
                 t_route.append((time.perf_counter() - t0) * 1e3)
             solved += int(ok)
             times.append(float(np.mean(t_route)))
@@ -479,6 +510,7 @@ class Settings:
     peer_repeats: int = 1
     densities: tuple[float, ...] = (1.0, 0.7, 0.5, 0.3)
     extras: bool = True  # curved rows and two blocks
+    robot_radius_m: float = 0.45  # cells nearer an obstacle are blocked for every planner
 
     @staticmethod
     def quick() -> Settings:
@@ -535,7 +567,15 @@ def run_table1(settings: Settings | None = None, log: Callable[[str], None] = pr
     runs: dict[str, dict[str, list[RunResult]]] = {}
     rows: dict[str, list[Row]] = {}
     for name, title, kw in specs:
-        scene = build_scene(name, title, rows=s.rows, trees=s.trees, routes=s.routes, **kw)
+        scene = build_scene(
+            name,
+            title,
+            rows=s.rows,
+            trees=s.trees,
+            routes=s.routes,
+            robot_radius_m=s.robot_radius_m,
+            **kw,
+        )
         scenes[name] = scene
         runs[name] = run_scene(scene)
         rows[name] = [summarize_runs(runs[name][m]) for m in METHODS]
@@ -544,7 +584,7 @@ def run_table1(settings: Settings | None = None, log: Callable[[str], None] = pr
             f"({time.perf_counter() - t_start:.0f} s so far)"
         )
     first = next(iter(scenes))
-    peers = time_peers(scenes[first], s.peer_repeats)
+    peers = time_peers(scenes[first], s.peer_repeats, scenes[first].lethal_from)
 
     md = []
     geo = f"{s.rows} rows × {s.trees} trees, 4.0 m × 2.5 m"
