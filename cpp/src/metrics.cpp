@@ -28,18 +28,6 @@ void require_path(const Polyline2D& path) {
   require_finite(path, "path");
 }
 
-/// Distance from p to segment [a, b] and the closest point on it.
-double segment_distance(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
-                        const Eigen::Vector2d& b, Eigen::Vector2d* closest) {
-  const Eigen::Vector2d ab = b - a;
-  const double len2 = ab.squaredNorm();
-  double t = len2 > 0.0 ? (p - a).dot(ab) / len2 : 0.0;
-  t = std::clamp(t, 0.0, 1.0);
-  const Eigen::Vector2d c = a + t * ab;
-  if (closest) *closest = c;
-  return (p - c).norm();
-}
-
 double nearest_trunk(const Eigen::Vector2d& p, const std::vector<Eigen::Vector2d>& trunks,
                      std::size_t* which = nullptr) {
   double best = std::numeric_limits<double>::infinity();
@@ -81,31 +69,6 @@ Polyline2D path_points(const std::vector<Pose2D>& poses) {
   return out;
 }
 
-double path_length(const Polyline2D& line) {
-  double len = 0.0;
-  for (std::size_t i = 1; i < line.size(); ++i) len += (line[i] - line[i - 1]).norm();
-  return len;
-}
-
-double distance_to_path(const Eigen::Vector2d& p, const Polyline2D& line,
-                            Eigen::Vector2d* nearest) {
-  if (line.empty()) throw std::invalid_argument("polyline: empty (need at least one point)");
-  if (line.size() == 1) {
-    if (nearest) *nearest = line.front();
-    return (p - line.front()).norm();
-  }
-  double best = std::numeric_limits<double>::infinity();
-  Eigen::Vector2d c;
-  for (std::size_t i = 1; i < line.size(); ++i) {
-    const double d = segment_distance(p, line[i - 1], line[i], &c);
-    if (d < best) {
-      best = d;
-      if (nearest) *nearest = c;
-    }
-  }
-  return best;
-}
-
 std::vector<Eigen::Vector2d> reference_points(const Polyline2D& centerline, int count) {
   if (centerline.empty()) throw std::invalid_argument("centerline: empty");
   if (count < 1) {
@@ -113,7 +76,7 @@ std::vector<Eigen::Vector2d> reference_points(const Polyline2D& centerline, int 
                                 std::to_string(count));
   }
   require_finite(centerline, "centerline");
-  const double total = path_length(centerline);
+  const double total = polyline_length(centerline);
   std::vector<Eigen::Vector2d> out;
   out.reserve(count);
   std::size_t seg = 1;
@@ -144,12 +107,12 @@ double corridor_coverage(const Polyline2D& path, const Polyline2D& centerline, d
   if (!(step_m > 0.0)) {
     throw std::invalid_argument("coverage_step_m: must be positive, got " + std::to_string(step_m));
   }
-  const double len = path_length(centerline);
+  const double len = polyline_length(centerline);
   const int n = std::max(2, static_cast<int>(std::ceil(len / step_m)) + 1);
   const auto samples = reference_points(centerline, n);
   int covered = 0;
   for (const auto& s : samples) {
-    if (distance_to_path(s, path) <= radius_m) ++covered;
+    if (distance_to_polyline(s, path) <= radius_m) ++covered;
   }
   return static_cast<double>(covered) / n;
 }
@@ -224,17 +187,17 @@ PathMetrics evaluate_path(const Polyline2D& path, const std::vector<Polyline2D>&
     for (const auto& r : reference_points(c, config.points_per_corridor)) {
       Eigen::Vector2d nearest;
       m.reference_points.push_back(r);
-      m.errors_m.push_back(distance_to_path(r, path, &nearest));
+      m.errors_m.push_back(distance_to_polyline(r, path, &nearest));
       m.clearances_m.push_back(nearest_trunk(nearest, trunks));
     }
   }
   m.error = summarize(m.errors_m);
   m.clearance = summarize(m.clearances_m);
-  m.length_m = path_length(path);
+  m.length_m = polyline_length(path);
   m.min_trunk_distance_m = std::numeric_limits<double>::infinity();
   m.min_trunk_surface_m = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < trunks.size(); ++i) {
-    const double d = distance_to_path(trunks[i], path);
+    const double d = distance_to_polyline(trunks[i], path);
     m.min_trunk_distance_m = std::min(m.min_trunk_distance_m, d);
     const double r = trunk_radii.empty() ? 0.0 : trunk_radii[i];
     m.min_trunk_surface_m = std::min(m.min_trunk_surface_m, d - r);
