@@ -140,6 +140,12 @@ void bind_eval(py::module_& m) {
           return count_crossings(to_polyline(path, "path"), to_polylines(lines, "lines"));
         },
         py::arg("path"), py::arg("lines"));
+  m.def("row_extent",
+        [](const PointsRef& line, const PointsRef& trees) {
+          return points_to_numpy(row_extent(to_polyline(line, "line"), to_polyline(trees, "trees")));
+        },
+        py::arg("line"), py::arg("trees"),
+        "(M, 2) part of a row line between its first and last standing tree");
   m.def("clearance_profile",
         [](const PointsRef& path, const PointsRef& trunks) {
           return vec_to_numpy(clearance_profile(to_polyline(path, "path"), to_polyline(trunks, "trunks")));

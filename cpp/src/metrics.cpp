@@ -156,6 +156,44 @@ int count_crossings(const Polyline2D& path, const std::vector<Polyline2D>& lines
   return crossings;
 }
 
+Polyline2D row_extent(const Polyline2D& line, const std::vector<Eigen::Vector2d>& trees) {
+  if (trees.empty() || line.empty()) return {};
+  if (line.size() == 1) return line;
+  std::vector<double> cum{0.0};
+  for (std::size_t i = 1; i < line.size(); ++i) cum.push_back(cum.back() + (line[i] - line[i - 1]).norm());
+  auto arc_of = [&](const Eigen::Vector2d& p) {
+    double best = std::numeric_limits<double>::infinity(), s_best = 0.0;
+    for (std::size_t i = 1; i < line.size(); ++i) {
+      Eigen::Vector2d c;
+      const double d = distance_to_segment(p, line[i - 1], line[i], &c);
+      if (d < best) {
+        best = d;
+        s_best = cum[i - 1] + (c - line[i - 1]).norm();
+      }
+    }
+    return s_best;
+  };
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const auto& t : trees) {
+    const double s = arc_of(t);
+    lo = std::min(lo, s);
+    hi = std::max(hi, s);
+  }
+  auto at = [&](double s) {
+    std::size_t i = 1;
+    while (i + 1 < line.size() && cum[i] < s) ++i;
+    const double len = cum[i] - cum[i - 1];
+    const double t = len > 0.0 ? std::clamp((s - cum[i - 1]) / len, 0.0, 1.0) : 0.0;
+    return Eigen::Vector2d(line[i - 1] + t * (line[i] - line[i - 1]));
+  };
+  Polyline2D out{at(lo)};
+  for (std::size_t i = 1; i + 1 < line.size(); ++i) {
+    if (cum[i] > lo && cum[i] < hi) out.push_back(line[i]);
+  }
+  out.push_back(at(hi));
+  return out;
+}
+
 std::vector<double> clearance_profile(const Polyline2D& path,
                                       const std::vector<Eigen::Vector2d>& trunks) {
   require_path(path);
@@ -226,8 +264,21 @@ PathMetrics evaluate_path(const Polyline2D& path, const OrchardTruth& truth,
     trunks.push_back(t.center_m);
     radii.push_back(t.radius_m);
   }
+  // Rows from their first to their last standing tree; trees name their row within the block.
   std::vector<Polyline2D> rows;
-  for (const auto& r : truth.rows) rows.push_back(r.line);
+  std::vector<int> index_in_block(truth.rows.size(), 0);
+  for (std::size_t i = 0; i < truth.rows.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      if (truth.rows[j].block == truth.rows[i].block) ++index_in_block[i];
+    }
+  }
+  for (std::size_t i = 0; i < truth.rows.size(); ++i) {
+    std::vector<Eigen::Vector2d> standing;
+    for (const auto& t : truth.trees) {
+      if (t.block == truth.rows[i].block && t.row == index_in_block[i]) standing.push_back(t.center_m);
+    }
+    rows.push_back(row_extent(truth.rows[i].line, standing));
+  }
   return evaluate_path(path, centerlines, trunks, radii, rows, config, ids);
 }
 

@@ -22,21 +22,6 @@ from .io import (
     write_cost_image,
     write_nav2_map,
 )
-from .synthetic import (
-    GroundConfig,
-    GroundModel,
-    OrchardBlockSpec,
-    OrchardSpec,
-    SyntheticOrchard,
-    TrunkDetectorConfig,
-    TrunkStats,
-    detect_trunks,
-    estimate_ground,
-    orchard_ground_height,
-    orchard_preset,
-    orchard_preset_names,
-    simulate_orchard,
-)
 from .map import (
     BuildReport,
     GridConfig,
@@ -54,6 +39,13 @@ from .map import (
     load_map_config,
     save_map,
 )
+from .metrics import (
+    PathMetrics,
+    PathMetricsConfig,
+    RansacConfig,
+    evaluate_path,
+    ransac_midline_plan,
+)
 from .planner import (
     Planner,
     PlannerConfig,
@@ -63,12 +55,20 @@ from .planner import (
     astar,
     theta_star,
 )
-from .metrics import (
-    PathMetrics,
-    PathMetricsConfig,
-    RansacConfig,
-    evaluate_path,
-    ransac_midline_plan,
+from .synthetic import (
+    GroundConfig,
+    GroundModel,
+    OrchardBlockSpec,
+    OrchardSpec,
+    SyntheticOrchard,
+    TrunkDetectorConfig,
+    TrunkStats,
+    detect_trunks,
+    estimate_ground,
+    orchard_ground_height,
+    orchard_preset,
+    orchard_preset_names,
+    simulate_orchard,
 )
 
 try:

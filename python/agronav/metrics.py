@@ -56,6 +56,7 @@ __all__ = [
     "reference_points",
     "summarize",
     "traversed_corridors",
+    "truth_row_extents",
     "truth_trunks",
 ]
 
@@ -154,10 +155,34 @@ def evaluate_path(
         [centerlines[i] for i in ids],
         trunks,
         [float(r) for r in radii],
-        [path_xy(r.line) for r in truth.rows],
+        truth_row_extents(truth),
         cfg,
         ids,
     )
+
+
+def truth_row_extents(truth: Any) -> list[np.ndarray]:
+    """Each true row line from its first to its last standing tree, ``(M, 2)`` [m].
+
+    A path beyond the last standing tree of a row does not cross it; through a gap of missing
+    trees inside it, it does. Uses ``truth.tree_block_row`` ((T, 2) block and row within the
+    block of each tree) when the truth has it, else the trees' ``block`` and ``row``.
+    """
+    trunks, _ = truth_trunks(truth)
+    if hasattr(truth, "tree_block_row"):
+        br = np.asarray(truth.tree_block_row, dtype=np.int64).reshape(-1, 2)
+    else:
+        br = np.array([[int(t.block), int(t.row)] for t in truth.trees]).reshape(-1, 2)
+    out = []
+    seen: dict[int, int] = {}
+    for r in truth.rows:
+        block = int(r.block)
+        k = seen.get(block, 0)
+        seen[block] = k + 1
+        standing = trunks[(br[:, 0] == block) & (br[:, 1] == k)]
+        line = path_xy(r.line)
+        out.append(_core.row_extent(line, standing) if len(standing) else np.zeros((0, 2)))
+    return [o for o in out if len(o) >= 2]
 
 
 def evaluate_path_arrays(

@@ -224,3 +224,30 @@ TEST(MetricsOnSimulatedOrchard, CenterlinesAreExactAndFoundAsTraversed) {
 
 }  // namespace
 }  // namespace agronav
+
+namespace agronav {
+namespace {
+
+TEST(Metrics, RowsCountFromTheirFirstToTheirLastStandingTree) {
+  OrchardTruth t;
+  // Two rows at y = 0 and y = 4 along x ∈ [0, 25]; the top row has lost its trees beyond x = 15,
+  // and the tree at x = 7.5 (a gap inside the row).
+  for (int i = 0; i <= 10; ++i) {
+    t.trees.push_back({Eigen::Vector2d(2.5 * i, 0.0), 0.1, 0, 0});
+    if (2.5 * i <= 15.0 && i != 3) t.trees.push_back({Eigen::Vector2d(2.5 * i, 4.0), 0.1, 0, 1});
+  }
+  t.rows.push_back({0, {{0.0, 0.0}, {25.0, 0.0}}});
+  t.rows.push_back({0, {{0.0, 4.0}, {25.0, 4.0}}});
+  t.corridors.push_back({0, 0, 1, {{0.0, 2.0}, {25.0, 2.0}}, 4.0});
+  const auto ext = row_extent(t.rows[1].line, {{0.0, 4.1}, {15.0, 3.9}, {5.0, 4.0}});
+  ASSERT_EQ(ext.size(), 2u);
+  EXPECT_TRUE(ext.front().isApprox(Eigen::Vector2d(0.0, 4.0)));
+  EXPECT_TRUE(ext.back().isApprox(Eigen::Vector2d(15.0, 4.0)));
+  EXPECT_TRUE(row_extent(t.rows[1].line, {}).empty());
+  // Across the top row beyond its last standing tree: no crossing; through the inner gap: one.
+  EXPECT_EQ(evaluate_path({{20.0, 2.0}, {20.0, 6.0}}, t, std::vector<int>{}).row_crossings, 0);
+  EXPECT_EQ(evaluate_path({{7.5, 2.0}, {7.5, 6.0}}, t, std::vector<int>{}).row_crossings, 1);
+}
+
+}  // namespace
+}  // namespace agronav

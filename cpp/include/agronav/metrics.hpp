@@ -46,6 +46,7 @@ struct PathMetrics {
   double min_trunk_distance_m = 0.0; ///< closest approach of the whole path to a trunk centre [m]
   double min_trunk_surface_m = 0.0;  ///< the same minus that trunk's radius (0 radii: the centre)
   int row_crossings = 0;             ///< intersections of path segments with true tree-row lines
+                                     ///< (each row from its first to its last standing tree)
 };
 
 /// The (x, y) of each pose.
@@ -67,6 +68,11 @@ std::vector<int> traversed_corridors(const Polyline2D& path,
 
 /// Number of proper intersections of path segments with the segments of the given lines.
 int count_crossings(const Polyline2D& path, const std::vector<Polyline2D>& lines);
+
+/// The part of a row line between the extreme projections of its standing trees onto it: a
+/// path that passes beyond the last standing tree of a row does not cross that row, one that
+/// passes through a gap of missing trees inside it does. Empty when `trees` is empty.
+Polyline2D row_extent(const Polyline2D& line, const std::vector<Eigen::Vector2d>& trees);
 
 /// For each path vertex, the distance to the nearest trunk centre [m] (the clearance profile
 /// along the path). Throws when `trunks` is empty.
