@@ -45,6 +45,14 @@ def main(argv: list[str] | None = None) -> int:
         "--figure", metavar="PNG", help="write the README figure (the paper's Fig. 5 layout)"
     )
     t1.add_argument(
+        "--robot-radius",
+        type=float,
+        default=None,
+        metavar="M",
+        help="block cells nearer than M to an obstacle for every planner (default 0: Nav2's "
+        "lethal cells only)",
+    )
+    t1.add_argument(
         "--repeats",
         type=int,
         default=None,
@@ -57,6 +65,8 @@ def main(argv: list[str] | None = None) -> int:
         if args.repeats < 1:
             parser.error("--repeats: must be at least 1")
         settings.repeats = args.repeats
+    if args.robot_radius is not None:
+        settings.robot_radius_m = args.robot_radius
     report = run_table1(settings, log=lambda s: print(s, file=sys.stderr, flush=True))
     print(report.markdown)
     print(f"(total {report.seconds:.0f} s)", file=sys.stderr)

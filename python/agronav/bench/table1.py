@@ -186,6 +186,7 @@ def _spec(
         block_list.append(blk)
     spec.blocks = block_list
     spec.density = density
+    spec.trunk_position_noise_m = 0.05  # planted trees never stand exactly on the layout
     spec.seed = seed
     return spec
 
@@ -214,7 +215,7 @@ def build_scene(
     seed: int = 7,
     curve_radius_m: float = 0.0,
     blocks: int = 1,
-    robot_radius_m: float = 0.6,
+    robot_radius_m: float = 0.5,
 ) -> Scene:
     """Simulates the orchard, builds its map from the cloud and sets up the routes."""
     t0 = time.perf_counter()
@@ -510,7 +511,7 @@ class Settings:
     peer_repeats: int = 1
     densities: tuple[float, ...] = (1.0, 0.7, 0.5, 0.3)
     extras: bool = True  # curved rows and two blocks
-    robot_radius_m: float = 0.6  # cells nearer an obstacle are blocked for every planner
+    robot_radius_m: float = 0.0  # > 0: cells nearer an obstacle are blocked for every planner
 
     @staticmethod
     def quick() -> Settings:
