@@ -78,14 +78,16 @@ void bind_eval(py::module_& m) {
 
   py::class_<PathMetrics>(m, "PathMetrics", "Metrics of one path against ground truth")
       .def_readonly("corridors", &PathMetrics::corridors)
-      .def_property_readonly("reference_points",
-                             [](const PathMetrics& pm) { return points_to_numpy(pm.reference_points); },
-                             "(K, 2) reference points on the traversed centerlines [m]")
-      .def_property_readonly("errors_m", [](const PathMetrics& pm) { return vec_to_numpy(pm.errors_m); },
-                             "(K,) row-center error per reference point [m]")
-      .def_property_readonly("clearances_m",
-                             [](const PathMetrics& pm) { return vec_to_numpy(pm.clearances_m); },
-                             "(K,) trunk clearance per reference point [m]")
+      .def_property_readonly(
+          "reference_points",
+          [](const PathMetrics& pm) { return points_to_numpy(pm.reference_points); },
+          "(K, 2) reference points on the traversed centerlines [m]")
+      .def_property_readonly(
+          "errors_m", [](const PathMetrics& pm) { return vec_to_numpy(pm.errors_m); },
+          "(K,) row-center error per reference point [m]")
+      .def_property_readonly(
+          "clearances_m", [](const PathMetrics& pm) { return vec_to_numpy(pm.clearances_m); },
+          "(K,) trunk clearance per reference point [m]")
       .def_readonly("error", &PathMetrics::error)
       .def_readonly("clearance", &PathMetrics::clearance)
       .def_readonly("length_m", &PathMetrics::length_m)
@@ -94,77 +96,87 @@ void bind_eval(py::module_& m) {
       .def_readonly("row_crossings", &PathMetrics::row_crossings)
       .def("__repr__", [](const PathMetrics& pm) {
         char buf[256];
-        std::snprintf(buf, sizeof buf,
-                      "<agronav.PathMetrics %zu corridors, error %.3f (±%.3f) / %.3f m, length %.2f m, "
-                      "clearance %.3f (±%.3f) / %.3f m, %d crossings>",
-                      pm.corridors.size(), pm.error.mean, pm.error.std, pm.error.max, pm.length_m,
-                      pm.clearance.mean, pm.clearance.std, pm.clearance.min, pm.row_crossings);
+        std::snprintf(
+            buf, sizeof buf,
+            "<agronav.PathMetrics %zu corridors, error %.3f (±%.3f) / %.3f m, length %.2f m, "
+            "clearance %.3f (±%.3f) / %.3f m, %d crossings>",
+            pm.corridors.size(), pm.error.mean, pm.error.std, pm.error.max, pm.length_m,
+            pm.clearance.mean, pm.clearance.std, pm.clearance.min, pm.row_crossings);
         return std::string(buf);
       });
 
   m.def("summarize", &summarize, py::arg("values"));
-  m.def("polyline_length",
-        [](const PointsRef& path) { return polyline_length(to_polyline(path, "path")); },
-        py::arg("path"));
-  m.def("reference_points",
-        [](const PointsRef& centerline, int count) {
-          return points_to_numpy(reference_points(to_polyline(centerline, "centerline"), count));
-        },
-        py::arg("centerline"), py::arg("count") = PathMetricsConfig{}.points_per_corridor);
-  m.def("corridor_coverage",
-        [](const PointsRef& path, const PointsRef& centerline, double radius_m, double step_m) {
-          return corridor_coverage(to_polyline(path, "path"), to_polyline(centerline, "centerline"),
-                                   radius_m, step_m);
-        },
-        py::arg("path"), py::arg("centerline"), py::arg("radius_m"),
-        py::arg("step_m") = PathMetricsConfig{}.coverage_step_m);
-  m.def("traversed_corridors_of",
-        [](const PointsRef& path, const std::vector<Points>& centerlines,
-           const std::vector<double>& spacings_m, const PathMetricsConfig& config) {
-          if (centerlines.size() != spacings_m.size()) {
-            throw std::invalid_argument("spacings_m: one spacing per centerline is needed");
-          }
-          std::vector<OrchardTruth::Corridor> cs;
-          for (std::size_t i = 0; i < centerlines.size(); ++i) {
-            OrchardTruth::Corridor c{};
-            c.centerline = to_polyline(centerlines[i], "centerlines");
-            c.spacing_m = spacings_m[i];
-            cs.push_back(std::move(c));
-          }
-          return traversed_corridors(to_polyline(path, "path"), cs, config);
-        },
-        py::arg("path"), py::arg("centerlines"), py::arg("spacings_m"),
-        py::arg("config") = PathMetricsConfig{});
-  m.def("count_crossings",
-        [](const PointsRef& path, const std::vector<Points>& lines) {
-          return count_crossings(to_polyline(path, "path"), to_polylines(lines, "lines"));
-        },
-        py::arg("path"), py::arg("lines"));
-  m.def("row_extent",
-        [](const PointsRef& line, const PointsRef& trees) {
-          return points_to_numpy(row_extent(to_polyline(line, "line"), to_polyline(trees, "trees")));
-        },
-        py::arg("line"), py::arg("trees"),
-        "(M, 2) part of a row line between its first and last standing tree");
-  m.def("clearance_profile",
-        [](const PointsRef& path, const PointsRef& trunks) {
-          return vec_to_numpy(clearance_profile(to_polyline(path, "path"), to_polyline(trunks, "trunks")));
-        },
-        py::arg("path"), py::arg("trunks"));
-  m.def("evaluate_path_arrays",
-        [](const PointsRef& path, const std::vector<Points>& centerlines, const PointsRef& trunks,
-           const std::vector<double>& trunk_radii, const std::vector<Points>& rows,
-           const PathMetricsConfig& config, const std::vector<int>& corridor_ids) {
-          const Polyline2D p = to_polyline(path, "path");
-          const auto cl = to_polylines(centerlines, "centerlines");
-          const Polyline2D t = to_polyline(trunks, "trunks");
-          const auto rl = to_polylines(rows, "rows");
-          py::gil_scoped_release release;
-          return evaluate_path(p, cl, t, trunk_radii, rl, config, corridor_ids);
-        },
-        py::arg("path"), py::arg("centerlines"), py::arg("trunks"), py::arg("trunk_radii"),
-        py::arg("rows"), py::arg("config") = PathMetricsConfig{},
-        py::arg("corridor_ids") = std::vector<int>{});
+  m.def(
+      "polyline_length",
+      [](const PointsRef& path) { return polyline_length(to_polyline(path, "path")); },
+      py::arg("path"));
+  m.def(
+      "reference_points",
+      [](const PointsRef& centerline, int count) {
+        return points_to_numpy(reference_points(to_polyline(centerline, "centerline"), count));
+      },
+      py::arg("centerline"), py::arg("count") = PathMetricsConfig{}.points_per_corridor);
+  m.def(
+      "corridor_coverage",
+      [](const PointsRef& path, const PointsRef& centerline, double radius_m, double step_m) {
+        return corridor_coverage(to_polyline(path, "path"), to_polyline(centerline, "centerline"),
+                                 radius_m, step_m);
+      },
+      py::arg("path"), py::arg("centerline"), py::arg("radius_m"),
+      py::arg("step_m") = PathMetricsConfig{}.coverage_step_m);
+  m.def(
+      "traversed_corridors_of",
+      [](const PointsRef& path, const std::vector<Points>& centerlines,
+         const std::vector<double>& spacings_m, const PathMetricsConfig& config) {
+        if (centerlines.size() != spacings_m.size()) {
+          throw std::invalid_argument("spacings_m: one spacing per centerline is needed");
+        }
+        std::vector<OrchardTruth::Corridor> cs;
+        for (std::size_t i = 0; i < centerlines.size(); ++i) {
+          OrchardTruth::Corridor c{};
+          c.centerline = to_polyline(centerlines[i], "centerlines");
+          c.spacing_m = spacings_m[i];
+          cs.push_back(std::move(c));
+        }
+        return traversed_corridors(to_polyline(path, "path"), cs, config);
+      },
+      py::arg("path"), py::arg("centerlines"), py::arg("spacings_m"),
+      py::arg("config") = PathMetricsConfig{});
+  m.def(
+      "count_crossings",
+      [](const PointsRef& path, const std::vector<Points>& lines) {
+        return count_crossings(to_polyline(path, "path"), to_polylines(lines, "lines"));
+      },
+      py::arg("path"), py::arg("lines"));
+  m.def(
+      "row_extent",
+      [](const PointsRef& line, const PointsRef& trees) {
+        return points_to_numpy(row_extent(to_polyline(line, "line"), to_polyline(trees, "trees")));
+      },
+      py::arg("line"), py::arg("trees"),
+      "(M, 2) part of a row line between its first and last standing tree");
+  m.def(
+      "clearance_profile",
+      [](const PointsRef& path, const PointsRef& trunks) {
+        return vec_to_numpy(
+            clearance_profile(to_polyline(path, "path"), to_polyline(trunks, "trunks")));
+      },
+      py::arg("path"), py::arg("trunks"));
+  m.def(
+      "evaluate_path_arrays",
+      [](const PointsRef& path, const std::vector<Points>& centerlines, const PointsRef& trunks,
+         const std::vector<double>& trunk_radii, const std::vector<Points>& rows,
+         const PathMetricsConfig& config, const std::vector<int>& corridor_ids) {
+        const Polyline2D p = to_polyline(path, "path");
+        const auto cl = to_polylines(centerlines, "centerlines");
+        const Polyline2D t = to_polyline(trunks, "trunks");
+        const auto rl = to_polylines(rows, "rows");
+        py::gil_scoped_release release;
+        return evaluate_path(p, cl, t, trunk_radii, rl, config, corridor_ids);
+      },
+      py::arg("path"), py::arg("centerlines"), py::arg("trunks"), py::arg("trunk_radii"),
+      py::arg("rows"), py::arg("config") = PathMetricsConfig{},
+      py::arg("corridor_ids") = std::vector<int>{});
   py::class_<RansacConfig>(m, "RansacConfig", "Settings of the RANSAC midline baseline")
       .def(py::init<>())
       .def_readwrite("window_ahead_m", &RansacConfig::window_ahead_m)
@@ -205,24 +217,26 @@ void bind_eval(py::module_& m) {
         return std::string(buf);
       });
 
-  m.def("estimate_midline",
-        [](const PointsRef& trunks, const std::array<double, 3>& pose, const RansacConfig& config,
-           std::uint64_t seed) {
-          const Polyline2D t = to_polyline(trunks, "trunks");
-          return estimate_midline(t, to_pose(pose), config, seed);
-        },
-        py::arg("trunks"), py::arg("pose"), py::arg("config") = RansacConfig{},
-        py::arg("seed") = RansacConfig{}.seed);
-  m.def("ransac_midline_plan",
-        [](const OrchardMap& map, const std::array<double, 3>& start,
-           const std::array<double, 3>& goal, const PointsRef& via, const RansacConfig& config) {
-          Polyline2D v;
-          if (via.size() > 0) v = to_polyline(via, "via");
-          py::gil_scoped_release release;
-          return ransac_midline_plan(map, to_pose(start), to_pose(goal), v, config);
-        },
-        py::arg("map"), py::arg("start"), py::arg("goal"), py::arg("via"),
-        py::arg("config") = RansacConfig{});
+  m.def(
+      "estimate_midline",
+      [](const PointsRef& trunks, const std::array<double, 3>& pose, const RansacConfig& config,
+         std::uint64_t seed) {
+        const Polyline2D t = to_polyline(trunks, "trunks");
+        return estimate_midline(t, to_pose(pose), config, seed);
+      },
+      py::arg("trunks"), py::arg("pose"), py::arg("config") = RansacConfig{},
+      py::arg("seed") = RansacConfig{}.seed);
+  m.def(
+      "ransac_midline_plan",
+      [](const OrchardMap& map, const std::array<double, 3>& start,
+         const std::array<double, 3>& goal, const PointsRef& via, const RansacConfig& config) {
+        Polyline2D v;
+        if (via.size() > 0) v = to_polyline(via, "via");
+        py::gil_scoped_release release;
+        return ransac_midline_plan(map, to_pose(start), to_pose(goal), v, config);
+      },
+      py::arg("map"), py::arg("start"), py::arg("goal"), py::arg("via"),
+      py::arg("config") = RansacConfig{});
 }
 
 }  // namespace agronav::py_bindings

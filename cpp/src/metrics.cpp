@@ -160,7 +160,8 @@ Polyline2D row_extent(const Polyline2D& line, const std::vector<Eigen::Vector2d>
   if (trees.empty() || line.empty()) return {};
   if (line.size() == 1) return line;
   std::vector<double> cum{0.0};
-  for (std::size_t i = 1; i < line.size(); ++i) cum.push_back(cum.back() + (line[i] - line[i - 1]).norm());
+  for (std::size_t i = 1; i < line.size(); ++i)
+    cum.push_back(cum.back() + (line[i] - line[i - 1]).norm());
   auto arc_of = [&](const Eigen::Vector2d& p) {
     double best = std::numeric_limits<double>::infinity(), s_best = 0.0;
     for (std::size_t i = 1; i < line.size(); ++i) {
@@ -207,8 +208,8 @@ std::vector<double> clearance_profile(const Polyline2D& path,
 PathMetrics evaluate_path(const Polyline2D& path, const std::vector<Polyline2D>& centerlines,
                           const std::vector<Eigen::Vector2d>& trunks,
                           const std::vector<double>& trunk_radii,
-                          const std::vector<Polyline2D>& row_lines,
-                          const PathMetricsConfig& config, const std::vector<int>& corridor_ids) {
+                          const std::vector<Polyline2D>& row_lines, const PathMetricsConfig& config,
+                          const std::vector<int>& corridor_ids) {
   require_path(path);
   if (trunks.empty()) throw std::invalid_argument("trunks: empty (need at least one trunk)");
   if (!trunk_radii.empty() && trunk_radii.size() != trunks.size()) {
@@ -275,7 +276,8 @@ PathMetrics evaluate_path(const Polyline2D& path, const OrchardTruth& truth,
   for (std::size_t i = 0; i < truth.rows.size(); ++i) {
     std::vector<Eigen::Vector2d> standing;
     for (const auto& t : truth.trees) {
-      if (t.block == truth.rows[i].block && t.row == index_in_block[i]) standing.push_back(t.center_m);
+      if (t.block == truth.rows[i].block && t.row == index_in_block[i])
+        standing.push_back(t.center_m);
     }
     rows.push_back(row_extent(truth.rows[i].line, standing));
   }

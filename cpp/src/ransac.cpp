@@ -5,8 +5,8 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <chrono>
-#include <limits>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <random>
 #include <stdexcept>
@@ -39,7 +39,8 @@ void check_config(const RansacConfig& c) {
   positive(c.inlier_threshold_m, "inlier_threshold_m");
   positive(c.max_angle_rad, "max_angle_rad");
   positive(c.step_m, "step_m");
-  if (!(c.coast_m >= 0.0)) throw std::invalid_argument("RansacConfig.coast_m: must not be negative");
+  if (!(c.coast_m >= 0.0))
+    throw std::invalid_argument("RansacConfig.coast_m: must not be negative");
   positive(c.guide_lookahead_m, "guide_lookahead_m");
   positive(c.resample_step_m, "resample_step_m");
   if (c.window_behind_m < 0.0) {
@@ -243,7 +244,8 @@ Eigen::Vector2d point_at(const Polyline2D& line, const std::vector<double>& cum,
 
 std::vector<double> cumulative(const Polyline2D& line) {
   std::vector<double> cum{0.0};
-  for (std::size_t i = 1; i < line.size(); ++i) cum.push_back(cum.back() + (line[i] - line[i - 1]).norm());
+  for (std::size_t i = 1; i < line.size(); ++i)
+    cum.push_back(cum.back() + (line[i] - line[i - 1]).norm());
   return cum;
 }
 

@@ -123,8 +123,8 @@ TEST(Metrics, FindsTraversedCorridors) {
 
 TEST(Metrics, CoverageIsTheFractionOfTheCenterlineFollowed) {
   const auto truth = three_rows();
-  const double cov = corridor_coverage(line(0.0, 2.0, 12.5, 2.0), truth.corridors[0].centerline,
-                                       2.0, 0.25);
+  const double cov =
+      corridor_coverage(line(0.0, 2.0, 12.5, 2.0), truth.corridors[0].centerline, 2.0, 0.25);
   // Points up to x = 12.5 + 2.0 lie within 2 m of the path end: 14.5 / 25 of the centerline.
   EXPECT_NEAR(cov, 14.5 / 25.0, 0.02);
   PathMetricsConfig strict;
@@ -174,17 +174,18 @@ std::string error_of(F&& f) {
 
 TEST(Metrics, BadInputNamesTheInput) {
   const auto truth = three_rows();
-  EXPECT_NE(error_of([&] { evaluate_path(Polyline2D{}, truth); }).find("path"),
-            std::string::npos);
-  EXPECT_NE(error_of([&] { evaluate_path(line(0, 2, 25, 2), truth, std::vector<int>{5}); })
-                .find("corridors"),
+  EXPECT_NE(error_of([&] { evaluate_path(Polyline2D{}, truth); }).find("path"), std::string::npos);
+  EXPECT_NE(error_of([&] {
+              evaluate_path(line(0, 2, 25, 2), truth, std::vector<int>{5});
+            }).find("corridors"),
             std::string::npos);
   EXPECT_NE(error_of([&] { clearance_profile(line(0, 2, 25, 2), {}); }).find("trunks"),
             std::string::npos);
   PathMetricsConfig bad;
   bad.points_per_corridor = 0;
-  EXPECT_NE(error_of([&] { evaluate_path(line(0, 2, 25, 2), truth, std::vector<int>{0}, bad); })
-                .find("points_per_corridor"),
+  EXPECT_NE(error_of([&] {
+              evaluate_path(line(0, 2, 25, 2), truth, std::vector<int>{0}, bad);
+            }).find("points_per_corridor"),
             std::string::npos);
   const Polyline2D nan_path{{0.0, 0.0}, {std::nan(""), 1.0}};
   EXPECT_NE(error_of([&] { evaluate_path(nan_path, truth); }).find("not finite"),

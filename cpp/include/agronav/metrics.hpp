@@ -19,7 +19,7 @@ struct PathMetricsConfig {
   int points_per_corridor = 11;  ///< reference points per traversed corridor, first to last tree
   double min_coverage = 0.5;     ///< a corridor counts as traversed when the path stays within half
                                  ///< the row spacing of this fraction of its centerline [0, 1]
-  double coverage_step_m = 0.25; ///< sampling of a centerline for the coverage test [m]
+  double coverage_step_m = 0.25;  ///< sampling of a centerline for the coverage test [m]
 };
 
 /// Mean, population standard deviation (ddof = 0), minimum and maximum of a set of values.
@@ -37,16 +37,16 @@ Summary summarize(const std::vector<double>& values);
 struct PathMetrics {
   std::vector<int> corridors;                     ///< traversed corridors (indices into the truth)
   std::vector<Eigen::Vector2d> reference_points;  ///< points_per_corridor per corridor, in order
-  std::vector<double> errors_m;      ///< per reference point: distance to the path polyline [m]
-  std::vector<double> clearances_m;  ///< per reference point: from the path point nearest to it to
-                                     ///< the nearest trunk centre [m]
-  Summary error;                     ///< of errors_m [m]
-  Summary clearance;                 ///< of clearances_m [m]
-  double length_m = 0.0;             ///< polyline length of the path [m]
-  double min_trunk_distance_m = 0.0; ///< closest approach of the whole path to a trunk centre [m]
-  double min_trunk_surface_m = 0.0;  ///< the same minus that trunk's radius (0 radii: the centre)
-  int row_crossings = 0;             ///< intersections of path segments with true tree-row lines
-                                     ///< (each row from its first to its last standing tree)
+  std::vector<double> errors_m;       ///< per reference point: distance to the path polyline [m]
+  std::vector<double> clearances_m;   ///< per reference point: from the path point nearest to it to
+                                      ///< the nearest trunk centre [m]
+  Summary error;                      ///< of errors_m [m]
+  Summary clearance;                  ///< of clearances_m [m]
+  double length_m = 0.0;              ///< polyline length of the path [m]
+  double min_trunk_distance_m = 0.0;  ///< closest approach of the whole path to a trunk centre [m]
+  double min_trunk_surface_m = 0.0;   ///< the same minus that trunk's radius (0 radii: the centre)
+  int row_crossings = 0;              ///< intersections of path segments with true tree-row lines
+                                      ///< (each row from its first to its last standing tree)
 };
 
 /// The (x, y) of each pose.

@@ -16,39 +16,39 @@ namespace agronav {
 
 /// Settings of the RANSAC midline follower.
 struct RansacConfig {
-  double window_ahead_m = 6.0;        ///< the local window reaches this far ahead of the robot [m]
-  double window_behind_m = 2.0;       ///< and this far behind it [m]
-  double window_lateral_m = 3.5;      ///< trunks farther sideways than this are ignored [m]
-  int iterations = 50;                ///< RANSAC hypotheses per side
-  double inlier_threshold_m = 0.2;    ///< a trunk within this of a line supports it [m]
-  int min_inliers = 2;                ///< a side with fewer supporting trunks gives no line
-  double max_angle_rad = 0.5;         ///< a line more than this off the heading is rejected [rad]
-  double step_m = 0.5;                ///< advance along the midline per iteration [m]
-  double coast_m = 2.5;               ///< driven on along the last midline when the window shows
-                                      ///< no row pair, before the row counts as ended [m]
-  int max_steps = 20000;              ///< bound on follower iterations per leg
-  double guide_lookahead_m = 3.0;     ///< heading taken from the grid route this far ahead [m]
-  double resample_step_m = 0.05;      ///< spacing of the output poses [m]
-  std::uint8_t lethal_from = 253;     ///< cells with cost ≥ this are obstacles (Nav2: inscribed)
-  bool allow_unknown = false;         ///< the grid planner may cross unknown (255) cells
-  std::uint64_t seed = 42;            ///< RANSAC sampling seed: the same seed, the same path
+  double window_ahead_m = 6.0;      ///< the local window reaches this far ahead of the robot [m]
+  double window_behind_m = 2.0;     ///< and this far behind it [m]
+  double window_lateral_m = 3.5;    ///< trunks farther sideways than this are ignored [m]
+  int iterations = 50;              ///< RANSAC hypotheses per side
+  double inlier_threshold_m = 0.2;  ///< a trunk within this of a line supports it [m]
+  int min_inliers = 2;              ///< a side with fewer supporting trunks gives no line
+  double max_angle_rad = 0.5;       ///< a line more than this off the heading is rejected [rad]
+  double step_m = 0.5;              ///< advance along the midline per iteration [m]
+  double coast_m = 2.5;             ///< driven on along the last midline when the window shows
+                                    ///< no row pair, before the row counts as ended [m]
+  int max_steps = 20000;            ///< bound on follower iterations per leg
+  double guide_lookahead_m = 3.0;   ///< heading taken from the grid route this far ahead [m]
+  double resample_step_m = 0.05;    ///< spacing of the output poses [m]
+  std::uint8_t lethal_from = 253;   ///< cells with cost ≥ this are obstacles (Nav2: inscribed)
+  bool allow_unknown = false;       ///< the grid planner may cross unknown (255) cells
+  std::uint64_t seed = 42;          ///< RANSAC sampling seed: the same seed, the same path
 };
 
 /// A line fitted to one side's trunks.
 struct RowLineFit {
   bool ok = false;
-  Eigen::Vector2d point = Eigen::Vector2d::Zero();      ///< a point on the line (inlier centroid)
-  Eigen::Vector2d direction = Eigen::Vector2d::UnitX(); ///< unit direction, along the heading
+  Eigen::Vector2d point = Eigen::Vector2d::Zero();       ///< a point on the line (inlier centroid)
+  Eigen::Vector2d direction = Eigen::Vector2d::UnitX();  ///< unit direction, along the heading
   int inliers = 0;
 };
 
 /// The local midline estimate at one robot pose.
 struct MidlineEstimate {
-  bool ok = false;                    ///< both sides gave a line
+  bool ok = false;  ///< both sides gave a line
   RowLineFit left, right;
-  Eigen::Vector2d point = Eigen::Vector2d::Zero();      ///< the midline point abeam the robot
-  Eigen::Vector2d direction = Eigen::Vector2d::UnitX(); ///< unit direction along the heading
-  double half_width_m = 0.0;          ///< half the distance between the two lines there [m]
+  Eigen::Vector2d point = Eigen::Vector2d::Zero();       ///< the midline point abeam the robot
+  Eigen::Vector2d direction = Eigen::Vector2d::UnitX();  ///< unit direction along the heading
+  double half_width_m = 0.0;  ///< half the distance between the two lines there [m]
 };
 
 /// Fits a line by RANSAC (2-point hypotheses, deterministic for `seed`) and refines it by least
