@@ -5,8 +5,8 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <chrono>
-#include <limits>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <random>
 #include <stdexcept>
@@ -39,7 +39,8 @@ void check_config(const RansacConfig& c) {
   positive(c.inlier_threshold_m, "inlier_threshold_m");
   positive(c.max_angle_rad, "max_angle_rad");
   positive(c.step_m, "step_m");
-  if (!(c.coast_m >= 0.0)) throw std::invalid_argument("RansacConfig.coast_m: must not be negative");
+  if (!(c.coast_m >= 0.0))
+    throw std::invalid_argument("RansacConfig.coast_m: must not be negative");
   positive(c.guide_lookahead_m, "guide_lookahead_m");
   positive(c.resample_step_m, "resample_step_m");
   if (c.window_behind_m < 0.0) {
@@ -187,7 +188,10 @@ struct Follower {
 
   bool free_at(const Eigen::Vector2d& p) const {
     const auto cell = map.cost.geometry.world_to_cell(p.x(), p.y());
-    return cell && walls.at(cell->x(), cell->y()) < cost::kInscribed;
+    if (!cell) return false;
+    const std::uint8_t v = walls.at(cell->x(), cell->y());
+    if (v == cost::kUnknown) return config.allow_unknown;
+    return v < config.lethal_from;
   }
 
   /// Every cell along the segment (sampled at half a cell) is free of obstacles and row lines.
@@ -207,7 +211,10 @@ struct Follower {
     const auto cb = g.world_to_cell(b.x(), b.y());
     if (!ca || !cb) return std::nullopt;
     const auto t0 = Clock::now();
-    const auto cells = theta_star(walls, *ca, *cb);
+    ThetaStarConfig tc;
+    tc.lethal_from = config.lethal_from;
+    tc.allow_unknown = config.allow_unknown;
+    const auto cells = theta_star(walls, *ca, *cb, tc);
     grid_ms += ms_since(t0);
     if (!cells) return std::nullopt;
     Polyline2D out{a};
@@ -237,7 +244,8 @@ Eigen::Vector2d point_at(const Polyline2D& line, const std::vector<double>& cum,
 
 std::vector<double> cumulative(const Polyline2D& line) {
   std::vector<double> cum{0.0};
-  for (std::size_t i = 1; i < line.size(); ++i) cum.push_back(cum.back() + (line[i] - line[i - 1]).norm());
+  for (std::size_t i = 1; i < line.size(); ++i)
+    cum.push_back(cum.back() + (line[i] - line[i - 1]).norm());
   return cum;
 }
 
@@ -372,7 +380,8 @@ PlanResult ransac_midline_plan(const OrchardMap& map, const Pose2D& start, const
   auto status_of = [&](const Eigen::Vector2d& p, PlanStatus outside, PlanStatus occupied) {
     const auto cell = g.world_to_cell(p.x(), p.y());
     if (!cell) return outside;
-    if (map.cost.at(cell->x(), cell->y()) >= cost::kInscribed) return occupied;
+    const std::uint8_t v = map.cost.at(cell->x(), cell->y());
+    if (v >= config.lethal_from && !(v == cost::kUnknown && config.allow_unknown)) return occupied;
     return PlanStatus::kOk;
   };
   std::vector<Eigen::Vector2d> waypoints{{start.x, start.y}};

@@ -123,8 +123,8 @@ TEST(Metrics, FindsTraversedCorridors) {
 
 TEST(Metrics, CoverageIsTheFractionOfTheCenterlineFollowed) {
   const auto truth = three_rows();
-  const double cov = corridor_coverage(line(0.0, 2.0, 12.5, 2.0), truth.corridors[0].centerline,
-                                       2.0, 0.25);
+  const double cov =
+      corridor_coverage(line(0.0, 2.0, 12.5, 2.0), truth.corridors[0].centerline, 2.0, 0.25);
   // Points up to x = 12.5 + 2.0 lie within 2 m of the path end: 14.5 / 25 of the centerline.
   EXPECT_NEAR(cov, 14.5 / 25.0, 0.02);
   PathMetricsConfig strict;
@@ -174,17 +174,18 @@ std::string error_of(F&& f) {
 
 TEST(Metrics, BadInputNamesTheInput) {
   const auto truth = three_rows();
-  EXPECT_NE(error_of([&] { evaluate_path(Polyline2D{}, truth); }).find("path"),
-            std::string::npos);
-  EXPECT_NE(error_of([&] { evaluate_path(line(0, 2, 25, 2), truth, std::vector<int>{5}); })
-                .find("corridors"),
+  EXPECT_NE(error_of([&] { evaluate_path(Polyline2D{}, truth); }).find("path"), std::string::npos);
+  EXPECT_NE(error_of([&] {
+              evaluate_path(line(0, 2, 25, 2), truth, std::vector<int>{5});
+            }).find("corridors"),
             std::string::npos);
   EXPECT_NE(error_of([&] { clearance_profile(line(0, 2, 25, 2), {}); }).find("trunks"),
             std::string::npos);
   PathMetricsConfig bad;
   bad.points_per_corridor = 0;
-  EXPECT_NE(error_of([&] { evaluate_path(line(0, 2, 25, 2), truth, std::vector<int>{0}, bad); })
-                .find("points_per_corridor"),
+  EXPECT_NE(error_of([&] {
+              evaluate_path(line(0, 2, 25, 2), truth, std::vector<int>{0}, bad);
+            }).find("points_per_corridor"),
             std::string::npos);
   const Polyline2D nan_path{{0.0, 0.0}, {std::nan(""), 1.0}};
   EXPECT_NE(error_of([&] { evaluate_path(nan_path, truth); }).find("not finite"),
@@ -220,6 +221,33 @@ TEST(MetricsOnSimulatedOrchard, CenterlinesAreExactAndFoundAsTraversed) {
   const Eigen::Vector2d b = 0.5 * (last.front() + last.back());
   const PathMetrics across = evaluate_path({a, b}, truth, std::vector<int>{});
   EXPECT_EQ(across.row_crossings, static_cast<int>(truth.corridors.size()) - 1);
+}
+
+}  // namespace
+}  // namespace agronav
+
+namespace agronav {
+namespace {
+
+TEST(Metrics, RowsCountFromTheirFirstToTheirLastStandingTree) {
+  OrchardTruth t;
+  // Two rows at y = 0 and y = 4 along x ∈ [0, 25]; the top row has lost its trees beyond x = 15,
+  // and the tree at x = 7.5 (a gap inside the row).
+  for (int i = 0; i <= 10; ++i) {
+    t.trees.push_back({Eigen::Vector2d(2.5 * i, 0.0), 0.1, 0, 0});
+    if (2.5 * i <= 15.0 && i != 3) t.trees.push_back({Eigen::Vector2d(2.5 * i, 4.0), 0.1, 0, 1});
+  }
+  t.rows.push_back({0, {{0.0, 0.0}, {25.0, 0.0}}});
+  t.rows.push_back({0, {{0.0, 4.0}, {25.0, 4.0}}});
+  t.corridors.push_back({0, 0, 1, {{0.0, 2.0}, {25.0, 2.0}}, 4.0});
+  const auto ext = row_extent(t.rows[1].line, {{0.0, 4.1}, {15.0, 3.9}, {5.0, 4.0}});
+  ASSERT_EQ(ext.size(), 2u);
+  EXPECT_TRUE(ext.front().isApprox(Eigen::Vector2d(0.0, 4.0)));
+  EXPECT_TRUE(ext.back().isApprox(Eigen::Vector2d(15.0, 4.0)));
+  EXPECT_TRUE(row_extent(t.rows[1].line, {}).empty());
+  // Across the top row beyond its last standing tree: no crossing; through the inner gap: one.
+  EXPECT_EQ(evaluate_path({{20.0, 2.0}, {20.0, 6.0}}, t, std::vector<int>{}).row_crossings, 0);
+  EXPECT_EQ(evaluate_path({{7.5, 2.0}, {7.5, 6.0}}, t, std::vector<int>{}).row_crossings, 1);
 }
 
 }  // namespace
