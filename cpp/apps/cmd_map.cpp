@@ -28,6 +28,7 @@ struct MapArgs {
   std::string config;
   std::string kind;
   std::string geo_origin;
+  std::string line_property;
   bool json = false;
   bool quiet = false;
 };
@@ -166,7 +167,10 @@ void run_map(const MapArgs& a) {
       m = build_map_from_trees(trees, config);
       m.report.stage_ms.insert(m.report.stage_ms.begin(), {"read", read_ms});
     } else if (kind == "lines") {
-      const auto rows = read_tree_lines_geojson(a.input, origin);
+      TreeLinesOptions line_options;
+      line_options.origin = origin;
+      line_options.required_property = a.line_property;
+      const auto rows = read_tree_lines_geojson(a.input, line_options);
       const double read_ms = seconds_since(t_read) * 1e3;
       m = build_map_from_rows(rows, config);
       m.report.stage_ms.insert(m.report.stage_ms.begin(), {"read", read_ms});
@@ -210,6 +214,9 @@ void add_map_commands(CLI::App& app) {
       ->check(CLI::IsMember({"cloud", "trees", "lines", "nav2"}));
   cmd->add_option("--geo-origin", args->geo_origin,
                   "LON,LAT origin for WGS84 tree lines (default: their mean)");
+  cmd->add_option("--line-property", args->line_property,
+                  "tree lines: only features whose properties hold this key are rows "
+                  "(e.g. vine_row_id in a farm GIS export)");
   cmd->add_flag("--json", args->json, "print the build report as one JSON object");
   cmd->add_flag("-q,--quiet", args->quiet, "no progress lines on stderr");
   cmd->callback([args] { run_map(*args); });

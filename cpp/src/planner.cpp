@@ -13,13 +13,8 @@
 #include <string>
 
 #include "agronav/grid_search.hpp"
-#include "agronav/smoothing.hpp"
-
-// The RANSAC midline baseline belongs to the evaluation stage; without it, method kRansac says so.
-#if __has_include("agronav/ransac.hpp")
 #include "agronav/ransac.hpp"
-#define AGRONAV_HAVE_RANSAC 1
-#endif
+#include "agronav/smoothing.hpp"
 
 namespace agronav {
 
@@ -896,15 +891,14 @@ PlanResult Planner::Impl::plan(const Pose2D& start, const Pose2D& goal,
     r.poses = resample_polyline(route, config.resample_step_m);  // no smoothing: the baseline
     r.times.smoothing_ms = ms_since(t1);
   } else if (method == PlanMethod::kRansac) {
-#ifdef AGRONAV_HAVE_RANSAC
+    // The baseline sees the same obstacles as the grid baselines of this planner.
     RansacConfig rc;
     rc.resample_step_m = config.resample_step_m;
+    rc.lethal_from = config.lethal_from;
+    rc.allow_unknown = config.allow_unknown;
     PlanResult rr = ransac_midline_plan(*map, start, goal, via, rc);
     rr.times.total_ms = ms_since(t_total);
     return rr;
-#else
-    return fail(PlanStatus::kNoValidPath, "ransac baseline not available");
-#endif
   } else {
     // 1. Snap every point to the graph (candidates: the nearest edge point and near-ties).
     auto t0 = Clock::now();
