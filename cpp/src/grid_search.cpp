@@ -351,6 +351,8 @@ std::vector<Eigen::Vector2i> segment_cells(const GridGeometry& g, const Eigen::V
 bool segment_is_free(const CostMap& cost, const Eigen::Vector2d& a, const Eigen::Vector2d& b,
                      std::uint8_t lethal_from, bool allow_unknown) {
   const GridGeometry& g = cost.geometry;
+  // An end point outside the grid (or not finite) touches a cell outside it.
+  if (!g.world_to_cell(a.x(), a.y()) || !g.world_to_cell(b.x(), b.y())) return false;
   return for_each_segment_cell(g, a, b, [&](int c, int r) {
     if (!g.in_bounds(c, r)) return false;
     const std::uint8_t v = cost.at(c, r);

@@ -247,5 +247,18 @@ TEST(SegmentCells, CornerCrossingTouchesBothNeighbours) {
   EXPECT_EQ(shallow.size(), 7u);
 }
 
+TEST(SegmentCells, FarOrNonFiniteEndPointsAreRejectedNotWalked) {
+  const CostMap m = make_grid(20, 20);
+  const Eigen::Vector2d inside(0.05, 2.05);
+  // Cells far beyond int range: the segment is not free, and no cell index overflows.
+  EXPECT_FALSE(segment_is_free(m, inside, {1e12, 2.05}));
+  EXPECT_FALSE(segment_is_free(m, {-1e15, -1e15}, inside));
+  const double nan = std::nan("");
+  EXPECT_FALSE(segment_is_free(m, inside, {nan, 2.05}));
+  EXPECT_THROW(segment_cells(m.geometry, {nan, nan}, {nan, nan}), std::invalid_argument);
+  EXPECT_THROW(segment_cells(m.geometry, inside, {1e12, 2.05}), std::invalid_argument);
+  EXPECT_TRUE(segment_is_free(m, inside, {0.95, 2.95}));
+}
+
 }  // namespace
 }  // namespace agronav

@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <limits>
 #include <optional>
+#include <stdexcept>
 #include <vector>
 
 #include "agronav/grid.hpp"
@@ -98,6 +99,8 @@ std::vector<Eigen::Vector2i> segment_cells(const GridGeometry& g, const Eigen::V
 
 /// Calls visit(col, row) for every cell the segment between two map points [m] touches, in
 /// order (the supercover of segment_cells); stops early and returns false when visit does.
+/// Throws std::invalid_argument when an end point is not finite or lies more than 2^29 cells from
+/// the grid's origin (cell indices would overflow).
 template <typename Visit>
 bool for_each_segment_cell(const GridGeometry& g, const Eigen::Vector2d& a,
                            const Eigen::Vector2d& b, Visit&& visit) {
@@ -105,6 +108,13 @@ bool for_each_segment_cell(const GridGeometry& g, const Eigen::Vector2d& a,
   const double uy0 = (a.y() - g.origin_y_m) / g.resolution_m;
   const double ux1 = (b.x() - g.origin_x_m) / g.resolution_m;
   const double uy1 = (b.y() - g.origin_y_m) / g.resolution_m;
+  constexpr double kMaxCells = 536870912.0;  // 2^29: every cell difference fits in an int
+  for (const double u : {ux0, uy0, ux1, uy1}) {
+    if (!(std::abs(u) <= kMaxCells)) {
+      throw std::invalid_argument(
+          "segment cells: an end point is not finite or lies too far from the grid");
+    }
+  }
   int cx = static_cast<int>(std::floor(ux0)), cy = static_cast<int>(std::floor(uy0));
   const int ex = static_cast<int>(std::floor(ux1)), ey = static_cast<int>(std::floor(uy1));
   const double dx = ux1 - ux0, dy = uy1 - uy0;
