@@ -222,6 +222,11 @@ struct Planner::Impl {
   void build_graph() {
     const TopoGraph& g = graph();
     const int n = static_cast<int>(g.nodes.size());
+    for (int v = 0; v < n; ++v) {
+      if (!g.nodes[v].allFinite()) {
+        throw std::invalid_argument("Planner: graph node " + std::to_string(v) + " is not finite");
+      }
+    }
     edge_ok.assign(g.edges.size(), 0);
     // Adjacency as a list of (a, b, weight, edge id); ids ≥ edges.size() are bridges.
     struct Arc {

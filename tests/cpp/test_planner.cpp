@@ -179,6 +179,16 @@ TEST_F(StatusTest, BadInputThrowsNamingTheInput) {
   }
   EXPECT_THROW(Planner(nullptr), std::invalid_argument);
   EXPECT_THROW(plan_method_from_string("dijkstra"), std::invalid_argument);
+  // A graph node that is not finite is a bad graph, not a blocked edge.
+  auto bad_graph = std::make_shared<OrchardMap>(*scene_.map);
+  ASSERT_FALSE(bad_graph->graph.nodes.empty());
+  bad_graph->graph.nodes[0].x() = nan;
+  try {
+    Planner p(bad_graph);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("graph node 0"), std::string::npos) << e.what();
+  }
   EXPECT_EQ(plan_method_from_string("thetastar"), PlanMethod::kThetaStar);
 }
 
