@@ -252,8 +252,10 @@ std::vector<Pose2D> smooth_path(const Polyline2D& route_in, const CostMap& cost,
   if (!(cfg.resample_step_m > 0.0)) {
     throw std::invalid_argument("smoothing: resample_step_m must be positive");
   }
-  if (cfg.max_repair_iterations < 0) {
-    throw std::invalid_argument("smoothing: max_repair_iterations must be >= 0");
+  // Each round halves the local control spacing (spacing / 2^level): past 10 halvings the
+  // controls would be sub-millimetre and the shift would eventually overflow an int.
+  if (cfg.max_repair_iterations < 0 || cfg.max_repair_iterations > 10) {
+    throw std::invalid_argument("smoothing: max_repair_iterations must be in [0, 10]");
   }
   SmoothingReport local_report;
   SmoothingReport& rep = report ? *report : local_report;

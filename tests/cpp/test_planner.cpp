@@ -363,6 +363,35 @@ TEST(Smoothing, RepairsWhereTheCurveWouldCutIntoAnObstacle) {
   EXPECT_GT(cut, 0.2);
 }
 
+TEST(Smoothing, RejectsMoreRepairRoundsThanTheSpacingCanBeHalved) {
+  // Past 10 halvings the local spacing control_spacing / 2^level degenerates (and the shift
+  // overflows past 31); such a config is bad input, not a request to loop.
+  GridGeometry geo;
+  geo.width = geo.height = 100;
+  geo.resolution_m = 0.1;
+  CostMap cost(geo, 0);
+  for (int r = 55; r < 100; ++r) {
+    for (int c = 0; c < 48; ++c) cost.at(c, r) = cost::kLethal;
+  }
+  const Polyline2D route{{1.0, 5.0}, {5.0, 5.0}, {5.0, 9.0}};
+  SmoothingConfig cfg;
+  cfg.control_spacing_m = 2.0;
+  for (const int bad : {11, 33, 40}) {
+    cfg.max_repair_iterations = bad;
+    try {
+      smooth_path(route, cost, cfg);
+      FAIL() << "expected std::invalid_argument for max_repair_iterations " << bad;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("max_repair_iterations"), std::string::npos);
+    }
+  }
+  cfg.max_repair_iterations = 10;
+  SmoothingReport rep;
+  const auto poses = smooth_path(route, cost, cfg, &rep);
+  EXPECT_TRUE(rep.safe);
+  EXPECT_TRUE(poses_are_free(poses, cost));
+}
+
 TEST(Planner, PlanIsThreadSafe) {
   const BlockScene b;
   const Scene scene = test::make_scene({b});

@@ -17,7 +17,7 @@ struct SmoothingConfig {
   double simplify_tolerance_m = 0.01;  ///< Douglas–Peucker tolerance before placing controls [m]
   double resample_step_m = 0.05;       ///< spacing of the output poses [m]
   int cost_margin = 40;                ///< smoothed cost may exceed the route's by this [levels]
-  int max_repair_iterations = 4;       ///< halvings of the control spacing where unsafe
+  int max_repair_iterations = 4;       ///< halvings of the control spacing where unsafe [0, 10]
   std::uint8_t lethal_from = 253;      ///< cells with cost ≥ this are obstacles
   bool allow_unknown = false;          ///< treat 255 cells as passable
 };
@@ -48,7 +48,8 @@ Polyline2D cubic_bspline(const Polyline2D& control, double sample_step_m);
 /// the corresponding place by more than cost_margin, the control spacing is halved there (up to
 /// max_repair_iterations times) and then the unsmoothed route is used for that stretch. The first
 /// pose is the route's first point and the last pose its last point. Throws
-/// std::invalid_argument for an empty route or a non-positive spacing.
+/// std::invalid_argument for an empty or non-finite route, a non-positive spacing, or
+/// max_repair_iterations outside [0, 10].
 std::vector<Pose2D> smooth_path(const Polyline2D& route, const CostMap& cost,
                                 const SmoothingConfig& config = {},
                                 SmoothingReport* report = nullptr);
