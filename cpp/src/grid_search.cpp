@@ -90,6 +90,12 @@ Win make_win(const CostMap& cost, const CellWindow& window, const Eigen::Vector2
     throw std::invalid_argument(std::string(who) + ": window is empty");
   }
   Win win{w.col_min, w.row_min, w.col_max - w.col_min + 1, w.row_max - w.row_min + 1, g.width};
+  // Cells of the window are indexed by int32 (scratch arrays, heap entries, parents).
+  if (static_cast<long long>(win.w) * win.h > std::numeric_limits<std::int32_t>::max()) {
+    throw std::invalid_argument(std::string(who) + ": search window of " + std::to_string(win.w) +
+                                " x " + std::to_string(win.h) +
+                                " cells is larger than 2^31 - 1 cells");
+  }
   auto check = [&](const Eigen::Vector2i& p, const char* name) {
     if (!g.in_bounds(p.x(), p.y()) || !win.inside(p.x(), p.y())) {
       throw std::invalid_argument(std::string(who) + ": " + name + " cell (" +

@@ -706,7 +706,7 @@ struct Planner::Impl {
     if (!ca || !cb) return false;
     const int full = std::max(geo.width, geo.height);
     const int m1 = static_cast<int>(std::min<double>(full, std::ceil(margin_m / geo.resolution_m)));
-    const int m2 = std::min(full, 4 * m1);
+    const int m2 = static_cast<int>(std::min<long long>(full, 4LL * m1));
     struct Attempt {
       bool unknown;
       int margin;  // >= full: the whole grid
