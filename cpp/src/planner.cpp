@@ -771,46 +771,10 @@ struct Planner::Impl {
       raw.push_back(cb);
     }
     raw.push_back(b);
-    return safe_simplify(raw, 0.75 * geo.resolution_m, allow_unknown);
-  }
-
-  /// Douglas–Peucker that also splits wherever the shortcut would touch an obstacle cell: it
-  /// removes the cell-centre staircase and the sub-cell jogs at the exact end points of a grid
-  /// path without ever making it less safe.
-  Polyline2D safe_simplify(const Polyline2D& line, double tol, bool allow_unknown) const {
-    if (line.size() <= 2) return line;
-    std::vector<char> keep(line.size(), 0);
-    keep.front() = keep.back() = 1;
-    std::vector<std::pair<std::size_t, std::size_t>> stack{{0, line.size() - 1}};
-    while (!stack.empty()) {
-      const auto [i, j] = stack.back();
-      stack.pop_back();
-      if (j <= i + 1) continue;
-      const Eigen::Vector2d pa = line[i], ab = line[j] - line[i];
-      const double l2 = ab.squaredNorm();
-      double worst = -1.0;
-      std::size_t wi = i + 1;
-      for (std::size_t k = i + 1; k < j; ++k) {
-        const Eigen::Vector2d ap = line[k] - pa;
-        const double t = l2 > 0.0 ? std::clamp(ap.dot(ab) / l2, 0.0, 1.0) : 0.0;
-        const double d = (ap - t * ab).norm();
-        if (d > worst) {
-          worst = d;
-          wi = k;
-        }
-      }
-      if (worst > tol ||
-          !segment_is_free(map->cost, line[i], line[j], config.lethal_from, allow_unknown)) {
-        keep[wi] = 1;
-        stack.push_back({i, wi});
-        stack.push_back({wi, j});
-      }
-    }
-    Polyline2D out;
-    for (std::size_t k = 0; k < line.size(); ++k) {
-      if (keep[k]) out.push_back(line[k]);
-    }
-    return out;
+    // Removes the cell-centre staircase and the sub-cell jogs at the exact end points without
+    // ever shortcutting over an obstacle cell.
+    return simplify_polyline_free(raw, 0.75 * geo.resolution_m, map->cost, config.lethal_from,
+                                  allow_unknown);
   }
 
   static void append(Polyline2D* route, const Polyline2D& piece) {

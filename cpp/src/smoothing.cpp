@@ -221,6 +221,13 @@ Polyline2D simplify_polyline(const Polyline2D& line, double tolerance_m) {
                      [](const Eigen::Vector2d&, const Eigen::Vector2d&) { return true; });
 }
 
+Polyline2D simplify_polyline_free(const Polyline2D& line, double tolerance_m, const CostMap& cost,
+                                  std::uint8_t lethal_from, bool allow_unknown) {
+  return simplify_if(line, tolerance_m, [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return segment_is_free(cost, a, b, lethal_from, allow_unknown);
+  });
+}
+
 std::vector<Pose2D> resample_polyline(const Polyline2D& line, double step_m) {
   if (!(step_m > 0.0)) throw std::invalid_argument("resample_polyline: step_m must be positive");
   const Polyline2D clean = dedupe(line);
@@ -265,10 +272,8 @@ std::vector<Pose2D> smooth_path(const Polyline2D& route_in, const CostMap& cost,
   if (route.size() == 1) return {Pose2D{route[0].x(), route[0].y(), 0.0}};
 
   // Douglas–Peucker that never shortcuts over an obstacle cell: the unsmoothed fallback is safe.
-  const Polyline2D simp = simplify_if(
-      route, cfg.simplify_tolerance_m, [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-        return segment_is_free(cost, a, b, cfg.lethal_from, cfg.allow_unknown);
-      });
+  const Polyline2D simp = simplify_polyline_free(route, cfg.simplify_tolerance_m, cost,
+                                                 cfg.lethal_from, cfg.allow_unknown);
   const std::vector<double> cum = arc_lengths(simp);
   const double total = cum.back();
   const double step = cfg.resample_step_m;

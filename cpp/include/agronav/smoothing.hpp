@@ -32,6 +32,12 @@ struct SmoothingReport {
 /// Douglas–Peucker simplification; keeps the first and last point.
 Polyline2D simplify_polyline(const Polyline2D& line, double tolerance_m);
 
+/// Douglas–Peucker that also keeps a point wherever the shortcut that would drop it touches a
+/// blocked cell (segment_is_free with lethal_from and allow_unknown): the result is never less
+/// safe than the input.
+Polyline2D simplify_polyline_free(const Polyline2D& line, double tolerance_m, const CostMap& cost,
+                                  std::uint8_t lethal_from = 253, bool allow_unknown = false);
+
 /// Points every step_m along a polyline by arc length, the first and the last point exact; yaw
 /// from the direction of travel. An empty input gives an empty output.
 std::vector<Pose2D> resample_polyline(const Polyline2D& line, double step_m);
