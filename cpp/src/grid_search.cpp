@@ -153,6 +153,44 @@ double octile(int dc, int dr) {
   return std::max(a, b) + (kSqrt2 - 1.0) * std::min(a, b);
 }
 
+/// This thread's scratch, set up for a search over the window from local cell `is` with
+/// heuristic value h0 there.
+Scratch& begin_search(const Win& win, std::int32_t is, double h0) {
+  Scratch& s = scratch();
+  s.begin(static_cast<std::size_t>(win.w) * win.h);
+  s.g[is] = 0.0;
+  s.parent[is] = -1;
+  s.seen[is] = s.generation;
+  s.push(h0, is);
+  return s;
+}
+
+/// Relaxes the 8 neighbours of the expanded cell u: a diagonal step only where both orthogonal
+/// neighbours are passable; step(col, row, diagonal) is the cost of entering a cell and
+/// heuristic(col, row) its estimate to the goal.
+template <typename Passable, typename Step, typename Heuristic>
+void relax_neighbours(Scratch& s, const Win& win, std::int32_t u, Passable&& passable, Step&& step,
+                      Heuristic&& heuristic) {
+  const std::uint32_t gen = s.generation;
+  const int uc = win.col(u), ur = win.row(u);
+  const double gu = s.g[u];
+  for (int k = 0; k < 8; ++k) {
+    const int nc = uc + kDc[k], nr = ur + kDr[k];
+    if (!passable(nc, nr)) continue;
+    const bool diagonal = k >= 4;
+    if (diagonal && (!passable(nc, ur) || !passable(uc, nr))) continue;
+    const std::int32_t v = win.local(nc, nr);
+    if (s.closed[v] == gen) continue;
+    const double gv = gu + step(nc, nr, diagonal);
+    if (s.seen[v] != gen || gv < s.g[v]) {
+      s.seen[v] = gen;
+      s.g[v] = gv;
+      s.parent[v] = u;
+      s.push(gv + heuristic(nc, nr), v);
+    }
+  }
+}
+
 }  // namespace
 
 CellWindow full_window(const GridGeometry& g) { return {0, 0, g.width - 1, g.height - 1}; }
@@ -202,42 +240,25 @@ std::optional<CellPath> astar(const CostMap& cost, const Eigen::Vector2i& start,
   const std::uint8_t* data = cost.data.data();
   if (table[data[win.global(goal.x(), goal.y())]] < 0.0) return std::nullopt;
 
-  Scratch& s = scratch();
-  s.begin(static_cast<std::size_t>(win.w) * win.h);
-  const std::uint32_t gen = s.generation;
   const std::int32_t is = win.local(start.x(), start.y());
   const std::int32_t ig = win.local(goal.x(), goal.y());
-  s.g[is] = 0.0;
-  s.parent[is] = -1;
-  s.seen[is] = gen;
-  s.push(octile(start.x() - goal.x(), start.y() - goal.y()), is);
+  Scratch& s = begin_search(win, is, octile(start.x() - goal.x(), start.y() - goal.y()));
+  const std::uint32_t gen = s.generation;
 
   auto passable = [&](int c, int r) {
     return win.inside(c, r) && table[data[win.global(c, r)]] >= 0.0;
   };
+  auto step = [&](int c, int r, bool diagonal) {
+    return (diagonal ? kSqrt2 : 1.0) * table[data[win.global(c, r)]];
+  };
+  auto heuristic = [&](int c, int r) { return octile(c - goal.x(), r - goal.y()); };
   while (!s.heap.empty()) {
     const HeapItem top = s.pop();
     const std::int32_t u = top.idx;
     if (s.closed[u] == gen) continue;
     s.closed[u] = gen;
     if (u == ig) return trace(s, win, ig);
-    const int uc = win.col(u), ur = win.row(u);
-    const double gu = s.g[u];
-    for (int k = 0; k < 8; ++k) {
-      const int nc = uc + kDc[k], nr = ur + kDr[k];
-      if (!passable(nc, nr)) continue;
-      const bool diagonal = k >= 4;
-      if (diagonal && (!passable(nc, ur) || !passable(uc, nr))) continue;
-      const std::int32_t v = win.local(nc, nr);
-      if (s.closed[v] == gen) continue;
-      const double gv = gu + (diagonal ? kSqrt2 : 1.0) * table[data[win.global(nc, nr)]];
-      if (s.seen[v] != gen || gv < s.g[v]) {
-        s.seen[v] = gen;
-        s.g[v] = gv;
-        s.parent[v] = u;
-        s.push(gv + octile(nc - goal.x(), nr - goal.y()), v);
-      }
-    }
+    relax_neighbours(s, win, u, passable, step, heuristic);
   }
   return std::nullopt;
 }
@@ -293,15 +314,14 @@ std::optional<CellPath> theta_star(const CostMap& cost, const Eigen::Vector2i& s
     return true;
   };
 
-  Scratch& s = scratch();
-  s.begin(static_cast<std::size_t>(win.w) * win.h);
-  const std::uint32_t gen = s.generation;
   const std::int32_t is = win.local(start.x(), start.y());
   const std::int32_t ig = win.local(goal.x(), goal.y());
-  s.g[is] = 0.0;
-  s.parent[is] = -1;
-  s.seen[is] = gen;
-  s.push(w_h * std::hypot(start.x() - goal.x(), start.y() - goal.y()), is);
+  Scratch& s = begin_search(win, is, w_h * std::hypot(start.x() - goal.x(), start.y() - goal.y()));
+  const std::uint32_t gen = s.generation;
+  auto step = [&](int c, int r, bool diagonal) {
+    return w_euc * (diagonal ? kSqrt2 : 1.0) + table[data[win.global(c, r)]];
+  };
+  auto heuristic = [&](int c, int r) { return w_h * std::hypot(c - goal.x(), r - goal.y()); };
 
   while (!s.heap.empty()) {
     const HeapItem top = s.pop();
@@ -324,22 +344,7 @@ std::optional<CellPath> theta_star(const CostMap& cost, const Eigen::Vector2i& s
       }
     }
     if (u == ig) return trace(s, win, ig);
-    const double gu = s.g[u];
-    for (int k = 0; k < 8; ++k) {
-      const int nc = uc + kDc[k], nr = ur + kDr[k];
-      if (!passable(nc, nr)) continue;
-      const bool diagonal = k >= 4;
-      if (diagonal && (!passable(nc, ur) || !passable(uc, nr))) continue;
-      const std::int32_t v = win.local(nc, nr);
-      if (s.closed[v] == gen) continue;
-      const double gv = gu + w_euc * (diagonal ? kSqrt2 : 1.0) + table[data[win.global(nc, nr)]];
-      if (s.seen[v] != gen || gv < s.g[v]) {
-        s.seen[v] = gen;
-        s.g[v] = gv;
-        s.parent[v] = u;
-        s.push(gv + w_h * std::hypot(nc - goal.x(), nr - goal.y()), v);
-      }
-    }
+    relax_neighbours(s, win, u, passable, step, heuristic);
   }
   return std::nullopt;
 }
