@@ -53,6 +53,18 @@ py::object cells_to_numpy(const std::optional<CellPath>& path) {
   return move_to_numpy(std::move(m));
 }
 
+/// Runs search(start_cell, goal_cell) without the GIL: (N, 2) int cells or None.
+template <typename Search>
+py::object grid_search_cells(const py::object& start, const py::object& goal, Search&& search) {
+  const Eigen::Vector2i s = cell_from(start, "start"), g = cell_from(goal, "goal");
+  std::optional<CellPath> path;
+  {
+    py::gil_scoped_release release;
+    path = search(s, g);
+  }
+  return cells_to_numpy(path);
+}
+
 std::string config_repr(const PlannerConfig& c) {
   std::ostringstream os;
   os << "PlannerConfig(resample_step_m=" << c.resample_step_m
@@ -189,13 +201,10 @@ void bind_planner(py::module_& m) {
         AStarConfig c;
         c.allow_unknown = allow_unknown;
         c.lethal_from = checked_lethal(lethal_from);
-        const Eigen::Vector2i s = cell_from(start, "start"), g = cell_from(goal, "goal");
-        std::optional<CellPath> path;
-        {
-          py::gil_scoped_release release;
-          path = astar(cost, s, g, c);
-        }
-        return cells_to_numpy(path);
+        return grid_search_cells(start, goal,
+                                 [&](const Eigen::Vector2i& s, const Eigen::Vector2i& g) {
+                                   return astar(cost, s, g, c);
+                                 });
       },
       py::arg("cost"), py::arg("start"), py::arg("goal"),
       py::arg("allow_unknown") = AStarConfig{}.allow_unknown,
@@ -210,13 +219,10 @@ void bind_planner(py::module_& m) {
         c.w_traversal_cost = w_traversal_cost;
         c.allow_unknown = allow_unknown;
         c.lethal_from = checked_lethal(lethal_from);
-        const Eigen::Vector2i s = cell_from(start, "start"), g = cell_from(goal, "goal");
-        std::optional<CellPath> path;
-        {
-          py::gil_scoped_release release;
-          path = theta_star(cost, s, g, c);
-        }
-        return cells_to_numpy(path);
+        return grid_search_cells(start, goal,
+                                 [&](const Eigen::Vector2i& s, const Eigen::Vector2i& g) {
+                                   return theta_star(cost, s, g, c);
+                                 });
       },
       py::arg("cost"), py::arg("start"), py::arg("goal"),
       py::arg("w_euc_cost") = ThetaStarConfig{}.w_euc_cost,
