@@ -23,6 +23,22 @@ struct BlockLayout {
   double curve_radius = 0.0;  ///< radius of the first row's arc [m]; rows go outwards
 };
 
+/// A block with the given heading [rad], first tree, row and tree spacing [m], counts and first
+/// row's arc radius [m] (0: straight).
+inline BlockLayout block(double heading, Eigen::Vector2d origin = Eigen::Vector2d::Zero(),
+                         double row_sp = 4.0, double tree_sp = 2.5, int rows = 8, int trees = 40,
+                         double radius = 0.0) {
+  BlockLayout b;
+  b.heading = heading;
+  b.origin = origin;
+  b.row_spacing = row_sp;
+  b.tree_spacing = tree_sp;
+  b.rows = rows;
+  b.trees = trees;
+  b.curve_radius = radius;
+  return b;
+}
+
 struct Layout {
   std::vector<Trunk> trunks;
   std::vector<int> truth_row;    ///< global true row of each trunk, −1 for false trunks

@@ -27,25 +27,12 @@
 namespace agronav {
 namespace {
 
+using test::block;
 using test::BlockLayout;
 using test::Disturbance;
 using test::Layout;
 
 constexpr double kPi = 3.14159265358979323846;
-
-BlockLayout block(double heading, Eigen::Vector2d origin = Eigen::Vector2d::Zero(),
-                  double row_sp = 4.0, double tree_sp = 2.5, int rows = 8, int trees = 40,
-                  double radius = 0.0) {
-  BlockLayout b;
-  b.heading = heading;
-  b.origin = origin;
-  b.row_spacing = row_sp;
-  b.tree_spacing = tree_sp;
-  b.rows = rows;
-  b.trees = trees;
-  b.curve_radius = radius;
-  return b;
-}
 
 /// Along-row coordinate of a point in a block [m]: 0 at the first tree, (trees−1)·spacing at the
 /// last; negative or larger beyond the row ends (arc length on the first row's arc for curves).

@@ -17,6 +17,7 @@
 namespace agronav {
 namespace {
 
+using test::block;
 using test::BlockLayout;
 using test::Disturbance;
 using test::Layout;
@@ -29,20 +30,6 @@ struct RowScene {
   std::vector<BlockLayout> blocks;
   Disturbance disturbance;
 };
-
-BlockLayout block(double heading, Eigen::Vector2d origin = Eigen::Vector2d::Zero(),
-                  double row_sp = 4.0, double tree_sp = 2.5, int rows = 8, int trees = 40,
-                  double radius = 0.0) {
-  BlockLayout b;
-  b.heading = heading;
-  b.origin = origin;
-  b.row_spacing = row_sp;
-  b.tree_spacing = tree_sp;
-  b.rows = rows;
-  b.trees = trees;
-  b.curve_radius = radius;
-  return b;
-}
 
 std::vector<RowScene> scenes() {
   std::vector<RowScene> s;
