@@ -237,9 +237,13 @@ struct Planner::Impl {
     std::vector<Arc> arcs;
     for (std::size_t e = 0; e < g.edges.size(); ++e) {
       const auto& ed = g.edges[e];
-      if (ed.a < 0 || ed.b < 0 || ed.a >= n || ed.b >= n || ed.a == ed.b) {
+      if (ed.a < 0 || ed.b < 0 || ed.a >= n || ed.b >= n) {
         throw std::invalid_argument("Planner: graph edge " + std::to_string(e) +
                                     " names a node that does not exist");
+      }
+      if (ed.a == ed.b) {
+        throw std::invalid_argument("Planner: graph edge " + std::to_string(e) + " joins node " +
+                                    std::to_string(ed.a) + " to itself");
       }
       const bool free = segment_is_free(map->cost, g.nodes[ed.a], g.nodes[ed.b], config.lethal_from,
                                         config.allow_unknown);

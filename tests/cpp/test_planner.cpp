@@ -189,6 +189,16 @@ TEST_F(StatusTest, BadInputThrowsNamingTheInput) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("graph node 0"), std::string::npos) << e.what();
   }
+  // An edge from a node to itself is named as such (it names nodes that do exist).
+  auto loop_graph = std::make_shared<OrchardMap>(*scene_.map);
+  ASSERT_FALSE(loop_graph->graph.edges.empty());
+  loop_graph->graph.edges[0].b = loop_graph->graph.edges[0].a;
+  try {
+    Planner p(loop_graph);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("to itself"), std::string::npos) << e.what();
+  }
   EXPECT_EQ(plan_method_from_string("thetastar"), PlanMethod::kThetaStar);
 }
 
