@@ -157,6 +157,9 @@ struct Planner::Impl {
   std::vector<int> component;
   std::size_t n_usable = 0;
   bool has_unknown = false;  // the cost map holds unknown cells
+  /// The cost map's geometry and size at construction: everything above was derived from them.
+  GridGeometry cost_geometry;
+  std::size_t cost_cells = 0;
   /// Bridges around blocked stretches of the graph: arc id edges.size() + i, polyline from node.
   struct Bridge {
     int from;
@@ -201,6 +204,8 @@ struct Planner::Impl {
     smoothing.lethal_from = config.lethal_from;
     smoothing.allow_unknown = config.allow_unknown;
     has_unknown = std::find(cost.data.begin(), cost.data.end(), cost::kUnknown) != cost.data.end();
+    cost_geometry = cost.geometry;
+    cost_cells = cost.data.size();
     build_graph();
     build_buckets();
   }
@@ -794,6 +799,11 @@ struct Planner::Impl {
 PlanResult Planner::Impl::plan(const Pose2D& start, const Pose2D& goal,
                                const std::vector<Eigen::Vector2d>& via, PlanMethod method) const {
   const auto t_total = Clock::now();
+  // The map is shared (Python can reach its members): a cost map resized or moved since
+  // construction would be read out of bounds and no longer matches the precomputed graph.
+  if (!(map->cost.geometry == cost_geometry) || map->cost.data.size() != cost_cells) {
+    throw std::logic_error("Planner: the map's cost map changed after the Planner was built");
+  }
   PlanResult r;
   auto finite = [](const Pose2D& p) {
     return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.yaw_rad);

@@ -202,6 +202,18 @@ TEST_F(StatusTest, BadInputThrowsNamingTheInput) {
   EXPECT_EQ(plan_method_from_string("thetastar"), PlanMethod::kThetaStar);
 }
 
+TEST_F(StatusTest, ACostMapChangedAfterConstructionIsRefusedNotReadOutOfBounds) {
+  auto map = std::make_shared<OrchardMap>(*scene_.map);
+  const Planner planner(map);
+  ASSERT_TRUE(planner.plan(route_.start, route_.goal, route_.via).ok());
+  // Grown geometry over the same cells: world_to_cell would accept points beyond the data.
+  map->cost.geometry.width *= 2;
+  EXPECT_THROW(planner.plan(route_.start, route_.goal, route_.via), std::logic_error);
+  map->cost.geometry.width /= 2;
+  map->cost.data.pop_back();
+  EXPECT_THROW(planner.plan(route_.start, route_.goal, route_.via), std::logic_error);
+}
+
 TEST_F(StatusTest, RansacMethodIsServedOrSaysItIsMissing) {
   const PlanResult r = planner_->plan(route_.start, route_.goal, route_.via, PlanMethod::kRansac);
 #if __has_include("agronav/ransac.hpp")

@@ -93,7 +93,8 @@ class Planner {
   /// safety check, poses every resample_step_m with yaw from the tangent, the first at the start
   /// and the last at the goal. kAStar / kThetaStar: each leg by that grid planner on the whole
   /// cost map, not smoothed. kRansac: the evaluation stage's RANSAC midline baseline. The result's
-  /// status says why there is no path; non-finite input throws std::invalid_argument.
+  /// status says why there is no path; non-finite input throws std::invalid_argument. Throws
+  /// std::logic_error when the map's cost map was resized or moved after construction.
   PlanResult plan(const Pose2D& start, const Pose2D& goal,
                   const std::vector<Eigen::Vector2d>& via = {},
                   PlanMethod method = PlanMethod::kAgronav) const;
