@@ -152,6 +152,9 @@ struct Planner::Impl {
   std::vector<int> component;
   std::size_t n_usable = 0;
   bool has_unknown = false;  // the cost map holds unknown cells
+  /// The cost map's geometry and size at construction: everything above was derived from them.
+  GridGeometry cost_geometry;
+  std::size_t cost_cells = 0;
   /// Bridges around blocked stretches of the graph: arc id edges.size() + i, polyline from node.
   struct Bridge {
     int from;
@@ -196,6 +199,8 @@ struct Planner::Impl {
     smoothing.lethal_from = config.lethal_from;
     smoothing.allow_unknown = config.allow_unknown;
     has_unknown = std::find(cost.data.begin(), cost.data.end(), cost::kUnknown) != cost.data.end();
+    cost_geometry = cost.geometry;
+    cost_cells = cost.data.size();
     build_graph();
     build_buckets();
   }
@@ -217,6 +222,11 @@ struct Planner::Impl {
   void build_graph() {
     const TopoGraph& g = graph();
     const int n = static_cast<int>(g.nodes.size());
+    for (int v = 0; v < n; ++v) {
+      if (!g.nodes[v].allFinite()) {
+        throw std::invalid_argument("Planner: graph node " + std::to_string(v) + " is not finite");
+      }
+    }
     edge_ok.assign(g.edges.size(), 0);
     // Adjacency as a list of (a, b, weight, edge id); ids ≥ edges.size() are bridges.
     struct Arc {
@@ -227,9 +237,13 @@ struct Planner::Impl {
     std::vector<Arc> arcs;
     for (std::size_t e = 0; e < g.edges.size(); ++e) {
       const auto& ed = g.edges[e];
-      if (ed.a < 0 || ed.b < 0 || ed.a >= n || ed.b >= n || ed.a == ed.b) {
+      if (ed.a < 0 || ed.b < 0 || ed.a >= n || ed.b >= n) {
         throw std::invalid_argument("Planner: graph edge " + std::to_string(e) +
                                     " names a node that does not exist");
+      }
+      if (ed.a == ed.b) {
+        throw std::invalid_argument("Planner: graph edge " + std::to_string(e) + " joins node " +
+                                    std::to_string(ed.a) + " to itself");
       }
       const bool free = segment_is_free(map->cost, g.nodes[ed.a], g.nodes[ed.b], config.lethal_from,
                                         config.allow_unknown);
@@ -696,7 +710,7 @@ struct Planner::Impl {
     if (!ca || !cb) return false;
     const int full = std::max(geo.width, geo.height);
     const int m1 = static_cast<int>(std::min<double>(full, std::ceil(margin_m / geo.resolution_m)));
-    const int m2 = std::min(full, 4 * m1);
+    const int m2 = static_cast<int>(std::min<long long>(full, 4LL * m1));
     struct Attempt {
       bool unknown;
       int margin;  // >= full: the whole grid
@@ -761,46 +775,10 @@ struct Planner::Impl {
       raw.push_back(cb);
     }
     raw.push_back(b);
-    return safe_simplify(raw, 0.75 * geo.resolution_m, allow_unknown);
-  }
-
-  /// Douglas–Peucker that also splits wherever the shortcut would touch an obstacle cell: it
-  /// removes the cell-centre staircase and the sub-cell jogs at the exact end points of a grid
-  /// path without ever making it less safe.
-  Polyline2D safe_simplify(const Polyline2D& line, double tol, bool allow_unknown) const {
-    if (line.size() <= 2) return line;
-    std::vector<char> keep(line.size(), 0);
-    keep.front() = keep.back() = 1;
-    std::vector<std::pair<std::size_t, std::size_t>> stack{{0, line.size() - 1}};
-    while (!stack.empty()) {
-      const auto [i, j] = stack.back();
-      stack.pop_back();
-      if (j <= i + 1) continue;
-      const Eigen::Vector2d pa = line[i], ab = line[j] - line[i];
-      const double l2 = ab.squaredNorm();
-      double worst = -1.0;
-      std::size_t wi = i + 1;
-      for (std::size_t k = i + 1; k < j; ++k) {
-        const Eigen::Vector2d ap = line[k] - pa;
-        const double t = l2 > 0.0 ? std::clamp(ap.dot(ab) / l2, 0.0, 1.0) : 0.0;
-        const double d = (ap - t * ab).norm();
-        if (d > worst) {
-          worst = d;
-          wi = k;
-        }
-      }
-      if (worst > tol ||
-          !segment_is_free(map->cost, line[i], line[j], config.lethal_from, allow_unknown)) {
-        keep[wi] = 1;
-        stack.push_back({i, wi});
-        stack.push_back({wi, j});
-      }
-    }
-    Polyline2D out;
-    for (std::size_t k = 0; k < line.size(); ++k) {
-      if (keep[k]) out.push_back(line[k]);
-    }
-    return out;
+    // Removes the cell-centre staircase and the sub-cell jogs at the exact end points without
+    // ever shortcutting over an obstacle cell.
+    return simplify_polyline_free(raw, 0.75 * geo.resolution_m, map->cost, config.lethal_from,
+                                  allow_unknown);
   }
 
   static void append(Polyline2D* route, const Polyline2D& piece) {
@@ -816,6 +794,11 @@ struct Planner::Impl {
 PlanResult Planner::Impl::plan(const Pose2D& start, const Pose2D& goal,
                                const std::vector<Eigen::Vector2d>& via, PlanMethod method) const {
   const auto t_total = Clock::now();
+  // The map is shared (Python can reach its members): a cost map resized or moved since
+  // construction would be read out of bounds and no longer matches the precomputed graph.
+  if (!(map->cost.geometry == cost_geometry) || map->cost.data.size() != cost_cells) {
+    throw std::logic_error("Planner: the map's cost map changed after the Planner was built");
+  }
   PlanResult r;
   auto finite = [](const Pose2D& p) {
     return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.yaw_rad);

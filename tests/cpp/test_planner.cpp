@@ -179,7 +179,39 @@ TEST_F(StatusTest, BadInputThrowsNamingTheInput) {
   }
   EXPECT_THROW(Planner(nullptr), std::invalid_argument);
   EXPECT_THROW(plan_method_from_string("dijkstra"), std::invalid_argument);
+  // A graph node that is not finite is a bad graph, not a blocked edge.
+  auto bad_graph = std::make_shared<OrchardMap>(*scene_.map);
+  ASSERT_FALSE(bad_graph->graph.nodes.empty());
+  bad_graph->graph.nodes[0].x() = nan;
+  try {
+    Planner p(bad_graph);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("graph node 0"), std::string::npos) << e.what();
+  }
+  // An edge from a node to itself is named as such (it names nodes that do exist).
+  auto loop_graph = std::make_shared<OrchardMap>(*scene_.map);
+  ASSERT_FALSE(loop_graph->graph.edges.empty());
+  loop_graph->graph.edges[0].b = loop_graph->graph.edges[0].a;
+  try {
+    Planner p(loop_graph);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("to itself"), std::string::npos) << e.what();
+  }
   EXPECT_EQ(plan_method_from_string("thetastar"), PlanMethod::kThetaStar);
+}
+
+TEST_F(StatusTest, ACostMapChangedAfterConstructionIsRefusedNotReadOutOfBounds) {
+  auto map = std::make_shared<OrchardMap>(*scene_.map);
+  const Planner planner(map);
+  ASSERT_TRUE(planner.plan(route_.start, route_.goal, route_.via).ok());
+  // Grown geometry over the same cells: world_to_cell would accept points beyond the data.
+  map->cost.geometry.width *= 2;
+  EXPECT_THROW(planner.plan(route_.start, route_.goal, route_.via), std::logic_error);
+  map->cost.geometry.width /= 2;
+  map->cost.data.pop_back();
+  EXPECT_THROW(planner.plan(route_.start, route_.goal, route_.via), std::logic_error);
 }
 
 TEST_F(StatusTest, RansacMethodIsServedOrSaysItIsMissing) {
@@ -351,6 +383,35 @@ TEST(Smoothing, RepairsWhereTheCurveWouldCutIntoAnObstacle) {
   double cut = 0.0;  // how far the free curve cuts the corner
   for (const auto& p : smooth) cut = std::max(cut, std::min(5.0 - p.x, p.y - 5.0));
   EXPECT_GT(cut, 0.2);
+}
+
+TEST(Smoothing, RejectsMoreRepairRoundsThanTheSpacingCanBeHalved) {
+  // Past 10 halvings the local spacing control_spacing / 2^level degenerates (and the shift
+  // overflows past 31); such a config is bad input, not a request to loop.
+  GridGeometry geo;
+  geo.width = geo.height = 100;
+  geo.resolution_m = 0.1;
+  CostMap cost(geo, 0);
+  for (int r = 55; r < 100; ++r) {
+    for (int c = 0; c < 48; ++c) cost.at(c, r) = cost::kLethal;
+  }
+  const Polyline2D route{{1.0, 5.0}, {5.0, 5.0}, {5.0, 9.0}};
+  SmoothingConfig cfg;
+  cfg.control_spacing_m = 2.0;
+  for (const int bad : {11, 33, 40}) {
+    cfg.max_repair_iterations = bad;
+    try {
+      smooth_path(route, cost, cfg);
+      FAIL() << "expected std::invalid_argument for max_repair_iterations " << bad;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("max_repair_iterations"), std::string::npos);
+    }
+  }
+  cfg.max_repair_iterations = 10;
+  SmoothingReport rep;
+  const auto poses = smooth_path(route, cost, cfg, &rep);
+  EXPECT_TRUE(rep.safe);
+  EXPECT_TRUE(poses_are_free(poses, cost));
 }
 
 TEST(Planner, PlanIsThreadSafe) {
