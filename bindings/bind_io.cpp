@@ -31,7 +31,8 @@ template <typename T>
 void bind_grid(py::module_& m, const char* name, const char* doc) {
   py::class_<Grid<T>>(m, name, doc)
       .def(py::init(&grid_from_numpy<T>), py::arg("geometry"), py::arg("data"))
-      .def_readonly("geometry", &Grid<T>::geometry)
+      // A copy: the grid of a shared map (OrchardMap.cost) must not be resized from Python.
+      .def_property_readonly("geometry", [](const Grid<T>& g) { return g.geometry; })
       .def_property_readonly("data", &grid_to_numpy<T>,
                              "(height, width) array, row 0 = lowest y (a copy)")
       .def("__repr__", [name](const Grid<T>& g) {

@@ -110,3 +110,12 @@ def test_reading_releases_the_gil(real):
         t.join()
     assert len(results) == 2
     np.testing.assert_array_equal(results[0].data, results[1].data)
+
+
+def test_grid_geometry_is_a_copy_so_a_shared_grid_cannot_be_resized():
+    geo = agronav.GridGeometry(4, 3, 0.5)
+    grid = agronav.OccupancyGrid(geo, np.zeros((3, 4), np.int8))
+    g = grid.geometry
+    g.width = 400
+    assert grid.geometry.width == 4
+    assert grid.data.shape == (3, 4)
