@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "agronav/geometry.hpp"
 #include "agronav/metrics.hpp"
 #include "agronav/orchard_map.hpp"
 #include "agronav/planner.hpp"
@@ -31,20 +32,6 @@ using Clock = std::chrono::steady_clock;
 
 double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
-
-Eigen::Vector2d at_fraction(const Polyline2D& line, double f) {
-  double total = 0.0;
-  for (std::size_t i = 1; i < line.size(); ++i) total += (line[i] - line[i - 1]).norm();
-  double want = f * total;
-  for (std::size_t i = 1; i < line.size(); ++i) {
-    const double len = (line[i] - line[i - 1]).norm();
-    if (want <= len || i + 1 == line.size()) {
-      return line[i - 1] + (line[i] - line[i - 1]) * (len > 0 ? std::min(1.0, want / len) : 0.0);
-    }
-    want -= len;
-  }
-  return line.front();
 }
 
 }  // namespace
@@ -92,8 +79,8 @@ void add_demo_command(CLI::App& app) {
     for (int k = 0; k < 3; ++k) {
       const Polyline2D& c = corridors[first + k].centerline;
       const bool forward = k % 2 == 0;
-      via.push_back(at_fraction(c, forward ? 0.2 : 0.8));
-      via.push_back(at_fraction(c, forward ? 0.8 : 0.2));
+      via.push_back(point_at_fraction(c, forward ? 0.2 : 0.8));
+      via.push_back(point_at_fraction(c, forward ? 0.8 : 0.2));
       traversed.push_back(first + k);
     }
     auto beyond = [](const Polyline2D& c, bool at_end, double d) {

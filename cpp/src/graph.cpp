@@ -160,34 +160,8 @@ bool inside_polygon(const Eigen::Vector2d& p, const Polyline2D& poly) {
 
 /// Douglas–Peucker simplification with tolerance `tol` [m].
 Polyline2D simplify(const Polyline2D& pts, double tol) {
-  if (pts.size() <= 2) return pts;
-  std::vector<char> keep(pts.size(), 0);
-  keep.front() = keep.back() = 1;
-  std::vector<std::pair<std::size_t, std::size_t>> stack{{0, pts.size() - 1}};
-  while (!stack.empty()) {
-    const auto [lo, hi] = stack.back();
-    stack.pop_back();
-    const Eigen::Vector2d a = pts[lo], ab = pts[hi] - a;
-    const double l = ab.norm();
-    double worst = -1.0;
-    std::size_t at = lo;
-    for (std::size_t k = lo + 1; k < hi; ++k) {
-      const double d = l > 0 ? std::abs(cross2(ab / l, pts[k] - a)) : (pts[k] - a).norm();
-      if (d > worst) {
-        worst = d;
-        at = k;
-      }
-    }
-    if (worst > tol) {
-      keep[at] = 1;
-      stack.push_back({lo, at});
-      stack.push_back({at, hi});
-    }
-  }
   Polyline2D out;
-  for (std::size_t k = 0; k < pts.size(); ++k) {
-    if (keep[k]) out.push_back(pts[k]);
-  }
+  for (int k : simplify_polyline_indices(pts, tol)) out.push_back(pts[static_cast<std::size_t>(k)]);
   return out;
 }
 

@@ -169,39 +169,6 @@ Eigen::Vector2d project(const Eigen::Vector2d& p, const LineFit& f) {
   return f.center + f.dir * (p - f.center).dot(f.dir);
 }
 
-/// Douglas–Peucker: indices of the points kept so that no point is farther than `tol` from its
-/// chord.
-std::vector<int> simplify(const std::vector<Eigen::Vector2d>& pts, double tol) {
-  std::vector<char> keep(pts.size(), 0);
-  keep.front() = keep.back() = 1;
-  std::vector<std::pair<int, int>> stack{{0, static_cast<int>(pts.size()) - 1}};
-  while (!stack.empty()) {
-    const auto [lo, hi] = stack.back();
-    stack.pop_back();
-    const Eigen::Vector2d a = pts[lo], ab = pts[hi] - a;
-    const double l = ab.norm();
-    double worst = -1.0;
-    int at = lo;
-    for (int k = lo + 1; k < hi; ++k) {
-      const double d = l > 0 ? std::abs(cross2(ab / l, pts[k] - a)) : (pts[k] - a).norm();
-      if (d > worst) {
-        worst = d;
-        at = k;
-      }
-    }
-    if (worst > tol) {
-      keep[at] = 1;
-      stack.push_back({lo, at});
-      stack.push_back({at, hi});
-    }
-  }
-  std::vector<int> out;
-  for (int k = 0; k < static_cast<int>(pts.size()); ++k) {
-    if (keep[k]) out.push_back(k);
-  }
-  return out;
-}
-
 /// The point of a locally fitted quadratic at chain arc length t: the trunks within `window` of t
 /// (at least 4, nearest first) are fitted in their PCA frame by e = c0 + c1·s + c2·s² (tricube
 /// weights), and the curve is evaluated where the chain itself is at t.
@@ -264,7 +231,7 @@ Polyline2D fit_chain(const std::vector<Eigen::Vector2d>& pts, double max_err) {
   std::vector<Eigen::Vector2d> curve;
   for (int k = 0; k <= m; ++k) curve.push_back(smooth_point(pts, arc, total * k / m, kWindow));
   Polyline2D line;
-  for (int k : simplify(curve, 0.25 * max_err)) line.push_back(curve[k]);
+  for (int k : simplify_polyline_indices(curve, 0.25 * max_err)) line.push_back(curve[k]);
   return line;
 }
 

@@ -15,6 +15,7 @@ function(agronav_add_test name)
 endfunction()
 
 agronav_add_test(test_io test_io.cpp)
+agronav_add_test(test_geometry test_geometry.cpp)
 agronav_add_test(test_synthetic test_synthetic.cpp)
 agronav_add_test(test_trunks test_trunks.cpp)
 agronav_add_test(test_rows test_rows.cpp)

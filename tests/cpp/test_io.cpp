@@ -14,22 +14,8 @@ namespace agronav {
 namespace {
 
 namespace fs = std::filesystem;
+using test::invalid_argument_message;
 using test::ScratchDir;
-
-// The message of the std::invalid_argument that `f` throws; fails the test when it does not throw.
-template <typename F>
-std::string invalid_argument_message(F&& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "threw another exception type: " << e.what();
-    return {};
-  }
-  ADD_FAILURE() << "did not throw";
-  return {};
-}
 
 void write_text(const std::string& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;

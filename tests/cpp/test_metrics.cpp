@@ -7,6 +7,7 @@
 #include <string>
 
 #include "agronav/metrics.hpp"
+#include "test_support.hpp"
 
 namespace agronav {
 namespace {
@@ -162,34 +163,29 @@ TEST(Metrics, ClearanceProfileAndSummary) {
   EXPECT_EQ(summarize({}).count, 0);
 }
 
-template <typename F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "";
-}
-
 TEST(Metrics, BadInputNamesTheInput) {
   const auto truth = three_rows();
-  EXPECT_NE(error_of([&] { evaluate_path(Polyline2D{}, truth); }).find("path"), std::string::npos);
-  EXPECT_NE(error_of([&] {
+  EXPECT_NE(
+      test::invalid_argument_message([&] { evaluate_path(Polyline2D{}, truth); }).find("path"),
+      std::string::npos);
+  EXPECT_NE(test::invalid_argument_message([&] {
               evaluate_path(line(0, 2, 25, 2), truth, std::vector<int>{5});
             }).find("corridors"),
             std::string::npos);
-  EXPECT_NE(error_of([&] { clearance_profile(line(0, 2, 25, 2), {}); }).find("trunks"),
+  EXPECT_NE(test::invalid_argument_message([&] {
+              clearance_profile(line(0, 2, 25, 2), {});
+            }).find("trunks"),
             std::string::npos);
   PathMetricsConfig bad;
   bad.points_per_corridor = 0;
-  EXPECT_NE(error_of([&] {
+  EXPECT_NE(test::invalid_argument_message([&] {
               evaluate_path(line(0, 2, 25, 2), truth, std::vector<int>{0}, bad);
             }).find("points_per_corridor"),
             std::string::npos);
   const Polyline2D nan_path{{0.0, 0.0}, {std::nan(""), 1.0}};
-  EXPECT_NE(error_of([&] { evaluate_path(nan_path, truth); }).find("not finite"),
-            std::string::npos);
+  EXPECT_NE(
+      test::invalid_argument_message([&] { evaluate_path(nan_path, truth); }).find("not finite"),
+      std::string::npos);
 }
 
 }  // namespace

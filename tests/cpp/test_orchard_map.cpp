@@ -24,18 +24,8 @@ namespace agronav {
 namespace {
 
 namespace fs = std::filesystem;
+using test::invalid_argument_message;
 using test::ScratchDir;
-
-// The message of the std::invalid_argument that `f` throws ("" when it throws none).
-template <typename F>
-std::string invalid_argument_message(F&& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "";
-}
 
 #define EXPECT_MESSAGE_HAS(msg, part) \
   EXPECT_NE((msg).find(part), std::string::npos) << "message: '" << (msg) << "'"

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "agronav/geometry.hpp"
 #include "agronav/orchard_map.hpp"
 #include "agronav/planner.hpp"
 #include "agronav/smoothing.hpp"
@@ -445,20 +446,6 @@ TEST(Planner, PlanIsThreadSafe) {
 
 namespace synth {
 
-Eigen::Vector2d at_fraction(const Polyline2D& line, double f) {
-  double total = 0.0;
-  for (std::size_t i = 1; i < line.size(); ++i) total += (line[i] - line[i - 1]).norm();
-  double want = f * total;
-  for (std::size_t i = 1; i < line.size(); ++i) {
-    const double len = (line[i] - line[i - 1]).norm();
-    if (want <= len || i + 1 == line.size()) {
-      return line[i - 1] + (line[i] - line[i - 1]) * (len > 0 ? std::min(1.0, want / len) : 0.0);
-    }
-    want -= len;
-  }
-  return line.front();
-}
-
 Eigen::Vector2d beyond(const Polyline2D& c, bool at_end, double d, double lateral) {
   const Eigen::Vector2d p = at_end ? c.back() : c.front();
   const Eigen::Vector2d q = at_end ? c[c.size() - 2] : c[1];
@@ -485,8 +472,8 @@ void add_serpentine(const OrchardTruth& t, const std::vector<int>& corridors,
   for (std::size_t k = 0; k < corridors.size(); ++k) {
     const Polyline2D& c = t.corridors[corridors[k]].centerline;
     const bool forward = k % 2 == 0;
-    via->push_back(at_fraction(c, forward ? 0.2 : 0.8));
-    via->push_back(at_fraction(c, forward ? 0.8 : 0.2));
+    via->push_back(point_at_fraction(c, forward ? 0.2 : 0.8));
+    via->push_back(point_at_fraction(c, forward ? 0.8 : 0.2));
   }
 }
 
@@ -502,7 +489,7 @@ Metrics measure(const OrchardTruth& t, const std::vector<int>& corridors,
   int n = 0;
   for (const int c : corridors) {
     for (int k = 0; k <= 10; ++k) {
-      const Eigen::Vector2d q = at_fraction(t.corridors[c].centerline, k / 10.0);
+      const Eigen::Vector2d q = point_at_fraction(t.corridors[c].centerline, k / 10.0);
       std::size_t near = 0;
       const double e = test::point_polyline_distance(q, path, &near);
       m.mean += e;

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <random>
+#include <stdexcept>
 #include <string>
 
 namespace agronav::test {
@@ -45,13 +46,29 @@ class ScratchDir {
   std::filesystem::path path_;
 };
 
+/// The message of the std::invalid_argument that `f` throws; a test failure when `f` throws
+/// nothing or another exception type (the message is then "").
+template <typename F>
+std::string invalid_argument_message(F&& f) {
+  try {
+    f();
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "threw another exception type: " << e.what();
+    return {};
+  }
+  ADD_FAILURE() << "did not throw std::invalid_argument";
+  return {};
+}
+
 }  // namespace agronav::test
 
 /// Skips the test when the shared real data is absent, unless it is required (then it fails).
-#define AGRONAV_REQUIRE_DATA_FILE(p)                                                   \
-  do {                                                                                 \
-    if (!std::filesystem::exists(p)) {                                                 \
-      if (::agronav::test::data_required()) FAIL() << "missing real data: " << (p);    \
-      GTEST_SKIP() << "real data not found: " << (p);                                  \
-    }                                                                                  \
+#define AGRONAV_REQUIRE_DATA_FILE(p)                                                \
+  do {                                                                              \
+    if (!std::filesystem::exists(p)) {                                              \
+      if (::agronav::test::data_required()) FAIL() << "missing real data: " << (p); \
+      GTEST_SKIP() << "real data not found: " << (p);                               \
+    }                                                                               \
   } while (0)

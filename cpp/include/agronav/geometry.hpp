@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <vector>
 
 #include "agronav/types.hpp"
 
@@ -19,5 +20,13 @@ double distance_to_segment(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
 /// for an empty one); `nearest`, when given, receives the closest point of the polyline.
 double distance_to_polyline(const Eigen::Vector2d& p, const Polyline2D& line,
                             Eigen::Vector2d* nearest = nullptr);
+
+/// The point at `fraction` ∈ [0, 1] of a polyline's arc length (clamped; the first point of an
+/// empty-length polyline). Throws std::invalid_argument for an empty polyline.
+Eigen::Vector2d point_at_fraction(const Polyline2D& line, double fraction);
+
+/// Douglas–Peucker: the indices (ascending, first and last included) of the points kept so that
+/// no dropped point lies farther than `tolerance_m` from the chord that replaces it.
+std::vector<int> simplify_polyline_indices(const Polyline2D& line, double tolerance_m);
 
 }  // namespace agronav
