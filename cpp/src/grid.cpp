@@ -5,13 +5,6 @@
 
 namespace agronav {
 
-std::optional<Eigen::Vector2i> GridGeometry::world_to_cell(double x_m, double y_m) const {
-  const double fc = std::floor((x_m - origin_x_m) / resolution_m);
-  const double fr = std::floor((y_m - origin_y_m) / resolution_m);
-  if (!(fc >= 0.0 && fr >= 0.0 && fc < width && fr < height)) return std::nullopt;
-  return Eigen::Vector2i(static_cast<int>(fc), static_cast<int>(fr));
-}
-
 bool GridGeometry::operator==(const GridGeometry& o) const {
   return width == o.width && height == o.height && resolution_m == o.resolution_m &&
          origin_x_m == o.origin_x_m && origin_y_m == o.origin_y_m &&

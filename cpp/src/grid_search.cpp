@@ -14,6 +14,10 @@
 namespace agronav {
 namespace {
 
+/// x² (std::hypot is exact against overflow but several times slower; grid distances do not
+/// overflow).
+constexpr double sq(double v) { return v * v; }
+
 constexpr double kSqrt2 = 1.4142135623730951;
 constexpr std::array<int, 8> kDc = {1, -1, 0, 0, 1, 1, -1, -1};
 constexpr std::array<int, 8> kDr = {0, 0, 1, -1, 1, -1, 1, -1};
@@ -316,12 +320,15 @@ std::optional<CellPath> theta_star(const CostMap& cost, const Eigen::Vector2i& s
 
   const std::int32_t is = win.local(start.x(), start.y());
   const std::int32_t ig = win.local(goal.x(), goal.y());
-  Scratch& s = begin_search(win, is, w_h * std::hypot(start.x() - goal.x(), start.y() - goal.y()));
+  Scratch& s =
+      begin_search(win, is, w_h * std::sqrt(sq(start.x() - goal.x()) + sq(start.y() - goal.y())));
   const std::uint32_t gen = s.generation;
   auto step = [&](int c, int r, bool diagonal) {
     return w_euc * (diagonal ? kSqrt2 : 1.0) + table[data[win.global(c, r)]];
   };
-  auto heuristic = [&](int c, int r) { return w_h * std::hypot(c - goal.x(), r - goal.y()); };
+  auto heuristic = [&](int c, int r) {
+    return w_h * std::sqrt(sq(c - goal.x()) + sq(r - goal.y()));
+  };
 
   while (!s.heap.empty()) {
     const HeapItem top = s.pop();
@@ -336,7 +343,7 @@ std::optional<CellPath> theta_star(const CostMap& cost, const Eigen::Vector2i& s
       const int pc = win.col(pp), pr = win.row(pp);
       double los = 0.0;
       if (line_of_sight(pc, pr, uc, ur, &los)) {
-        const double g_alt = s.g[pp] + w_euc * std::hypot(uc - pc, ur - pr) + los;
+        const double g_alt = s.g[pp] + w_euc * std::sqrt(sq(uc - pc) + sq(ur - pr)) + los;
         if (g_alt < s.g[u]) {
           s.g[u] = g_alt;
           s.parent[u] = pp;

@@ -90,6 +90,10 @@ void validate(const PlannerConfig& c) {
 
 namespace {
 
+/// x² (std::hypot is exact against overflow but several times slower; grid distances do not
+/// overflow).
+constexpr double sq(double v) { return v * v; }
+
 using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
@@ -992,7 +996,8 @@ PlanResult Planner::Impl::plan(const Pose2D& start, const Pose2D& goal,
   r.route = std::move(route);
   r.length_m = 0.0;
   for (std::size_t i = 1; i < r.poses.size(); ++i) {
-    r.length_m += std::hypot(r.poses[i].x - r.poses[i - 1].x, r.poses[i].y - r.poses[i - 1].y);
+    r.length_m +=
+        std::sqrt(sq(r.poses[i].x - r.poses[i - 1].x) + sq(r.poses[i].y - r.poses[i - 1].y));
   }
   r.status = PlanStatus::kOk;
   std::ostringstream msg;

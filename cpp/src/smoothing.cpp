@@ -121,6 +121,10 @@ std::vector<Sample> resample_samples(const std::vector<Sample>& in, double step,
 
 std::vector<Pose2D> to_poses(const std::vector<Sample>& pts) {
   std::vector<Pose2D> poses(pts.size());
+  // Along straight stretches consecutive tangents are parallel to rounding: their yaw is reused
+  // (an error below 1e-9 rad) instead of calling atan2 for every pose.
+  Eigen::Vector2d last_d = Eigen::Vector2d::Zero();
+  double last_yaw = 0.0;
   for (std::size_t i = 0; i < pts.size(); ++i) {
     poses[i].x = pts[i].p.x();
     poses[i].y = pts[i].p.y();
@@ -128,7 +132,14 @@ std::vector<Pose2D> to_poses(const std::vector<Sample>& pts) {
     const std::size_t a = i == 0 ? 0 : i - 1;
     const std::size_t b = i + 1 == pts.size() ? i : i + 1;
     const Eigen::Vector2d d = pts[b].p - pts[a].p;
-    poses[i].yaw_rad = std::atan2(d.y(), d.x());
+    const double cross = d.x() * last_d.y() - d.y() * last_d.x();
+    const double norms = d.norm() * last_d.norm();
+    if (norms > 0.0 && d.dot(last_d) > 0.0 && std::abs(cross) <= 1e-9 * norms) {
+      poses[i].yaw_rad = last_yaw;
+    } else {
+      last_yaw = poses[i].yaw_rad = std::atan2(d.y(), d.x());
+      last_d = d;
+    }
   }
   return poses;
 }

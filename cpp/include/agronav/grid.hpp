@@ -2,6 +2,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -12,26 +13,30 @@ namespace agronav {
 /// x ∈ [origin_x + col·res, origin_x + (col+1)·res), y likewise from origin_y; row 0 is the bottom
 /// (lowest y) row. Images are stored top row first, so readers and writers flip rows.
 struct GridGeometry {
-  int width = 0;               ///< number of columns (cells along +x)
-  int height = 0;              ///< number of rows (cells along +y)
-  double resolution_m = 0.05;  ///< edge length of one square cell [m]
-  double origin_x_m = 0.0;     ///< map-frame x of the lower-left corner of cell (0, 0) [m]
-  double origin_y_m = 0.0;     ///< map-frame y of the lower-left corner of cell (0, 0) [m]
-  double origin_yaw_rad = 0.0; ///< kept for map_server compatibility; agronav requires 0
+  int width = 0;                ///< number of columns (cells along +x)
+  int height = 0;               ///< number of rows (cells along +y)
+  double resolution_m = 0.05;   ///< edge length of one square cell [m]
+  double origin_x_m = 0.0;      ///< map-frame x of the lower-left corner of cell (0, 0) [m]
+  double origin_y_m = 0.0;      ///< map-frame y of the lower-left corner of cell (0, 0) [m]
+  double origin_yaw_rad = 0.0;  ///< kept for map_server compatibility; agronav requires 0
 
   std::size_t size() const { return static_cast<std::size_t>(width) * height; }
   bool in_bounds(int col, int row) const {
     return col >= 0 && row >= 0 && col < width && row < height;
   }
   /// The cell that holds a map-frame point, or nothing when the point lies outside the grid.
-  std::optional<Eigen::Vector2i> world_to_cell(double x_m, double y_m) const;
+  /// Inline: the planner calls it for every pose it checks.
+  std::optional<Eigen::Vector2i> world_to_cell(double x_m, double y_m) const {
+    const double fc = std::floor((x_m - origin_x_m) / resolution_m);
+    const double fr = std::floor((y_m - origin_y_m) / resolution_m);
+    if (!(fc >= 0.0 && fr >= 0.0 && fc < width && fr < height)) return std::nullopt;
+    return Eigen::Vector2i(static_cast<int>(fc), static_cast<int>(fr));
+  }
   /// Map-frame centre of a cell [m].
   Eigen::Vector2d cell_center(int col, int row) const {
     return {origin_x_m + (col + 0.5) * resolution_m, origin_y_m + (row + 0.5) * resolution_m};
   }
-  std::size_t index(int col, int row) const {
-    return static_cast<std::size_t>(row) * width + col;
-  }
+  std::size_t index(int col, int row) const { return static_cast<std::size_t>(row) * width + col; }
   bool operator==(const GridGeometry& o) const;
 };
 
