@@ -23,8 +23,8 @@ py::array_t<Scalar> move_to_numpy(Eigen::Matrix<Scalar, Eigen::Dynamic, Cols, Op
   const auto s = static_cast<py::ssize_t>(sizeof(Scalar));
   const py::ssize_t rows = heap->rows(), cols = heap->cols();
   const std::vector<py::ssize_t> strides = (Options & Eigen::RowMajor)
-                                                ? std::vector<py::ssize_t>{cols * s, s}
-                                                : std::vector<py::ssize_t>{s, rows * s};
+                                               ? std::vector<py::ssize_t>{cols * s, s}
+                                               : std::vector<py::ssize_t>{s, rows * s};
   return py::array_t<Scalar>({rows, cols}, strides, heap->data(), owner);
 }
 

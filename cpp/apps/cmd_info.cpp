@@ -51,7 +51,8 @@ void print_map_info(const std::string& path) {
 
 void print_info(const std::string& path) {
   std::error_code ec;
-  if (!fs::exists(path, ec)) throw std::invalid_argument("PATH '" + path + "': no such file or directory");
+  if (!fs::exists(path, ec))
+    throw std::invalid_argument("PATH '" + path + "': no such file or directory");
   if (is_map_path(path)) {
     print_map_info(path);
   } else {
@@ -60,7 +61,8 @@ void print_info(const std::string& path) {
 }
 
 void add_info_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("info", "Describe a point cloud (.pcd, .ply), a map YAML or a map directory");
+  auto* cmd = app.add_subcommand(
+      "info", "Describe a point cloud (.pcd, .ply), a map YAML or a map directory");
   auto path = std::make_shared<std::string>();
   cmd->add_option("PATH", *path, "cloud file, map_server YAML, or map directory")->required();
   cmd->callback([path] { print_info(*path); });

@@ -25,7 +25,8 @@ namespace fs = std::filesystem;
 
 std::string lower_extension(const std::string& path) {
   std::string ext = fs::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
   return ext;
 }
 
@@ -54,11 +55,14 @@ Blob read_blob(const std::string& path) {
     int pcd_version = 0;
     int data_type = 0;
     unsigned int data_idx = 0;
-    if (reader.readHeader(path, header, origin, orientation, pcd_version, data_type, data_idx) < 0) {
+    if (reader.readHeader(path, header, origin, orientation, pcd_version, data_type, data_idx) <
+        0) {
       fail(path, "unreadable PCD header");
     }
     const std::size_t claimed = static_cast<std::size_t>(header.width) * header.height;
-    blob.format = data_type == 0 ? "pcd/ascii" : data_type == 1 ? "pcd/binary" : "pcd/binary_compressed";
+    blob.format = data_type == 0   ? "pcd/ascii"
+                  : data_type == 1 ? "pcd/binary"
+                                   : "pcd/binary_compressed";
     if (data_type == 1) {
       // PCL maps the body without checking its length against POINTS for every version.
       const auto need = static_cast<std::uintmax_t>(data_idx) + claimed * header.point_step;
@@ -69,10 +73,13 @@ Blob read_blob(const std::string& path) {
       }
     }
     if (reader.read(path, blob.cloud) < 0) fail(path, "corrupt or truncated PCD body");
-    const std::size_t got = blob.cloud.data.size() / std::max<std::size_t>(1, blob.cloud.point_step);
+    const std::size_t got =
+        blob.cloud.data.size() / std::max<std::size_t>(1, blob.cloud.point_step);
     if (got < claimed || static_cast<std::size_t>(blob.cloud.width) * blob.cloud.height < claimed) {
-      fail(path, "truncated: the header claims " + std::to_string(claimed) + " points, the data holds " +
-                     std::to_string(std::min<std::size_t>(got, std::size_t(blob.cloud.width) * blob.cloud.height)));
+      fail(path, "truncated: the header claims " + std::to_string(claimed) +
+                     " points, the data holds " +
+                     std::to_string(std::min<std::size_t>(
+                         got, std::size_t(blob.cloud.width) * blob.cloud.height)));
     }
   } else if (ext == ".ply") {
     pcl::PLYReader reader;
@@ -96,7 +103,8 @@ XyzLayout find_xyz(const std::string& path, const pcl::PCLPointCloud2& cloud) {
     auto it = std::find_if(cloud.fields.begin(), cloud.fields.end(),
                            [&](const pcl::PCLPointField& f) { return f.name == names[k]; });
     if (it == cloud.fields.end()) fail(path, std::string("no '") + names[k] + "' field");
-    if (it->datatype != pcl::PCLPointField::FLOAT32 && it->datatype != pcl::PCLPointField::FLOAT64) {
+    if (it->datatype != pcl::PCLPointField::FLOAT32 &&
+        it->datatype != pcl::PCLPointField::FLOAT64) {
       fail(path, std::string("field '") + names[k] + "' is not float32 or float64");
     }
     layout.offset[k] = it->offset;

@@ -14,9 +14,12 @@
 #include <vector>
 
 #include "agronav/orchard_map.hpp"
+#include "util.hpp"
 
 namespace agronav {
 namespace {
+
+using detail::format_double;
 
 #if (defined(__x86_64__) || defined(__aarch64__)) && \
     (defined(__GLIBCXX__) || defined(_LIBCPP_VERSION))
@@ -104,18 +107,6 @@ std::vector<Field> fields_of(MapConfig& c) {
       d("poles", "max_unknown_fraction", c.poles.max_unknown_fraction),
       d("poles", "max_elongation", c.poles.max_elongation),
   };
-}
-
-// Shortest text that reads back as the same double, always with a decimal point or exponent.
-std::string format_double(double v) {
-  char buf[64];
-  const auto res = std::to_chars(buf, buf + sizeof buf, v);
-  std::string s(buf, res.ptr);
-  if (s == "inf") return ".inf";
-  if (s == "-inf") return "-.inf";
-  if (s == "nan" || s == "-nan") return ".nan";
-  if (s.find_first_of(".e") == std::string::npos) s += ".0";
-  return s;
 }
 
 std::size_t edit_distance(const std::string& a, const std::string& b) {

@@ -12,23 +12,16 @@
 #include <stdexcept>
 
 #include "agronav/io.hpp"
+#include "util.hpp"
 
 namespace agronav {
 namespace {
 
 namespace fs = std::filesystem;
+using detail::format_double;
 
 [[noreturn]] void fail(const std::string& path, const std::string& what) {
   throw std::invalid_argument("map file '" + path + "': " + what);
-}
-
-// Shortest text that reads back as the same double.
-std::string format_double(double v) {
-  char buf[64];
-  const auto res = std::to_chars(buf, buf + sizeof buf, v);
-  std::string s(buf, res.ptr);
-  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
-  return s;
 }
 
 template <typename T>
@@ -137,7 +130,8 @@ OccupancyGrid read_nav2_map(const std::string& yaml_or_dir, MapMetadata* metadat
   } catch (const YAML::Exception&) {
     fail(path, "origin must hold three numbers [x, y, yaw]");
   }
-  if (!std::isfinite(m.origin_x_m) || !std::isfinite(m.origin_y_m) || !std::isfinite(m.origin_yaw_rad)) {
+  if (!std::isfinite(m.origin_x_m) || !std::isfinite(m.origin_y_m) ||
+      !std::isfinite(m.origin_yaw_rad)) {
     fail(path, "origin holds a value that is not finite");
   }
   if (std::abs(m.origin_yaw_rad) > 1e-9) {
@@ -173,7 +167,8 @@ OccupancyGrid read_nav2_map(const std::string& yaml_or_dir, MapMetadata* metadat
     fail(path, "its image '" + image + "' does not exist");
   }
   const cv::Mat img = cv::imread(image, cv::IMREAD_UNCHANGED);
-  if (img.empty()) fail(path, "its image '" + image + "' cannot be decoded (truncated or not an image)");
+  if (img.empty())
+    fail(path, "its image '" + image + "' cannot be decoded (truncated or not an image)");
   if (img.depth() != CV_8U && img.depth() != CV_16U) {
     fail(path, "its image '" + image + "' is neither 8-bit nor 16-bit");
   }
@@ -203,10 +198,12 @@ void write_nav2_map(const std::string& yaml_path, const OccupancyGrid& grid,
     throw std::invalid_argument("map YAML path '" + yaml_path + "' must end in .yaml");
   }
   if (grid.data.size() != grid.geometry.size() || grid.geometry.size() == 0) {
-    throw std::invalid_argument("cannot write map '" + yaml_path + "': the grid is empty or its data does not match its size");
+    throw std::invalid_argument("cannot write map '" + yaml_path +
+                                "': the grid is empty or its data does not match its size");
   }
   if (options.image_extension != ".pgm" && options.image_extension != ".png") {
-    throw std::invalid_argument("map image extension '" + options.image_extension + "' is not .pgm or .png");
+    throw std::invalid_argument("map image extension '" + options.image_extension +
+                                "' is not .pgm or .png");
   }
   using Mode = MapWriteOptions::Mode;
   Mode mode = options.mode;
@@ -220,7 +217,8 @@ void write_nav2_map(const std::string& yaml_path, const OccupancyGrid& grid,
     }
   }
   if (mode == Mode::kScale && options.image_extension != ".png") {
-    throw std::invalid_argument("map '" + yaml_path + "': scale mode needs a .png image (unknown cells are transparent)");
+    throw std::invalid_argument("map '" + yaml_path +
+                                "': scale mode needs a .png image (unknown cells are transparent)");
   }
   const int w = grid.geometry.width, h = grid.geometry.height;
   const int free_int = static_cast<int>(std::rint(options.free_thresh * 100.0));
@@ -233,8 +231,10 @@ void write_nav2_map(const std::string& yaml_path, const OccupancyGrid& grid,
       switch (mode) {
         case Mode::kTrinary: {
           std::uint8_t px = 205;
-          if (known && v <= free_int) px = 254;
-          else if (known && v >= occ_int) px = 0;
+          if (known && v <= free_int)
+            px = 254;
+          else if (known && v >= occ_int)
+            px = 0;
           img.at<std::uint8_t>(r, c) = px;
           break;
         }
@@ -271,7 +271,9 @@ void write_nav2_map(const std::string& yaml_path, const OccupancyGrid& grid,
   // thresholds 0.65 / 0.196, under which it reads back exactly; other modes keep the options'.
   const double yaml_occ = mode == Mode::kTrinary ? 0.65 : options.occupied_thresh;
   const double yaml_free = mode == Mode::kTrinary ? 0.196 : options.free_thresh;
-  const char* mode_name = mode == Mode::kTrinary ? "trinary" : mode == Mode::kScale ? "scale" : "raw";
+  const char* mode_name = mode == Mode::kTrinary ? "trinary"
+                          : mode == Mode::kScale ? "scale"
+                                                 : "raw";
   std::ofstream out(yaml_path);
   out << "image: " << image_name << "\n"
       << "mode: " << mode_name << "\n"
@@ -289,7 +291,8 @@ void write_nav2_map(const std::string& yaml_path, const OccupancyGrid& grid,
 void write_cost_image(const std::string& path, const CostMap& costmap) {
   const int w = costmap.geometry.width, h = costmap.geometry.height;
   if (costmap.data.size() != costmap.geometry.size() || w == 0 || h == 0) {
-    throw std::invalid_argument("cannot write cost image '" + path + "': the cost map is empty or inconsistent");
+    throw std::invalid_argument("cannot write cost image '" + path +
+                                "': the cost map is empty or inconsistent");
   }
   cv::Mat img(h, w, CV_8UC1);
   for (int r = 0; r < h; ++r) {
@@ -312,9 +315,10 @@ CostMap read_cost_image(const std::string& path, const GridGeometry& geometry) {
     throw std::invalid_argument("cost image '" + path + "': not a readable 8-bit grayscale image");
   }
   if (img.cols != geometry.width || img.rows != geometry.height) {
-    throw std::invalid_argument("cost image '" + path + "': size " + std::to_string(img.cols) + "x" +
-                                std::to_string(img.rows) + " differs from the map's " +
-                                std::to_string(geometry.width) + "x" + std::to_string(geometry.height));
+    throw std::invalid_argument("cost image '" + path + "': size " + std::to_string(img.cols) +
+                                "x" + std::to_string(img.rows) + " differs from the map's " +
+                                std::to_string(geometry.width) + "x" +
+                                std::to_string(geometry.height));
   }
   CostMap cm(geometry, cost::kUnknown);
   for (int r = 0; r < img.rows; ++r) {

@@ -23,16 +23,15 @@
 #include "agronav/ground.hpp"
 #include "agronav/io.hpp"
 #include "agronav/version.hpp"
+#include "util.hpp"
 
 namespace agronav {
 namespace {
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
-
-double ms_since(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
+using detail::Clock;
+using detail::format_double;
+using detail::ms_since;
 
 // Runs one stage: times it, reports progress, and prefixes its std::invalid_argument messages
 // with the stage's name so that the user knows which step found nothing to build on.
@@ -206,14 +205,6 @@ constexpr const char* kRowsGeojson = "rows.geojson";
 constexpr const char* kGraphGeojson = "graph.geojson";
 constexpr const char* kAgronavYaml = "agronav.yaml";
 
-std::string fmt(double v) {
-  char buf[64];
-  const auto res = std::to_chars(buf, buf + sizeof buf, v);
-  std::string s(buf, res.ptr);
-  if (s.find_first_of(".en") == std::string::npos) s += ".0";
-  return s;
-}
-
 std::string random_suffix() {
   std::random_device rd;
   std::ostringstream s;
@@ -239,8 +230,8 @@ std::string read_text(const fs::path& path) {
 std::string trunks_csv(const std::vector<Trunk>& trunks) {
   std::string s = "x,y,radius,points\n";
   for (const Trunk& t : trunks) {
-    s += fmt(t.center_m.x()) + "," + fmt(t.center_m.y()) + "," + fmt(t.radius_m) + "," +
-         std::to_string(t.points) + "\n";
+    s += format_double(t.center_m.x()) + "," + format_double(t.center_m.y()) + "," +
+         format_double(t.radius_m) + "," + std::to_string(t.points) + "\n";
   }
   return s;
 }
@@ -305,7 +296,7 @@ std::string agronav_yaml(const OrchardMap& m) {
     << "  image: " << kCostImage << "  # 8-bit, top row first, the geometry of map.yaml\n"
     << "  values: nav2  # 0 free .. 252 graded, 254 lethal (occupied), 255 unknown\n"
     << "  formula: 'round(254 * (1 - d / d_max_m)) capped at 252 for 0 < d < d_max_m, 0 beyond'\n"
-    << "  d_max_m: " << fmt(m.config.grid.d_max_m) << "\n"
+    << "  d_max_m: " << format_double(m.config.grid.d_max_m) << "\n"
     << "config:\n";
   std::istringstream cfg(dump_map_config(m.config));
   std::string line;
@@ -326,9 +317,10 @@ std::string agronav_yaml(const OrchardMap& m) {
     << "  edges: " << r.edges << "\n"
     << "  components: " << r.components << "\n"
     << "  component_sizes: " << list_yaml(r.component_sizes) << "\n"
-    << "  total_ms: " << fmt(r.total_ms) << "\n"
+    << "  total_ms: " << format_double(r.total_ms) << "\n"
     << "  stage_ms:\n";
-  for (const auto& [name, ms] : r.stage_ms) o << "    - [" << name << ", " << fmt(ms) << "]\n";
+  for (const auto& [name, ms] : r.stage_ms)
+    o << "    - [" << name << ", " << format_double(ms) << "]\n";
   return o.str();
 }
 

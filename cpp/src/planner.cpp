@@ -15,6 +15,7 @@
 #include "agronav/grid_search.hpp"
 #include "agronav/ransac.hpp"
 #include "agronav/smoothing.hpp"
+#include "util.hpp"
 
 namespace agronav {
 
@@ -94,11 +95,8 @@ namespace {
 /// overflow).
 constexpr double sq(double v) { return v * v; }
 
-using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
-
+using detail::Clock;
+using detail::ms_since;
 /// The nearest point of the graph to a query: on edge `edge` at fraction t from its node a.
 struct Snap {
   int edge = -1;

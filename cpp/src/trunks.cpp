@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // Trunk detection: the band above the local ground, a voxel grid, PCL Euclidean clustering,
 // filters, and a robust circle fit per cluster. PCL types stay inside this file.
+#include "agronav/trunks.hpp"
+
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 #include <pcl/search/kdtree.h>
@@ -17,16 +19,13 @@
 #include <string>
 #include <vector>
 
-#include "agronav/trunks.hpp"
+#include "util.hpp"
 
 namespace agronav {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
-
+using detail::Clock;
+using detail::ms_since;
 void validate(const TrunkDetectorConfig& c) {
   auto need = [](bool ok, const char* what) {
     if (!ok) throw std::invalid_argument(std::string("TrunkDetectorConfig.") + what);
@@ -73,7 +72,8 @@ std::vector<BandPoint> voxelize(std::vector<BandPoint> pts, double voxel) {
   for (std::size_t i = 0; i < pts.size(); ++i) {
     keys[i] = {static_cast<std::int64_t>(std::floor(pts[i].x * inv)),
                static_cast<std::int64_t>(std::floor(pts[i].y * inv)),
-               static_cast<std::int64_t>(std::floor(pts[i].z * inv)), static_cast<std::uint32_t>(i)};
+               static_cast<std::int64_t>(std::floor(pts[i].z * inv)),
+               static_cast<std::uint32_t>(i)};
   }
   std::sort(keys.begin(), keys.end());
   std::vector<BandPoint> out;
@@ -349,8 +349,8 @@ std::vector<Trunk> detect_trunks(const Eigen::Ref<const PointCloud>& cloud,
       ++st.rejected;
       continue;
     }
-    Circle c = fit_trunk_circle(xy, config.min_radius_m, config.max_radius_m,
-                                config.circle_inlier_m);
+    Circle c =
+        fit_trunk_circle(xy, config.min_radius_m, config.max_radius_m, config.circle_inlier_m);
     if (!c.ok) {
       ++st.rejected;
       continue;
@@ -361,8 +361,8 @@ std::vector<Trunk> detect_trunks(const Eigen::Ref<const PointCloud>& cloud,
       if (std::abs((q - c.c).norm() - c.r) <= config.circle_inlier_m) in.push_back(q);
     }
     if (in.size() >= 3 && in.size() < xy.size()) {
-      const Circle c2 = fit_trunk_circle(in, config.min_radius_m, config.max_radius_m,
-                                         config.circle_inlier_m);
+      const Circle c2 =
+          fit_trunk_circle(in, config.min_radius_m, config.max_radius_m, config.circle_inlier_m);
       if (c2.ok) c = c2;
     }
     int support = 0;
@@ -377,8 +377,8 @@ std::vector<Trunk> detect_trunks(const Eigen::Ref<const PointCloud>& cloud,
       }
     }
     const double rmse = inliers > 0 ? std::sqrt(sse / inliers) : 1e9;
-    if (inliers < config.min_cluster_points ||
-        inliers < config.min_inlier_fraction * n || rmse > config.max_fit_rmse_m) {
+    if (inliers < config.min_cluster_points || inliers < config.min_inlier_fraction * n ||
+        rmse > config.max_fit_rmse_m) {
       ++st.rejected;
       continue;
     }

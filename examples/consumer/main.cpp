@@ -17,7 +17,8 @@ int main(int argc, char** argv) {
     if (argc > 1) {
       map = std::make_shared<agronav::OrchardMap>(agronav::load_map(argv[1]));
     } else {
-      const agronav::SyntheticOrchard orchard = agronav::simulate_orchard(agronav::orchard_preset("small"));
+      const agronav::SyntheticOrchard orchard =
+          agronav::simulate_orchard(agronav::orchard_preset("small"));
       map = std::make_shared<agronav::OrchardMap>(agronav::build_map(orchard.cloud));
     }
     const agronav::Planner planner(map);
@@ -32,8 +33,8 @@ int main(int argc, char** argv) {
     const agronav::Pose2D start{c0.front().x(), c0.front().y(), 0.0};
     const agronav::Pose2D goal{c1.front().x(), c1.front().y(), 0.0};
     const agronav::PlanResult r = planner.plan(start, goal, {c0.back(), c1.back()});
-    std::cout << "status " << agronav::to_string(r.status) << ": " << r.poses.size()
-              << " poses, " << r.length_m << " m, " << r.times.total_ms << " ms\n";
+    std::cout << "status " << agronav::to_string(r.status) << ": " << r.poses.size() << " poses, "
+              << r.length_m << " m, " << r.times.total_ms << " ms\n";
     return r.ok() ? 0 : 1;
   } catch (const std::invalid_argument& e) {
     std::cerr << e.what() << "\n";

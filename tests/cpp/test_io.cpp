@@ -48,20 +48,16 @@ TEST_P(LfujiFrames, LoadWithTheirStatedPointCount) {
   EXPECT_GT((info.max - info.min).norm(), 5.0);
 }
 
-INSTANTIATE_TEST_SUITE_P(RealData, LfujiFrames,
-                         ::testing::Values(LfujiFrame{"frame_0000.pcd", 20197},
-                                           LfujiFrame{"frame_0001.pcd", 20169},
-                                           LfujiFrame{"frame_0002.pcd", 20166},
-                                           LfujiFrame{"frame_0003.pcd", 20154},
-                                           LfujiFrame{"frame_0004.pcd", 20179},
-                                           LfujiFrame{"frame_0005.pcd", 20181},
-                                           LfujiFrame{"frame_0006.pcd", 20151},
-                                           LfujiFrame{"frame_0007.pcd", 20153},
-                                           LfujiFrame{"frame_0008.pcd", 20167},
-                                           LfujiFrame{"frame_0009.pcd", 20187}),
-                         [](const auto& p) {
-                           return std::string(p.param.name).substr(0, 10);  // "frame_000N"
-                         });
+INSTANTIATE_TEST_SUITE_P(
+    RealData, LfujiFrames,
+    ::testing::Values(LfujiFrame{"frame_0000.pcd", 20197}, LfujiFrame{"frame_0001.pcd", 20169},
+                      LfujiFrame{"frame_0002.pcd", 20166}, LfujiFrame{"frame_0003.pcd", 20154},
+                      LfujiFrame{"frame_0004.pcd", 20179}, LfujiFrame{"frame_0005.pcd", 20181},
+                      LfujiFrame{"frame_0006.pcd", 20151}, LfujiFrame{"frame_0007.pcd", 20153},
+                      LfujiFrame{"frame_0008.pcd", 20167}, LfujiFrame{"frame_0009.pcd", 20187}),
+    [](const auto& p) {
+      return std::string(p.param.name).substr(0, 10);  // "frame_000N"
+    });
 
 PointCloud sample_cloud() {
   PointCloud pc(4, 3);
@@ -177,7 +173,8 @@ struct RealMap {
 class PolytunnelMaps : public ::testing::TestWithParam<RealMap> {};
 
 TEST_P(PolytunnelMaps, LoadWithSizeResolutionAndRoundTripIdentically) {
-  const fs::path yaml = test::data_root() / "polytunnel_maps" / (std::string(GetParam().name) + ".yaml");
+  const fs::path yaml =
+      test::data_root() / "polytunnel_maps" / (std::string(GetParam().name) + ".yaml");
   AGRONAV_REQUIRE_DATA_FILE(yaml);
   MapMetadata meta;
   const OccupancyGrid g = read_nav2_map(yaml.string(), &meta);
@@ -191,7 +188,8 @@ TEST_P(PolytunnelMaps, LoadWithSizeResolutionAndRoundTripIdentically) {
 
   ScratchDir dir;
   for (const char* ext : {".pgm", ".png"}) {
-    const std::string out = dir / (std::string("copy") + (ext[2] == 'g' ? "_pgm" : "_png") + ".yaml");
+    const std::string out =
+        dir / (std::string("copy") + (ext[2] == 'g' ? "_pgm" : "_png") + ".yaml");
     MapWriteOptions opt;
     opt.image_extension = ext;
     write_nav2_map(out, g, opt);
@@ -214,7 +212,8 @@ OccupancyGrid graded_grid() {
   geo.origin_x_m = -1.25;
   geo.origin_y_m = 3.1;
   OccupancyGrid g(geo, occupancy::kFree);
-  for (std::size_t i = 0; i < g.data.size(); ++i) g.data[i] = static_cast<std::int8_t>((i * 7) % 101);
+  for (std::size_t i = 0; i < g.data.size(); ++i)
+    g.data[i] = static_cast<std::int8_t>((i * 7) % 101);
   g.data[3] = occupancy::kUnknown;
   return g;
 }
@@ -222,9 +221,11 @@ OccupancyGrid graded_grid() {
 TEST(MapIo, OriginIsTheLowerLeftPixelAndRowZeroIsTheBottom) {
   ScratchDir dir;
   // A 3×2 image, top row first: the top-left pixel is black (occupied).
-  write_text(dir / "m.pgm", std::string("P5\n3 2\n255\n") + std::string("\x00\xfe\xfe\xfe\xfe\xfe", 6));
-  write_text(dir / "m.yaml", "image: m.pgm\nresolution: 0.5\norigin: [10.0, 20.0, 0.0]\nnegate: 0\n"
-                            "occupied_thresh: 0.65\nfree_thresh: 0.196\n");
+  write_text(dir / "m.pgm",
+             std::string("P5\n3 2\n255\n") + std::string("\x00\xfe\xfe\xfe\xfe\xfe", 6));
+  write_text(dir / "m.yaml",
+             "image: m.pgm\nresolution: 0.5\norigin: [10.0, 20.0, 0.0]\nnegate: 0\n"
+             "occupied_thresh: 0.65\nfree_thresh: 0.196\n");
   const OccupancyGrid g = read_nav2_map(dir / "m.yaml");
   EXPECT_EQ(g.at(0, 1), occupancy::kOccupied);  // image row 0 → grid row height-1
   EXPECT_EQ(g.at(0, 0), occupancy::kFree);
@@ -238,17 +239,20 @@ TEST(MapIo, NegateAndThresholdsFollowMapServer) {
   ScratchDir dir;
   // Gray levels 0, 100, 205, 254: p = (255 - v) / 255 = 1.0, 0.608, 0.196, 0.004.
   write_text(dir / "m.pgm", std::string("P5\n4 1\n255\n") + std::string("\x00\x64\xcd\xfe", 4));
-  write_text(dir / "m.yaml", "image: m.pgm\nresolution: 1\norigin: [0, 0, 0]\nnegate: 0\n"
-                            "occupied_thresh: 0.6\nfree_thresh: 0.196\n");
+  write_text(dir / "m.yaml",
+             "image: m.pgm\nresolution: 1\norigin: [0, 0, 0]\nnegate: 0\n"
+             "occupied_thresh: 0.6\nfree_thresh: 0.196\n");
   OccupancyGrid g = read_nav2_map(dir / "m.yaml");
   EXPECT_EQ(g.data, (std::vector<std::int8_t>{100, 100, -1, 0}));
-  write_text(dir / "n.yaml", "image: m.pgm\nresolution: 1\norigin: [0, 0, 0]\nnegate: 1\n"
-                            "occupied_thresh: 0.6\nfree_thresh: 0.196\n");
+  write_text(dir / "n.yaml",
+             "image: m.pgm\nresolution: 1\norigin: [0, 0, 0]\nnegate: 1\n"
+             "occupied_thresh: 0.6\nfree_thresh: 0.196\n");
   g = read_nav2_map(dir / "n.yaml");
   // negate: p = v / 255 = 0, 0.392, 0.804, 0.996.
   EXPECT_EQ(g.data, (std::vector<std::int8_t>{0, -1, 100, 100}));
-  write_text(dir / "s.yaml", "image: m.pgm\nresolution: 1\norigin: [0, 0, 0]\nnegate: 0\n"
-                            "occupied_thresh: 0.65\nfree_thresh: 0.196\nmode: scale\n");
+  write_text(dir / "s.yaml",
+             "image: m.pgm\nresolution: 1\norigin: [0, 0, 0]\nnegate: 0\n"
+             "occupied_thresh: 0.65\nfree_thresh: 0.196\nmode: scale\n");
   g = read_nav2_map(dir / "s.yaml");
   // scale: 0.608 and 0.19608 lie between the thresholds → round((p − 0.196) / (0.65 − 0.196) · 100)
   // = 91 and 0.
@@ -262,8 +266,9 @@ TEST(MapIo, ThresholdsAreInclusiveAndAlphaBelowOpaqueIsUnknown) {
   ScratchDir dir;
   // Gray 51: p = 1 − 51/255 = 0.8 exactly; gray 204: p = 0.2 exactly.
   write_text(dir / "m.pgm", std::string("P5\n2 1\n255\n") + std::string("\x33\xcc", 2));
-  write_text(dir / "m.yaml", "image: m.pgm\nresolution: 1\norigin: [0, 0, 0]\nnegate: 0\n"
-                            "occupied_thresh: 0.8\nfree_thresh: 0.2\n");
+  write_text(dir / "m.yaml",
+             "image: m.pgm\nresolution: 1\norigin: [0, 0, 0]\nnegate: 0\n"
+             "occupied_thresh: 0.8\nfree_thresh: 0.2\n");
   EXPECT_EQ(read_nav2_map(dir / "m.yaml").data, (std::vector<std::int8_t>{100, 0}));
   // A gray+alpha PNG: an opaque black pixel is occupied, a half-transparent one is unknown.
   GridGeometry geo;
@@ -339,8 +344,9 @@ TEST_F(MapErrors, TruncatedImage) {
 }
 
 TEST_F(MapErrors, BadModeOriginAndThresholds) {
-  EXPECT_NE(error_for("image: m.pgm\nresolution: 0.05\norigin: [0, 0, 0]\nmode: fancy\n").find("fancy"),
-            std::string::npos);
+  EXPECT_NE(
+      error_for("image: m.pgm\nresolution: 0.05\norigin: [0, 0, 0]\nmode: fancy\n").find("fancy"),
+      std::string::npos);
   EXPECT_NE(error_for("image: m.pgm\nresolution: 0.05\norigin: [0, 0]\n").find("origin"),
             std::string::npos);
   EXPECT_NE(error_for("image: m.pgm\nresolution: 0.05\norigin: [0, 0, 0]\noccupied_thresh: 0.1\n"

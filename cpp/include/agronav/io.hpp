@@ -47,23 +47,23 @@ MapMode map_mode_from_string(const std::string& s);
 
 /// The fields of a map_server YAML file.
 struct MapMetadata {
-  std::string image;               ///< image path as written in the YAML (relative to the YAML)
-  double resolution_m = 0.05;      ///< [m/px]
-  double origin_x_m = 0.0;         ///< lower-left pixel, map frame [m]
+  std::string image;           ///< image path as written in the YAML (relative to the YAML)
+  double resolution_m = 0.05;  ///< [m/px]
+  double origin_x_m = 0.0;     ///< lower-left pixel, map frame [m]
   double origin_y_m = 0.0;
   double origin_yaw_rad = 0.0;
-  bool negate = false;             ///< true: white is occupied
-  double occupied_thresh = 0.65;   ///< p ≥ this → occupied
-  double free_thresh = 0.196;      ///< p ≤ this → free
+  bool negate = false;            ///< true: white is occupied
+  double occupied_thresh = 0.65;  ///< p ≥ this → occupied
+  double free_thresh = 0.196;     ///< p ≤ this → free
   MapMode mode = MapMode::kTrinary;
 };
 
 /// Reads a map_server map: a YAML file, or a directory holding `map.yaml`. The image is PGM or PNG
 /// (any format OpenCV reads), resolved relative to the YAML. Pixels follow nav2_map_server's
 /// current rule: p = (255 − gray)/255 (gray/255 with negate), occupied if p ≥ occupied_thresh, free
-/// if p ≤ free_thresh; alpha < 255 is unknown; raw keeps gray 0..100. Throws std::invalid_argument naming the
-/// file and the problem: missing file, no `resolution`/`image`/`origin`, non-positive resolution,
-/// thresholds out of order, an image that does not exist or cannot be decoded.
+/// if p ≤ free_thresh; alpha < 255 is unknown; raw keeps gray 0..100. Throws std::invalid_argument
+/// naming the file and the problem: missing file, no `resolution`/`image`/`origin`, non-positive
+/// resolution, thresholds out of order, an image that does not exist or cannot be decoded.
 OccupancyGrid read_nav2_map(const std::string& yaml_or_dir, MapMetadata* metadata = nullptr);
 
 /// Options for writing a map_server map.
@@ -72,8 +72,8 @@ struct MapWriteOptions {
   /// gives back the same grid; kScale needs a .png (unknown cells are transparent).
   enum class Mode { kAuto, kTrinary, kScale, kRaw } mode = Mode::kAuto;
   std::string image_extension = ".pgm";  ///< ".pgm" or ".png"
-  double occupied_thresh = 0.65;  ///< written for scale and raw; trinary always writes 0.65
-  double free_thresh = 0.196;      ///< written for scale and raw; trinary always writes 0.196
+  double occupied_thresh = 0.65;         ///< written for scale and raw; trinary always writes 0.65
+  double free_thresh = 0.196;            ///< written for scale and raw; trinary always writes 0.196
 };
 
 /// Writes `<stem>.yaml` and its image `<stem><ext>` next to it, so that read_nav2_map gives back
