@@ -7,21 +7,12 @@
 #include <stdexcept>
 #include <string>
 
+#include "agronav/geometry.hpp"
 #include "agronav/ground.hpp"
 #include "agronav/synthetic.hpp"
 
 namespace agronav {
 namespace {
-
-double distance_to_polyline(const Eigen::Vector2d& p, const Polyline2D& line) {
-  double best = std::numeric_limits<double>::max();
-  for (std::size_t i = 0; i + 1 < line.size(); ++i) {
-    const Eigen::Vector2d a = line[i], ab = line[i + 1] - a;
-    const double t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
-    best = std::min(best, (a + t * ab - p).norm());
-  }
-  return best;
-}
 
 TEST(Synthetic, SameSeedSameOrchardOtherSeedOtherOrchard) {
   OrchardSpec spec = orchard_preset("small");
