@@ -31,46 +31,40 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
 
-# --- the library ------------------------------------------------------------------------------
+# --- the stages and the two libraries ----------------------------------------------------------
+include(AgronavStage)
+add_subdirectory(cpp/core)
+add_subdirectory(cpp/mapping)
+add_subdirectory(cpp/planning)
+add_subdirectory(cpp/eval)
+
+# agronav::agronav, what robot software links: core, mapping and planning in one library.
 add_library(agronav
-  cpp/src/version.cpp
-  cpp/src/cloud_io.cpp
-  cpp/src/grid.cpp
-  cpp/src/geometry.cpp
-  cpp/src/map_io.cpp
-  cpp/src/ground.cpp
-  cpp/src/trunks.cpp
-  cpp/src/synthetic.cpp
-  cpp/src/rows.cpp
-  cpp/src/graph.cpp
-  cpp/src/graph_io.cpp
-  cpp/src/inputs.cpp
-  cpp/src/costmap.cpp
-  cpp/src/orchard_map.cpp
-  cpp/src/map_config.cpp
-  cpp/src/grid_search.cpp
-  cpp/src/planner.cpp
-  cpp/src/smoothing.cpp
-  cpp/src/metrics.cpp
-  cpp/src/ransac.cpp
-)
+  $<TARGET_OBJECTS:agronav_core_objects> $<TARGET_OBJECTS:agronav_mapping_objects> $<TARGET_OBJECTS:agronav_planning_objects>)
 add_library(agronav::agronav ALIAS agronav)
-set_target_properties(agronav PROPERTIES
-  VERSION ${PROJECT_VERSION}
-  SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}
-  EXPORT_NAME agronav)
-target_compile_features(agronav PUBLIC cxx_std_17)
-target_include_directories(agronav PUBLIC
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/cpp/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_compile_definitions(agronav PRIVATE AGRONAV_VERSION="${PROJECT_VERSION}")
+# agronav::eval: the simulator, the metrics and the baselines, on top of agronav::agronav.
+add_library(agronav_eval $<TARGET_OBJECTS:agronav_eval_objects>)
+add_library(agronav::eval ALIAS agronav_eval)
+set(AGRONAV_STAGES core mapping planning)
+foreach(lib agronav agronav_eval)
+  set_target_properties(${lib} PROPERTIES
+    VERSION ${PROJECT_VERSION}
+    SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+  target_compile_features(${lib} PUBLIC cxx_std_17)
+endforeach()
+set_target_properties(agronav PROPERTIES EXPORT_NAME agronav)
+set_target_properties(agronav_eval PROPERTIES EXPORT_NAME eval)
+foreach(stage IN LISTS AGRONAV_STAGES)
+  target_include_directories(agronav PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/cpp/${stage}/include>)
+endforeach()
+target_include_directories(agronav PUBLIC $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(agronav
   PUBLIC Eigen3::Eigen
   PRIVATE ${PCL_LIBRARIES} ${OpenCV_LIBS} yaml-cpp nlohmann_json::nlohmann_json Threads::Threads)
-# PCL's include directories are added privately so that they never reach a consumer.
-target_include_directories(agronav SYSTEM PRIVATE ${PCL_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
-target_compile_definitions(agronav PRIVATE ${PCL_DEFINITIONS})
-agronav_target_warnings(agronav)
+target_include_directories(agronav_eval PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/cpp/eval/include>)
+target_link_libraries(agronav_eval PUBLIC agronav)
 
 # --- the CLI ----------------------------------------------------------------------------------
 if(AGRONAV_BUILD_CLI)
@@ -83,8 +77,7 @@ if(AGRONAV_BUILD_CLI)
     cpp/apps/cmd_map.cpp
     cpp/apps/cmd_plan.cpp
   )
-  target_link_libraries(agronav_plan PRIVATE agronav::agronav CLI11::CLI11 ${OpenCV_LIBS})
-  target_include_directories(agronav_plan SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})  # render
+  target_link_libraries(agronav_plan PRIVATE agronav::agronav agronav::eval CLI11::CLI11)
   target_compile_definitions(agronav_plan PRIVATE AGRONAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   set_target_properties(agronav_plan PROPERTIES
     INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
@@ -104,7 +97,7 @@ if(AGRONAV_BUILD_PYTHON)
     bindings/bind_planner.cpp
     bindings/bind_eval.cpp
   )
-  target_link_libraries(_core PRIVATE agronav::agronav)
+  target_link_libraries(_core PRIVATE agronav::agronav agronav::eval)
   target_compile_definitions(_core PRIVATE AGRONAV_VERSION="${PROJECT_VERSION}")
   agronav_target_warnings(_core)
   install(TARGETS _core LIBRARY DESTINATION agronav COMPONENT python)
@@ -119,11 +112,10 @@ if(AGRONAV_BUILD_EXAMPLES)
 endif()
 
 # --- install and export (not part of the wheel: the wheel installs only COMPONENT python) ----
-install(TARGETS agronav EXPORT agronavTargets
+install(TARGETS agronav agronav_eval EXPORT agronavTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT runtime
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
-install(DIRECTORY cpp/include/agronav DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT dev)
 if(AGRONAV_BUILD_CLI)
   install(TARGETS agronav_plan RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
   install(FILES examples/data/lfuji_frame_0000.pcd examples/data/LICENSE.lfuji

@@ -3,8 +3,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "agronav/metrics.hpp"
-#include "agronav/ransac.hpp"
+#include "agronav/eval/metrics.hpp"
+#include "agronav/eval/ransac.hpp"
 #include "common.hpp"
 
 namespace agronav::py_bindings {

@@ -2,8 +2,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "agronav/grid.hpp"
-#include "agronav/io.hpp"
+#include "agronav/core/grid.hpp"
+#include "agronav/core/io.hpp"
 #include "common.hpp"
 
 namespace agronav::py_bindings {

@@ -10,8 +10,8 @@
 #include <utility>
 #include <vector>
 
-#include "agronav/costmap.hpp"
-#include "agronav/orchard_map.hpp"
+#include "agronav/mapping/costmap.hpp"
+#include "agronav/mapping/orchard_map.hpp"
 #include "common.hpp"
 
 namespace agronav::py_bindings {

@@ -5,9 +5,9 @@
 #include <string>
 #include <vector>
 
-#include "agronav/ground.hpp"
-#include "agronav/synthetic.hpp"
-#include "agronav/trunks.hpp"
+#include "agronav/mapping/ground.hpp"
+#include "agronav/eval/synthetic.hpp"
+#include "agronav/mapping/trunks.hpp"
 #include "common.hpp"
 
 namespace agronav::py_bindings {

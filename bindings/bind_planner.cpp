@@ -5,9 +5,9 @@
 #include <string>
 #include <vector>
 
-#include "agronav/grid_search.hpp"
-#include "agronav/orchard_map.hpp"
-#include "agronav/planner.hpp"
+#include "agronav/planning/grid_search.hpp"
+#include "agronav/mapping/orchard_map.hpp"
+#include "agronav/planning/planner.hpp"
 #include "common.hpp"
 
 namespace agronav::py_bindings {

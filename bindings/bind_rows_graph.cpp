@@ -8,9 +8,9 @@
 #include <utility>
 #include <vector>
 
-#include "agronav/graph.hpp"
-#include "agronav/inputs.hpp"
-#include "agronav/rows.hpp"
+#include "agronav/mapping/graph.hpp"
+#include "agronav/mapping/inputs.hpp"
+#include "agronav/mapping/rows.hpp"
 #include "common.hpp"
 
 namespace agronav::py_bindings {

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 // agronav._core: the private native module behind the `agronav` Python package.
-#include "agronav/version.hpp"
+#include "agronav/core/version.hpp"
 #include "common.hpp"
 
 PYBIND11_MODULE(_core, m) {

@@ -5,7 +5,7 @@
 #include <iostream>
 #include <stdexcept>
 
-#include "agronav/version.hpp"
+#include "agronav/core/version.hpp"
 #include "commands.hpp"
 
 int main(int argc, char** argv) {

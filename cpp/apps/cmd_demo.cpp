@@ -12,17 +12,16 @@
 #include <string>
 #include <vector>
 
-#include "agronav/geometry.hpp"
-#include "agronav/metrics.hpp"
-#include "agronav/orchard_map.hpp"
-#include "agronav/planner.hpp"
-#include "agronav/synthetic.hpp"
+#include "agronav/core/geometry.hpp"
+#include "agronav/eval/metrics.hpp"
+#include "agronav/mapping/orchard_map.hpp"
+#include "agronav/mapping/render.hpp"
+#include "agronav/planning/planner.hpp"
+#include "agronav/eval/synthetic.hpp"
 #include "commands.hpp"
 
 namespace agronav::cli {
 
-void render_png(const OrchardMap& map, const std::vector<Pose2D>* path, const Pose2D* start,
-                const Pose2D* goal, const std::string& out_png);
 void write_path_csv(const std::vector<Pose2D>& poses, const std::string& path);
 
 namespace {
@@ -104,12 +103,17 @@ void add_demo_command(CLI::App& app) {
     for (int i = 0; i < 50; ++i) times.push_back(planner.plan(start, goal, via).times.total_ms);
     std::sort(times.begin(), times.end());
 
-    // Row-center error (the paper's metric, agronav/metrics.hpp): 11 reference points per
+    // Row-center error (the paper's metric, agronav/eval/metrics.hpp): 11 reference points per
     // traversed corridor, distance to the path; clearance and row crossings at the same time.
     const PathMetrics m = evaluate_path(path_points(r.poses), orchard.truth, traversed);
     const fs::path csv = dir / "path.csv", png = dir / "demo.png";
     write_path_csv(r.poses, csv.string());
-    render_png(*map, &r.poses, &start, &goal, png.string());
+    RenderOverlay overlay;
+    overlay.path = r.poses;
+    overlay.start = start;
+    overlay.goal = goal;
+    overlay.via = via;
+    write_png(render_map(*map, overlay), png.string());
     std::printf(
         "  route:     start (%.2f, %.2f) -> 6 via points in corridors %d-%d -> goal "
         "(%.2f, %.2f)\n",

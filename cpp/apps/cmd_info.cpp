@@ -4,7 +4,7 @@
 #include <iostream>
 #include <stdexcept>
 
-#include "agronav/io.hpp"
+#include "agronav/core/io.hpp"
 #include "commands.hpp"
 
 namespace agronav::cli {

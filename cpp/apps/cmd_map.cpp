@@ -11,9 +11,9 @@
 #include <stdexcept>
 #include <string>
 
-#include "agronav/inputs.hpp"
-#include "agronav/io.hpp"
-#include "agronav/orchard_map.hpp"
+#include "agronav/mapping/inputs.hpp"
+#include "agronav/core/io.hpp"
+#include "agronav/mapping/orchard_map.hpp"
 #include "commands.hpp"
 
 namespace agronav::cli {

@@ -1,28 +1,25 @@
 // SPDX-License-Identifier: Apache-2.0
-// `agronav_plan plan` (a route on a map directory) and `agronav_plan render` (a PNG of a map).
+// `agronav_plan plan` (a route on a map directory) and `agronav_plan render` (a PNG of a map,
+// drawn by agronav::render_map).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <memory>
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
-#include "agronav/orchard_map.hpp"
-#include "agronav/planner.hpp"
+#include "agronav/eval/baselines.hpp"
+#include "agronav/mapping/orchard_map.hpp"
+#include "agronav/mapping/render.hpp"
+#include "agronav/planning/planner.hpp"
 #include "commands.hpp"
 
 namespace agronav::cli {
 
-/// Draws cost map, trunks, rows, graph, path, start and goal into a PNG (shared with `demo`).
-void render_png(const OrchardMap& map, const std::vector<Pose2D>* path, const Pose2D* start,
-                const Pose2D* goal, const std::string& out_png);
 /// Writes a path as CSV with the header x,y,yaw,s (s = arc length from the start [m]).
 void write_path_csv(const std::vector<Pose2D>& poses, const std::string& path);
 
@@ -114,8 +111,6 @@ void print_json(const PlanResult& r, PlanMethod method) {
   std::printf("]}\n");
 }
 
-cv::Scalar bgr(int r, int g, int b) { return cv::Scalar(b, g, r); }
-
 }  // namespace
 
 void write_path_csv(const std::vector<Pose2D>& poses, const std::string& path) {
@@ -131,72 +126,6 @@ void write_path_csv(const std::vector<Pose2D>& poses, const std::string& path) {
     out << buf;
   }
   if (!out) throw std::runtime_error("failed writing path CSV '" + path + "'");
-}
-
-void render_png(const OrchardMap& map, const std::vector<Pose2D>* path, const Pose2D* start,
-                const Pose2D* goal, const std::string& out_png) {
-  const GridGeometry& g = map.cost.geometry;
-  if (g.width <= 0 || g.height <= 0) throw std::invalid_argument("render: the map has no cost map");
-  // Scale so that the longer side is about 2400 px (never below one pixel per cell).
-  const double scale = std::max(1.0, 2400.0 / std::max(g.width, g.height));
-  const int w = static_cast<int>(std::lround(g.width * scale));
-  const int h = static_cast<int>(std::lround(g.height * scale));
-  cv::Mat cells(g.height, g.width, CV_8UC3);
-  for (int r = 0; r < g.height; ++r) {
-    for (int c = 0; c < g.width; ++c) {
-      const std::uint8_t v = map.cost.at(c, r);
-      cv::Vec3b px;
-      if (v == cost::kUnknown) {
-        px = cv::Vec3b(200, 190, 180);
-      } else if (v >= cost::kInscribed) {
-        px = cv::Vec3b(30, 30, 30);
-      } else {
-        const int k = 255 - v * 200 / 252;  // white (free) to dark orange-gray (high cost)
-        px = cv::Vec3b(static_cast<uchar>(k * 0.75), static_cast<uchar>(k * 0.9),
-                       static_cast<uchar>(k));
-      }
-      cells.at<cv::Vec3b>(g.height - 1 - r, c) = px;  // image row 0 = top = highest y
-    }
-  }
-  cv::Mat img;
-  cv::resize(cells, img, cv::Size(w, h), 0, 0, cv::INTER_NEAREST);
-  auto px = [&](const Eigen::Vector2d& p) {
-    const double u = (p.x() - g.origin_x_m) / g.resolution_m * scale;
-    const double v = h - (p.y() - g.origin_y_m) / g.resolution_m * scale;
-    return cv::Point(static_cast<int>(std::lround(u)), static_cast<int>(std::lround(v)));
-  };
-  const int thick = std::max(1, static_cast<int>(scale / 2));
-  const auto& graph = map.graph;
-  for (const auto& e : graph.edges) {
-    cv::line(img, px(graph.nodes[e.a]), px(graph.nodes[e.b]),
-             e.lateral ? bgr(240, 150, 40) : bgr(60, 120, 230), thick, cv::LINE_AA);
-  }
-  for (const auto& row : map.rows) {
-    for (std::size_t i = 1; i < row.line.size(); ++i) {
-      cv::line(img, px(row.line[i - 1]), px(row.line[i]), bgr(40, 160, 60), thick, cv::LINE_AA);
-    }
-  }
-  for (const auto& t : map.trunks) {
-    const int rad = std::max(2, static_cast<int>(t.radius_m / g.resolution_m * scale));
-    cv::circle(img, px(t.center_m), rad, bgr(150, 60, 20), cv::FILLED, cv::LINE_AA);
-  }
-  if (path && path->size() > 1) {
-    std::vector<cv::Point> pts;
-    pts.reserve(path->size());
-    for (const auto& p : *path) pts.push_back(px({p.x, p.y}));
-    cv::polylines(img, pts, false, bgr(220, 20, 160), 2 * thick + 1, cv::LINE_AA);
-  }
-  auto marker = [&](const Pose2D& p, const cv::Scalar& color) {
-    const cv::Point c = px({p.x, p.y});
-    const int rad = 6 * thick + 4;
-    cv::circle(img, c, rad, color, cv::FILLED, cv::LINE_AA);
-    const cv::Point tip(c.x + static_cast<int>(2 * rad * std::cos(p.yaw_rad)),
-                        c.y - static_cast<int>(2 * rad * std::sin(p.yaw_rad)));
-    cv::line(img, c, tip, color, thick + 1, cv::LINE_AA);
-  };
-  if (start) marker(*start, bgr(20, 170, 40));
-  if (goal) marker(*goal, bgr(210, 30, 30));
-  if (!cv::imwrite(out_png, img)) throw std::runtime_error("cannot write PNG '" + out_png + "'");
 }
 
 void add_plan_commands(CLI::App& app) {
@@ -230,7 +159,7 @@ void add_plan_commands(CLI::App& app) {
     }
     auto map = std::make_shared<const OrchardMap>(load_map(a->map_dir));
     const Planner planner(map);
-    const PlanResult r = planner.plan(start, goal, via, method);
+    const PlanResult r = plan_with(planner, method, start, goal, via);
     if (a->json) {
       print_json(r, method);
     } else if (r.ok()) {
@@ -261,14 +190,12 @@ void add_plan_commands(CLI::App& app) {
   render->add_option("--goal", ra->goal, "goal pose X,Y,YAW to mark");
   render->add_option("-o,--output", ra->out, "output PNG")->required();
   render->callback([ra] {
-    std::vector<Pose2D> path;
-    if (!ra->path.empty()) path = read_path_csv(ra->path);
-    Pose2D start, goal;
-    if (!ra->start.empty()) start = parse_pose(ra->start, "--start");
-    if (!ra->goal.empty()) goal = parse_pose(ra->goal, "--goal");
+    RenderOverlay overlay;
+    if (!ra->path.empty()) overlay.path = read_path_csv(ra->path);
+    if (!ra->start.empty()) overlay.start = parse_pose(ra->start, "--start");
+    if (!ra->goal.empty()) overlay.goal = parse_pose(ra->goal, "--goal");
     const OrchardMap map = load_map(ra->map_dir);
-    render_png(map, ra->path.empty() ? nullptr : &path, ra->start.empty() ? nullptr : &start,
-               ra->goal.empty() ? nullptr : &goal, ra->out);
+    write_png(render_map(map, overlay), ra->out);
     std::printf("wrote %s\n", ra->out.c_str());
   });
 }

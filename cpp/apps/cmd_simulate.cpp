@@ -8,8 +8,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "agronav/io.hpp"
-#include "agronav/synthetic.hpp"
+#include "agronav/core/io.hpp"
+#include "agronav/eval/synthetic.hpp"
 #include "commands.hpp"
 
 namespace agronav::cli {

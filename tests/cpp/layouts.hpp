@@ -7,8 +7,8 @@
 #include <random>
 #include <vector>
 
-#include "agronav/trunks.hpp"
-#include "agronav/types.hpp"
+#include "agronav/mapping/trunks.hpp"
+#include "agronav/core/types.hpp"
 
 namespace agronav::test {
 

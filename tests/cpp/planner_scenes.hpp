@@ -10,9 +10,9 @@
 #include <random>
 #include <vector>
 
-#include "agronav/grid_search.hpp"
-#include "agronav/orchard_map.hpp"
-#include "agronav/planner.hpp"
+#include "agronav/planning/grid_search.hpp"
+#include "agronav/mapping/orchard_map.hpp"
+#include "agronav/planning/planner.hpp"
 
 namespace agronav::test {
 

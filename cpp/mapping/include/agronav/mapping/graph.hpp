@@ -1,0 +1,128 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "agronav/mapping/rows.hpp"
+#include "agronav/core/types.hpp"
+
+namespace agronav {
+
+/// Settings of the topological graph (the paper's Algorithm 1).
+///
+/// Two traps of the paper, and what agronav does about them:
+///  (a) The paper's lateral test ‖Π⊥j(v_i − v_j)‖ < τ_row (τ_row = 4 m) compares the component of a
+///      node pair perpendicular to the rows. For two parallel corridors that component is the
+///      corridor spacing whatever the pair's offset along the rows, so the test admits every pair
+///      or none, and the paper's 4 m equals its own row spacing (the outcome hinges on noise).
+///      agronav derives τ_row from the measured spacing of the two corridors (1.25 × spacing,
+///      `tau_row_m = 0`), and additionally places lateral edges only in the headlands: only the
+///      outermost node at each end of a corridor (beyond the ends of its rows) takes part, and it
+///      connects to the nearest admissible such node of the adjacent corridor (line of sight
+///      against every tree line, the τ_row test), not to all of them.
+///  (b) Nodes sampled from the seed every d_node may leave no node beyond a row end, so the
+///      corridor would have no headland node to connect. agronav always adds one node at each end
+///      of every corridor, `omega_margin_m` beyond the farther row end (the edge of the default Ω,
+///      clear of the end trees' canopies; moved inwards when a user Ω cuts it).
+struct GraphConfig {
+  double max_angle_deg = 25.0;    ///< rows pair into a corridor below this angle [deg]
+  double min_separation_m = 3.0;  ///< smallest perpendicular separation of a row pair [m]
+  double max_separation_m = 5.0;  ///< largest perpendicular separation of a row pair [m]
+  double d_node_m = 2.5;          ///< node spacing along a corridor [m]
+  double omega_margin_m = 2.0;    ///< growth of a row pair's bounding box into Ω [m]
+  double tau_row_m = 0.0;         ///< lateral-edge threshold; 0 derives it from the spacing [m]
+  double l_max_m = 0.2;           ///< longest edge after bisection [m]
+  Polyline2D driving_region;      ///< optional polygon Ω for every corridor (closed implicitly);
+                                  ///< empty: each corridor's Ω is the row pair's bounding box in
+                                  ///< the corridor's own frame, grown by omega_margin_m
+};
+
+/// A corridor: the driving lane between two adjacent tree rows.
+struct Corridor {
+  int row_a = -1;          ///< index of one bounding row
+  int row_b = -1;          ///< index of the other bounding row
+  Polyline2D centerline;   ///< the corridor's axis, along its direction [m]
+  double spacing_m = 0.0;  ///< perpendicular separation of its rows [m]
+  std::vector<int> nodes;  ///< its graph nodes in order along the corridor
+
+  bool operator==(const Corridor& o) const {
+    return row_a == o.row_a && row_b == o.row_b && centerline == o.centerline &&
+           spacing_m == o.spacing_m && nodes == o.nodes;
+  }
+};
+
+/// The graph over corridors and headland connectors. Undirected; edges weigh their length.
+struct TopoGraph {
+  struct Edge {
+    int a = -1;
+    int b = -1;
+    double length_m = 0.0;
+    bool lateral = false;  ///< a cross-row (headland) edge, or a piece of one
+
+    bool operator==(const Edge& o) const {
+      return a == o.a && b == o.b && length_m == o.length_m && lateral == o.lateral;
+    }
+  };
+  std::vector<Eigen::Vector2d> nodes;  ///< node positions [m]
+  std::vector<int> node_corridor;      ///< corridor of each node, −1 for nodes on lateral edges
+  std::vector<Edge> edges;
+  std::vector<Corridor> corridors;
+
+  /// Connected components, each a sorted list of node indices, largest first.
+  std::vector<std::vector<int>> components() const;
+
+  bool operator==(const TopoGraph& o) const {
+    return nodes == o.nodes && node_corridor == o.node_corridor && edges == o.edges &&
+           corridors == o.corridors;
+  }
+};
+
+/// Builds the graph from tree-row lines (the paper's Algorithm 1, with the fixes above).
+///
+///  1. GroupAdjacentLines: rows i, j pair into a corridor when the angle between their directions
+///     is below max_angle_deg, their perpendicular separation (median over the stretch where they
+///     overlap along the rows) lies in [min_separation_m, max_separation_m], and no other row
+///     lies between them. Each row pairs only with its nearest neighbour on each side, so three
+///     rows make two corridors, not three.
+///  2. Nodes: the seed s (mean of the four endpoints) projected onto the corridor's centerline
+///     (midway between the two row polylines, a straight line for straight rows); nodes every
+///     d_node_m from the seed along the centerline, extended straight beyond its ends, as long as
+///     they lie in Ω; plus the guaranteed headland node at each end (trap b).
+///  3. Longitudinal edges between consecutive nodes of a corridor.
+///  4. Lateral edges between adjacent corridors (those that share a row, or whose rows face each
+///     other across a lane too wide or too narrow to be a corridor), in the headlands only: the
+///     outermost node at each end of a corridor to the nearest outermost node of the other
+///     corridor that passes line of sight against every tree line and the τ_row test (trap a).
+///     Nodes stop where a corridor's centerline would cross another tree line.
+///  5. Bisection: every edge longer than l_max_m is split into 2^k equal pieces (longitudinal
+///     pieces follow the centerline polyline).
+///
+/// A graph that is not connected is returned as it is; components() lists its parts.
+/// Throws std::invalid_argument("build_graph: no corridor ...") when no pair of rows forms a
+/// corridor, and for bad settings or degenerate rows.
+TopoGraph build_graph(const std::vector<TreeRow>& rows, const GraphConfig& config = {});
+
+/// Writes the graph in the Nav2 Route Server GeoJSON format: a FeatureCollection named "graph"
+/// with the `crs` member Nav2's saver writes; nodes are Point features (properties id, frame
+/// "map", metadata {corridor, order}); each undirected edge is two directed MultiLineString
+/// features (id, startid, endid, cost = length [m], overridable false, metadata {lateral}, and the
+/// segment's coordinates). Node ids are 0..N−1, edge ids follow, in one id space. A top-level
+/// "agronav" member (ignored by Nav2) keeps the corridors (rows, spacing, centerline).
+/// Throws std::runtime_error when the file cannot be written.
+void write_route_graph_geojson(const std::string& path, const TopoGraph& graph);
+/// Reads a graph written by write_route_graph_geojson and gives back an equal graph, corridors
+/// included. Other Route Server files load too (corridors then come from node metadata when
+/// present; directed edges are merged into undirected ones). Throws std::invalid_argument naming
+/// the file and the problem.
+TopoGraph read_route_graph_geojson(const std::string& path);
+
+/// Writes tree rows as GeoJSON: one LineString per tree line, properties id, trunks (the count)
+/// and trunk_ids. Throws std::runtime_error when the file cannot be written.
+void write_rows_geojson(const std::string& path, const std::vector<TreeRow>& rows);
+/// Reads rows written by write_rows_geojson (equal rows back). Throws std::invalid_argument naming
+/// the file and the problem.
+std::vector<TreeRow> read_rows_geojson(const std::string& path);
+
+}  // namespace agronav

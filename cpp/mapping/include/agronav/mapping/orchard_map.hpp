@@ -1,0 +1,114 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <cstddef>
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "agronav/mapping/costmap.hpp"
+#include "agronav/mapping/graph.hpp"
+#include "agronav/core/grid.hpp"
+#include "agronav/mapping/inputs.hpp"
+#include "agronav/mapping/rows.hpp"
+#include "agronav/mapping/trunks.hpp"
+
+namespace agronav {
+
+/// Every parameter of the offline stage. The YAML of load_map_config / dump_map_config has one
+/// section per member: trunks (ground apart, as its own section `ground`), rows, grid, graph,
+/// poles.
+struct MapConfig {
+  TrunkDetectorConfig trunks;  ///< trunk detection, and `trunks.ground` the ground estimate
+  RowFitConfig rows;           ///< row fitting
+  GridConfig grid;             ///< occupancy and cost
+  GraphConfig graph;           ///< the topological graph
+  PoleConfig poles;            ///< trunks and poles found in a Nav2 occupancy map
+};
+
+/// Figures of one map build.
+struct BuildReport {
+  std::string input_kind = "cloud";  ///< "cloud", "trees", "lines" or "nav2"
+  std::size_t input_points = 0;      ///< points (cloud), trees (trees) or cells (nav2) given
+  std::size_t dropped_points = 0;    ///< NaN / infinite points dropped
+  std::size_t trunks = 0;            ///< trunks in the map
+  std::size_t trunk_clusters = 0;    ///< clusters in the trunk band before filtering (cloud)
+  std::size_t trunk_rejected = 0;    ///< of those, rejected by the trunk filters (cloud)
+  std::size_t rows = 0;              ///< tree rows
+  std::size_t corridors = 0;         ///< corridors of the graph
+  std::size_t nodes = 0;             ///< graph nodes
+  std::size_t edges = 0;             ///< graph edges (undirected)
+  std::size_t components = 0;        ///< connected components of the graph (1 = connected)
+  std::vector<std::size_t> component_sizes;              ///< nodes per component, largest first
+  std::vector<std::pair<std::string, double>> stage_ms;  ///< wall time per stage [ms]
+  double total_ms = 0.0;                                 ///< wall time of the whole build [ms]
+};
+
+/// The offline product: occupancy, cost, trunks, rows, graph and the parameters used.
+struct OrchardMap {
+  MapConfig config;
+  OccupancyGrid occupancy;
+  CostMap cost;
+  std::vector<Trunk> trunks;
+  std::vector<TreeRow> rows;
+  TopoGraph graph;
+  BuildReport report;
+};
+
+/// Progress of a long build: the stage name and the fraction of the stages done in [0, 1]; called
+/// when a stage starts and once with ("done", 1) at the end.
+using ProgressCallback = std::function<void(const std::string& stage, double fraction)>;
+
+/// The whole offline stage from a cloud: non-finite points are dropped (and counted), the ground
+/// is estimated once and shared by trunk detection and occupancy; then trunks, rows, graph,
+/// occupancy and cost (stages "filter", "ground", "trunks", "rows", "graph", "occupancy",
+/// "cost"). Throws std::invalid_argument for an empty cloud, and with a message that starts with
+/// the failing stage ("row fitting: no tree rows found ...", "graph: no corridor ...") when a
+/// stage finds nothing to build on. A graph with several components is reported, not an error.
+OrchardMap build_map(const PointCloud& cloud, const MapConfig& config = {},
+                     const ProgressCallback& progress = {});
+
+/// The same from tree positions (a CSV survey): rows, graph, and an occupancy rasterised from the
+/// trunk discs over the trees' extent (free elsewhere; no cloud exists to say otherwise).
+OrchardMap build_map_from_trees(const std::vector<Trunk>& trees, const MapConfig& config = {});
+
+/// The same from surveyed tree lines: the graph, and an occupancy rasterised from the lines
+/// (a band of grid.line_half_width_m) and the rows' trunks when given; free elsewhere.
+OrchardMap build_map_from_rows(const std::vector<TreeRow>& rows, const MapConfig& config = {});
+
+/// The same from an existing Nav2 occupancy map: trunks and poles by extract_poles, rows, graph;
+/// the occupancy is the given grid, the cost computed from it.
+OrchardMap build_map_from_occupancy(const OccupancyGrid& occupancy, const MapConfig& config = {});
+
+/// Version of the map directory layout written by save_map (agronav.yaml `format_version`).
+constexpr int kMapFormatVersion = 1;
+
+/// Writes the map directory (DESIGN.md): map.yaml + map.pgm (Nav2 map_server, occupancy),
+/// costmap.pgm (Nav2 cost values, same geometry), trunks.csv (`x,y,radius,points`),
+/// rows.geojson (write_rows_geojson), graph.geojson (Nav2 Route Server, corridors included) and
+/// agronav.yaml (format version, the files and the cost encoding, every parameter, the build
+/// report). The files go to a temporary sibling
+/// directory which is renamed into place at the end; an existing `dir` is replaced only after the
+/// new one is complete, and only when it is empty or an agronav map directory. On any failure
+/// nothing is left behind. Throws std::invalid_argument for a target that is not replaceable,
+/// std::runtime_error when writing fails.
+void save_map(const OrchardMap& map, const std::string& dir);
+
+/// Reads a map directory written by save_map. Throws std::invalid_argument naming the bad or
+/// missing file.
+OrchardMap load_map(const std::string& dir);
+
+/// Reads a MapConfig from YAML (or the `config` section of a map directory's agronav.yaml).
+/// Unknown keys are errors naming the key and the file; values of the wrong type are named too.
+/// Missing keys keep the defaults of the C++ structs.
+MapConfig load_map_config(const std::string& yaml_path);
+/// Parses MapConfig YAML text; `source` names it in errors.
+MapConfig parse_map_config(const std::string& yaml_text, const std::string& source = "<string>");
+/// Every parameter with its value, as YAML that load_map_config reads back to the same config.
+std::string dump_map_config(const MapConfig& config);
+
+/// The build report as one JSON object (counts, components, stage_ms, total_ms).
+std::string report_to_json(const BuildReport& report);
+
+}  // namespace agronav

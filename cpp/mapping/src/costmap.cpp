@@ -1,0 +1,302 @@
+// SPDX-License-Identifier: Apache-2.0
+// Occupancy from the obstacle band of a cloud, and the linear cost map by OpenCV's exact
+// Euclidean distance transform.
+#include "agronav/mapping/costmap.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+#include <stdexcept>
+#include <string>
+
+namespace agronav {
+namespace {
+
+// Cells above this count make a grid too large for memory (the cost map and the distance
+// transform need about 6 bytes per cell).
+constexpr double kMaxCells = 4.0e8;
+
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+void check_config(const GridConfig& c) {
+  auto bad = [](const std::string& what) { throw std::invalid_argument("grid config: " + what); };
+  if (!(std::isfinite(c.resolution_m) && c.resolution_m > 0.0)) {
+    bad("resolution_m must be a positive number of metres, got " + num(c.resolution_m));
+  }
+  if (!(std::isfinite(c.obstacle_min_m) && std::isfinite(c.obstacle_max_m) &&
+        c.obstacle_min_m < c.obstacle_max_m)) {
+    bad("obstacle_min_m (" + num(c.obstacle_min_m) + ") must be below obstacle_max_m (" +
+        num(c.obstacle_max_m) + ")");
+  }
+  if (!(std::isfinite(c.max_ground_depth_m) && c.max_ground_depth_m >= 0.0)) {
+    bad("max_ground_depth_m must be >= 0, got " + num(c.max_ground_depth_m));
+  }
+  if (!(std::isfinite(c.margin_m) && c.margin_m >= 0.0)) {
+    bad("margin_m must be >= 0, got " + num(c.margin_m));
+  }
+  if (!(std::isfinite(c.d_max_m) && c.d_max_m > 0.0)) {
+    bad("d_max_m must be positive, got " + num(c.d_max_m));
+  }
+  if (c.min_blob_points < 1) {
+    bad("min_blob_points must be >= 1, got " + std::to_string(c.min_blob_points));
+  }
+  if (c.min_obstacle_points < 1 || c.min_obstacle_points > 255) {
+    bad("min_obstacle_points must be in [1, 255], got " + std::to_string(c.min_obstacle_points));
+  }
+  if (!(std::isfinite(c.seen_dilation_m) && c.seen_dilation_m >= 0.0)) {
+    bad("seen_dilation_m must be >= 0, got " + num(c.seen_dilation_m));
+  }
+  if (!(std::isfinite(c.trunk_radius_m) && c.trunk_radius_m > 0.0)) {
+    bad("trunk_radius_m must be positive, got " + num(c.trunk_radius_m));
+  }
+  if (!(std::isfinite(c.line_half_width_m) && c.line_half_width_m > 0.0)) {
+    bad("line_half_width_m must be positive, got " + num(c.line_half_width_m));
+  }
+}
+
+// A grid over [lo, hi] grown by the margin, its origin on a multiple of the resolution.
+GridGeometry make_geometry(double lo_x, double lo_y, double hi_x, double hi_y,
+                           const GridConfig& c) {
+  const double res = c.resolution_m;
+  GridGeometry g;
+  g.resolution_m = res;
+  g.origin_x_m = std::floor((lo_x - c.margin_m) / res) * res;
+  g.origin_y_m = std::floor((lo_y - c.margin_m) / res) * res;
+  const double w = std::floor((hi_x + c.margin_m - g.origin_x_m) / res) + 1.0;
+  const double h = std::floor((hi_y + c.margin_m - g.origin_y_m) / res) + 1.0;
+  if (!(w * h <= kMaxCells)) {
+    throw std::invalid_argument("grid config: an extent of " + num(hi_x - lo_x) + " x " +
+                                num(hi_y - lo_y) + " m at resolution_m " + num(res) + " needs " +
+                                num(w * h) + " cells (limit " + num(kMaxCells) +
+                                "); use a coarser resolution");
+  }
+  g.width = static_cast<int>(w);
+  g.height = static_cast<int>(h);
+  return g;
+}
+
+// A cv::Mat header over a grid's bytes (row 0 = lowest y; transforms here are symmetric).
+template <typename T>
+cv::Mat as_mat(std::vector<T>& data, const GridGeometry& g) {
+  return cv::Mat(g.height, g.width, CV_8UC1, static_cast<void*>(data.data()));
+}
+
+}  // namespace
+
+std::uint8_t linear_cost(double d_m, double d_max_m) {
+  if (!(d_m > 0.0)) return cost::kLethal;
+  if (d_m >= d_max_m) return cost::kFree;
+  const long v = std::lround(static_cast<double>(cost::kLethal) * (1.0 - d_m / d_max_m));
+  return static_cast<std::uint8_t>(std::clamp<long>(v, 0, cost::kMaxNonObstacle));
+}
+
+OccupancyGrid build_occupancy(const Eigen::Ref<const PointCloud>& cloud, const GroundModel& ground,
+                              const GridConfig& config) {
+  check_config(config);
+  if (cloud.rows() == 0) throw std::invalid_argument("occupancy: the cloud is empty");
+
+  // Extent of the finite points.
+  float lo_x = std::numeric_limits<float>::max(), lo_y = lo_x;
+  float hi_x = std::numeric_limits<float>::lowest(), hi_y = hi_x;
+  const Eigen::Index n = cloud.rows();
+  const Eigen::Index stride = cloud.outerStride();  // 3 for a PointCloud; more for a view
+  const float* p = cloud.data();
+  Eigen::Index finite = 0;
+  for (Eigen::Index i = 0; i < n; ++i, p += stride) {
+    if (!(std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]))) continue;
+    ++finite;
+    lo_x = std::min(lo_x, p[0]);
+    hi_x = std::max(hi_x, p[0]);
+    lo_y = std::min(lo_y, p[1]);
+    hi_y = std::max(hi_y, p[1]);
+  }
+  if (finite == 0) throw std::invalid_argument("occupancy: the cloud has no finite point");
+
+  const GridGeometry g = make_geometry(lo_x, lo_y, hi_x, hi_y, config);
+  const std::size_t cells = g.size();
+  std::vector<std::uint8_t> band(cells, 0);  // band points per cell, saturating at 255
+  std::vector<std::uint8_t> seen(cells, 0);  // 255 where ground or band points fall
+
+  // The one pass over the points.
+  const double inv_res = 1.0 / g.resolution_m;
+  const double zmin = config.obstacle_min_m, zmax = config.obstacle_max_m;
+  const double zdeep = -config.max_ground_depth_m;
+  p = cloud.data();
+  for (Eigen::Index i = 0; i < n; ++i, p += stride) {
+    const float x = p[0], y = p[1], z = p[2];
+    if (!(std::isfinite(x) && std::isfinite(y) && std::isfinite(z))) continue;
+    const int col = static_cast<int>((x - g.origin_x_m) * inv_res);
+    const int row = static_cast<int>((y - g.origin_y_m) * inv_res);
+    if (col < 0 || row < 0 || col >= g.width || row >= g.height) continue;  // float rounding
+    const double h = z - ground.height_at(x, y);
+    const std::size_t k = g.index(col, row);
+    if (h < zmin) {
+      if (h >= zdeep) seen[k] = 255;
+    } else if (h <= zmax) {
+      seen[k] = 255;
+      if (band[k] < 255) ++band[k];
+    }
+    // Points above the band (canopy) say nothing about the cell's floor.
+  }
+
+  // Close the sampling gaps between ground points.
+  const int k = static_cast<int>(std::lround(config.seen_dilation_m / g.resolution_m));
+  if (k >= 1) {
+    cv::Mat m = as_mat(seen, g);
+    const cv::Mat kernel =
+        cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * k + 1, 2 * k + 1));
+    cv::dilate(m, m, kernel);
+  }
+
+  OccupancyGrid grid(g, occupancy::kUnknown);
+  const auto min_pts = static_cast<std::uint8_t>(config.min_obstacle_points);
+  std::vector<std::uint8_t> occ(cells, 0);
+  for (std::size_t i = 0; i < cells; ++i) {
+    if (band[i] >= min_pts) {
+      occ[i] = 255;
+      grid.data[i] = occupancy::kOccupied;
+    } else if (seen[i]) {
+      grid.data[i] = occupancy::kFree;
+    }
+  }
+  // Clear blobs of too few band points: stray returns, not obstacles. Their cells were seen.
+  if (config.min_blob_points > 1) {
+    cv::Mat labels;
+    const int n_labels =
+        cv::connectedComponents(as_mat(occ, g), labels, 8, CV_32S, cv::CCL_DEFAULT);
+    std::vector<std::size_t> points(static_cast<std::size_t>(n_labels), 0);
+    const int* lab = labels.ptr<int>(0);
+    for (std::size_t i = 0; i < cells; ++i) {
+      if (lab[i] > 0) points[static_cast<std::size_t>(lab[i])] += band[i];
+    }
+    const auto min_blob = static_cast<std::size_t>(config.min_blob_points);
+    for (std::size_t i = 0; i < cells; ++i) {
+      if (lab[i] > 0 && points[static_cast<std::size_t>(lab[i])] < min_blob) {
+        grid.data[i] = occupancy::kFree;
+      }
+    }
+  }
+  return grid;
+}
+
+CostMap build_costmap(const OccupancyGrid& occupancy, double d_max_m) {
+  if (!(std::isfinite(d_max_m) && d_max_m > 0.0)) {
+    throw std::invalid_argument("cost map: d_max_m must be positive, got " + num(d_max_m));
+  }
+  const GridGeometry& g = occupancy.geometry;
+  if (g.size() == 0 || occupancy.data.size() != g.size()) {
+    throw std::invalid_argument("cost map: the occupancy grid is empty or its data (" +
+                                std::to_string(occupancy.data.size()) +
+                                " cells) does not match its size " + std::to_string(g.width) + "x" +
+                                std::to_string(g.height));
+  }
+  if (!(g.resolution_m > 0.0)) {
+    throw std::invalid_argument("cost map: the occupancy grid's resolution must be positive");
+  }
+  const std::size_t cells = g.size();
+  CostMap out(g, cost::kFree);
+
+  // distanceTransform measures the distance to the nearest zero pixel: occupied cells are 0.
+  std::vector<std::uint8_t> src(cells, 255);
+  bool any_occupied = false;
+  for (std::size_t i = 0; i < cells; ++i) {
+    if (occupancy.data[i] >= kOccupiedMin) {
+      src[i] = 0;
+      any_occupied = true;
+    }
+  }
+  if (any_occupied) {
+    cv::Mat dist;
+    cv::distanceTransform(as_mat(src, g), dist, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
+    const double res = g.resolution_m;
+    for (int r = 0; r < g.height; ++r) {
+      const float* d = dist.ptr<float>(r);
+      std::uint8_t* o = out.data.data() + static_cast<std::size_t>(r) * g.width;
+      for (int c = 0; c < g.width; ++c) o[c] = linear_cost(d[c] * res, d_max_m);
+    }
+  }
+  for (std::size_t i = 0; i < cells; ++i) {
+    if (occupancy.data[i] < 0) out.data[i] = cost::kUnknown;
+  }
+  return out;
+}
+
+void mark_trunks(OccupancyGrid* grid, const std::vector<Trunk>& trunks, double default_radius_m) {
+  const GridGeometry& g = grid->geometry;
+  const double res = g.resolution_m;
+  for (const Trunk& t : trunks) {
+    if (!t.center_m.allFinite()) continue;
+    const double rad = t.radius_m > 0.0 ? t.radius_m : default_radius_m;
+    const auto centre = g.world_to_cell(t.center_m.x(), t.center_m.y());
+    if (centre) grid->at(centre->x(), centre->y()) = occupancy::kOccupied;
+    auto cell_of = [&](double v, double origin) {
+      return static_cast<int>(std::floor((v - origin) / res));
+    };
+    const int c0 = std::max(0, cell_of(t.center_m.x() - rad, g.origin_x_m));
+    const int c1 = std::min(g.width - 1, cell_of(t.center_m.x() + rad, g.origin_x_m));
+    const int r0 = std::max(0, cell_of(t.center_m.y() - rad, g.origin_y_m));
+    const int r1 = std::min(g.height - 1, cell_of(t.center_m.y() + rad, g.origin_y_m));
+    for (int r = r0; r <= r1; ++r) {
+      for (int c = c0; c <= c1; ++c) {
+        if ((g.cell_center(c, r) - t.center_m).squaredNorm() <= rad * rad) {
+          grid->at(c, r) = occupancy::kOccupied;
+        }
+      }
+    }
+  }
+}
+
+OccupancyGrid rasterize_occupancy(const std::vector<Trunk>& trunks,
+                                  const std::vector<Polyline2D>& lines,
+                                  const Eigen::Vector2d& extent_min,
+                                  const Eigen::Vector2d& extent_max, const GridConfig& config) {
+  check_config(config);
+  if (!(extent_min.allFinite() && extent_max.allFinite() &&
+        (extent_min.array() <= extent_max.array()).all())) {
+    throw std::invalid_argument("occupancy: the extent to rasterise is empty or not finite");
+  }
+  const GridGeometry g =
+      make_geometry(extent_min.x(), extent_min.y(), extent_max.x(), extent_max.y(), config);
+  OccupancyGrid grid(g, occupancy::kFree);
+  const double res = g.resolution_m;
+
+  // Tree lines: 1-pixel polylines, then every cell within the half width of them.
+  if (!lines.empty()) {
+    std::vector<std::uint8_t> mask(g.size(), 255);
+    cv::Mat m = as_mat(mask, g);
+    constexpr int kShift = 4;  // sub-pixel bits of cv::line
+    auto to_px = [&](const Eigen::Vector2d& q) {
+      const double fx = ((q.x() - g.origin_x_m) / res - 0.5) * (1 << kShift);
+      const double fy = ((q.y() - g.origin_y_m) / res - 0.5) * (1 << kShift);
+      return cv::Point(static_cast<int>(std::lround(fx)), static_cast<int>(std::lround(fy)));
+    };
+    for (const Polyline2D& line : lines) {
+      for (std::size_t i = 0; i < line.size(); ++i) {
+        const std::size_t j = line.size() == 1 ? i : i + 1;
+        if (j >= line.size()) break;
+        cv::line(m, to_px(line[i]), to_px(line[j]), cv::Scalar(0), 1, cv::LINE_8, kShift);
+      }
+    }
+    cv::Mat dist;
+    cv::distanceTransform(m, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
+    const double limit = config.line_half_width_m / res;
+    for (int r = 0; r < g.height; ++r) {
+      const float* d = dist.ptr<float>(r);
+      for (int c = 0; c < g.width; ++c) {
+        if (d[c] <= limit) grid.at(c, r) = occupancy::kOccupied;
+      }
+    }
+  }
+
+  mark_trunks(&grid, trunks, config.trunk_radius_m);
+  return grid;
+}
+
+}  // namespace agronav

@@ -1,0 +1,699 @@
+// SPDX-License-Identifier: Apache-2.0
+// The topological graph of an orchard (the paper's Algorithm 1, Sec. III-C): corridors between
+// adjacent tree rows, nodes along their centerlines, headland connectors, bisection to L_max.
+#include "agronav/mapping/graph.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <numeric>
+#include <queue>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace agronav {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+Eigen::Vector2d perp(const Eigen::Vector2d& u) { return {-u.y(), u.x()}; }
+double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  return a.x() * b.y() - a.y() * b.x();
+}
+
+/// A polyline with arc-length parametrisation, extended straight beyond both ends.
+class Path {
+ public:
+  explicit Path(Polyline2D pts) : pts_(std::move(pts)), cum_(pts_.size(), 0.0) {
+    for (std::size_t k = 1; k < pts_.size(); ++k)
+      cum_[k] = cum_[k - 1] + (pts_[k] - pts_[k - 1]).norm();
+    for (std::size_t k = 0; k + 1 < pts_.size(); ++k) {
+      const double l = cum_[k + 1] - cum_[k];
+      seg_t_.push_back(l > 0 ? Eigen::Vector2d((pts_[k + 1] - pts_[k]) / l)
+                             : Eigen::Vector2d::Zero());
+      seg_lo_.push_back(pts_[k].cwiseMin(pts_[k + 1]));
+      seg_hi_.push_back(pts_[k].cwiseMax(pts_[k + 1]));
+    }
+  }
+  double length() const { return cum_.back(); }
+  const Polyline2D& points() const { return pts_; }
+
+  Eigen::Vector2d tangent(std::size_t seg) const {
+    return (pts_[seg + 1] - pts_[seg]).normalized();
+  }
+  Eigen::Vector2d start_tangent() const { return tangent(0); }
+  Eigen::Vector2d end_tangent() const { return tangent(pts_.size() - 2); }
+
+  /// The point at arc length s; beyond [0, length] the end segments continue straight.
+  Eigen::Vector2d at(double s) const {
+    if (s <= 0.0) return pts_.front() + s * start_tangent();
+    if (s >= length()) return pts_.back() + (s - length()) * end_tangent();
+    const auto it = std::upper_bound(cum_.begin(), cum_.end(), s);
+    const std::size_t k = static_cast<std::size_t>(it - cum_.begin()) - 1;
+    const double seg = cum_[k + 1] - cum_[k];
+    const double t = seg > 0 ? (s - cum_[k]) / seg : 0.0;
+    return pts_[k] + t * (pts_[k + 1] - pts_[k]);
+  }
+  Eigen::Vector2d tangent_at(double s) const {
+    if (s <= 0.0) return start_tangent();
+    if (s >= length()) return end_tangent();
+    const auto it = std::upper_bound(cum_.begin(), cum_.end(), s);
+    return tangent(std::min(static_cast<std::size_t>(it - cum_.begin()) - 1, pts_.size() - 2));
+  }
+
+  struct Projection {
+    double s = 0.0;         ///< arc length of the foot (extended beyond the ends)
+    double dist = kInf;     ///< distance to the (extended) polyline
+    double lateral = 0.0;   ///< signed distance, > 0 on the left of the direction of travel
+    bool interior = false;  ///< the foot lies strictly between the two ends
+    Eigen::Vector2d foot = Eigen::Vector2d::Zero();
+  };
+
+  Projection project(const Eigen::Vector2d& p) const {
+    Projection best;
+    const std::size_t nseg = seg_t_.size();
+    for (std::size_t k = 0; k < nseg; ++k) {
+      const double l = cum_[k + 1] - cum_[k];
+      if (l <= 0.0) continue;
+      const bool first = k == 0, last = k + 1 == nseg;
+      if (!first && !last) {  // a segment whose box is farther than the best so far cannot win
+        const Eigen::Vector2d d = (seg_lo_[k] - p).cwiseMax(p - seg_hi_[k]).cwiseMax(0.0);
+        if (d.squaredNorm() >= best.dist * best.dist) continue;
+      }
+      const Eigen::Vector2d& a = pts_[k];
+      const Eigen::Vector2d& t = seg_t_[k];
+      double u = (p - a).dot(t);
+      if (!(first && u < 0.0) && !(last && u > l)) u = std::clamp(u, 0.0, l);
+      const Eigen::Vector2d foot = a + u * t;
+      const double dd = (p - foot).norm();
+      if (dd < best.dist) {
+        best.dist = dd;
+        best.s = cum_[k] + u;
+        best.lateral = cross2(t, p - foot);
+        best.foot = foot;
+        best.interior = best.s > 1e-9 && best.s < length() - 1e-9;
+      }
+    }
+    return best;
+  }
+
+ private:
+  Polyline2D pts_;
+  std::vector<double> cum_;
+  std::vector<Eigen::Vector2d> seg_t_, seg_lo_, seg_hi_;
+};
+
+/// Points along a polyline every `step` metres, its vertices included.
+std::vector<Eigen::Vector2d> sample(const Polyline2D& line, double step) {
+  std::vector<Eigen::Vector2d> out;
+  for (std::size_t k = 0; k + 1 < line.size(); ++k) {
+    const Eigen::Vector2d a = line[k], b = line[k + 1];
+    const int m = std::max(1, static_cast<int>(std::ceil((b - a).norm() / step)));
+    for (int i = 0; i < m; ++i) out.push_back(a + (b - a) * (static_cast<double>(i) / m));
+  }
+  out.push_back(line.back());
+  return out;
+}
+
+bool segments_intersect(const Eigen::Vector2d& p1, const Eigen::Vector2d& p2,
+                        const Eigen::Vector2d& q1, const Eigen::Vector2d& q2) {
+  const Eigen::Vector2d r = p2 - p1, s = q2 - q1;
+  const double den = cross2(r, s);
+  const Eigen::Vector2d qp = q1 - p1;
+  if (std::abs(den) < 1e-12) {
+    if (std::abs(cross2(qp, r)) > 1e-9) return false;  // parallel, not collinear
+    const double rr = r.squaredNorm();
+    if (rr <= 0.0) return false;
+    const double t0 = qp.dot(r) / rr, t1 = (q2 - p1).dot(r) / rr;
+    return std::max(t0, t1) >= 0.0 && std::min(t0, t1) <= 1.0;
+  }
+  const double t = cross2(qp, s) / den, u = cross2(qp, r) / den;
+  return t >= 0.0 && t <= 1.0 && u >= 0.0 && u <= 1.0;
+}
+
+bool segment_hits_polyline(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                           const Polyline2D& line) {
+  for (std::size_t k = 0; k + 1 < line.size(); ++k) {
+    if (segments_intersect(a, b, line[k], line[k + 1])) return true;
+  }
+  return false;
+}
+
+bool inside_polygon(const Eigen::Vector2d& p, const Polyline2D& poly) {
+  bool in = false;
+  for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
+    const Eigen::Vector2d& a = poly[i];
+    const Eigen::Vector2d& b = poly[j];
+    if ((a.y() > p.y()) != (b.y() > p.y()) &&
+        p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x()) {
+      in = !in;
+    }
+  }
+  return in;
+}
+
+/// Douglas–Peucker simplification with tolerance `tol` [m].
+Polyline2D simplify(const Polyline2D& pts, double tol) {
+  Polyline2D out;
+  for (int k : simplify_polyline_indices(pts, tol)) out.push_back(pts[static_cast<std::size_t>(k)]);
+  return out;
+}
+
+double median(std::vector<double> v) {
+  const std::size_t m = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(m), v.end());
+  return v[m];
+}
+
+struct RowInfo {
+  Path path;
+  Eigen::Vector2d u;
+  std::vector<Eigen::Vector2d> samples;
+  Eigen::Vector2d lo, hi;               // bounding box
+  std::vector<Eigen::Vector2d> coarse;  // a dozen of the samples, for quick rejection
+};
+
+/// Cheap test: some coarse sample of one row lies beside the other within `dmax`.
+bool maybe_beside(const RowInfo& a, const RowInfo& b, double dmax) {
+  for (const auto& p : b.coarse) {
+    const auto pr = a.path.project(p);
+    if (pr.interior && pr.dist <= dmax) return true;
+  }
+  for (const auto& p : a.coarse) {
+    const auto pr = b.path.project(p);
+    if (pr.interior && pr.dist <= dmax) return true;
+  }
+  return false;
+}
+
+/// How row j lies beside row i: over their overlap, the separation and the side.
+struct Relation {
+  bool ok = false;
+  double separation = 0.0;  // median perpendicular distance [m]
+  int side = 0;             // side of j seen from i: +1 left of u_i, −1 right
+};
+
+constexpr double kSampleStep = 0.5;  // [m]
+
+Relation relate(const RowInfo& ri, const RowInfo& rj) {
+  std::vector<double> ij, ji;
+  for (const auto& p : rj.samples) {
+    const auto pr = ri.path.project(p);
+    if (pr.interior) ij.push_back(pr.lateral);
+  }
+  for (const auto& p : ri.samples) {
+    const auto pr = rj.path.project(p);
+    if (pr.interior) ji.push_back(pr.lateral);
+  }
+  Relation rel;
+  const double overlap = 0.5 * (ij.size() + ji.size()) * kSampleStep;
+  if (ij.size() + ji.size() < 4 || overlap < 1.0) return rel;
+  std::vector<double> all;
+  for (double v : ij) all.push_back(std::abs(v));
+  for (double v : ji) all.push_back(std::abs(v));
+  rel.separation = median(all);
+  if (!ij.empty()) {
+    rel.side = median(ij) > 0 ? 1 : -1;
+  } else {
+    const int side_i_from_j = median(ji) > 0 ? 1 : -1;
+    rel.side = -side_i_from_j * (ri.u.dot(rj.u) >= 0 ? 1 : -1);
+  }
+  rel.ok = true;
+  return rel;
+}
+
+bool boxes_near(const RowInfo& a, const RowInfo& b, double d) {
+  return a.lo.x() - d <= b.hi.x() && b.lo.x() - d <= a.hi.x() && a.lo.y() - d <= b.hi.y() &&
+         b.lo.y() - d <= a.hi.y();
+}
+
+/// True when the box of segment p0–p1 meets the row's box (a cheap pre-test for intersection).
+bool box_overlaps(const RowInfo& r, const Eigen::Vector2d& p0, const Eigen::Vector2d& p1) {
+  const Eigen::Vector2d lo = p0.cwiseMin(p1), hi = p0.cwiseMax(p1);
+  return lo.x() <= r.hi.x() && r.lo.x() <= hi.x() && lo.y() <= r.hi.y() && r.lo.y() <= hi.y();
+}
+
+/// True when some row other than i and j, about parallel to i (|cos| ≥ cos_max), runs between
+/// them over their common stretch. Rows across the pair (headland lines) do not block it.
+bool blocked(const std::vector<RowInfo>& rows, int i, int j, const Relation& rel, double cos_max) {
+  for (int k = 0; k < static_cast<int>(rows.size()); ++k) {
+    if (k == i || k == j || std::abs(rows[k].u.dot(rows[i].u)) < cos_max) continue;
+    if (!boxes_near(rows[k], rows[i], rel.separation) ||
+        !boxes_near(rows[k], rows[j], rel.separation)) {
+      continue;
+    }
+    int between = 0;
+    for (const auto& p : rows[k].samples) {
+      const auto pi = rows[i].path.project(p);
+      if (!pi.interior) continue;
+      const double lat = pi.lateral * rel.side;
+      if (lat <= 0.15 * rel.separation || lat >= 0.85 * rel.separation) continue;
+      if (!rows[j].path.project(p).interior) continue;
+      if (++between >= 2) return true;
+    }
+  }
+  return false;
+}
+
+struct CorridorBuild {
+  Corridor corridor;
+  Path center{Polyline2D{Eigen::Vector2d::Zero(), Eigen::Vector2d::UnitX()}};
+  Eigen::Vector2d u;           // the paper's direction u_i
+  double s_lo = 0.0;           // farthest row start along the extended centerline
+  double s_hi = 0.0;           // farthest row end
+  std::vector<double> node_s;  // arc positions of the (pre-bisection) nodes
+  std::vector<int> node_ids;   // their graph indices
+};
+
+/// Midway between two rows over their overlap: midpoints of every sample and its foot on the
+/// other row, ordered along row a.
+Polyline2D centerline_of(const RowInfo& a, const RowInfo& b) {
+  std::vector<std::pair<double, Eigen::Vector2d>> mids;
+  for (const auto& p : a.samples) {
+    const auto pr = b.path.project(p);
+    if (pr.interior) mids.push_back({0.0, 0.5 * (p + pr.foot)});
+  }
+  for (const auto& p : b.samples) {
+    const auto pr = a.path.project(p);
+    if (pr.interior) mids.push_back({0.0, 0.5 * (p + pr.foot)});
+  }
+  for (auto& m : mids) m.first = a.path.project(m.second).s;
+  std::sort(mids.begin(), mids.end(),
+            [](const auto& x, const auto& y) { return x.first < y.first; });
+  Polyline2D pts;
+  for (const auto& m : mids) {
+    if (pts.empty() || (m.second - pts.back()).norm() > 1e-6) pts.push_back(m.second);
+  }
+  return simplify(pts, 0.005);
+}
+
+void validate(const std::vector<TreeRow>& rows, const GraphConfig& c) {
+  const std::string stage = "build_graph: ";
+  if (!(c.max_angle_deg > 0.0 && c.max_angle_deg <= 90.0)) {
+    throw std::invalid_argument(stage + "max_angle_deg must lie in (0, 90]");
+  }
+  if (!(c.min_separation_m >= 0.0 && c.max_separation_m > c.min_separation_m)) {
+    throw std::invalid_argument(stage + "need 0 <= min_separation_m < max_separation_m");
+  }
+  if (!(c.d_node_m > 0.0)) throw std::invalid_argument(stage + "d_node_m must be positive");
+  if (!(c.omega_margin_m >= 0.0))
+    throw std::invalid_argument(stage + "omega_margin_m must be >= 0");
+  if (!(c.tau_row_m >= 0.0))
+    throw std::invalid_argument(stage + "tau_row_m must be >= 0 (0 derives it)");
+  if (!(c.l_max_m > 0.0)) throw std::invalid_argument(stage + "l_max_m must be positive");
+  if (!c.driving_region.empty() && c.driving_region.size() < 3) {
+    throw std::invalid_argument(stage + "driving_region needs at least 3 vertices");
+  }
+  for (const auto& p : c.driving_region) {
+    if (!p.allFinite())
+      throw std::invalid_argument(stage + "driving_region has a non-finite vertex");
+  }
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    const auto& l = rows[r].line;
+    if (l.size() < 2) {
+      throw std::invalid_argument(stage + "tree row " + std::to_string(r) +
+                                  " has fewer than 2 points");
+    }
+    for (const auto& p : l) {
+      if (!p.allFinite()) {
+        throw std::invalid_argument(stage + "tree row " + std::to_string(r) +
+                                    " has a non-finite point");
+      }
+    }
+    if (polyline_length(l) <= 1e-6 || (l.back() - l.front()).norm() <= 1e-6) {
+      throw std::invalid_argument(stage + "tree row " + std::to_string(r) + " has zero length");
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<std::vector<int>> TopoGraph::components() const {
+  const int n = static_cast<int>(nodes.size());
+  std::vector<std::vector<int>> adj(n);
+  for (const auto& e : edges) {
+    if (e.a < 0 || e.b < 0 || e.a >= n || e.b >= n) continue;
+    adj[e.a].push_back(e.b);
+    adj[e.b].push_back(e.a);
+  }
+  std::vector<char> seen(n, 0);
+  std::vector<std::vector<int>> out;
+  for (int s = 0; s < n; ++s) {
+    if (seen[s]) continue;
+    std::vector<int> comp{s};
+    seen[s] = 1;
+    for (std::size_t k = 0; k < comp.size(); ++k) {
+      for (int v : adj[comp[k]]) {
+        if (!seen[v]) {
+          seen[v] = 1;
+          comp.push_back(v);
+        }
+      }
+    }
+    std::sort(comp.begin(), comp.end());
+    out.push_back(std::move(comp));
+  }
+  std::stable_sort(out.begin(), out.end(),
+                   [](const auto& a, const auto& b) { return a.size() > b.size(); });
+  return out;
+}
+
+TopoGraph build_graph(const std::vector<TreeRow>& rows, const GraphConfig& config) {
+  validate(rows, config);
+  const int nr = static_cast<int>(rows.size());
+  if (nr < 2) {
+    throw std::invalid_argument("build_graph: no corridor: " + std::to_string(nr) +
+                                " tree row(s) given, a corridor needs two adjacent rows");
+  }
+  std::vector<RowInfo> info;
+  info.reserve(nr);
+  for (const auto& r : rows) {
+    RowInfo ri{Path(r.line),   row_direction(r), sample(r.line, kSampleStep),
+               r.line.front(), r.line.front(),   {}};
+    for (const auto& p : r.line) {
+      ri.lo = ri.lo.cwiseMin(p);
+      ri.hi = ri.hi.cwiseMax(p);
+    }
+    const std::size_t ns = ri.samples.size();
+    for (std::size_t k = 0; k < 12; ++k)
+      ri.coarse.push_back(ri.samples[std::min(ns - 1, k * ns / 11)]);
+    info.push_back(std::move(ri));
+  }
+
+  // 1. GroupAdjacentLines.
+  const double cos_max = std::cos(config.max_angle_deg * kPi / 180.0);
+  std::map<std::pair<int, int>, Relation> relations;  // computed once per ordered pair
+  auto related = [&](int i, int j, double dmax) {
+    const auto key = std::make_pair(i, j);
+    const auto it = relations.find(key);
+    if (it != relations.end()) return it->second;
+    Relation rel;
+    if (std::abs(info[i].u.dot(info[j].u)) >= cos_max && boxes_near(info[i], info[j], dmax) &&
+        maybe_beside(info[i], info[j], dmax + 1.0)) {
+      rel = relate(info[i], info[j]);
+    }
+    relations[key] = rel;
+    return rel;
+  };
+  const double reach_sep = 2.0 * config.max_separation_m;  // rows this far apart may face a lane
+  struct Cand {
+    int j;
+    Relation rel;
+  };
+  std::vector<std::vector<Cand>> cands(nr);
+  for (int i = 0; i < nr; ++i) {
+    for (int j = 0; j < nr; ++j) {
+      if (i == j) continue;
+      const Relation rel = related(i, j, reach_sep);
+      if (!rel.ok || rel.separation < config.min_separation_m ||
+          rel.separation > config.max_separation_m) {
+        continue;
+      }
+      cands[i].push_back({j, rel});
+    }
+  }
+  auto nearest = [&](int i, int side) {
+    int best = -1;
+    double d = kInf;
+    for (const auto& c : cands[i]) {
+      if (c.rel.side == side && c.rel.separation < d) {
+        d = c.rel.separation;
+        best = c.j;
+      }
+    }
+    return best;
+  };
+  std::set<std::pair<int, int>> pairs;
+  for (int i = 0; i < nr; ++i) {
+    for (const auto& c : cands[i]) {
+      const int a = std::min(i, c.j), b = std::max(i, c.j);
+      if (pairs.count({a, b})) continue;
+      bool nearest_either = nearest(i, c.rel.side) == c.j;
+      for (const auto& back : cands[c.j]) {
+        if (back.j == i && nearest(c.j, back.rel.side) == i) nearest_either = true;
+      }
+      if (!nearest_either || blocked(info, i, c.j, c.rel, cos_max)) continue;
+      pairs.insert({a, b});
+    }
+  }
+  if (pairs.empty()) {
+    throw std::invalid_argument(
+        "build_graph: no corridor: no two of the " + std::to_string(nr) + " tree rows are within " +
+        std::to_string(config.max_angle_deg) + " deg of each other and " +
+        std::to_string(config.min_separation_m) + "-" + std::to_string(config.max_separation_m) +
+        " m apart along a common stretch");
+  }
+
+  // 2. Corridors and their nodes.
+  std::vector<CorridorBuild> cbs;
+  for (const auto& [a, b] : pairs) {
+    CorridorBuild cb;
+    cb.corridor.row_a = a;
+    cb.corridor.row_b = b;
+    Polyline2D center = centerline_of(info[a], info[b]);
+    if (center.size() < 2) continue;
+    if ((center.back() - center.front()).dot(info[a].u) < 0)
+      std::reverse(center.begin(), center.end());
+    cb.center = Path(center);
+    cb.corridor.centerline = center;
+    cb.u = info[a].u;
+    std::vector<double> seps;
+    for (const auto& p : info[b].samples) {
+      const auto pr = info[a].path.project(p);
+      if (pr.interior) seps.push_back(pr.dist);
+    }
+    for (const auto& p : info[a].samples) {
+      const auto pr = info[b].path.project(p);
+      if (pr.interior) seps.push_back(pr.dist);
+    }
+    cb.corridor.spacing_m = median(seps);
+    const std::array<Eigen::Vector2d, 4> ends{rows[a].line.front(), rows[a].line.back(),
+                                              rows[b].line.front(), rows[b].line.back()};
+    cb.s_lo = kInf;
+    cb.s_hi = -kInf;
+    Eigen::Vector2d seed = Eigen::Vector2d::Zero();
+    for (const auto& e : ends) {
+      const double s = cb.center.project(e).s;
+      cb.s_lo = std::min(cb.s_lo, s);
+      cb.s_hi = std::max(cb.s_hi, s);
+      seed += 0.25 * e;
+    }
+    // Ω: the user's polygon, or the row pair's box in the corridor frame grown by the margin.
+    const Eigen::Vector2d n = perp(cb.u);
+    double ulo = kInf, uhi = -kInf, nlo = kInf, nhi = -kInf;
+    for (int r : {a, b}) {
+      for (const auto& p : rows[r].line) {
+        ulo = std::min(ulo, p.dot(cb.u));
+        uhi = std::max(uhi, p.dot(cb.u));
+        nlo = std::min(nlo, p.dot(n));
+        nhi = std::max(nhi, p.dot(n));
+      }
+    }
+    const double m = config.omega_margin_m;
+    auto in_omega = [&](const Eigen::Vector2d& p) {
+      if (!config.driving_region.empty()) return inside_polygon(p, config.driving_region);
+      const double pu = p.dot(cb.u), pn = p.dot(n);
+      return pu >= ulo - m - 1e-9 && pu <= uhi + m + 1e-9 && pn >= nlo - m - 1e-9 &&
+             pn <= nhi + m + 1e-9;
+    };
+    double reach = 2.0 * m + config.d_node_m;  // how far beyond the row ends nodes may go
+    if (!config.driving_region.empty()) {
+      Eigen::Vector2d plo = config.driving_region.front(), phi = plo;
+      for (const auto& p : config.driving_region) {
+        plo = plo.cwiseMin(p);
+        phi = phi.cwiseMax(p);
+      }
+      reach = std::max(reach, (phi - plo).norm());
+    }
+    // The centerline between s_from and s_to crosses no other tree line (a headland row, a
+    // cross structure): nodes stop where it would.
+    auto clear = [&](double s_from, double s_to) {
+      const int steps = std::max(1, static_cast<int>(std::ceil(std::abs(s_to - s_from) / 1.0)));
+      for (int q = 0; q < steps; ++q) {
+        const Eigen::Vector2d p0 = cb.center.at(s_from + (s_to - s_from) * q / steps);
+        const Eigen::Vector2d p1 = cb.center.at(s_from + (s_to - s_from) * (q + 1) / steps);
+        for (int r = 0; r < nr; ++r) {
+          if (r == a || r == b || !box_overlaps(info[r], p0, p1)) continue;
+          if (segment_hits_polyline(p0, p1, rows[r].line)) return false;
+        }
+      }
+      return true;
+    };
+    // Paper nodes: s0 + k·d_node inside Ω, from the seed outwards until they leave Ω.
+    const double s0 = cb.center.project(seed).s;
+    std::vector<double> ss;
+    double reach_lo = s0, reach_hi = s0;  // the stretch reachable from the seed
+    for (int dirn : {1, -1}) {
+      double prev = s0;
+      for (int k = dirn > 0 ? 0 : -1;; k += dirn) {
+        const double s = s0 + k * config.d_node_m;
+        if (s < cb.s_lo - reach || s > cb.s_hi + reach) break;
+        const bool in = in_omega(cb.center.at(s));
+        if (!in && (s < cb.s_lo || s > cb.s_hi)) break;  // left Ω beyond the rows
+        if (!clear(prev, s)) break;
+        prev = s;
+        (dirn > 0 ? reach_hi : reach_lo) = s;
+        if (in) ss.push_back(s);
+      }
+    }
+    // Trap (b): one headland node at each end, omega_margin_m beyond the farther row end (on the
+    // edge of the default Ω, clear of the end trees' canopies), moved inwards into a user Ω.
+    const double off = std::max(m, 0.05);
+    for (int end : {-1, 1}) {
+      const double row_end = end < 0 ? cb.s_lo : cb.s_hi;
+      const double from = end < 0 ? reach_lo : reach_hi;
+      for (double o = off; o > 1e-3; o -= 0.05) {
+        const double s = row_end + end * o;
+        if (in_omega(cb.center.at(s)) && clear(from, s)) {
+          ss.push_back(s);
+          break;
+        }
+      }
+    }
+    std::sort(ss.begin(), ss.end());
+    for (double s : ss) {
+      if (cb.node_s.empty() || s - cb.node_s.back() > 0.01) cb.node_s.push_back(s);
+    }
+    if (cb.node_s.empty()) continue;
+    cbs.push_back(std::move(cb));
+  }
+  if (cbs.empty()) {
+    throw std::invalid_argument(
+        "build_graph: no corridor: no row pair has a node inside the driving region");
+  }
+
+  TopoGraph g;
+  for (std::size_t c = 0; c < cbs.size(); ++c) {
+    for (double s : cbs[c].node_s) {
+      cbs[c].node_ids.push_back(static_cast<int>(g.nodes.size()));
+      g.nodes.push_back(cbs[c].center.at(s));
+      g.node_corridor.push_back(static_cast<int>(c));
+    }
+  }
+  auto add_node = [&](const Eigen::Vector2d& p, int corridor) {
+    g.nodes.push_back(p);
+    g.node_corridor.push_back(corridor);
+    return static_cast<int>(g.nodes.size()) - 1;
+  };
+  auto pieces_for = [&](double len) {
+    int p = 1;
+    while (len / p > config.l_max_m) p *= 2;
+    return p;
+  };
+
+  // 3 + 5. Longitudinal edges, bisected along the centerline.
+  for (std::size_t c = 0; c < cbs.size(); ++c) {
+    auto& cb = cbs[c];
+    std::vector<int> ordered{cb.node_ids.front()};
+    for (std::size_t k = 0; k + 1 < cb.node_s.size(); ++k) {
+      const double s0 = cb.node_s[k], s1 = cb.node_s[k + 1];
+      const int p = pieces_for(s1 - s0);
+      int prev = cb.node_ids[k];
+      for (int q = 1; q <= p; ++q) {
+        const int next = q == p
+                             ? cb.node_ids[k + 1]
+                             : add_node(cb.center.at(s0 + (s1 - s0) * q / p), static_cast<int>(c));
+        g.edges.push_back({prev, next, (g.nodes[next] - g.nodes[prev]).norm(), false});
+        ordered.push_back(next);
+        prev = next;
+      }
+    }
+    cb.corridor.nodes = ordered;
+  }
+
+  // 4. Lateral edges between adjacent corridors, headland nodes only (trap a). Corridors are
+  // adjacent when they share a row, or when a row of one faces a row of the other across a lane
+  // that is no corridor (too wide or too narrow) with no row in between.
+  const std::size_t nc = cbs.size();
+  std::vector<std::vector<char>> adjacent(nc, std::vector<char>(nc, 0));
+  std::vector<std::vector<double>> spacing(nc, std::vector<double>(nc, 0.0));
+  for (std::size_t c1 = 0; c1 < nc; ++c1) {
+    for (std::size_t c2 = c1 + 1; c2 < nc; ++c2) {
+      const auto& A = cbs[c1].corridor;
+      const auto& B = cbs[c2].corridor;
+      double sp = -1.0;
+      if (A.row_a == B.row_a || A.row_a == B.row_b || A.row_b == B.row_a || A.row_b == B.row_b) {
+        sp = 0.5 * (A.spacing_m + B.spacing_m);
+      } else {
+        for (int ra : {A.row_a, A.row_b}) {
+          for (int rb : {B.row_a, B.row_b}) {
+            if (sp >= 0.0) continue;
+            const Relation rel = related(ra, rb, reach_sep);
+            if (!rel.ok || rel.separation > reach_sep) continue;
+            if (blocked(info, ra, rb, rel, cos_max)) continue;
+            // Not across one of the two corridors: the other rows lie on the far sides.
+            const int oa = ra == A.row_a ? A.row_b : A.row_a,
+                      ob = rb == B.row_a ? B.row_b : B.row_a;
+            const auto pa = info[ra].path.project(info[oa].samples[info[oa].samples.size() / 2]);
+            const auto pb = info[ra].path.project(info[ob].samples[info[ob].samples.size() / 2]);
+            if ((pa.lateral > 0) == (pb.lateral > 0)) continue;
+            sp = 0.5 * A.spacing_m + rel.separation + 0.5 * B.spacing_m;
+          }
+        }
+      }
+      if (sp >= 0.0) {
+        adjacent[c1][c2] = adjacent[c2][c1] = 1;
+        spacing[c1][c2] = spacing[c2][c1] = sp;
+      }
+    }
+  }
+  std::set<std::pair<int, int>> lateral;
+  // The headland nodes that take part: the outermost node at each end, when it lies beyond the
+  // ends of the corridor's rows.
+  auto ends_of = [](const CorridorBuild& c) {
+    std::vector<std::size_t> e;
+    if (c.node_s.front() < c.s_lo - 1e-6) e.push_back(0);
+    if (c.node_s.size() > 1 && c.node_s.back() > c.s_hi + 1e-6) e.push_back(c.node_s.size() - 1);
+    return e;
+  };
+  for (std::size_t c1 = 0; c1 < nc; ++c1) {
+    for (std::size_t c2 = 0; c2 < nc; ++c2) {
+      if (c1 == c2) continue;
+      const auto& A = cbs[c1];
+      const auto& B = cbs[c2];
+      if (!adjacent[c1][c2]) continue;
+      const double tau = config.tau_row_m > 0.0 ? config.tau_row_m : 1.25 * spacing[c1][c2];
+      const Eigen::Vector2d nb = perp(B.u);
+      for (const std::size_t ka : ends_of(A)) {
+        const Eigen::Vector2d va = g.nodes[A.node_ids[ka]];
+        int best = -1;
+        double best_d = kInf;
+        for (const std::size_t kb : ends_of(B)) {
+          const Eigen::Vector2d vb = g.nodes[B.node_ids[kb]];
+          const double d = (vb - va).norm();
+          if (d >= best_d) continue;
+          if (std::abs(nb.dot(va - vb)) >= tau) continue;  // ‖Π⊥j (v_i − v_j)‖ < τ_row
+          bool hit = false;
+          for (int r = 0; r < nr && !hit; ++r) {
+            hit = box_overlaps(info[r], va, vb) && segment_hits_polyline(va, vb, rows[r].line);
+          }
+          if (hit) continue;
+          best_d = d;
+          best = B.node_ids[kb];
+        }
+        const int from = A.node_ids[ka];
+        if (best >= 0) lateral.insert({std::min(from, best), std::max(from, best)});
+      }
+    }
+  }
+  for (const auto& [a, b] : lateral) {
+    const Eigen::Vector2d pa = g.nodes[a], pb = g.nodes[b];
+    const int p = pieces_for((pb - pa).norm());
+    int prev = a;
+    for (int q = 1; q <= p; ++q) {
+      const int next = q == p ? b : add_node(pa + (pb - pa) * (static_cast<double>(q) / p), -1);
+      g.edges.push_back({prev, next, (g.nodes[next] - g.nodes[prev]).norm(), true});
+      prev = next;
+    }
+  }
+  for (auto& cb : cbs) g.corridors.push_back(std::move(cb.corridor));
+  return g;
+}
+
+}  // namespace agronav

@@ -1,0 +1,275 @@
+// SPDX-License-Identifier: Apache-2.0
+// GeoJSON files of the graph (Nav2 Route Server format) and of the tree rows.
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <tuple>
+#include <utility>
+#include <vector>
+
+#include "agronav/mapping/graph.hpp"
+
+namespace agronav {
+namespace {
+
+using ojson = nlohmann::ordered_json;
+using json = nlohmann::json;
+
+void write_text(const std::string& path, const std::string& text, const char* what) {
+  std::ofstream f(path, std::ios::binary | std::ios::trunc);
+  if (!f) throw std::runtime_error(path + ": cannot open for writing the " + what);
+  f << text << '\n';
+  f.close();
+  if (!f) throw std::runtime_error(path + ": writing the " + what + " failed");
+}
+
+json read_json(const std::string& path, const char* what) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f)
+    throw std::invalid_argument(path + ": cannot open the " + what + " (missing or unreadable)");
+  try {
+    return json::parse(f);
+  } catch (const json::exception& e) {
+    throw std::invalid_argument(path + ": the " + what + " is not valid JSON (" + e.what() + ")");
+  }
+}
+
+ojson xy(const Eigen::Vector2d& p) { return ojson::array({p.x(), p.y()}); }
+
+Eigen::Vector2d to_point(const json& c, const std::string& where) {
+  if (!c.is_array() || c.size() < 2 || !c[0].is_number() || !c[1].is_number()) {
+    throw std::invalid_argument(where + ": a coordinate must be an array of at least two numbers");
+  }
+  return {c[0].get<double>(), c[1].get<double>()};
+}
+
+const json& features_of(const json& doc, const std::string& path) {
+  if (!doc.is_object() || !doc.contains("features") || !doc["features"].is_array()) {
+    throw std::invalid_argument(path + ": not a GeoJSON FeatureCollection (no \"features\" array)");
+  }
+  return doc["features"];
+}
+
+}  // namespace
+
+void write_route_graph_geojson(const std::string& path, const TopoGraph& graph) {
+  const int n = static_cast<int>(graph.nodes.size());
+  // Each node's position within its corridor.
+  std::vector<int> order(n, -1);
+  for (const auto& c : graph.corridors) {
+    for (std::size_t k = 0; k < c.nodes.size(); ++k) {
+      if (c.nodes[k] >= 0 && c.nodes[k] < n) order[c.nodes[k]] = static_cast<int>(k);
+    }
+  }
+  ojson features = ojson::array();
+  for (int i = 0; i < n; ++i) {
+    const int corridor =
+        i < static_cast<int>(graph.node_corridor.size()) ? graph.node_corridor[i] : -1;
+    ojson props{
+        {"id", i}, {"frame", "map"}, {"metadata", {{"corridor", corridor}, {"order", order[i]}}}};
+    features.push_back({{"type", "Feature"},
+                        {"properties", props},
+                        {"geometry", {{"type", "Point"}, {"coordinates", xy(graph.nodes[i])}}}});
+  }
+  int id = n;
+  for (const auto& e : graph.edges) {
+    if (e.a < 0 || e.b < 0 || e.a >= n || e.b >= n) {
+      throw std::runtime_error(path + ": graph edge refers to a node that does not exist");
+    }
+    for (const auto& [s, t] : {std::pair{e.a, e.b}, std::pair{e.b, e.a}}) {
+      ojson props{{"id", id++},           {"startid", s},
+                  {"endid", t},           {"cost", e.length_m},
+                  {"overridable", false}, {"metadata", {{"lateral", e.lateral}}}};
+      ojson coords = ojson::array({ojson::array({xy(graph.nodes[s]), xy(graph.nodes[t])})});
+      features.push_back({{"type", "Feature"},
+                          {"properties", props},
+                          {"geometry", {{"type", "MultiLineString"}, {"coordinates", coords}}}});
+    }
+  }
+  ojson corridors = ojson::array();
+  for (const auto& c : graph.corridors) {
+    ojson line = ojson::array();
+    for (const auto& p : c.centerline) line.push_back(xy(p));
+    corridors.push_back(
+        {{"row_a", c.row_a}, {"row_b", c.row_b}, {"spacing_m", c.spacing_m}, {"centerline", line}});
+  }
+  ojson doc{{"type", "FeatureCollection"},
+            {"name", "graph"},
+            {"crs", {{"type", "name"}, {"properties", {{"name", "urn:ogc:def:crs:EPSG::3857"}}}}},
+            {"agronav", {{"format", 1}, {"frame", "map"}, {"corridors", corridors}}},
+            {"features", features}};
+  write_text(path, doc.dump(1), "route graph");
+}
+
+TopoGraph read_route_graph_geojson(const std::string& path) {
+  const json doc = read_json(path, "route graph");
+  const json& features = features_of(doc, path);
+  struct NodeIn {
+    long long id;
+    Eigen::Vector2d p;
+    int corridor;
+    int order;
+  };
+  struct EdgeIn {
+    long long id, start, end;
+    double cost;
+    bool has_cost, lateral;
+  };
+  std::vector<NodeIn> nodes_in;
+  std::vector<EdgeIn> edges_in;
+  try {
+    for (std::size_t k = 0; k < features.size(); ++k) {
+      const json& f = features[k];
+      const std::string where = path + ": feature " + std::to_string(k);
+      if (!f.contains("geometry") || !f["geometry"].is_object() || !f["geometry"].contains("type"))
+        continue;
+      const std::string type = f["geometry"]["type"].get<std::string>();
+      if (type != "Point" && type != "MultiLineString" && type != "LineString") continue;
+      if (!f.contains("properties") || !f["properties"].is_object() ||
+          !f["properties"].contains("id")) {
+        throw std::invalid_argument(where + ": no properties.id");
+      }
+      const json& pr = f["properties"];
+      const long long id = pr["id"].get<long long>();
+      const json meta =
+          pr.contains("metadata") && pr["metadata"].is_object() ? pr["metadata"] : json::object();
+      if (type == "Point") {
+        if (!f["geometry"].contains("coordinates"))
+          throw std::invalid_argument(where + ": a node without coordinates");
+        nodes_in.push_back({id, to_point(f["geometry"]["coordinates"], where),
+                            meta.contains("corridor") ? meta["corridor"].get<int>() : -1,
+                            meta.contains("order") ? meta["order"].get<int>() : -1});
+      } else {
+        if (!pr.contains("startid") || !pr.contains("endid")) {
+          throw std::invalid_argument(where + ": an edge without startid/endid");
+        }
+        edges_in.push_back({id, pr["startid"].get<long long>(), pr["endid"].get<long long>(),
+                            pr.contains("cost") ? pr["cost"].get<double>() : 0.0,
+                            pr.contains("cost"),
+                            meta.contains("lateral") && meta["lateral"].get<bool>()});
+      }
+    }
+  } catch (const json::exception& e) {
+    throw std::invalid_argument(path + ": malformed route graph (" + e.what() + ")");
+  }
+  if (nodes_in.empty())
+    throw std::invalid_argument(path + ": the route graph has no nodes (Point features)");
+  std::sort(nodes_in.begin(), nodes_in.end(),
+            [](const auto& a, const auto& b) { return a.id < b.id; });
+  std::sort(edges_in.begin(), edges_in.end(),
+            [](const auto& a, const auto& b) { return a.id < b.id; });
+  std::map<long long, int> index;
+  std::set<long long> used_ids;
+  TopoGraph g;
+  for (const auto& nd : nodes_in) {
+    if (!used_ids.insert(nd.id).second) {
+      throw std::invalid_argument(path + ": duplicate id " + std::to_string(nd.id));
+    }
+    index[nd.id] = static_cast<int>(g.nodes.size());
+    g.nodes.push_back(nd.p);
+    g.node_corridor.push_back(nd.corridor);
+  }
+  std::set<std::pair<int, int>> seen;
+  for (const auto& e : edges_in) {
+    if (!used_ids.insert(e.id).second)
+      throw std::invalid_argument(path + ": duplicate id " + std::to_string(e.id));
+    const auto a = index.find(e.start), b = index.find(e.end);
+    if (a == index.end() || b == index.end()) {
+      throw std::invalid_argument(path + ": edge " + std::to_string(e.id) + " refers to node " +
+                                  std::to_string(a == index.end() ? e.start : e.end) +
+                                  ", which does not exist");
+    }
+    const auto key = std::minmax(a->second, b->second);
+    if (!seen.insert({key.first, key.second}).second) continue;  // the reverse direction
+    const double len = e.has_cost ? e.cost : (g.nodes[b->second] - g.nodes[a->second]).norm();
+    g.edges.push_back({a->second, b->second, len, e.lateral});
+  }
+  // Corridors: the agronav member, and the node order from the node metadata.
+  int n_corr = 0;
+  for (int c : g.node_corridor) n_corr = std::max(n_corr, c + 1);
+  try {
+    if (doc.contains("agronav") && doc["agronav"].contains("corridors")) {
+      const json& cs = doc["agronav"]["corridors"];
+      n_corr = std::max(n_corr, static_cast<int>(cs.size()));
+      g.corridors.resize(n_corr);
+      for (std::size_t k = 0; k < cs.size(); ++k) {
+        Corridor& c = g.corridors[k];
+        c.row_a = cs[k].value("row_a", -1);
+        c.row_b = cs[k].value("row_b", -1);
+        c.spacing_m = cs[k].value("spacing_m", 0.0);
+        if (cs[k].contains("centerline")) {
+          for (const auto& p : cs[k]["centerline"])
+            c.centerline.push_back(to_point(p, path + ": corridor"));
+        }
+      }
+    }
+  } catch (const json::exception& e) {
+    throw std::invalid_argument(path + ": malformed agronav corridors (" + e.what() + ")");
+  }
+  g.corridors.resize(n_corr);
+  std::vector<std::vector<std::pair<int, int>>> members(n_corr);
+  for (int i = 0; i < static_cast<int>(g.nodes.size()); ++i) {
+    const int c = g.node_corridor[i];
+    if (c >= 0) members[c].push_back({nodes_in[i].order, i});
+  }
+  for (int c = 0; c < n_corr; ++c) {
+    std::sort(members[c].begin(), members[c].end());
+    for (const auto& m : members[c]) g.corridors[c].nodes.push_back(m.second);
+  }
+  return g;
+}
+
+void write_rows_geojson(const std::string& path, const std::vector<TreeRow>& rows) {
+  ojson features = ojson::array();
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    ojson line = ojson::array();
+    for (const auto& p : rows[k].line) line.push_back(xy(p));
+    features.push_back(
+        {{"type", "Feature"},
+         {"properties",
+          {{"id", k}, {"trunks", rows[k].trunk_ids.size()}, {"trunk_ids", rows[k].trunk_ids}}},
+         {"geometry", {{"type", "LineString"}, {"coordinates", line}}}});
+  }
+  ojson doc{{"type", "FeatureCollection"}, {"name", "tree_rows"}, {"features", features}};
+  write_text(path, doc.dump(1), "tree rows");
+}
+
+std::vector<TreeRow> read_rows_geojson(const std::string& path) {
+  const json doc = read_json(path, "tree rows");
+  const json& features = features_of(doc, path);
+  std::vector<std::pair<long long, TreeRow>> rows;
+  try {
+    for (std::size_t k = 0; k < features.size(); ++k) {
+      const json& f = features[k];
+      const std::string where = path + ": feature " + std::to_string(k);
+      if (!f.contains("geometry") || f["geometry"].value("type", "") != "LineString") continue;
+      TreeRow row;
+      for (const auto& c : f["geometry"].at("coordinates")) row.line.push_back(to_point(c, where));
+      if (row.line.size() < 2)
+        throw std::invalid_argument(where + ": a tree line needs at least two points");
+      long long id = static_cast<long long>(k);
+      if (f.contains("properties") && f["properties"].is_object()) {
+        const json& pr = f["properties"];
+        id = pr.value("id", id);
+        if (pr.contains("trunk_ids")) row.trunk_ids = pr["trunk_ids"].get<std::vector<int>>();
+      }
+      rows.push_back({id, std::move(row)});
+    }
+  } catch (const json::exception& e) {
+    throw std::invalid_argument(path + ": malformed tree rows (" + e.what() + ")");
+  }
+  if (rows.empty())
+    throw std::invalid_argument(path + ": no tree rows (LineString features) in the file");
+  std::stable_sort(rows.begin(), rows.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<TreeRow> out;
+  for (auto& r : rows) out.push_back(std::move(r.second));
+  return out;
+}
+
+}  // namespace agronav

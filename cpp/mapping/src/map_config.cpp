@@ -1,0 +1,294 @@
+// SPDX-License-Identifier: Apache-2.0
+// MapConfig as YAML: one section per config struct, one key per member. The table of fields below
+// is the only place that names them; the defaults come from the C++ structs.
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <charconv>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "agronav/mapping/orchard_map.hpp"
+#include "agronav/core/util.hpp"
+
+namespace agronav {
+namespace {
+
+using detail::format_double;
+
+#if (defined(__x86_64__) || defined(__aarch64__)) && \
+    (defined(__GLIBCXX__) || defined(_LIBCPP_VERSION))
+// Every member of every config struct has a key in fields_of() below. These sizes (LP64) catch a
+// member added to a struct but not to the table: add its key there, then update the size here.
+static_assert(sizeof(GroundConfig) == 56, "GroundConfig changed: add the member to fields_of()");
+static_assert(sizeof(TrunkDetectorConfig) == 152,
+              "TrunkDetectorConfig changed: add the member to fields_of()");
+static_assert(sizeof(RowFitConfig) == 48, "RowFitConfig changed: add the member to fields_of()");
+static_assert(sizeof(GridConfig) == 80, "GridConfig changed: add the member to fields_of()");
+static_assert(sizeof(GraphConfig) == 80, "GraphConfig changed: add the member to fields_of()");
+static_assert(sizeof(PoleConfig) == 56, "PoleConfig changed: add the member to fields_of()");
+static_assert(sizeof(MapConfig) == 416, "MapConfig changed: add the member to fields_of()");
+#endif
+
+enum class Kind { kDouble, kInt, kPolygon };
+
+struct Field {
+  const char* section;
+  const char* key;
+  Kind kind;
+  void* value;
+  std::string name() const { return std::string(section) + "." + key; }
+};
+
+// Every member of every config struct, in dump order.
+std::vector<Field> fields_of(MapConfig& c) {
+  auto d = [](const char* s, const char* k, double& v) { return Field{s, k, Kind::kDouble, &v}; };
+  auto i = [](const char* s, const char* k, int& v) { return Field{s, k, Kind::kInt, &v}; };
+  TrunkDetectorConfig& t = c.trunks;
+  RowFitConfig& r = c.rows;
+  GridConfig& g = c.grid;
+  GraphConfig& gr = c.graph;
+  return {
+      d("ground", "cell_m", t.ground.cell_m),
+      d("ground", "max_slope", t.ground.max_slope),
+      d("ground", "percentile", t.ground.percentile),
+      i("ground", "min_points", t.ground.min_points),
+      d("ground", "outlier_margin_m", t.ground.outlier_margin_m),
+      i("ground", "smoothing_passes", t.ground.smoothing_passes),
+      d("ground", "refine_band_m", t.ground.refine_band_m),
+      d("trunks", "band_min_m", t.band_min_m),
+      d("trunks", "band_max_m", t.band_max_m),
+      d("trunks", "voxel_m", t.voxel_m),
+      d("trunks", "cluster_tolerance_m", t.cluster_tolerance_m),
+      i("trunks", "min_cluster_points", t.min_cluster_points),
+      i("trunks", "max_cluster_points", t.max_cluster_points),
+      d("trunks", "min_radius_m", t.min_radius_m),
+      d("trunks", "max_radius_m", t.max_radius_m),
+      d("trunks", "max_footprint_m", t.max_footprint_m),
+      d("trunks", "min_vertical_fraction", t.min_vertical_fraction),
+      d("trunks", "circle_inlier_m", t.circle_inlier_m),
+      d("trunks", "min_inlier_fraction", t.min_inlier_fraction),
+      d("trunks", "max_fit_rmse_m", t.max_fit_rmse_m),
+      d("rows", "max_gap_m", r.max_gap_m),
+      d("rows", "max_lateral_m", r.max_lateral_m),
+      i("rows", "min_trunks", r.min_trunks),
+      d("rows", "max_segment_error_m", r.max_segment_error_m),
+      d("rows", "direction_radius_m", r.direction_radius_m),
+      d("rows", "min_trunk_distance_m", r.min_trunk_distance_m),
+      d("grid", "resolution_m", g.resolution_m),
+      d("grid", "obstacle_min_m", g.obstacle_min_m),
+      d("grid", "obstacle_max_m", g.obstacle_max_m),
+      d("grid", "max_ground_depth_m", g.max_ground_depth_m),
+      d("grid", "margin_m", g.margin_m),
+      d("grid", "d_max_m", g.d_max_m),
+      i("grid", "min_obstacle_points", g.min_obstacle_points),
+      i("grid", "min_blob_points", g.min_blob_points),
+      d("grid", "seen_dilation_m", g.seen_dilation_m),
+      d("grid", "trunk_radius_m", g.trunk_radius_m),
+      d("grid", "line_half_width_m", g.line_half_width_m),
+      d("graph", "max_angle_deg", gr.max_angle_deg),
+      d("graph", "min_separation_m", gr.min_separation_m),
+      d("graph", "max_separation_m", gr.max_separation_m),
+      d("graph", "d_node_m", gr.d_node_m),
+      d("graph", "omega_margin_m", gr.omega_margin_m),
+      d("graph", "tau_row_m", gr.tau_row_m),
+      d("graph", "l_max_m", gr.l_max_m),
+      Field{"graph", "driving_region", Kind::kPolygon, &gr.driving_region},
+      d("poles", "min_radius_m", c.poles.min_radius_m),
+      d("poles", "max_radius_m", c.poles.max_radius_m),
+      i("poles", "occupied_min", c.poles.occupied_min),
+      d("poles", "merge_m", c.poles.merge_m),
+      d("poles", "isolation_m", c.poles.isolation_m),
+      d("poles", "max_unknown_fraction", c.poles.max_unknown_fraction),
+      d("poles", "max_elongation", c.poles.max_elongation),
+  };
+}
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] != b[j - 1])});
+    }
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+// " (did you mean 'x'?)" for the closest candidate, or nothing when none is close.
+std::string suggestion(const std::string& name, const std::vector<std::string>& candidates) {
+  std::string best;
+  std::size_t best_d = std::string::npos;
+  for (const std::string& c : candidates) {
+    std::size_t d = edit_distance(name, c);
+    // A prefix of a longer key ("graph.d_node" for "graph.d_node_m") is a likely slip too.
+    if (c.rfind(name, 0) == 0 || name.rfind(c, 0) == 0) d = std::min<std::size_t>(d, 1);
+    if (d < best_d) {
+      best_d = d;
+      best = c;
+    }
+  }
+  const std::size_t limit = std::max<std::size_t>(2, name.size() / 3);
+  if (best.empty() || best_d > limit) return "";
+  return " (did you mean '" + best + "'?)";
+}
+
+std::string scalar_text(const YAML::Node& n) {
+  if (n.IsScalar()) return "'" + n.Scalar() + "'";
+  if (n.IsSequence()) return "a list";
+  if (n.IsMap()) return "a mapping";
+  return "nothing";
+}
+
+void parse_field(const Field& f, const YAML::Node& n, const std::string& where) {
+  auto bad = [&](const std::string& what) {
+    throw std::invalid_argument(where + ": key '" + f.name() + "' " + what + ", got " +
+                                scalar_text(n));
+  };
+  switch (f.kind) {
+    case Kind::kDouble: {
+      if (!n.IsScalar()) bad("must be a number");
+      try {
+        *static_cast<double*>(f.value) = n.as<double>();
+      } catch (const YAML::Exception&) {
+        bad("must be a number");
+      }
+      break;
+    }
+    case Kind::kInt: {
+      if (!n.IsScalar()) bad("must be an integer");
+      try {
+        const long long v = n.as<long long>();
+        if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max()) {
+          bad("is out of range for an integer");
+        }
+        *static_cast<int*>(f.value) = static_cast<int>(v);
+      } catch (const YAML::Exception&) {
+        bad("must be an integer");
+      }
+      break;
+    }
+    case Kind::kPolygon: {
+      auto* poly = static_cast<Polyline2D*>(f.value);
+      poly->clear();
+      if (n.IsNull()) break;
+      if (!n.IsSequence()) bad("must be a list of [x, y] points");
+      for (const YAML::Node& p : n) {
+        if (!p.IsSequence() || p.size() != 2) bad("must be a list of [x, y] points");
+        try {
+          poly->emplace_back(p[0].as<double>(), p[1].as<double>());
+        } catch (const YAML::Exception&) {
+          bad("must be a list of [x, y] points (numbers)");
+        }
+      }
+      break;
+    }
+  }
+}
+
+}  // namespace
+
+MapConfig parse_map_config(const std::string& yaml_text, const std::string& source) {
+  const std::string where = "config '" + source + "'";
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw std::invalid_argument(where + ": not valid YAML: " + e.what());
+  }
+  MapConfig config;
+  if (root.IsNull()) return config;
+  if (!root.IsMap()) throw std::invalid_argument(where + ": not a YAML mapping of sections");
+  // A map directory's agronav.yaml holds the config under `config`.
+  if (root["format"] && root["format"].IsScalar() && root["format"].Scalar() == "agronav-map") {
+    root = root["config"];
+    if (!root || !root.IsMap()) {
+      throw std::invalid_argument(where + ": an agronav map file without a `config` section");
+    }
+  }
+  std::vector<Field> fields = fields_of(config);
+  std::vector<std::string> sections, names;
+  for (const Field& f : fields) {
+    if (std::find(sections.begin(), sections.end(), f.section) == sections.end()) {
+      sections.emplace_back(f.section);
+    }
+    names.push_back(f.name());
+  }
+  for (const auto& sec : root) {
+    const std::string s = sec.first.as<std::string>();
+    if (std::find(sections.begin(), sections.end(), s) == sections.end()) {
+      throw std::invalid_argument(where + ": unknown key '" + s + "'" + suggestion(s, sections));
+    }
+    if (sec.second.IsNull()) continue;
+    if (!sec.second.IsMap()) {
+      throw std::invalid_argument(where + ": section '" + s + "' must be a mapping of keys, got " +
+                                  scalar_text(sec.second));
+    }
+    for (const auto& kv : sec.second) {
+      const std::string name = s + "." + kv.first.as<std::string>();
+      const auto it = std::find_if(fields.begin(), fields.end(),
+                                   [&](const Field& f) { return f.name() == name; });
+      if (it == fields.end()) {
+        throw std::invalid_argument(where + ": unknown key '" + name + "'" +
+                                    suggestion(name, names));
+      }
+      parse_field(*it, kv.second, where);
+    }
+  }
+  return config;
+}
+
+MapConfig load_map_config(const std::string& yaml_path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(yaml_path, ec)) {
+    throw std::invalid_argument("config '" + yaml_path + "': no such file");
+  }
+  std::ifstream in(yaml_path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  if (!in) throw std::invalid_argument("config '" + yaml_path + "': cannot be read");
+  return parse_map_config(ss.str(), yaml_path);
+}
+
+std::string dump_map_config(const MapConfig& config) {
+  MapConfig copy = config;
+  std::ostringstream out;
+  out << "# agronav map configuration: every parameter, units in the key names\n";
+  std::string section;
+  for (const Field& f : fields_of(copy)) {
+    if (section != f.section) {
+      section = f.section;
+      out << section << ":\n";
+    }
+    out << "  " << f.key << ": ";
+    switch (f.kind) {
+      case Kind::kDouble:
+        out << format_double(*static_cast<const double*>(f.value));
+        break;
+      case Kind::kInt:
+        out << *static_cast<const int*>(f.value);
+        break;
+      case Kind::kPolygon: {
+        const auto& poly = *static_cast<const Polyline2D*>(f.value);
+        out << "[";
+        for (std::size_t k = 0; k < poly.size(); ++k) {
+          out << (k ? ", " : "") << "[" << format_double(poly[k].x()) << ", "
+              << format_double(poly[k].y()) << "]";
+        }
+        out << "]";
+        break;
+      }
+    }
+    out << "\n";
+  }
+  return out.str();
+}
+
+}  // namespace agronav

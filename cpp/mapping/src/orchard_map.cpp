@@ -1,0 +1,566 @@
+// SPDX-License-Identifier: Apache-2.0
+// The offline pipeline (cloud, tree positions, tree lines or a Nav2 map → OrchardMap) and the map
+// directory: written to a temporary sibling and renamed into place, read back equal.
+#include "agronav/mapping/orchard_map.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+#include <utility>
+
+#include "agronav/mapping/ground.hpp"
+#include "agronav/core/io.hpp"
+#include "agronav/core/version.hpp"
+#include "agronav/core/util.hpp"
+
+namespace agronav {
+namespace {
+
+namespace fs = std::filesystem;
+using detail::Clock;
+using detail::format_double;
+using detail::ms_since;
+
+// Runs one stage: times it, reports progress, and prefixes its std::invalid_argument messages
+// with the stage's name so that the user knows which step found nothing to build on.
+class StageRunner {
+ public:
+  StageRunner(BuildReport* report, const ProgressCallback& progress, int stages)
+      : report_(report), progress_(progress), stages_(stages) {}
+
+  template <typename F>
+  auto run(const std::string& key, const std::string& label, F&& f) {
+    if (progress_) progress_(key, static_cast<double>(done_) / stages_);
+    const auto t0 = Clock::now();
+    try {
+      if constexpr (std::is_void_v<decltype(f())>) {
+        f();
+        finish(key, t0);
+      } else {
+        auto r = f();
+        finish(key, t0);
+        return r;
+      }
+    } catch (const std::invalid_argument& e) {
+      const std::string what = e.what();
+      if (what.rfind(label + ":", 0) == 0) throw;
+      throw std::invalid_argument(label + ": " + what);
+    }
+  }
+
+  void done() {
+    report_->total_ms = ms_since(start_);
+    if (progress_) progress_("done", 1.0);
+  }
+
+ private:
+  void finish(const std::string& key, Clock::time_point t0) {
+    report_->stage_ms.emplace_back(key, ms_since(t0));
+    ++done_;
+  }
+
+  BuildReport* report_;
+  ProgressCallback progress_;
+  int stages_;
+  int done_ = 0;
+  Clock::time_point start_ = Clock::now();
+};
+
+void fill_counts(OrchardMap* m) {
+  BuildReport& r = m->report;
+  r.trunks = m->trunks.size();
+  r.rows = m->rows.size();
+  r.corridors = m->graph.corridors.size();
+  r.nodes = m->graph.nodes.size();
+  r.edges = m->graph.edges.size();
+  const auto comps = m->graph.components();
+  r.components = comps.size();
+  r.component_sizes.clear();
+  for (const auto& c : comps) r.component_sizes.push_back(c.size());
+}
+
+// Rows and graph, shared by every input kind.
+void rows_and_graph(OrchardMap* m, StageRunner* s) {
+  if (m->trunks.empty()) {
+    throw std::invalid_argument("row fitting: no tree rows found (no trunks were detected)");
+  }
+  m->rows = s->run("rows", "row fitting", [&] { return fit_rows(m->trunks, m->config.rows); });
+  if (m->rows.empty()) throw std::invalid_argument("row fitting: no tree rows found");
+  m->graph = s->run("graph", "graph", [&] { return build_graph(m->rows, m->config.graph); });
+}
+
+// The extent of everything a map without a cloud holds: trunks, rows and graph nodes.
+std::pair<Eigen::Vector2d, Eigen::Vector2d> extent_of(const OrchardMap& m) {
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::max());
+  Eigen::Vector2d hi = -lo;
+  auto add = [&](const Eigen::Vector2d& p) {
+    if (!p.allFinite()) return;
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  };
+  for (const Trunk& t : m.trunks) add(t.center_m);
+  for (const TreeRow& r : m.rows) {
+    for (const auto& p : r.line) add(p);
+  }
+  for (const auto& p : m.graph.nodes) add(p);
+  return {lo, hi};
+}
+
+void rasterized_grids(OrchardMap* m, StageRunner* s) {
+  std::vector<Polyline2D> lines;
+  if (m->report.input_kind == "lines") {
+    for (const TreeRow& r : m->rows) lines.push_back(r.line);
+  }
+  const auto [lo, hi] = extent_of(*m);
+  m->occupancy = s->run("occupancy", "occupancy", [&] {
+    return rasterize_occupancy(m->trunks, lines, lo, hi, m->config.grid);
+  });
+  m->cost = s->run("cost", "cost map",
+                   [&] { return build_costmap(m->occupancy, m->config.grid.d_max_m); });
+}
+
+OrchardMap build_from_finite(const PointCloud& cloud, std::size_t input_points, std::size_t dropped,
+                             double filter_ms, const MapConfig& config,
+                             const ProgressCallback& progress) {
+  OrchardMap m;
+  m.config = config;
+  m.report.input_kind = "cloud";
+  m.report.input_points = input_points;
+  m.report.dropped_points = dropped;
+  StageRunner s(&m.report, progress, 7);
+  s.run("filter", "filter", [] {});
+  m.report.stage_ms.back().second = filter_ms;
+  if (cloud.rows() == 0) {
+    throw std::invalid_argument(
+        "cloud: the cloud is empty" +
+        (dropped ? " (all " + std::to_string(dropped) + " points are NaN or infinite)"
+                 : std::string()));
+  }
+  const GroundModel ground =
+      s.run("ground", "ground", [&] { return estimate_ground(cloud, config.trunks.ground); });
+  TrunkStats stats;
+  m.trunks = s.run("trunks", "trunk detection",
+                   [&] { return detect_trunks(cloud, ground, config.trunks, &stats); });
+  m.report.trunk_clusters = stats.clusters;
+  m.report.trunk_rejected = stats.rejected;
+  rows_and_graph(&m, &s);
+  m.occupancy = s.run("occupancy", "occupancy", [&] {
+    OccupancyGrid grid = build_occupancy(cloud, ground, config.grid);
+    mark_trunks(&grid, m.trunks, config.grid.trunk_radius_m);  // solid, not hollow rings
+    return grid;
+  });
+  m.cost =
+      s.run("cost", "cost map", [&] { return build_costmap(m.occupancy, config.grid.d_max_m); });
+  fill_counts(&m);
+  s.done();
+  return m;
+}
+
+bool all_finite(const float* p, Eigen::Index n) {
+  for (Eigen::Index i = 0; i < n * 3; ++i) {
+    if (!std::isfinite(p[i])) return false;
+  }
+  return true;
+}
+
+PointCloud finite_points(const float* p, Eigen::Index n, std::size_t* dropped) {
+  Eigen::Index kept = 0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const float* q = p + 3 * i;
+    kept += std::isfinite(q[0]) && std::isfinite(q[1]) && std::isfinite(q[2]);
+  }
+  PointCloud out(kept, 3);
+  float* o = out.data();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const float* q = p + 3 * i;
+    if (std::isfinite(q[0]) && std::isfinite(q[1]) && std::isfinite(q[2])) {
+      o[0] = q[0];
+      o[1] = q[1];
+      o[2] = q[2];
+      o += 3;
+    }
+  }
+  *dropped = static_cast<std::size_t>(n - kept);
+  return out;
+}
+
+// ---- map directory -----------------------------------------------------------------------------
+
+constexpr const char* kOccupancyYaml = "map.yaml";
+constexpr const char* kCostImage = "costmap.pgm";
+constexpr const char* kTrunksCsv = "trunks.csv";
+constexpr const char* kRowsGeojson = "rows.geojson";
+constexpr const char* kGraphGeojson = "graph.geojson";
+constexpr const char* kAgronavYaml = "agronav.yaml";
+
+std::string random_suffix() {
+  std::random_device rd;
+  std::ostringstream s;
+  s << std::hex << rd() << rd();
+  return s.str();
+}
+
+void write_text(const fs::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+  out.flush();
+  if (!out) throw std::runtime_error("cannot write '" + path.string() + "'");
+}
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::invalid_argument("cannot be opened");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string trunks_csv(const std::vector<Trunk>& trunks) {
+  std::string s = "x,y,radius,points\n";
+  for (const Trunk& t : trunks) {
+    s += format_double(t.center_m.x()) + "," + format_double(t.center_m.y()) + "," +
+         format_double(t.radius_m) + "," + std::to_string(t.points) + "\n";
+  }
+  return s;
+}
+
+std::vector<Trunk> parse_trunks_csv(const std::string& text) {
+  std::istringstream in(text);
+  std::string line;
+  if (!std::getline(in, line)) throw std::invalid_argument("empty file (no header)");
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  if (line != "x,y,radius,points") {
+    throw std::invalid_argument("header must be 'x,y,radius,points', got '" + line + "'");
+  }
+  std::vector<Trunk> out;
+  int line_no = 1;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) continue;
+    std::istringstream ls(line);
+    std::string cell[4];
+    int n = 0;
+    while (n < 4 && std::getline(ls, cell[n], ',')) ++n;
+    std::string extra;
+    if (n != 4 || std::getline(ls, extra)) {
+      throw std::invalid_argument("line " + std::to_string(line_no) + ": expected 4 values");
+    }
+    Trunk t;
+    try {
+      t.center_m = {std::stod(cell[0]), std::stod(cell[1])};
+      t.radius_m = std::stod(cell[2]);
+      t.points = std::stoi(cell[3]);
+    } catch (const std::exception&) {
+      throw std::invalid_argument("line " + std::to_string(line_no) + ": '" + line +
+                                  "' is not x,y,radius,points numbers");
+    }
+    out.push_back(t);
+  }
+  return out;
+}
+
+template <typename T>
+std::string list_yaml(const std::vector<T>& v) {
+  std::string s = "[";
+  for (std::size_t k = 0; k < v.size(); ++k) s += (k ? ", " : "") + std::to_string(v[k]);
+  return s + "]";
+}
+
+std::string agronav_yaml(const OrchardMap& m) {
+  std::ostringstream o;
+  o << "# agronav map directory (open map.yaml in Nav2's map_server, graph.geojson in its Route "
+       "Server)\n"
+    << "format: agronav-map\n"
+    << "format_version: " << kMapFormatVersion << "\n"
+    << "agronav_version: " << version() << "\n"
+    << "files:\n"
+    << "  occupancy: " << kOccupancyYaml << "  # Nav2 map_server YAML + map.pgm\n"
+    << "  costmap: " << kCostImage << "\n"
+    << "  trunks: " << kTrunksCsv << "\n"
+    << "  rows: " << kRowsGeojson << "\n"
+    << "  graph: " << kGraphGeojson << "  # Nav2 Route Server GeoJSON\n"
+    << "costmap:\n"
+    << "  image: " << kCostImage << "  # 8-bit, top row first, the geometry of map.yaml\n"
+    << "  values: nav2  # 0 free .. 252 graded, 254 lethal (occupied), 255 unknown\n"
+    << "  formula: 'round(254 * (1 - d / d_max_m)) capped at 252 for 0 < d < d_max_m, 0 beyond'\n"
+    << "  d_max_m: " << format_double(m.config.grid.d_max_m) << "\n"
+    << "config:\n";
+  std::istringstream cfg(dump_map_config(m.config));
+  std::string line;
+  while (std::getline(cfg, line)) {
+    if (!line.empty() && line[0] != '#') o << "  " << line << "\n";
+  }
+  const BuildReport& r = m.report;
+  o << "report:\n"
+    << "  input_kind: " << r.input_kind << "\n"
+    << "  input_points: " << r.input_points << "\n"
+    << "  dropped_points: " << r.dropped_points << "\n"
+    << "  trunks: " << r.trunks << "\n"
+    << "  trunk_clusters: " << r.trunk_clusters << "\n"
+    << "  trunk_rejected: " << r.trunk_rejected << "\n"
+    << "  rows: " << r.rows << "\n"
+    << "  corridors: " << r.corridors << "\n"
+    << "  nodes: " << r.nodes << "\n"
+    << "  edges: " << r.edges << "\n"
+    << "  components: " << r.components << "\n"
+    << "  component_sizes: " << list_yaml(r.component_sizes) << "\n"
+    << "  total_ms: " << format_double(r.total_ms) << "\n"
+    << "  stage_ms:\n";
+  for (const auto& [name, ms] : r.stage_ms)
+    o << "    - [" << name << ", " << format_double(ms) << "]\n";
+  return o.str();
+}
+
+void parse_agronav_yaml(const std::string& path, OrchardMap* m) {
+  YAML::Node doc;
+  try {
+    doc = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    throw std::invalid_argument(std::string("not valid YAML: ") + e.what());
+  }
+  if (!doc.IsMap() || !doc["format"] || doc["format"].Scalar() != "agronav-map") {
+    throw std::invalid_argument("not an agronav map file (no 'format: agronav-map')");
+  }
+  const int version = doc["format_version"] ? doc["format_version"].as<int>() : -1;
+  if (version < 1 || version > kMapFormatVersion) {
+    throw std::invalid_argument("format_version " + std::to_string(version) +
+                                " is not supported (this agronav reads 1.." +
+                                std::to_string(kMapFormatVersion) + ")");
+  }
+  m->config = load_map_config(path);
+  try {
+    const YAML::Node r = doc["report"];
+    BuildReport& rep = m->report;
+    if (r) {
+      rep.input_kind = r["input_kind"].as<std::string>(rep.input_kind);
+      rep.input_points = r["input_points"].as<std::size_t>(0);
+      rep.dropped_points = r["dropped_points"].as<std::size_t>(0);
+      rep.trunks = r["trunks"].as<std::size_t>(0);
+      rep.trunk_clusters = r["trunk_clusters"].as<std::size_t>(0);
+      rep.trunk_rejected = r["trunk_rejected"].as<std::size_t>(0);
+      rep.rows = r["rows"].as<std::size_t>(0);
+      rep.corridors = r["corridors"].as<std::size_t>(0);
+      rep.nodes = r["nodes"].as<std::size_t>(0);
+      rep.edges = r["edges"].as<std::size_t>(0);
+      rep.components = r["components"].as<std::size_t>(0);
+      if (r["component_sizes"]) {
+        rep.component_sizes = r["component_sizes"].as<std::vector<std::size_t>>();
+      }
+      rep.total_ms = r["total_ms"].as<double>(0.0);
+      if (r["stage_ms"]) {
+        for (const auto& st : r["stage_ms"]) {
+          rep.stage_ms.emplace_back(st[0].as<std::string>(), st[1].as<double>());
+        }
+      }
+    }
+  } catch (const YAML::Exception& e) {
+    throw std::invalid_argument(std::string("malformed report: ") + e.what());
+  }
+}
+
+}  // namespace
+
+// ---- builds ------------------------------------------------------------------------------------
+
+OrchardMap build_map(const PointCloud& cloud, const MapConfig& config,
+                     const ProgressCallback& progress) {
+  const auto t0 = Clock::now();
+  if (all_finite(cloud.data(), cloud.rows())) {
+    return build_from_finite(cloud, cloud.rows(), 0, ms_since(t0), config, progress);
+  }
+  std::size_t dropped = 0;
+  const PointCloud finite = finite_points(cloud.data(), cloud.rows(), &dropped);
+  return build_from_finite(finite, cloud.rows(), dropped, ms_since(t0), config, progress);
+}
+
+OrchardMap build_map_from_trees(const std::vector<Trunk>& trees, const MapConfig& config) {
+  OrchardMap m;
+  m.config = config;
+  m.report.input_kind = "trees";
+  m.report.input_points = trees.size();
+  StageRunner s(&m.report, {}, 4);
+  if (trees.empty()) throw std::invalid_argument("trees: the tree list is empty");
+  m.trunks = trees;
+  rows_and_graph(&m, &s);
+  rasterized_grids(&m, &s);
+  fill_counts(&m);
+  s.done();
+  return m;
+}
+
+OrchardMap build_map_from_rows(const std::vector<TreeRow>& rows, const MapConfig& config) {
+  OrchardMap m;
+  m.config = config;
+  m.report.input_kind = "lines";
+  m.report.input_points = rows.size();
+  StageRunner s(&m.report, {}, 3);
+  if (rows.empty()) throw std::invalid_argument("tree lines: the list of tree lines is empty");
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    if (rows[i].line.size() < 2) {
+      throw std::invalid_argument("tree lines: line " + std::to_string(i) +
+                                  " has fewer than two points");
+    }
+  }
+  m.rows = rows;
+  for (TreeRow& r : m.rows) r.trunk_ids.clear();  // no trunks exist in this map
+  m.graph = s.run("graph", "graph", [&] { return build_graph(m.rows, m.config.graph); });
+  rasterized_grids(&m, &s);
+  fill_counts(&m);
+  s.done();
+  return m;
+}
+
+OrchardMap build_map_from_occupancy(const OccupancyGrid& occupancy, const MapConfig& config) {
+  OrchardMap m;
+  m.config = config;
+  m.report.input_kind = "nav2";
+  m.report.input_points = occupancy.data.size();
+  StageRunner s(&m.report, {}, 4);
+  if (occupancy.geometry.size() == 0 || occupancy.data.size() != occupancy.geometry.size()) {
+    throw std::invalid_argument("occupancy map: the grid is empty or inconsistent");
+  }
+  m.trunks =
+      s.run("trunks", "pole extraction", [&] { return extract_poles(occupancy, config.poles); });
+  rows_and_graph(&m, &s);
+  m.occupancy = occupancy;
+  m.cost =
+      s.run("cost", "cost map", [&] { return build_costmap(m.occupancy, config.grid.d_max_m); });
+  fill_counts(&m);
+  s.done();
+  return m;
+}
+
+// ---- map directory -----------------------------------------------------------------------------
+
+void save_map(const OrchardMap& map, const std::string& dir) {
+  if (dir.empty()) throw std::invalid_argument("map directory: the path is empty");
+  fs::path target = fs::absolute(fs::path(dir)).lexically_normal();
+  if (target.filename().empty()) target = target.parent_path();  // a trailing slash
+  const fs::path parent = target.parent_path();
+  const std::string name = target.filename().string();
+  std::error_code ec;
+  if (!fs::is_directory(parent, ec)) {
+    throw std::invalid_argument("map directory '" + dir + "': its parent '" + parent.string() +
+                                "' is not an existing directory");
+  }
+  const bool replace = fs::exists(target, ec);
+  if (replace) {
+    if (!fs::is_directory(target, ec)) {
+      throw std::invalid_argument("map directory '" + dir + "' exists and is not a directory");
+    }
+    if (!fs::is_empty(target, ec) && !fs::exists(target / kAgronavYaml, ec)) {
+      throw std::invalid_argument("map directory '" + dir +
+                                  "' exists and is not an agronav map directory (no " +
+                                  kAgronavYaml + "); refusing to replace it");
+    }
+  }
+  const fs::path tmp = parent / ("." + name + ".tmp-" + random_suffix());
+  if (!fs::create_directory(tmp, ec)) {
+    throw std::runtime_error("map directory '" + dir + "': cannot create '" + tmp.string() +
+                             "': " + ec.message());
+  }
+  try {
+    write_nav2_map((tmp / kOccupancyYaml).string(), map.occupancy);
+    if (!(map.cost.geometry == map.occupancy.geometry)) {
+      throw std::invalid_argument("the cost map's geometry differs from the occupancy grid's");
+    }
+    write_cost_image((tmp / kCostImage).string(), map.cost);
+    write_text(tmp / kTrunksCsv, trunks_csv(map.trunks));
+    write_rows_geojson((tmp / kRowsGeojson).string(), map.rows);
+    write_route_graph_geojson((tmp / kGraphGeojson).string(), map.graph);
+    write_text(tmp / kAgronavYaml, agronav_yaml(map));
+    if (replace) {
+      const fs::path old = parent / ("." + name + ".old-" + random_suffix());
+      fs::rename(target, old);
+      try {
+        fs::rename(tmp, target);
+      } catch (...) {
+        fs::rename(old, target, ec);
+        throw;
+      }
+      fs::remove_all(old, ec);
+    } else {
+      fs::rename(tmp, target);
+    }
+  } catch (const std::invalid_argument& e) {
+    fs::remove_all(tmp, ec);
+    throw std::invalid_argument("map directory '" + dir + "': " + e.what());
+  } catch (const std::exception& e) {
+    fs::remove_all(tmp, ec);
+    throw std::runtime_error("map directory '" + dir + "': " + e.what());
+  }
+}
+
+OrchardMap load_map(const std::string& dir) {
+  const fs::path d(dir);
+  std::error_code ec;
+  if (!fs::is_directory(d, ec)) {
+    throw std::invalid_argument("map directory '" + dir + "': no such directory");
+  }
+  for (const char* f :
+       {kAgronavYaml, kOccupancyYaml, kCostImage, kTrunksCsv, kRowsGeojson, kGraphGeojson}) {
+    if (!fs::is_regular_file(d / f, ec)) {
+      throw std::invalid_argument("map directory '" + dir + "': missing file '" + f + "'");
+    }
+  }
+  OrchardMap m;
+  auto step = [&](const char* file, auto&& f) {
+    try {
+      f((d / file).string());
+    } catch (const std::exception& e) {
+      throw std::invalid_argument("map directory '" + dir + "': file '" + file + "': " + e.what());
+    }
+  };
+  step(kOccupancyYaml, [&](const std::string& p) { m.occupancy = read_nav2_map(p); });
+  step(kCostImage,
+       [&](const std::string& p) { m.cost = read_cost_image(p, m.occupancy.geometry); });
+  step(kTrunksCsv, [&](const std::string& p) { m.trunks = parse_trunks_csv(read_text(p)); });
+  step(kRowsGeojson, [&](const std::string& p) { m.rows = read_rows_geojson(p); });
+  step(kGraphGeojson, [&](const std::string& p) { m.graph = read_route_graph_geojson(p); });
+  step(kAgronavYaml, [&](const std::string& p) { parse_agronav_yaml(p, &m); });
+  for (const TreeRow& r : m.rows) {
+    for (int id : r.trunk_ids) {
+      if (id < 0 || static_cast<std::size_t>(id) >= m.trunks.size()) {
+        throw std::invalid_argument("map directory '" + dir + "': file '" + kRowsGeojson +
+                                    "': a row names trunk " + std::to_string(id) + ", but " +
+                                    kTrunksCsv + " holds " + std::to_string(m.trunks.size()));
+      }
+    }
+  }
+  return m;
+}
+
+std::string report_to_json(const BuildReport& r) {
+  nlohmann::ordered_json stages = nlohmann::ordered_json::object();
+  for (const auto& [name, ms] : r.stage_ms) stages[name] = ms;
+  const nlohmann::ordered_json j = {{"input_kind", r.input_kind},
+                                    {"input_points", r.input_points},
+                                    {"dropped_points", r.dropped_points},
+                                    {"trunks", r.trunks},
+                                    {"trunk_clusters", r.trunk_clusters},
+                                    {"trunk_rejected", r.trunk_rejected},
+                                    {"rows", r.rows},
+                                    {"corridors", r.corridors},
+                                    {"nodes", r.nodes},
+                                    {"edges", r.edges},
+                                    {"components", r.components},
+                                    {"component_sizes", r.component_sizes},
+                                    {"stage_ms", stages},
+                                    {"total_ms", r.total_ms}};
+  return j.dump();
+}
+
+}  // namespace agronav

@@ -1,0 +1,487 @@
+// SPDX-License-Identifier: Apache-2.0
+// Row fitting: trunks grouped into rows along their local row direction, each row fitted by PCA
+// segments (one for a straight row, a polyline for a curved one).
+#include "agronav/mapping/rows.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+#include <string>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+namespace agronav {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+/// A uniform grid of point indices for radius queries.
+class SpatialHash {
+ public:
+  SpatialHash(const std::vector<Eigen::Vector2d>& pts, double cell) : pts_(pts), cell_(cell) {
+    for (int i = 0; i < static_cast<int>(pts.size()); ++i)
+      buckets_[key(cell_of(pts[i]))].push_back(i);
+  }
+
+  /// Indices of the points within `r` of `p` (including a point at `p` itself).
+  std::vector<int> within(const Eigen::Vector2d& p, double r) const {
+    std::vector<int> out;
+    const auto c0 = cell_of(p - Eigen::Vector2d(r, r));
+    const auto c1 = cell_of(p + Eigen::Vector2d(r, r));
+    for (long long cx = c0.first; cx <= c1.first; ++cx) {
+      for (long long cy = c0.second; cy <= c1.second; ++cy) {
+        const auto it = buckets_.find(key({cx, cy}));
+        if (it == buckets_.end()) continue;
+        for (int j : it->second) {
+          if ((pts_[j] - p).squaredNorm() <= r * r) out.push_back(j);
+        }
+      }
+    }
+    std::sort(out.begin(), out.end());
+    return out;
+  }
+
+ private:
+  std::pair<long long, long long> cell_of(const Eigen::Vector2d& p) const {
+    return {static_cast<long long>(std::floor(p.x() / cell_)),
+            static_cast<long long>(std::floor(p.y() / cell_))};
+  }
+  static long long key(std::pair<long long, long long> c) {
+    return c.first * 73856093LL ^ c.second * 19349663LL;
+  }
+
+  const std::vector<Eigen::Vector2d>& pts_;
+  double cell_;
+  std::unordered_map<long long, std::vector<int>> buckets_;
+};
+
+Eigen::Vector2d perp(const Eigen::Vector2d& u) { return {-u.y(), u.x()}; }
+double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  return a.x() * b.y() - a.y() * b.x();
+}
+
+/// The dominant orientation of the vectors between the trunks near `i` (1/d² weights), as a unit
+/// vector with an arbitrary sign.
+Eigen::Vector2d local_direction(const std::vector<Eigen::Vector2d>& pts, const std::vector<int>& nb,
+                                double radius) {
+  constexpr int kBins = 180;
+  std::array<double, kBins> hist{};
+  struct Pair {
+    double angle;  // [0, π)
+    double w;
+  };
+  std::vector<Pair> pairs;
+  pairs.reserve(nb.size() * nb.size() / 2);
+  for (std::size_t a = 0; a < nb.size(); ++a) {
+    for (std::size_t b = a + 1; b < nb.size(); ++b) {
+      const Eigen::Vector2d v = pts[nb[b]] - pts[nb[a]];
+      const double d2 = v.squaredNorm();
+      if (d2 < 1e-6 || d2 > radius * radius) continue;
+      double ang = std::atan2(v.y(), v.x());
+      if (ang < 0) ang += kPi;
+      if (ang >= kPi) ang -= kPi;
+      const double w = 1.0 / d2;
+      pairs.push_back({ang, w});
+      hist[static_cast<int>(ang / kPi * kBins) % kBins] += w;
+    }
+  }
+  if (pairs.empty()) return {1.0, 0.0};
+  int best = 0;
+  double best_v = -1.0;
+  for (int k = 0; k < kBins; ++k) {
+    double v = 0.0;
+    for (int o = -2; o <= 2; ++o) v += (3 - std::abs(o)) * hist[(k + o + kBins) % kBins];
+    if (v > best_v) {
+      best_v = v;
+      best = k;
+    }
+  }
+  // Refine: weighted mean of the doubled angles within ±4° of the peak.
+  const double peak = (best + 0.5) * kPi / kBins;
+  double sx = 0.0, sy = 0.0;
+  for (const auto& p : pairs) {
+    double diff = std::remainder(p.angle - peak, kPi);
+    if (std::abs(diff) > 4.0 * kPi / 180.0) continue;
+    sx += p.w * std::cos(2.0 * p.angle);
+    sy += p.w * std::sin(2.0 * p.angle);
+  }
+  const double ang = 0.5 * std::atan2(sy, sx);
+  return {std::cos(ang), std::sin(ang)};
+}
+
+struct LineFit {
+  Eigen::Vector2d center;
+  Eigen::Vector2d dir;
+};
+
+LineFit pca_fit(const std::vector<Eigen::Vector2d>& pts) {
+  Eigen::Vector2d c = Eigen::Vector2d::Zero();
+  for (const auto& p : pts) c += p;
+  c /= static_cast<double>(pts.size());
+  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+  for (const auto& p : pts) cov += (p - c) * (p - c).transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(cov);
+  Eigen::Vector2d d = es.eigenvectors().col(1).normalized();
+  if (d.dot(pts.back() - pts.front()) < 0) d = -d;
+  return {c, d};
+}
+
+/// The largest distance between a quadratic fit of the lateral residuals and the PCA line: the
+/// systematic bend of a segment, insensitive to the noise of single trunks.
+double bend_of(const std::vector<Eigen::Vector2d>& pts, const LineFit& f) {
+  const int n = static_cast<int>(pts.size());
+  if (n < 4) return 0.0;
+  std::vector<double> t(n), e(n);
+  double tmin = std::numeric_limits<double>::infinity(), tmax = -tmin;
+  for (int k = 0; k < n; ++k) {
+    const Eigen::Vector2d v = pts[k] - f.center;
+    t[k] = v.dot(f.dir);
+    e[k] = cross2(f.dir, v);
+    tmin = std::min(tmin, t[k]);
+    tmax = std::max(tmax, t[k]);
+  }
+  const double half = std::max(0.5 * (tmax - tmin), 1e-9);
+  const double mid = 0.5 * (tmax + tmin);
+  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d b = Eigen::Vector3d::Zero();
+  for (int k = 0; k < n; ++k) {
+    const double s = (t[k] - mid) / half;
+    const Eigen::Vector3d phi(1.0, s, s * s);
+    A += phi * phi.transpose();
+    b += phi * e[k];
+  }
+  const Eigen::Vector3d c = A.ldlt().solve(b);
+  auto q = [&](double s) { return c(0) + c(1) * s + c(2) * s * s; };
+  double dev = std::max(std::abs(q(-1.0)), std::abs(q(1.0)));
+  if (std::abs(c(2)) > 1e-12) {
+    const double sv = -c(1) / (2.0 * c(2));
+    if (sv > -1.0 && sv < 1.0) dev = std::max(dev, std::abs(q(sv)));
+  }
+  return dev;
+}
+
+Eigen::Vector2d project(const Eigen::Vector2d& p, const LineFit& f) {
+  return f.center + f.dir * (p - f.center).dot(f.dir);
+}
+
+/// The point of a locally fitted quadratic at chain arc length t: the trunks within `window` of t
+/// (at least 4, nearest first) are fitted in their PCA frame by e = c0 + c1·s + c2·s² (tricube
+/// weights), and the curve is evaluated where the chain itself is at t.
+Eigen::Vector2d smooth_point(const std::vector<Eigen::Vector2d>& pts,
+                             const std::vector<double>& arc, double t, double window) {
+  const int n = static_cast<int>(pts.size());
+  std::vector<std::pair<double, int>> near;
+  for (int k = 0; k < n; ++k) near.push_back({std::abs(arc[k] - t), k});
+  std::sort(near.begin(), near.end());
+  std::vector<int> use;
+  double w_eff = window;
+  for (const auto& [d, k] : near) {
+    if (d <= window || static_cast<int>(use.size()) < 5) {
+      use.push_back(k);
+      w_eff = std::max(w_eff, d);
+    }
+  }
+  w_eff *= 1.05;
+  std::vector<Eigen::Vector2d> sub;
+  for (int k : use) sub.push_back(pts[k]);
+  LineFit f = pca_fit(sub);
+  // Where the chain is at t (linear between trunks).
+  const auto it = std::upper_bound(arc.begin(), arc.end(), t);
+  const int k1 = std::clamp(static_cast<int>(it - arc.begin()), 1, n - 1);
+  const double seg = arc[k1] - arc[k1 - 1];
+  const double a = seg > 0 ? std::clamp((t - arc[k1 - 1]) / seg, 0.0, 1.0) : 0.0;
+  const Eigen::Vector2d at = pts[k1 - 1] + a * (pts[k1] - pts[k1 - 1]);
+  const double s_at = (at - f.center).dot(f.dir);
+  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d b = Eigen::Vector3d::Zero();
+  const double scale = std::max(window, 1.0);
+  for (int k : use) {
+    const Eigen::Vector2d v = pts[k] - f.center;
+    const double s = (v.dot(f.dir) - s_at) / scale;
+    const double r = std::min(1.0, std::abs(arc[k] - t) / w_eff);
+    const double w = std::pow(1.0 - r * r * r, 3) + 1e-3;
+    const Eigen::Vector3d phi(1.0, s, s * s);
+    A += w * phi * phi.transpose();
+    b += w * phi * cross2(f.dir, v);
+  }
+  A += 1e-9 * Eigen::Matrix3d::Identity();
+  const Eigen::Vector3d c = A.ldlt().solve(b);
+  return f.center + s_at * f.dir + c(0) * perp(f.dir);
+}
+
+/// Fits an ordered chain of trunk positions into a polyline: one PCA segment when the chain does
+/// not bend by more than max_err, else the points of a local quadratic fit every metre,
+/// simplified to a polyline within max_err / 4 of that curve (so corridor centerlines midway
+/// between two such rows stay within a few centimetres of the true one).
+Polyline2D fit_chain(const std::vector<Eigen::Vector2d>& pts, double max_err) {
+  const LineFit all = pca_fit(pts);
+  if (bend_of(pts, all) <= max_err || pts.size() < 5) {
+    return {project(pts.front(), all), project(pts.back(), all)};
+  }
+  std::vector<double> arc(pts.size(), 0.0);
+  for (std::size_t k = 1; k < pts.size(); ++k) arc[k] = arc[k - 1] + (pts[k] - pts[k - 1]).norm();
+  const double total = arc.back();
+  const int m = std::max(2, static_cast<int>(std::ceil(total / 1.0)));
+  constexpr double kWindow = 8.0;  // half-width of the local fit [m]
+  std::vector<Eigen::Vector2d> curve;
+  for (int k = 0; k <= m; ++k) curve.push_back(smooth_point(pts, arc, total * k / m, kWindow));
+  Polyline2D line;
+  for (int k : simplify_polyline_indices(curve, 0.25 * max_err)) line.push_back(curve[k]);
+  return line;
+}
+
+struct ChainEnd {
+  Eigen::Vector2d p;
+  Eigen::Vector2d out;  // unit direction pointing out of the chain
+};
+
+ChainEnd chain_end(const std::vector<Eigen::Vector2d>& pos, const std::vector<int>& chain,
+                   bool back, const Eigen::Vector2d& single_dir) {
+  const int n = static_cast<int>(chain.size());
+  const Eigen::Vector2d p = pos[back ? chain.back() : chain.front()];
+  if (n == 1) return {p, back ? single_dir : Eigen::Vector2d(-single_dir)};
+  const int m = std::min(n, 5);
+  std::vector<Eigen::Vector2d> tail;
+  for (int k = 0; k < m; ++k) tail.push_back(pos[back ? chain[n - m + k] : chain[m - 1 - k]]);
+  const LineFit f = pca_fit(tail);  // oriented from inside towards the end
+  return {p, f.dir};
+}
+
+/// How far off the line ahead a trunk `along` metres away may be: max_lateral_m, plus 3° for
+/// direction error and curvature over long gaps.
+double lateral_tolerance(const RowFitConfig& c, double along) {
+  return c.max_lateral_m + 0.05 * std::abs(along);
+}
+
+}  // namespace
+
+Eigen::Vector2d row_direction(const TreeRow& row) {
+  if (row.line.size() < 2) throw std::invalid_argument("tree row: a row needs at least two points");
+  const Eigen::Vector2d d = row.line.back() - row.line.front();
+  if (d.norm() <= 0.0) throw std::invalid_argument("tree row: the first and last points coincide");
+  return d.normalized();
+}
+
+std::vector<TreeRow> fit_rows(const std::vector<Trunk>& trunks, const RowFitConfig& config) {
+  const std::string stage = "row fitting: ";
+  if (!(config.max_gap_m > 0.0)) throw std::invalid_argument(stage + "max_gap_m must be positive");
+  if (!(config.max_lateral_m > 0.0))
+    throw std::invalid_argument(stage + "max_lateral_m must be positive");
+  if (config.min_trunks < 2) throw std::invalid_argument(stage + "min_trunks must be at least 2");
+  if (!(config.max_segment_error_m > 0.0)) {
+    throw std::invalid_argument(stage + "max_segment_error_m must be positive");
+  }
+  if (!(config.min_trunk_distance_m >= 0.0)) {
+    throw std::invalid_argument(stage + "min_trunk_distance_m must be >= 0");
+  }
+  if (!(config.direction_radius_m > 0.0)) {
+    throw std::invalid_argument(stage + "direction_radius_m must be positive");
+  }
+  if (trunks.empty()) throw std::invalid_argument(stage + "no tree rows found (no trunks given)");
+
+  const int n_in = static_cast<int>(trunks.size());
+  for (int i = 0; i < n_in; ++i) {
+    if (!trunks[i].center_m.allFinite()) {
+      throw std::invalid_argument(stage + "trunk " + std::to_string(i) +
+                                  " has a non-finite position");
+    }
+  }
+  // Detections closer than min_trunk_distance_m are one trunk (a pole seen as two blobs).
+  std::vector<Eigen::Vector2d> pos;
+  std::vector<std::vector<int>> members;
+  {
+    std::vector<Eigen::Vector2d> raw(n_in);
+    for (int i = 0; i < n_in; ++i) raw[i] = trunks[i].center_m;
+    const double md = config.min_trunk_distance_m;
+    const SpatialHash raw_hash(raw, std::max(md, 1e-3));
+    std::vector<char> taken(n_in, 0);
+    for (int i = 0; i < n_in; ++i) {
+      if (taken[i]) continue;
+      std::vector<int> group{i};
+      taken[i] = 1;
+      if (md > 0.0) {
+        for (int j : raw_hash.within(raw[i], md)) {
+          if (!taken[j]) {
+            taken[j] = 1;
+            group.push_back(j);
+          }
+        }
+      }
+      Eigen::Vector2d c = Eigen::Vector2d::Zero();
+      for (int j : group) c += raw[j];
+      pos.push_back(c / static_cast<double>(group.size()));
+      std::sort(group.begin(), group.end());
+      members.push_back(std::move(group));
+    }
+  }
+  const int n = static_cast<int>(pos.size());
+  const double query_r = std::max(config.direction_radius_m, config.max_gap_m);
+  const SpatialHash hash(pos, query_r);
+
+  // 1. Local row direction per trunk.
+  std::vector<Eigen::Vector2d> dir(n);
+  for (int i = 0; i < n; ++i) {
+    dir[i] = local_direction(pos, hash.within(pos[i], config.direction_radius_m),
+                             config.direction_radius_m);
+  }
+
+  // 2. Nearest trunk ahead (+dir) and behind (−dir) of each trunk.
+  std::vector<int> ahead(n, -1), behind(n, -1);
+  for (int i = 0; i < n; ++i) {
+    double best_a = std::numeric_limits<double>::infinity(), best_b = best_a;
+    for (int j : hash.within(pos[i], config.max_gap_m)) {
+      if (j == i) continue;
+      const Eigen::Vector2d v = pos[j] - pos[i];
+      const double along = v.dot(dir[i]);
+      const double lat = std::abs(cross2(dir[i], v));
+      if (lat > lateral_tolerance(config, along) || std::abs(along) < 1e-6) continue;
+      const double score = std::abs(along) + lat;
+      if (along > 0 && score < best_a) {
+        best_a = score;
+        ahead[i] = j;
+      } else if (along < 0 && score < best_b) {
+        best_b = score;
+        behind[i] = j;
+      }
+    }
+  }
+  // 3. Mutual links (j ahead of i and i behind j, with j's direction oriented like i's).
+  std::vector<std::vector<int>> links(n);
+  auto add_link = [&](int a, int b) {
+    if (std::find(links[a].begin(), links[a].end(), b) == links[a].end()) {
+      links[a].push_back(b);
+      links[b].push_back(a);
+    }
+  };
+  for (int i = 0; i < n; ++i) {
+    const int j = ahead[i];
+    if (j < 0) continue;
+    const bool same = dir[i].dot(dir[j]) >= 0.0;
+    if ((same ? behind[j] : ahead[j]) == i) add_link(i, j);
+  }
+  // 4. Chains (every trunk has at most one link each way, so components are paths).
+  std::vector<char> seen(n, 0);
+  std::vector<std::vector<int>> chains;
+  auto walk = [&](int start) {
+    std::vector<int> chain;
+    int prev = -1, cur = start;
+    while (cur >= 0 && !seen[cur]) {
+      seen[cur] = 1;
+      chain.push_back(cur);
+      int next = -1;
+      for (int l : links[cur]) {
+        if (l != prev && !seen[l]) next = l;
+      }
+      prev = cur;
+      cur = next;
+    }
+    chains.push_back(std::move(chain));
+  };
+  for (int i = 0; i < n; ++i) {
+    if (!seen[i] && links[i].size() <= 1) walk(i);
+  }
+  for (int i = 0; i < n; ++i) {
+    if (!seen[i]) walk(i);  // a cycle (degenerate layouts): cut anywhere
+  }
+
+  // 5. Join chains whose ends line up across a gap (the safety net for asymmetric links).
+  const double cos_join = std::cos(15.0 * kPi / 180.0);
+  auto ends_of = [&](const std::vector<int>& c) {
+    return std::array<ChainEnd, 2>{chain_end(pos, c, false, dir[c.front()]),
+                                   chain_end(pos, c, true, dir[c.front()])};
+  };
+  std::vector<std::array<ChainEnd, 2>> ends;
+  for (const auto& c : chains) ends.push_back(ends_of(c));
+  for (bool merged = true; merged;) {
+    merged = false;
+    double best_gap = std::numeric_limits<double>::infinity();
+    int ba = -1, bb = -1;
+    bool ba_back = false, bb_back = false;
+    for (int a = 0; a < static_cast<int>(chains.size()); ++a) {
+      for (int b = a + 1; b < static_cast<int>(chains.size()); ++b) {
+        for (int ea = 0; ea < 2; ++ea) {
+          for (int eb = 0; eb < 2; ++eb) {
+            const ChainEnd& A = ends[a][ea];
+            const ChainEnd& B = ends[b][eb];
+            const Eigen::Vector2d g = B.p - A.p;
+            const double gap = g.norm();
+            if (gap > config.max_gap_m || gap < 1e-6 || gap >= best_gap) continue;
+            if (A.out.dot(-B.out) < cos_join) continue;
+            const double tol = lateral_tolerance(config, gap);
+            if (g.dot(A.out) <= 0.0 || std::abs(cross2(A.out, g)) > tol) continue;
+            if (std::abs(cross2(B.out, g)) > tol) continue;
+            best_gap = gap;
+            ba = a;
+            bb = b;
+            ba_back = ea == 1;
+            bb_back = eb == 1;
+          }
+        }
+      }
+    }
+    if (ba >= 0) {
+      std::vector<int> A = chains[ba], B = chains[bb];
+      if (!ba_back) std::reverse(A.begin(), A.end());
+      if (bb_back) std::reverse(B.begin(), B.end());
+      A.insert(A.end(), B.begin(), B.end());
+      chains[ba] = std::move(A);
+      ends[ba] = ends_of(chains[ba]);
+      chains.erase(chains.begin() + bb);
+      ends.erase(ends.begin() + bb);
+      merged = true;
+    }
+  }
+
+  // 6. Fit the chains with enough trunks.
+  std::vector<TreeRow> rows;
+  for (auto& chain : chains) {
+    if (static_cast<int>(chain.size()) < config.min_trunks) continue;
+    std::vector<Eigen::Vector2d> pts;
+    for (int i : chain) pts.push_back(pos[i]);
+    TreeRow row;
+    row.line = fit_chain(pts, config.max_segment_error_m);
+    for (int i : chain)
+      row.trunk_ids.insert(row.trunk_ids.end(), members[i].begin(), members[i].end());
+    rows.push_back(std::move(row));
+  }
+  if (rows.empty()) {
+    throw std::invalid_argument(stage + "no tree rows found among " + std::to_string(n_in) +
+                                " trunks (no line of at least " +
+                                std::to_string(config.min_trunks) + " trunks with gaps up to " +
+                                std::to_string(config.max_gap_m) + " m)");
+  }
+  // Deterministic order: across the direction of the longest row.
+  std::size_t longest = 0;
+  for (std::size_t k = 1; k < rows.size(); ++k) {
+    if (polyline_length(rows[k].line) > polyline_length(rows[longest].line)) longest = k;
+  }
+  // Orientation: the longest row gets a direction angle in (−90°, 90°], every other row follows it
+  // (so rows of a block, even near-vertical ones, point the same way).
+  auto flip = [](TreeRow& r) {
+    std::reverse(r.line.begin(), r.line.end());
+    std::reverse(r.trunk_ids.begin(), r.trunk_ids.end());
+  };
+  const Eigen::Vector2d d0 = row_direction(rows[longest]);
+  if (d0.x() < 0.0 || (d0.x() == 0.0 && d0.y() < 0.0)) flip(rows[longest]);
+  const Eigen::Vector2d ref = row_direction(rows[longest]);
+  for (auto& r : rows) {
+    if (row_direction(r).dot(ref) < 0.0) flip(r);
+  }
+  const Eigen::Vector2d nrm = perp(ref);
+  auto key = [&](const TreeRow& r) {
+    Eigen::Vector2d c = Eigen::Vector2d::Zero();
+    for (const auto& p : r.line) c += p;
+    c /= static_cast<double>(r.line.size());
+    return std::make_pair(c.dot(nrm), c.dot(perp(nrm)));
+  };
+  std::stable_sort(rows.begin(), rows.end(),
+                   [&](const TreeRow& a, const TreeRow& b) { return key(a) < key(b); });
+  return rows;
+}
+
+}  // namespace agronav

@@ -1,0 +1,68 @@
+// SPDX-License-Identifier: Apache-2.0
+// What a query returns, whichever planner answered it, and the checks every query starts with.
+#pragma once
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "agronav/core/grid.hpp"
+#include "agronav/core/types.hpp"
+
+namespace agronav {
+
+/// Outcome of a query, in the spirit of Nav2's ComputePathToPose error codes.
+enum class PlanStatus {
+  kOk,
+  kStartOutsideMap,
+  kGoalOutsideMap,
+  kStartOccupied,
+  kGoalOccupied,
+  kInvalidVia,
+  kNoValidPath,
+};
+const char* to_string(PlanStatus status);
+
+/// Wall time of each stage of one query [ms].
+struct StageTimes {
+  double snap_ms = 0.0;
+  double graph_search_ms = 0.0;
+  double entry_exit_ms = 0.0;
+  double smoothing_ms = 0.0;
+  double grid_search_ms = 0.0;  ///< grid legs: fallback legs, or every leg of a baseline
+  double total_ms = 0.0;
+};
+
+struct PlanResult {
+  PlanStatus status = PlanStatus::kNoValidPath;
+  std::string message;
+  std::vector<Pose2D> poses;  ///< every resample_step_m along the path
+  double length_m = 0.0;
+  StageTimes times;
+  std::vector<int> fallback_legs;      ///< legs (0 = start → first via) planned on the grid
+  std::vector<int> unknown_legs;       ///< grid legs that had to cross unknown (unmapped) cells
+  std::vector<Eigen::Vector2d> route;  ///< the joined waypoints before smoothing [m]
+  int repair_iterations = 0;           ///< smoothing refinements the safety check needed
+  int local_fallbacks = 0;             ///< stretches where the unsmoothed route was kept
+
+  bool ok() const { return status == PlanStatus::kOk; }
+};
+
+/// The checks a query starts with, for every planner: start, goal and via points inside the cost
+/// map and not on a cell the obstacle model blocks. Returns the failed result (status and a
+/// message naming the point), or nothing when the query may be planned. Throws
+/// std::invalid_argument when a pose or point is not finite.
+std::optional<PlanResult> check_query(const CostMap& cost, const ObstacleModel& obstacles,
+                                      const Pose2D& start, const Pose2D& goal,
+                                      const std::vector<Eigen::Vector2d>& via);
+
+/// Marks a result whose poses are set as found: its length from the poses, status kOk, and a
+/// message "<planner>: N poses, L m" followed by what the result's counters say (fallback and
+/// unknown legs, smoothing repairs).
+void finish_ok(const std::string& planner, PlanResult* result);
+
+/// "(x, y)" as messages print a point.
+std::string format_point(const Eigen::Vector2d& p);
+
+}  // namespace agronav

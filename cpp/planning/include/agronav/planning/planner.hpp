@@ -1,0 +1,66 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "agronav/core/grid.hpp"
+#include "agronav/core/types.hpp"
+#include "agronav/mapping/orchard_map.hpp"
+#include "agronav/planning/grid_search.hpp"
+#include "agronav/planning/plan_result.hpp"
+#include "agronav/planning/smoothing.hpp"
+
+namespace agronav {
+
+/// Settings of the online stage. The obstacle model is shared by every search, check and the
+/// smoother of a query; the smoothing and Theta* settings are those structs' own.
+struct PlannerConfig {
+  double max_snap_distance_m = 5.0;  ///< farther from every usable edge, a point is off-graph [m]
+  double entry_window_margin_m = 3.0;      ///< margin of the local Theta* window for entry/exit [m]
+  double fallback_window_margin_m = 10.0;  ///< margin of the first window of a grid leg [m]
+  bool fallback_allow_unknown = true;  ///< grid legs the graph cannot serve (and the baselines)
+                                       ///< may cross unknown cells when known ones give no path
+  ObstacleModel obstacles;             ///< which cost-map cells are obstacles
+  SmoothingConfig smoothing;           ///< B-spline smoothing; resample_step_m spaces the poses
+  ThetaStarConfig theta_star;          ///< entry, exit, fallback legs and bridges
+};
+
+/// Throws std::invalid_argument naming the first bad member.
+void validate(const PlannerConfig& config);
+
+/// The row-centered planner over a built OrchardMap. Immutable after construction; plan() is
+/// const and safe to call from several threads at once (its scratch buffers are per thread).
+class Planner {
+ public:
+  /// Precomputes everything query-independent: the route graph (edges checked against the cost
+  /// map, blocked stretches bridged by Theta* paths, chains contracted, components) and the edge
+  /// index. Throws std::invalid_argument for a null map, an empty cost map, a bad graph or a bad
+  /// config.
+  explicit Planner(std::shared_ptr<const OrchardMap> map, PlannerConfig config = {});
+  ~Planner();
+  Planner(Planner&&) noexcept;
+  Planner& operator=(Planner&&) noexcept;
+
+  /// A path from start to goal through the via points in order: snap to the graph, Dijkstra
+  /// leg by leg, Theta* entry/exit and grid fallback legs, B-spline smoothing with the safety
+  /// check, poses every smoothing.resample_step_m with yaw from the tangent, the first at the
+  /// start and the last at the goal. The result's status says why there is no path; non-finite
+  /// input throws std::invalid_argument. Throws std::logic_error when the map's cost map was
+  /// resized or moved after construction. The paper's baselines are in agronav::eval.
+  PlanResult plan(const Pose2D& start, const Pose2D& goal,
+                  const std::vector<Eigen::Vector2d>& via = {}) const;
+
+  const OrchardMap& map() const;
+  const PlannerConfig& config() const;
+  /// Graph edges the planner routes over (edges through an obstacle cell are left out).
+  std::size_t usable_edges() const;
+  /// Graph edges left out because they touch an obstacle cell or leave the map.
+  std::size_t blocked_edges() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace agronav

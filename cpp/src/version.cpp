@@ -1,8 +1,0 @@
-// SPDX-License-Identifier: Apache-2.0
-#include "agronav/version.hpp"
-
-namespace agronav {
-
-const char* version() noexcept { return AGRONAV_VERSION; }
-
-}  // namespace agronav

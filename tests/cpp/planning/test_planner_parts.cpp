@@ -1,0 +1,215 @@
+// SPDX-License-Identifier: Apache-2.0
+// The planner's parts one by one, each against an independent reference: grid legs, the route
+// graph's chains and components, the edge index against brute-force snapping, and the route
+// search against a plain Dijkstra over the uncontracted graph.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <queue>
+#include <random>
+
+#include "agronav/planning/edge_index.hpp"
+#include "agronav/planning/grid_leg.hpp"
+#include "agronav/planning/route_graph.hpp"
+#include "agronav/planning/route_search.hpp"
+#include "agronav/planning/smoothing.hpp"
+
+namespace agronav {
+namespace {
+
+/// A free 20 m × 20 m cost map at 0.1 m.
+CostMap open_map() {
+  GridGeometry g;
+  g.width = g.height = 200;
+  g.resolution_m = 0.1;
+  return CostMap(g, cost::kFree);
+}
+
+void fill(CostMap* m, double x0, double y0, double x1, double y1, std::uint8_t v) {
+  for (int r = 0; r < m->geometry.height; ++r) {
+    for (int c = 0; c < m->geometry.width; ++c) {
+      const Eigen::Vector2d p = m->geometry.cell_center(c, r);
+      if (p.x() >= x0 && p.x() <= x1 && p.y() >= y0 && p.y() <= y1) m->at(c, r) = v;
+    }
+  }
+}
+
+/// A grid graph of n × n nodes `step` apart from (1, 1), 4-connected, with random edges dropped.
+TopoGraph lattice(int n, double step, double drop, std::mt19937_64* rng) {
+  TopoGraph g;
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) g.nodes.emplace_back(1.0 + i * step, 1.0 + j * step);
+  }
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  auto add = [&](int a, int b) {
+    if (u(*rng) < drop) return;
+    g.edges.push_back({a, b, (g.nodes[a] - g.nodes[b]).norm(), false});
+  };
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) {
+      if (i + 1 < n) add(j * n + i, j * n + i + 1);
+      if (j + 1 < n) add(j * n + i, (j + 1) * n + i);
+    }
+  }
+  g.node_corridor.assign(g.nodes.size(), -1);
+  return g;
+}
+
+double polyline_length(const Polyline2D& l) {
+  double s = 0.0;
+  for (std::size_t i = 1; i < l.size(); ++i) s += (l[i] - l[i - 1]).norm();
+  return s;
+}
+
+TEST(GridLeg, GoesAroundAWallAndEndsExactly) {
+  CostMap m = open_map();
+  fill(&m, 9.5, 0.0, 10.5, 15.0, cost::kLethal);
+  const GridLegPlanner grid(m, {}, {}, true);
+  const Eigen::Vector2d a(5.0, 5.0), b(15.0, 5.0);
+  for (const bool use_astar : {false, true}) {
+    const auto leg = grid.plan(a, b, 1.0, use_astar, false);
+    ASSERT_TRUE(leg.has_value());
+    EXPECT_EQ(leg->line.front(), a);
+    EXPECT_EQ(leg->line.back(), b);
+    EXPECT_FALSE(leg->used_unknown);
+    for (std::size_t i = 1; i < leg->line.size(); ++i) {
+      EXPECT_TRUE(segment_is_free(m, leg->line[i - 1], leg->line[i]));
+    }
+    EXPECT_GT(polyline_length(leg->line), 2 * 10.0);  // around the wall's end at y = 15
+  }
+  EXPECT_FALSE(grid.plan(a, {25.0, 5.0}, 1.0, false, false).has_value());  // outside the grid
+}
+
+TEST(GridLeg, CrossesUnknownCellsOnlyWhenAllowedAndSaysSo) {
+  CostMap m = open_map();
+  fill(&m, 9.5, 0.0, 10.5, 20.0, cost::kUnknown);  // an unsurveyed strip across the map
+  const Eigen::Vector2d a(5.0, 5.0), b(15.0, 5.0);
+  EXPECT_FALSE(GridLegPlanner(m, {}, {}, true).plan(a, b, 1.0, false, false).has_value());
+  EXPECT_FALSE(GridLegPlanner(m, {}, {}, false).plan(a, b, 1.0, false, true).has_value());
+  const auto leg = GridLegPlanner(m, {}, {}, true).plan(a, b, 1.0, false, true);
+  ASSERT_TRUE(leg.has_value());
+  EXPECT_TRUE(leg->used_unknown);
+}
+
+TEST(RouteGraph, ContractsChainsBetweenJunctionsAndLabelsComponents) {
+  // A path 0-1-2-3 with a branch 1-4, and a separate pair 5-6.
+  TopoGraph g;
+  g.nodes = {{1, 1}, {2, 1}, {3, 1}, {4, 1}, {2, 2}, {8, 8}, {9, 8}};
+  g.edges = {{0, 1, 1, false}, {1, 2, 1, false}, {2, 3, 1, false}, {1, 4, 1, false},
+             {5, 6, 1, false}};
+  g.node_corridor.assign(g.nodes.size(), -1);
+  const CostMap m = open_map();
+  const GridLegPlanner grid(m, {}, {}, true);
+  const RouteGraph rg(g, grid);
+  EXPECT_EQ(rg.usable_edges(), 5u);
+  // Junctions 0, 1, 3, 4, 5, 6 (degree ≠ 2): chains 0-1, 1-3 (through 2), 1-4, 5-6.
+  EXPECT_EQ(rg.chains().size(), 4u);
+  EXPECT_EQ(rg.chain_of(1), rg.chain_of(2));
+  EXPECT_NE(rg.chain_of(0), rg.chain_of(1));
+  EXPECT_EQ(rg.component(0), rg.component(4));
+  EXPECT_NE(rg.component(0), rg.component(5));
+  const auto& c = rg.chains()[rg.chain_of(1)];
+  EXPECT_DOUBLE_EQ(c.length, 2.0);
+}
+
+TEST(RouteGraph, AnEdgeThroughAnObstacleIsBridgedAroundIt) {
+  TopoGraph g;
+  g.nodes = {{2, 5}, {4, 5}, {6, 5}, {8, 5}};
+  g.edges = {{0, 1, 2, false}, {1, 2, 2, false}, {2, 3, 2, false}};
+  g.node_corridor.assign(g.nodes.size(), -1);
+  CostMap m = open_map();
+  fill(&m, 4.9, 4.8, 5.1, 5.2, cost::kLethal);  // a post on edge 1-2
+  const GridLegPlanner grid(m, {}, {}, true);
+  const RouteGraph rg(g, grid);
+  EXPECT_FALSE(rg.usable(1));
+  EXPECT_EQ(rg.usable_edges(), 2u);
+  EXPECT_EQ(rg.component(0), rg.component(3));  // joined by the bridge
+  // Bad graphs are named.
+  TopoGraph bad = g;
+  bad.edges[0].b = 9;
+  EXPECT_THROW(RouteGraph(bad, grid), std::invalid_argument);
+}
+
+TEST(EdgeIndex, SnapsLikeBruteForceOverRandomPoints) {
+  std::mt19937_64 rng(3);
+  const TopoGraph g = lattice(12, 1.5, 0.3, &rng);
+  const CostMap m = open_map();
+  const GridLegPlanner grid(m, {}, {}, true);
+  const RouteGraph rg(g, grid);
+  const EdgeIndex index(rg);
+  std::uniform_real_distribution<double> u(-3.0, 22.0);
+  for (int q = 0; q < 500; ++q) {
+    const Eigen::Vector2d p(u(rng), u(rng));
+    double best = std::numeric_limits<double>::infinity();
+    for (const auto& e : g.edges) {
+      const Eigen::Vector2d a = g.nodes[e.a], d = g.nodes[e.b] - a;
+      const double t = std::clamp((p - a).dot(d) / d.squaredNorm(), 0.0, 1.0);
+      best = std::min(best, (p - (a + t * d)).norm());
+    }
+    const auto snaps = index.snap(p, 3.0);
+    if (best > 3.0) {
+      EXPECT_TRUE(snaps.empty()) << "query " << q;
+      continue;
+    }
+    ASSERT_FALSE(snaps.empty()) << "query " << q;
+    EXPECT_NEAR(snaps.front().distance, best, 1e-12) << "query " << q;
+    for (const Snap& s : snaps) EXPECT_LE(s.distance, best + EdgeIndex::kSnapTie_m + 1e-12);
+  }
+}
+
+TEST(RouteSearch, ShortestLikeDijkstraOnTheUncontractedGraph) {
+  std::mt19937_64 rng(5);
+  const TopoGraph g = lattice(10, 1.7, 0.25, &rng);
+  const CostMap m = open_map();
+  const GridLegPlanner grid(m, {}, {}, true);
+  const RouteGraph rg(g, grid);
+  const EdgeIndex index(rg);
+  // Plain Dijkstra from a node over the raw edges.
+  const int n = static_cast<int>(g.nodes.size());
+  std::vector<std::vector<std::pair<int, double>>> adj(n);
+  for (const auto& e : g.edges) {
+    const double w = (g.nodes[e.a] - g.nodes[e.b]).norm();
+    adj[e.a].push_back({e.b, w});
+    adj[e.b].push_back({e.a, w});
+  }
+  auto dijkstra = [&](int s) {
+    std::vector<double> d(n, std::numeric_limits<double>::infinity());
+    using Item = std::pair<double, int>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<Item>> pq;
+    d[s] = 0.0;
+    pq.push({0.0, s});
+    while (!pq.empty()) {
+      const auto [du, u] = pq.top();
+      pq.pop();
+      if (du > d[u]) continue;
+      for (const auto& [v, w] : adj[u]) {
+        if (du + w < d[v]) pq.push({d[v] = du + w, v});
+      }
+    }
+    return d;
+  };
+  std::uniform_int_distribution<int> pick(0, n - 1);
+  int compared = 0;
+  for (int q = 0; q < 200; ++q) {
+    const int s = pick(rng), t = pick(rng);
+    const auto from = index.snap(g.nodes[s], 0.01), to = index.snap(g.nodes[t], 0.01);
+    if (from.empty() || to.empty()) continue;  // an isolated node: no edge to snap to
+    const double want = dijkstra(s)[t];
+    Polyline2D route;
+    std::size_t ti = 0;
+    const bool found = shortest_route(rg, from, to, &route, &ti);
+    EXPECT_EQ(found, std::isfinite(want)) << s << " → " << t;
+    if (found && std::isfinite(want)) {
+      EXPECT_NEAR(polyline_length(route), want, 1e-9) << s << " → " << t;
+      EXPECT_LT((route.front() - g.nodes[s]).norm(), 1e-9);
+      EXPECT_LT((route.back() - g.nodes[t]).norm(), 1e-9);
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 100);
+}
+
+}  // namespace
+}  // namespace agronav
