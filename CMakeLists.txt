@@ -90,14 +90,16 @@ if(AGRONAV_BUILD_PYTHON)
   find_package(pybind11 CONFIG REQUIRED)
   pybind11_add_module(_core
     bindings/module.cpp
-    bindings/bind_io.cpp
-    bindings/bind_perception.cpp
-    bindings/bind_rows_graph.cpp
-    bindings/bind_map.cpp
-    bindings/bind_planner.cpp
-    bindings/bind_eval.cpp
+    bindings/core/io.cpp
+    bindings/mapping/perception.cpp
+    bindings/mapping/rows_graph.cpp
+    bindings/mapping/map.cpp
+    bindings/mapping/render.cpp
+    bindings/planning/planner.cpp
+    bindings/eval/eval.cpp
   )
   target_link_libraries(_core PRIVATE agronav::agronav agronav::eval)
+  target_include_directories(_core PRIVATE ${PROJECT_SOURCE_DIR}/bindings)
   target_compile_definitions(_core PRIVATE AGRONAV_VERSION="${PROJECT_VERSION}")
   agronav_target_warnings(_core)
   install(TARGETS _core LIBRARY DESTINATION agronav COMPONENT python)

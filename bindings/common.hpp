@@ -10,6 +10,8 @@
 #include <utility>
 #include <vector>
 
+#include "agronav/core/types.hpp"
+
 namespace agronav::py_bindings {
 
 namespace py = pybind11;
@@ -36,10 +38,16 @@ py::array_t<T> move_to_numpy(std::vector<T>&& v, std::vector<py::ssize_t> shape)
   return py::array_t<T>(shape, heap->data(), owner);
 }
 
+/// (x, y, yaw) or (x, y) as a pose; `name` names the argument in errors.
+Pose2D pose_from(const py::object& o, const char* name);
+/// None or an (N, 2) array of points.
+std::vector<Eigen::Vector2d> points_from(const py::object& o, const char* name);
+
 void bind_io(py::module_& m);
 void bind_perception(py::module_& m);  // synthetic orchards, ground, trunks
 void bind_rows_graph(py::module_& m);  // rows, graph, other inputs
 void bind_map(py::module_& m);         // cost map, OrchardMap, configs
+void bind_render(py::module_& m);      // pictures of a map
 void bind_planner(py::module_& m);     // Planner, grid search
 void bind_eval(py::module_& m);        // metrics, RANSAC baseline
 

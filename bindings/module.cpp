@@ -11,6 +11,7 @@ PYBIND11_MODULE(_core, m) {
   bind_perception(m);
   bind_rows_graph(m);
   bind_map(m);
+  bind_render(m);
   bind_planner(m);
   bind_eval(m);
 }

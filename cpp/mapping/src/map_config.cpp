@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "agronav/mapping/orchard_map.hpp"
+#include "agronav/core/fields.hpp"
 #include "agronav/core/util.hpp"
 
 namespace agronav {
@@ -37,7 +38,7 @@ static_assert(sizeof(MapConfig) == 416, "MapConfig changed: add the member to fi
 
 enum class Kind { kDouble, kInt, kPolygon };
 
-struct Field {
+struct KeyField {
   const char* section;
   const char* key;
   Kind kind;
@@ -46,9 +47,9 @@ struct Field {
 };
 
 // Every member of every config struct, in dump order.
-std::vector<Field> fields_of(MapConfig& c) {
-  auto d = [](const char* s, const char* k, double& v) { return Field{s, k, Kind::kDouble, &v}; };
-  auto i = [](const char* s, const char* k, int& v) { return Field{s, k, Kind::kInt, &v}; };
+std::vector<KeyField> fields_of(MapConfig& c) {
+  auto d = [](const char* s, const char* k, double& v) { return KeyField{s, k, Kind::kDouble, &v}; };
+  auto i = [](const char* s, const char* k, int& v) { return KeyField{s, k, Kind::kInt, &v}; };
   TrunkDetectorConfig& t = c.trunks;
   RowFitConfig& r = c.rows;
   GridConfig& g = c.grid;
@@ -98,7 +99,7 @@ std::vector<Field> fields_of(MapConfig& c) {
       d("graph", "omega_margin_m", gr.omega_margin_m),
       d("graph", "tau_row_m", gr.tau_row_m),
       d("graph", "l_max_m", gr.l_max_m),
-      Field{"graph", "driving_region", Kind::kPolygon, &gr.driving_region},
+      KeyField{"graph", "driving_region", Kind::kPolygon, &gr.driving_region},
       d("poles", "min_radius_m", c.poles.min_radius_m),
       d("poles", "max_radius_m", c.poles.max_radius_m),
       i("poles", "occupied_min", c.poles.occupied_min),
@@ -109,36 +110,6 @@ std::vector<Field> fields_of(MapConfig& c) {
   };
 }
 
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    cur[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] != b[j - 1])});
-    }
-    std::swap(prev, cur);
-  }
-  return prev[b.size()];
-}
-
-// " (did you mean 'x'?)" for the closest candidate, or nothing when none is close.
-std::string suggestion(const std::string& name, const std::vector<std::string>& candidates) {
-  std::string best;
-  std::size_t best_d = std::string::npos;
-  for (const std::string& c : candidates) {
-    std::size_t d = edit_distance(name, c);
-    // A prefix of a longer key ("graph.d_node" for "graph.d_node_m") is a likely slip too.
-    if (c.rfind(name, 0) == 0 || name.rfind(c, 0) == 0) d = std::min<std::size_t>(d, 1);
-    if (d < best_d) {
-      best_d = d;
-      best = c;
-    }
-  }
-  const std::size_t limit = std::max<std::size_t>(2, name.size() / 3);
-  if (best.empty() || best_d > limit) return "";
-  return " (did you mean '" + best + "'?)";
-}
 
 std::string scalar_text(const YAML::Node& n) {
   if (n.IsScalar()) return "'" + n.Scalar() + "'";
@@ -147,7 +118,7 @@ std::string scalar_text(const YAML::Node& n) {
   return "nothing";
 }
 
-void parse_field(const Field& f, const YAML::Node& n, const std::string& where) {
+void parse_field(const KeyField& f, const YAML::Node& n, const std::string& where) {
   auto bad = [&](const std::string& what) {
     throw std::invalid_argument(where + ": key '" + f.name() + "' " + what + ", got " +
                                 scalar_text(n));
@@ -213,9 +184,9 @@ MapConfig parse_map_config(const std::string& yaml_text, const std::string& sour
       throw std::invalid_argument(where + ": an agronav map file without a `config` section");
     }
   }
-  std::vector<Field> fields = fields_of(config);
+  std::vector<KeyField> fields = fields_of(config);
   std::vector<std::string> sections, names;
-  for (const Field& f : fields) {
+  for (const KeyField& f : fields) {
     if (std::find(sections.begin(), sections.end(), f.section) == sections.end()) {
       sections.emplace_back(f.section);
     }
@@ -224,7 +195,7 @@ MapConfig parse_map_config(const std::string& yaml_text, const std::string& sour
   for (const auto& sec : root) {
     const std::string s = sec.first.as<std::string>();
     if (std::find(sections.begin(), sections.end(), s) == sections.end()) {
-      throw std::invalid_argument(where + ": unknown key '" + s + "'" + suggestion(s, sections));
+      throw std::invalid_argument(where + ": unknown key '" + s + "'" + did_you_mean(s, sections));
     }
     if (sec.second.IsNull()) continue;
     if (!sec.second.IsMap()) {
@@ -234,10 +205,10 @@ MapConfig parse_map_config(const std::string& yaml_text, const std::string& sour
     for (const auto& kv : sec.second) {
       const std::string name = s + "." + kv.first.as<std::string>();
       const auto it = std::find_if(fields.begin(), fields.end(),
-                                   [&](const Field& f) { return f.name() == name; });
+                                   [&](const KeyField& f) { return f.name() == name; });
       if (it == fields.end()) {
         throw std::invalid_argument(where + ": unknown key '" + name + "'" +
-                                    suggestion(name, names));
+                                    did_you_mean(name, names));
       }
       parse_field(*it, kv.second, where);
     }
@@ -262,7 +233,7 @@ std::string dump_map_config(const MapConfig& config) {
   std::ostringstream out;
   out << "# agronav map configuration: every parameter, units in the key names\n";
   std::string section;
-  for (const Field& f : fields_of(copy)) {
+  for (const KeyField& f : fields_of(copy)) {
     if (section != f.section) {
       section = f.section;
       out << section << ":\n";

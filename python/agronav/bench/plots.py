@@ -10,7 +10,7 @@ from typing import Any
 
 import numpy as np
 
-from ..metrics import truth_trunks
+from ..eval.metrics import truth_trunks
 from .table1 import METHOD_LABELS, METHODS, Report, Scene
 
 COLORS = {

@@ -30,7 +30,7 @@ import numpy as np
 
 import agronav
 
-from .. import metrics as am
+from ..eval import metrics as am
 
 METHODS = ("astar", "thetastar", "ransac", "agronav")
 METHOD_LABELS = {"astar": "A*", "thetastar": "Theta*", "ransac": "RANSAC", "agronav": "AGRO-Nav"}
@@ -222,8 +222,7 @@ def build_scene(
     orchard = agronav.simulate_orchard(_spec(rows, trees, density, seed, curve_radius_m, blocks))
     orchard_map = agronav.build_map(orchard.cloud)
     lethal = lethal_from(orchard_map, robot_radius_m)
-    pcfg = agronav.PlannerConfig()
-    pcfg.lethal_from = lethal
+    pcfg = agronav.PlannerConfig(obstacles=agronav.ObstacleModel(lethal_from=lethal))
     planner = agronav.Planner(orchard_map, pcfg)
     build_s = time.perf_counter() - t0
     return Scene(
@@ -255,16 +254,11 @@ def run_method(scene: Scene, method: str, k: int, repeats: int) -> RunResult:
     result = None
     for _ in range(max(1, repeats)):
         t0 = time.perf_counter()
-        if method == "ransac":
-            # The same C++ function Planner.plan(method="ransac") dispatches to.
-            rcfg = am.RansacConfig()
-            rcfg.lethal_from = scene.lethal_from
-            result = am.ransac_midline_plan(scene.orchard_map, r.start, r.goal, r.via, rcfg)
-        else:
-            result = scene.planner.plan(r.start, r.goal, r.via, method=method)
+        # The baselines run on the planner's obstacle model (lethal_from of the scene).
+        result = scene.planner.plan(r.start, r.goal, r.via, method=method)
         times.append((time.perf_counter() - t0) * 1e3)
     assert result is not None
-    ok = bool(result.ok() if callable(result.ok) else result.ok)
+    ok = bool(result.ok)
     poses = np.asarray(result.poses, dtype=np.float64) if ok else np.zeros((0, 3))
     run = RunResult(method, k, ok, str(result.status), poses, None, times)
     if ok and len(poses) >= 2:

@@ -7,6 +7,8 @@
 #include <optional>
 #include <vector>
 
+#include "agronav/core/fields.hpp"
+
 namespace agronav {
 
 /// Placement of a 2D grid in the map frame, as nav_msgs/OccupancyGrid: cell (col, row) covers
@@ -85,6 +87,16 @@ struct ObstacleModel {
   bool operator==(const ObstacleModel& o) const {
     return lethal_from == o.lethal_from && allow_unknown == o.allow_unknown;
   }
+};
+
+template <>
+struct ConfigFields<ObstacleModel> {
+  static constexpr const char* name = "ObstacleModel";
+  static constexpr auto fields = std::make_tuple(
+      field("lethal_from", &ObstacleModel::lethal_from,
+            "cells with cost >= this are obstacles (Nav2: 253, inscribed)"),
+      field("allow_unknown", &ObstacleModel::allow_unknown,
+            "treat unknown (255) cells as passable"));
 };
 
 /// Fractions of free (value 0), occupied (value ≥ occupied_min) and unknown (−1) cells; cells with

@@ -10,6 +10,7 @@
 
 #include "agronav/mapping/orchard_map.hpp"
 #include "agronav/planning/plan_result.hpp"
+#include "agronav/core/fields.hpp"
 #include "agronav/core/types.hpp"
 
 namespace agronav {
@@ -29,6 +30,26 @@ struct RansacConfig {
   int max_steps = 20000;            ///< bound on follower iterations per leg
   double guide_lookahead_m = 3.0;   ///< heading taken from the grid route this far ahead [m]
   std::uint64_t seed = 42;          ///< RANSAC sampling seed: the same seed, the same path
+};
+
+template <>
+struct ConfigFields<RansacConfig> {
+  using C = RansacConfig;
+  static constexpr const char* name = "RansacConfig";
+  static constexpr auto fields = std::make_tuple(
+      field("window_ahead_m", &C::window_ahead_m, "the window reaches this far ahead [m]"),
+      field("window_behind_m", &C::window_behind_m, "and this far behind the robot [m]"),
+      field("window_lateral_m", &C::window_lateral_m, "trunks farther sideways are ignored [m]"),
+      field("iterations", &C::iterations, "RANSAC hypotheses per side"),
+      field("inlier_threshold_m", &C::inlier_threshold_m, "a trunk this near supports a line [m]"),
+      field("min_inliers", &C::min_inliers, "a side with fewer supporting trunks gives no line"),
+      field("max_angle_rad", &C::max_angle_rad, "a line more off the heading is rejected [rad]"),
+      field("step_m", &C::step_m, "advance along the midline per iteration [m]"),
+      field("coast_m", &C::coast_m, "driven on through a gap before the row counts as ended [m]"),
+      field("max_steps", &C::max_steps, "bound on follower iterations per leg"),
+      field("guide_lookahead_m", &C::guide_lookahead_m,
+            "heading taken from the grid route this far ahead [m]"),
+      field("seed", &C::seed, "RANSAC sampling seed: the same seed, the same path"));
 };
 
 /// A line fitted to one side's trunks.

@@ -46,6 +46,16 @@ struct ThetaStarConfig {
   double w_traversal_cost = 2.0;  ///< weight of (cost / 252)² per step
 };
 
+template <>
+struct ConfigFields<ThetaStarConfig> {
+  static constexpr const char* name = "ThetaStarConfig";
+  static constexpr auto fields = std::make_tuple(
+      field("w_euc_cost", &ThetaStarConfig::w_euc_cost,
+            "weight of the Euclidean step length [per cell]"),
+      field("w_traversal_cost", &ThetaStarConfig::w_traversal_cost,
+            "weight of (cost / 252)^2 per step"));
+};
+
 /// A path of cells (col, row) from start to goal, or nothing when none exists. A* returns every
 /// cell; Theta* returns the any-angle vertices (consecutive vertices see each other).
 using CellPath = std::vector<Eigen::Vector2i>;

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "agronav/core/grid.hpp"
@@ -25,6 +26,34 @@ struct PlannerConfig {
   SmoothingConfig smoothing;           ///< B-spline smoothing; resample_step_m spaces the poses
   ThetaStarConfig theta_star;          ///< entry, exit, fallback legs and bridges
 };
+
+template <>
+struct ConfigFields<PlannerConfig> {
+  static constexpr const char* name = "PlannerConfig";
+  static constexpr auto fields = std::make_tuple(
+      field("max_snap_distance_m", &PlannerConfig::max_snap_distance_m,
+            "farther from every usable edge, a point is off-graph [m]"),
+      field("entry_window_margin_m", &PlannerConfig::entry_window_margin_m,
+            "margin of the local Theta* window for entry/exit [m]"),
+      field("fallback_window_margin_m", &PlannerConfig::fallback_window_margin_m,
+            "margin of the first window of a grid leg [m]"),
+      field("fallback_allow_unknown", &PlannerConfig::fallback_allow_unknown,
+            "grid legs the graph cannot serve (and the baselines) may cross unknown cells when "
+            "known ones give no path"),
+      field("obstacles", &PlannerConfig::obstacles, "which cost-map cells are obstacles"),
+      field("smoothing", &PlannerConfig::smoothing, "B-spline smoothing and pose spacing"),
+      field("theta_star", &PlannerConfig::theta_star,
+            "Theta* of the entry, exit and fallback legs"));
+};
+
+/// A planner config from YAML text (the keys of dump_planner_config; absent keys keep their
+/// default). Throws std::invalid_argument naming `source` and the bad or unknown key.
+PlannerConfig parse_planner_config(const std::string& text,
+                                   const std::string& source = "<string>");
+/// The same from a file; errors name the file.
+PlannerConfig load_planner_config(const std::string& path);
+/// Every planner setting as YAML, the defaults when called without a config.
+std::string dump_planner_config(const PlannerConfig& config = {});
 
 /// Throws std::invalid_argument naming the first bad member.
 void validate(const PlannerConfig& config);

@@ -19,6 +19,21 @@ struct SmoothingConfig {
   int max_repair_iterations = 4;       ///< halvings of the control spacing where unsafe [0, 10]
 };
 
+template <>
+struct ConfigFields<SmoothingConfig> {
+  static constexpr const char* name = "SmoothingConfig";
+  static constexpr auto fields = std::make_tuple(
+      field("control_spacing_m", &SmoothingConfig::control_spacing_m,
+            "B-spline control-point spacing along the route [m]"),
+      field("simplify_tolerance_m", &SmoothingConfig::simplify_tolerance_m,
+            "Douglas-Peucker tolerance before placing controls [m]"),
+      field("resample_step_m", &SmoothingConfig::resample_step_m, "spacing of the output poses [m]"),
+      field("cost_margin", &SmoothingConfig::cost_margin,
+            "smoothed cost may exceed the route's by this [cost levels]"),
+      field("max_repair_iterations", &SmoothingConfig::max_repair_iterations,
+            "halvings of the control spacing where unsafe, in [0, 10]"));
+};
+
 /// What smooth_path did to stay safe.
 struct SmoothingReport {
   int repair_iterations = 0;  ///< refinement rounds that were needed

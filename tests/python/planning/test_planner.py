@@ -117,15 +117,21 @@ def test_bad_input_raises_value_error(planner, orchard_map):
     with pytest.raises(ValueError, match="via"):
         planner.plan((0, 0, 0), (1, 1, 0), via=np.zeros((2, 3)))
     cfg = agronav.PlannerConfig()
-    cfg.smoothing_spacing_m = -1.0
-    with pytest.raises(ValueError, match="smoothing_spacing_m"):
+    cfg.smoothing.control_spacing_m = -1.0
+    with pytest.raises(ValueError, match="smoothing.control_spacing_m"):
         agronav.Planner(orchard_map, cfg)
+    with pytest.raises(ValueError, match="did you mean 'max_snap_distance_m'"):
+        agronav.PlannerConfig(max_snap_distance=3.0)
+    with pytest.raises(ValueError, match="smoothing.cost_margin"):
+        agronav.PlannerConfig(smoothing={"cost_margin": "wide"})
 
 
 def test_config_defaults_come_from_cpp(orchard_map):
     cfg = agronav.PlannerConfig()
-    assert cfg.resample_step_m == pytest.approx(0.05)
-    cfg.resample_step_m = 0.1
+    assert cfg.smoothing.resample_step_m == pytest.approx(0.05)
+    cfg.smoothing.resample_step_m = 0.1
+    by_keyword = agronav.PlannerConfig(smoothing={"resample_step_m": 0.1})
+    assert by_keyword.smoothing.resample_step_m == 0.1
     p = agronav.Planner(orchard_map, cfg)
     start, goal, via = serpentine(0, 1)
     r = p.plan(start, goal, via)
@@ -200,7 +206,7 @@ def test_cross_block_leg_falls_back_to_the_grid_and_is_flagged():
 
 
 def _cli() -> Path:
-    root = Path(__file__).resolve().parents[2]
+    root = Path(__file__).resolve().parents[3]
     for exe in (root / "build" / "agronav_plan", root / "install" / "bin" / "agronav_plan"):
         if exe.is_file():
             return exe
@@ -244,3 +250,22 @@ def test_cli_plan_render_and_exit_codes(orchard_map, tmp_path: Path):
                         "-o", tmp_path / "out.png"], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     assert (tmp_path / "out.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_planner_config_yaml_round_trips_and_names_bad_keys(tmp_path):
+    cfg = agronav.PlannerConfig(max_snap_distance_m=2.5, obstacles={"allow_unknown": True})
+    text = agronav.dump_planner_config(cfg)
+    assert "max_snap_distance_m: 2.5" in text and "allow_unknown: true" in text
+    path = tmp_path / "planner.yaml"
+    path.write_text(text)
+    back = agronav.load_planner_config(str(path))
+    assert repr(back) == repr(cfg)
+    path.write_text("smoothing:\n  control_spacing: 2.0\n")
+    with pytest.raises(ValueError, match=r"planner.yaml: smoothing: unknown key 'control_spacing'"):
+        agronav.load_planner_config(str(path))
+    path.write_text("obstacles:\n  lethal_from: 300\n")
+    with pytest.raises(ValueError, match=r"obstacles.lethal_from: must be in \[0, 255\]"):
+        agronav.load_planner_config(str(path))
+    path.write_text("smoothing:\n  resample_step_m: 0\n")
+    with pytest.raises(ValueError, match="resample_step_m must be positive"):
+        agronav.load_planner_config(str(path))

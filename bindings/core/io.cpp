@@ -5,6 +5,7 @@
 #include "agronav/core/grid.hpp"
 #include "agronav/core/io.hpp"
 #include "common.hpp"
+#include "config.hpp"
 
 namespace agronav::py_bindings {
 namespace {
@@ -47,6 +48,7 @@ void bind_grid(py::module_& m, const char* name, const char* doc) {
 }  // namespace
 
 void bind_io(py::module_& m) {
+  bind_config<ObstacleModel>(m, "Which cost-map cells are obstacles (Nav2 lethal_from, allow_unknown)");
   py::class_<GridGeometry>(m, "GridGeometry")
       .def(py::init<>())
       .def(py::init([](int width, int height, double resolution_m, double origin_x_m,

@@ -13,8 +13,8 @@ from typing import Literal, Union
 import numpy as np
 import numpy.typing as npt
 
-from . import _core
-from ._core import (
+from .. import _core
+from .._core import (
     Corridor,
     GraphConfig,
     OccupancyGrid,

@@ -9,8 +9,15 @@ from typing import Literal, Union
 import numpy as np
 import numpy.typing as npt
 
-from . import _core
-from ._core import CloudInfo, CostMap, GridGeometry, MapMetadata, OccupancyGrid
+from .. import _core
+from .._core import (
+    CloudInfo,
+    CostMap,
+    GridGeometry,
+    MapMetadata,
+    ObstacleModel,
+    OccupancyGrid,
+)
 
 PathLike = Union[str, "os.PathLike[str]"]
 
@@ -74,3 +81,20 @@ def write_cost_image(path: PathLike, costmap: CostMap) -> None:
 def read_cost_image(path: PathLike, geometry: GridGeometry) -> CostMap:
     """Read a cost image written by :func:`write_cost_image` onto ``geometry``."""
     return _core.read_cost_image(os.fspath(path), geometry)
+
+
+__all__ = [
+    "CloudInfo",
+    "CostMap",
+    "GridGeometry",
+    "MapMetadata",
+    "ObstacleModel",
+    "OccupancyGrid",
+    "inspect_cloud",
+    "read_cloud",
+    "read_cost_image",
+    "read_nav2_map",
+    "write_cloud_pcd",
+    "write_cost_image",
+    "write_nav2_map",
+]

@@ -143,7 +143,7 @@ def test_two_threads_build_at_once():
 
 
 def _cli() -> Path:
-    root = Path(__file__).resolve().parents[2]
+    root = Path(__file__).resolve().parents[3]
     for exe in (root / "build" / "agronav_plan", root / "install" / "bin" / "agronav_plan"):
         if exe.is_file():
             return exe

@@ -13,8 +13,15 @@ from typing import Literal, Union
 import numpy as np
 import numpy.typing as npt
 
-from . import _core
-from ._core import CostMap, PlannerConfig, PlanStatus, StageTimes
+from .. import _core
+from .._core import (
+    CostMap,
+    PlannerConfig,
+    PlanStatus,
+    SmoothingConfig,
+    StageTimes,
+    ThetaStarConfig,
+)
 
 Method = Literal["agronav", "astar", "thetastar", "ransac"]
 PoseLike = Union[Sequence[float], npt.ArrayLike]
@@ -25,7 +32,11 @@ __all__ = [
     "PlanStatus",
     "Planner",
     "PlannerConfig",
+    "SmoothingConfig",
     "StageTimes",
+    "ThetaStarConfig",
+    "dump_planner_config",
+    "load_planner_config",
     "astar",
     "theta_star",
 ]
@@ -151,14 +162,12 @@ class Planner:
         answered returns a result with ``ok == False`` and its status.
         """
         via_arr = None if via is None else np.asarray(via, dtype=np.float64)
-        return PlanResult(
-            self._p.plan(
-                np.asarray(start, dtype=np.float64),
-                np.asarray(goal, dtype=np.float64),
-                via_arr,
-                method,
-            )
-        )
+        s = np.asarray(start, dtype=np.float64)
+        g = np.asarray(goal, dtype=np.float64)
+        if method == "agronav":
+            return PlanResult(self._p.plan(s, g, via_arr))
+        # The baselines live in the evaluation library, on this planner's map and settings.
+        return PlanResult(_core.plan_with(self._p, method, s, g, via_arr))
 
     def __repr__(self) -> str:
         return f"Planner(usable_edges={self.usable_edges}, config={self.config!r})"
@@ -184,3 +193,14 @@ def theta_star(
     ``(N, 2)`` int any-angle vertices from start to goal, or ``None``.
     """
     return _core.theta_star(cost, start, goal, **options)
+
+
+def load_planner_config(path: str) -> PlannerConfig:
+    """A :class:`PlannerConfig` from a YAML file (the keys :func:`dump_planner_config` writes;
+    absent keys keep their default). Raises ``ValueError`` naming the file and the bad key."""
+    return _core.load_planner_config(str(path))
+
+
+def dump_planner_config(config: PlannerConfig | None = None) -> str:
+    """Every planner setting as YAML (the defaults without a config)."""
+    return _core.dump_planner_config(config if config is not None else PlannerConfig())

@@ -12,7 +12,7 @@ import pytest
 
 import agronav
 
-ROOT = Path(__file__).resolve().parents[2]
+ROOT = Path(__file__).resolve().parents[3]
 
 LFUJI_POINTS = {
     "frame_0000.pcd": 20197, "frame_0001.pcd": 20169, "frame_0002.pcd": 20166,

@@ -5,6 +5,8 @@
 
 #include "agronav/eval/metrics.hpp"
 #include "agronav/eval/ransac.hpp"
+#include "agronav/eval/baselines.hpp"
+#include "config.hpp"
 #include "common.hpp"
 
 namespace agronav::py_bindings {
@@ -177,23 +179,7 @@ void bind_eval(py::module_& m) {
       py::arg("path"), py::arg("centerlines"), py::arg("trunks"), py::arg("trunk_radii"),
       py::arg("rows"), py::arg("config") = PathMetricsConfig{},
       py::arg("corridor_ids") = std::vector<int>{});
-  py::class_<RansacConfig>(m, "RansacConfig", "Settings of the RANSAC midline baseline")
-      .def(py::init<>())
-      .def_readwrite("window_ahead_m", &RansacConfig::window_ahead_m)
-      .def_readwrite("window_behind_m", &RansacConfig::window_behind_m)
-      .def_readwrite("window_lateral_m", &RansacConfig::window_lateral_m)
-      .def_readwrite("iterations", &RansacConfig::iterations)
-      .def_readwrite("inlier_threshold_m", &RansacConfig::inlier_threshold_m)
-      .def_readwrite("min_inliers", &RansacConfig::min_inliers)
-      .def_readwrite("max_angle_rad", &RansacConfig::max_angle_rad)
-      .def_readwrite("step_m", &RansacConfig::step_m)
-      .def_readwrite("coast_m", &RansacConfig::coast_m)
-      .def_readwrite("max_steps", &RansacConfig::max_steps)
-      .def_readwrite("guide_lookahead_m", &RansacConfig::guide_lookahead_m)
-      .def_readwrite("resample_step_m", &RansacConfig::resample_step_m)
-      .def_readwrite("lethal_from", &RansacConfig::lethal_from)
-      .def_readwrite("allow_unknown", &RansacConfig::allow_unknown)
-      .def_readwrite("seed", &RansacConfig::seed);
+  bind_config<RansacConfig>(m, "Settings of the RANSAC midline baseline");
 
   py::class_<RowLineFit>(m, "RowLineFit")
       .def_readonly("ok", &RowLineFit::ok)
@@ -229,14 +215,31 @@ void bind_eval(py::module_& m) {
   m.def(
       "ransac_midline_plan",
       [](const OrchardMap& map, const std::array<double, 3>& start,
-         const std::array<double, 3>& goal, const PointsRef& via, const RansacConfig& config) {
+         const std::array<double, 3>& goal, const PointsRef& via, const RansacConfig& config,
+         const ObstacleModel& obstacles, double resample_step_m) {
         Polyline2D v;
         if (via.size() > 0) v = to_polyline(via, "via");
         py::gil_scoped_release release;
-        return ransac_midline_plan(map, to_pose(start), to_pose(goal), v, config);
+        return ransac_midline_plan(map, to_pose(start), to_pose(goal), v, config, obstacles,
+                                   resample_step_m);
       },
       py::arg("map"), py::arg("start"), py::arg("goal"), py::arg("via"),
-      py::arg("config") = RansacConfig{});
+      py::arg("config") = RansacConfig{}, py::arg("obstacles") = ObstacleModel{},
+      py::arg("resample_step_m") = SmoothingConfig{}.resample_step_m);
+  m.def(
+      "plan_with",
+      [](const Planner& planner, const std::string& method, const py::object& start,
+         const py::object& goal, const py::object& via) {
+        const PlanMethod mth = plan_method_from_string(method);
+        const Pose2D s = pose_from(start, "start");
+        const Pose2D g = pose_from(goal, "goal");
+        const std::vector<Eigen::Vector2d> v = points_from(via, "via");
+        py::gil_scoped_release release;
+        return plan_with(planner, mth, s, g, v);
+      },
+      py::arg("planner"), py::arg("method"), py::arg("start"), py::arg("goal"),
+      py::arg("via") = py::none(),
+      "A path by 'agronav', 'astar', 'thetastar' or 'ransac' on the planner's map and settings");
 }
 
 }  // namespace agronav::py_bindings

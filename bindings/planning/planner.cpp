@@ -1,21 +1,16 @@
 // SPDX-License-Identifier: Apache-2.0
 #include <memory>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
-#include "agronav/planning/grid_search.hpp"
 #include "agronav/mapping/orchard_map.hpp"
+#include "agronav/planning/grid_search.hpp"
 #include "agronav/planning/planner.hpp"
 #include "common.hpp"
+#include "config.hpp"
 
 namespace agronav::py_bindings {
-namespace {
-
-using RowMatrixX3d = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
-using RowMatrixX2d = Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>;
-using RowMatrixX2i = Eigen::Matrix<int, Eigen::Dynamic, 2, Eigen::RowMajor>;
 
 Pose2D pose_from(const py::object& o, const char* name) {
   const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(o);
@@ -37,6 +32,12 @@ std::vector<Eigen::Vector2d> points_from(const py::object& o, const char* name) 
   for (py::ssize_t i = 0; i < a.shape(0); ++i) out.emplace_back(a.at(i, 0), a.at(i, 1));
   return out;
 }
+
+namespace {
+
+using RowMatrixX3d = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+using RowMatrixX2d = Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>;
+using RowMatrixX2i = Eigen::Matrix<int, Eigen::Dynamic, 2, Eigen::RowMajor>;
 
 Eigen::Vector2i cell_from(const py::object& o, const char* name) {
   const auto a = py::array_t<int, py::array::c_style | py::array::forcecast>::ensure(o);
@@ -65,23 +66,6 @@ py::object grid_search_cells(const py::object& start, const py::object& goal, Se
   return cells_to_numpy(path);
 }
 
-std::string config_repr(const PlannerConfig& c) {
-  std::ostringstream os;
-  os << "PlannerConfig(resample_step_m=" << c.resample_step_m
-     << ", max_snap_distance_m=" << c.max_snap_distance_m
-     << ", entry_window_margin_m=" << c.entry_window_margin_m
-     << ", fallback_window_margin_m=" << c.fallback_window_margin_m
-     << ", smoothing_spacing_m=" << c.smoothing_spacing_m
-     << ", simplify_tolerance_m=" << c.simplify_tolerance_m
-     << ", smoothing_cost_margin=" << c.smoothing_cost_margin
-     << ", max_repair_iterations=" << c.max_repair_iterations
-     << ", lethal_from=" << static_cast<int>(c.lethal_from)
-     << ", allow_unknown=" << (c.allow_unknown ? "True" : "False")
-     << ", fallback_allow_unknown=" << (c.fallback_allow_unknown ? "True" : "False")
-     << ", w_euc_cost=" << c.w_euc_cost << ", w_traversal_cost=" << c.w_traversal_cost << ")";
-  return os.str();
-}
-
 std::uint8_t checked_lethal(int v) {
   if (v < 1 || v > 255) throw std::invalid_argument("lethal_from must be in [1, 255]");
   return static_cast<std::uint8_t>(v);
@@ -99,36 +83,13 @@ void bind_planner(py::module_& m) {
       .value("INVALID_VIA", PlanStatus::kInvalidVia)
       .value("NO_VALID_PATH", PlanStatus::kNoValidPath);
 
-  py::class_<PlannerConfig>(m, "PlannerConfig", "Settings of the online stage (defaults in C++)")
-      .def(py::init<>())
-      .def_readwrite("resample_step_m", &PlannerConfig::resample_step_m,
-                     "spacing of the output poses [m]")
-      .def_readwrite("max_snap_distance_m", &PlannerConfig::max_snap_distance_m,
-                     "farther from every usable edge, a point is off-graph [m]")
-      .def_readwrite("entry_window_margin_m", &PlannerConfig::entry_window_margin_m,
-                     "margin of the local Theta* window for entry/exit [m]")
-      .def_readwrite("fallback_window_margin_m", &PlannerConfig::fallback_window_margin_m,
-                     "margin of the first window of a grid leg [m]")
-      .def_readwrite("smoothing_spacing_m", &PlannerConfig::smoothing_spacing_m,
-                     "B-spline control-point spacing along the route [m]")
-      .def_readwrite("simplify_tolerance_m", &PlannerConfig::simplify_tolerance_m,
-                     "route simplification before smoothing [m]")
-      .def_readwrite("smoothing_cost_margin", &PlannerConfig::smoothing_cost_margin,
-                     "smoothed cost may exceed the route's by this [cost levels]")
-      .def_readwrite("max_repair_iterations", &PlannerConfig::max_repair_iterations,
-                     "halvings of the control spacing where unsafe")
-      .def_readwrite("lethal_from", &PlannerConfig::lethal_from,
-                     "cells with cost >= this are obstacles")
-      .def_readwrite("allow_unknown", &PlannerConfig::allow_unknown,
-                     "treat unknown (255) cells as passable")
-      .def_readwrite("fallback_allow_unknown", &PlannerConfig::fallback_allow_unknown,
-                     "grid legs the graph cannot serve (and the baselines) may cross unknown "
-                     "cells when known ones give no path")
-      .def_readwrite("w_euc_cost", &PlannerConfig::w_euc_cost,
-                     "Theta* weight of the Euclidean step length")
-      .def_readwrite("w_traversal_cost", &PlannerConfig::w_traversal_cost,
-                     "Theta* weight of (cost / 252)^2 per step")
-      .def("__repr__", &config_repr);
+  bind_config<SmoothingConfig>(m, "B-spline smoothing, resampling and the safety check");
+  bind_config<ThetaStarConfig>(m, "Theta*'s cost weights (nav2_theta_star_planner)");
+  bind_config<PlannerConfig>(m, "Settings of the online stage (defaults in C++)");
+  m.def("parse_planner_config", &parse_planner_config, py::arg("text"),
+        py::arg("source") = "<string>");
+  m.def("load_planner_config", &load_planner_config, py::arg("path"));
+  m.def("dump_planner_config", &dump_planner_config, py::arg("config") = PlannerConfig{});
 
   py::class_<StageTimes>(m, "StageTimes", "Wall time of each stage of one query [ms]")
       .def_readonly("snap_ms", &StageTimes::snap_ms)
@@ -180,16 +141,14 @@ void bind_planner(py::module_& m) {
       .def(
           "plan",
           [](const Planner& p, const py::object& start, const py::object& goal,
-             const py::object& via, const std::string& method) {
+             const py::object& via) {
             const Pose2D s = pose_from(start, "start");
             const Pose2D g = pose_from(goal, "goal");
             const std::vector<Eigen::Vector2d> v = points_from(via, "via");
-            const PlanMethod mth = plan_method_from_string(method);
             py::gil_scoped_release release;
-            return p.plan(s, g, v, mth);
+            return p.plan(s, g, v);
           },
-          py::arg("start"), py::arg("goal"), py::arg("via") = py::none(),
-          py::arg("method") = "agronav")
+          py::arg("start"), py::arg("goal"), py::arg("via") = py::none())
       .def_property_readonly("config", &Planner::config)
       .def_property_readonly("usable_edges", &Planner::usable_edges)
       .def_property_readonly("blocked_edges", &Planner::blocked_edges);
@@ -198,37 +157,32 @@ void bind_planner(py::module_& m) {
       "astar",
       [](const CostMap& cost, const py::object& start, const py::object& goal, bool allow_unknown,
          int lethal_from) {
-        AStarConfig c;
-        c.allow_unknown = allow_unknown;
-        c.lethal_from = checked_lethal(lethal_from);
+        const ObstacleModel obstacles{checked_lethal(lethal_from), allow_unknown};
         return grid_search_cells(start, goal,
                                  [&](const Eigen::Vector2i& s, const Eigen::Vector2i& g) {
-                                   return astar(cost, s, g, c);
+                                   return astar(cost, s, g, obstacles);
                                  });
       },
       py::arg("cost"), py::arg("start"), py::arg("goal"),
-      py::arg("allow_unknown") = AStarConfig{}.allow_unknown,
-      py::arg("lethal_from") = static_cast<int>(AStarConfig{}.lethal_from),
+      py::arg("allow_unknown") = ObstacleModel{}.allow_unknown,
+      py::arg("lethal_from") = static_cast<int>(ObstacleModel{}.lethal_from),
       "8-connected grid A* (NavFn cost model) between cells (col, row): (N, 2) int cells or None");
   m.def(
       "theta_star",
       [](const CostMap& cost, const py::object& start, const py::object& goal, double w_euc_cost,
          double w_traversal_cost, bool allow_unknown, int lethal_from) {
-        ThetaStarConfig c;
-        c.w_euc_cost = w_euc_cost;
-        c.w_traversal_cost = w_traversal_cost;
-        c.allow_unknown = allow_unknown;
-        c.lethal_from = checked_lethal(lethal_from);
+        const ThetaStarConfig c{w_euc_cost, w_traversal_cost};
+        const ObstacleModel obstacles{checked_lethal(lethal_from), allow_unknown};
         return grid_search_cells(start, goal,
                                  [&](const Eigen::Vector2i& s, const Eigen::Vector2i& g) {
-                                   return theta_star(cost, s, g, c);
+                                   return theta_star(cost, s, g, c, obstacles);
                                  });
       },
       py::arg("cost"), py::arg("start"), py::arg("goal"),
       py::arg("w_euc_cost") = ThetaStarConfig{}.w_euc_cost,
       py::arg("w_traversal_cost") = ThetaStarConfig{}.w_traversal_cost,
-      py::arg("allow_unknown") = ThetaStarConfig{}.allow_unknown,
-      py::arg("lethal_from") = static_cast<int>(ThetaStarConfig{}.lethal_from),
+      py::arg("allow_unknown") = ObstacleModel{}.allow_unknown,
+      py::arg("lethal_from") = static_cast<int>(ObstacleModel{}.lethal_from),
       "Theta* (Nav2 semantics) between cells (col, row): (N, 2) int any-angle vertices or None");
 }
 

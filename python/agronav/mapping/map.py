@@ -15,8 +15,8 @@ from typing import Callable, Union
 import numpy as np
 import numpy.typing as npt
 
-from . import _core
-from ._core import BuildReport, CostMap, GridConfig, MapConfig, OccupancyGrid, OrchardMap
+from .. import _core
+from .._core import BuildReport, CostMap, GridConfig, MapConfig, OccupancyGrid, OrchardMap
 
 PathLike = Union[str, "os.PathLike[str]"]
 Progress = Callable[[str, float], None]

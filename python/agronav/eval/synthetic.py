@@ -1,9 +1,9 @@
 # SPDX-License-Identifier: Apache-2.0
-"""Synthetic orchards with ground truth, the local ground model, and trunk detection.
+"""Synthetic orchards with ground truth (the evaluation stage).
 
 Clouds are ``(N, 3)`` float32 arrays of x, y, z in metres (map frame, z up). Every default lives
-in the C++ structs; the classes here are the native ones (``OrchardSpec``, ``OrchardBlockSpec``,
-``GroundConfig``, ``TrunkDetectorConfig``) with read-write fields.
+in the C++ structs; ``OrchardSpec`` and ``OrchardBlockSpec`` are the native ones with read-write
+fields.
 """
 
 from __future__ import annotations
@@ -11,20 +11,15 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import numpy.typing as npt
 
-from . import _core
-from ._core import (
-    GroundConfig,
-    GroundModel,
+from .. import _core
+from .._core import (
     OrchardBlockSpec,
     OrchardCorridor,
     OrchardRow,
     OrchardSpec,
     OrchardTree,
     OrchardTruth,
-    TrunkDetectorConfig,
-    TrunkStats,
 )
 
 
@@ -73,47 +68,7 @@ def orchard_ground_height(spec: OrchardSpec, x_m: float, y_m: float) -> float:
     return _core.orchard_ground_height(spec, x_m, y_m)
 
 
-def estimate_ground(cloud: npt.ArrayLike, config: GroundConfig | None = None) -> GroundModel:
-    """Estimate the local ground under an ``(N, 3)`` cloud [m] as a grid of heights.
-
-    NaN or infinite points are ignored. Raises ``ValueError`` for a cloud without finite points.
-    """
-    return _core.estimate_ground(_as_cloud(cloud), config if config is not None else GroundConfig())
-
-
-def detect_trunks(
-    cloud: npt.ArrayLike,
-    config: TrunkDetectorConfig | None = None,
-    *,
-    ground: GroundModel | None = None,
-    return_stats: bool = False,
-):
-    """Detect tree trunks in an ``(N, 3)`` cloud [m].
-
-    Returns an ``(M, 4)`` float64 array, one row per trunk: x, y, radius [m] and the number of
-    cloud points that support it; with ``return_stats=True``, ``(trunks, TrunkStats)``. NaN or
-    infinite points are dropped and counted in ``TrunkStats.dropped_points``. With ``ground`` (from
-    :func:`estimate_ground`), heights are taken above that model instead of a new one. A float32
-    C-contiguous array is used without a copy. Raises ``ValueError`` for an empty cloud.
-    """
-    trunks, stats = _core.detect_trunks(
-        _as_cloud(cloud), config if config is not None else TrunkDetectorConfig(), ground
-    )
-    return (trunks, stats) if return_stats else trunks
-
-
-def _as_cloud(cloud: npt.ArrayLike) -> np.ndarray:
-    a = np.asarray(cloud)
-    if a.dtype != np.float32 or not a.flags.c_contiguous:
-        a = np.ascontiguousarray(a, dtype=np.float32)
-    if a.ndim != 2 or a.shape[1] != 3:
-        raise ValueError(f"cloud: must have shape (N, 3), got {a.shape}")
-    return a
-
-
 __all__ = [
-    "GroundConfig",
-    "GroundModel",
     "OrchardBlockSpec",
     "OrchardCorridor",
     "OrchardRow",
@@ -121,10 +76,6 @@ __all__ = [
     "OrchardTree",
     "OrchardTruth",
     "SyntheticOrchard",
-    "TrunkDetectorConfig",
-    "TrunkStats",
-    "detect_trunks",
-    "estimate_ground",
     "orchard_ground_height",
     "orchard_preset",
     "orchard_preset_names",

@@ -29,15 +29,17 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from . import _core
-from ._core import (
+from .. import _core
+from .._core import (
     MidlineEstimate,
+    ObstacleModel,
     PathMetrics,
     PathMetricsConfig,
     RansacConfig,
     RowLineFit,
     Summary,
 )
+from ..planning.planner import PlanResult
 
 __all__ = [
     "MidlineEstimate",
@@ -232,12 +234,15 @@ def ransac_midline_plan(
     goal: Sequence[float],
     via: ArrayLike | None = None,
     config: RansacConfig | None = None,
-) -> Any:
+    obstacles: ObstacleModel | None = None,
+    resample_step_m: float = 0.05,
+) -> PlanResult:
     """The RANSAC midline baseline (a reproduction of Jiang & Ahamed, Sensors 2023) on a map.
 
-    ``start`` and ``goal`` are ``(x, y, yaw)``; ``via`` is ``(K, 2)`` or ``None``. Returns the
-    planner's result type (``ok``, ``status``, ``poses``, ...). ``Planner.plan(...,
-    method="ransac")`` runs the same code with the default configuration.
+    ``start`` and ``goal`` are ``(x, y, yaw)``; ``via`` is ``(K, 2)`` or ``None``; ``obstacles``
+    says which cost-map cells are obstacles. Returns a :class:`PlanResult`. ``Planner.plan(...,
+    method="ransac")`` runs the same code with the default configuration and the planner's
+    obstacle model.
     """
     v = np.zeros((0, 2)) if via is None or len(via) == 0 else path_xy(via)
     result = _core.ransac_midline_plan(
@@ -246,9 +251,7 @@ def ransac_midline_plan(
         tuple(float(x) for x in goal),
         v,
         config or RansacConfig(),
+        obstacles or ObstacleModel(),
+        resample_step_m,
     )
-    try:
-        from .planner import PlanResult  # the typed result of Planner.plan
-    except ImportError:
-        return result
     return PlanResult(result)

@@ -15,7 +15,7 @@ import pytest
 
 import agronav
 
-ROOT = Path(__file__).resolve().parents[2]
+ROOT = Path(__file__).resolve().parents[3]
 
 
 def score(found: np.ndarray, trees: np.ndarray, gate: float = 0.3):

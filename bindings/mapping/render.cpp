@@ -1,0 +1,66 @@
+// SPDX-License-Identifier: Apache-2.0
+#include <optional>
+#include <string>
+
+#include "agronav/mapping/render.hpp"
+#include "common.hpp"
+
+namespace agronav::py_bindings {
+namespace {
+
+std::vector<Pose2D> poses_from(const py::object& o) {
+  std::vector<Pose2D> out;
+  if (o.is_none()) return out;
+  const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(o);
+  if (!a || (a.size() > 0 && (a.ndim() != 2 || a.shape(1) != 3))) {
+    throw std::invalid_argument("path must have shape (M, 3): x, y, yaw");
+  }
+  for (py::ssize_t i = 0; a.size() > 0 && i < a.shape(0); ++i) {
+    out.push_back({a.at(i, 0), a.at(i, 1), a.at(i, 2)});
+  }
+  return out;
+}
+
+}  // namespace
+
+void bind_render(py::module_& m) {
+  m.def(
+      "render_map",
+      [](const OrchardMap& map, const py::object& path, const py::object& start,
+         const py::object& goal, const py::object& via, int max_side_px) {
+        RenderOverlay o;
+        o.path = poses_from(path);
+        if (!start.is_none()) o.start = pose_from(start, "start");
+        if (!goal.is_none()) o.goal = pose_from(goal, "goal");
+        o.via = points_from(via, "via");
+        o.max_side_px = max_side_px;
+        RgbImage im;
+        {
+          py::gil_scoped_release release;
+          im = render_map(map, o);
+        }
+        const py::ssize_t h = im.height, w = im.width;
+        return move_to_numpy(std::move(im.pixels), {h, w, 3});
+      },
+      py::arg("map"), py::arg("path") = py::none(), py::arg("start") = py::none(),
+      py::arg("goal") = py::none(), py::arg("via") = py::none(),
+      py::arg("max_side_px") = RenderOverlay{}.max_side_px,
+      "The map (and a path) as an (H, W, 3) uint8 RGB image, top row first");
+  m.def(
+      "write_png",
+      [](const py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>& rgb,
+         const std::string& path) {
+        if (rgb.ndim() != 3 || rgb.shape(2) != 3) {
+          throw std::invalid_argument("write_png: the image must have shape (H, W, 3)");
+        }
+        RgbImage im;
+        im.height = static_cast<int>(rgb.shape(0));
+        im.width = static_cast<int>(rgb.shape(1));
+        im.pixels.assign(rgb.data(), rgb.data() + rgb.size());
+        py::gil_scoped_release release;
+        write_png(im, path);
+      },
+      py::arg("image"), py::arg("path"), "Writes an (H, W, 3) uint8 RGB image as a PNG");
+}
+
+}  // namespace agronav::py_bindings

@@ -1,0 +1,62 @@
+# SPDX-License-Identifier: Apache-2.0
+"""The local ground model and trunk detection (the mapping stage's first steps).
+
+Clouds are ``(N, 3)`` float32 arrays of x, y, z in metres (map frame, z up). ``GroundConfig`` and
+``TrunkDetectorConfig`` are the native config structs with read-write fields.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import numpy.typing as npt
+
+from .. import _core
+from .._core import GroundConfig, GroundModel, TrunkDetectorConfig, TrunkStats
+
+
+def estimate_ground(cloud: npt.ArrayLike, config: GroundConfig | None = None) -> GroundModel:
+    """Estimate the local ground under an ``(N, 3)`` cloud [m] as a grid of heights.
+
+    NaN or infinite points are ignored. Raises ``ValueError`` for a cloud without finite points.
+    """
+    return _core.estimate_ground(_as_cloud(cloud), config if config is not None else GroundConfig())
+
+
+def detect_trunks(
+    cloud: npt.ArrayLike,
+    config: TrunkDetectorConfig | None = None,
+    *,
+    ground: GroundModel | None = None,
+    return_stats: bool = False,
+):
+    """Detect tree trunks in an ``(N, 3)`` cloud [m].
+
+    Returns an ``(M, 4)`` float64 array, one row per trunk: x, y, radius [m] and the number of
+    cloud points that support it; with ``return_stats=True``, ``(trunks, TrunkStats)``. NaN or
+    infinite points are dropped and counted in ``TrunkStats.dropped_points``. With ``ground`` (from
+    :func:`estimate_ground`), heights are taken above that model instead of a new one. A float32
+    C-contiguous array is used without a copy. Raises ``ValueError`` for an empty cloud.
+    """
+    trunks, stats = _core.detect_trunks(
+        _as_cloud(cloud), config if config is not None else TrunkDetectorConfig(), ground
+    )
+    return (trunks, stats) if return_stats else trunks
+
+
+def _as_cloud(cloud: npt.ArrayLike) -> np.ndarray:
+    a = np.asarray(cloud)
+    if a.dtype != np.float32 or not a.flags.c_contiguous:
+        a = np.ascontiguousarray(a, dtype=np.float32)
+    if a.ndim != 2 or a.shape[1] != 3:
+        raise ValueError(f"cloud: must have shape (N, 3), got {a.shape}")
+    return a
+
+
+__all__ = [
+    "GroundConfig",
+    "GroundModel",
+    "TrunkDetectorConfig",
+    "TrunkStats",
+    "detect_trunks",
+    "estimate_ground",
+]
