@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: Apache-2.0
 cmake_minimum_required(VERSION 3.16)
 # PCL's CMake config needs the C language enabled as well as C++.
-project(agronav VERSION 0.1.0 LANGUAGES C CXX)
+project(agronav VERSION 0.2.0 LANGUAGES C CXX)
 
 option(AGRONAV_BUILD_PYTHON "Build the agronav._core Python module (pybind11)" OFF)
 option(AGRONAV_BUILD_CLI "Build the agronav_plan command-line tool" ON)

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: Apache-2.0
-# Runs every test of agronav after scripts/setup.sh: GoogleTest (ctest), pytest, ruff, and the
-# standalone consumer in examples/ built against the install prefix.
+# Runs every test of agronav after scripts/setup.sh: GoogleTest (ctest), the symbol check of the
+# robot library, pytest, ruff, and the standalone consumer in examples/ built against the install
+# prefix.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 ROOT=$PWD
@@ -11,6 +12,14 @@ VENV=$ROOT/.venv
 
 echo "== ctest"
 ctest --test-dir "$BUILD" --output-on-failure -j 2
+
+echo "== libagronav holds no simulator, metrics or baselines (they are in libagronav_eval)"
+lib=$(find "$PREFIX" -name 'libagronav.so' | head -n 1)
+[ -n "$lib" ] || { echo "libagronav.so not found under $PREFIX"; exit 1; }
+if nm -C -D --defined-only "$lib" | grep -E 'simulate_orchard|orchard_preset|evaluate_path|ransac|plan_with|PlanMethod|PathMetrics'; then
+  echo "error: $lib exports evaluation symbols (above)"
+  exit 1
+fi
 
 echo "== pytest"
 "$VENV/bin/python" -m pytest -q

@@ -2,10 +2,10 @@
 // A robot-side program that uses an installed agronav through find_package(agronav): it builds
 // the map of a small synthetic orchard (or loads a map directory given on the command line) and
 // plans a row-centered route through two corridors. Exit 0 on a path, 1 without, 2 on bad input.
+#include <agronav/core/version.hpp>
+#include <agronav/eval/synthetic.hpp>
 #include <agronav/mapping/orchard_map.hpp>
 #include <agronav/planning/planner.hpp>
-#include <agronav/eval/synthetic.hpp>
-#include <agronav/core/version.hpp>
 #include <iostream>
 #include <memory>
 #include <stdexcept>
