@@ -58,40 +58,14 @@ Eigen::Vector2d point_at_fraction(const Polyline2D& line, double fraction) {
 }
 
 std::vector<int> simplify_polyline_indices(const Polyline2D& line, double tolerance_m) {
-  const int n = static_cast<int>(line.size());
-  if (n <= 2) {
-    std::vector<int> all(static_cast<std::size_t>(n));
-    for (int k = 0; k < n; ++k) all[static_cast<std::size_t>(k)] = k;
-    return all;
-  }
-  std::vector<char> keep(line.size(), 0);
-  keep.front() = keep.back() = 1;
-  std::vector<std::pair<int, int>> stack{{0, n - 1}};
-  while (!stack.empty()) {
-    const auto [lo, hi] = stack.back();
-    stack.pop_back();
-    const Eigen::Vector2d a = line[lo], ab = line[hi] - a;
-    const double l = ab.norm();
-    double worst = -1.0;
-    int at = lo;
-    for (int k = lo + 1; k < hi; ++k) {
-      const Eigen::Vector2d ap = line[k] - a;
-      const double d = l > 0 ? std::abs(ab.x() * ap.y() - ab.y() * ap.x()) / l : ap.norm();
-      if (d > worst) {
-        worst = d;
-        at = k;
-      }
-    }
-    if (worst > tolerance_m) {
-      keep[at] = 1;
-      stack.push_back({lo, at});
-      stack.push_back({at, hi});
-    }
-  }
-  std::vector<int> out;
-  for (int k = 0; k < n; ++k) {
-    if (keep[k]) out.push_back(k);
-  }
+  return simplify_polyline_indices_if(
+      line, tolerance_m, [](const Eigen::Vector2d&, const Eigen::Vector2d&) { return true; });
+}
+
+Polyline2D select_points(const Polyline2D& line, const std::vector<int>& indices) {
+  Polyline2D out;
+  out.reserve(indices.size());
+  for (const int k : indices) out.push_back(line[static_cast<std::size_t>(k)]);
   return out;
 }
 

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "agronav/core/geometry.hpp"
 #include "agronav/planning/grid_search.hpp"
 
 namespace agronav {
@@ -255,54 +256,17 @@ std::vector<Sample> splice_route(const std::vector<Sample>& pts, const Polyline2
 
 }  // namespace
 
-namespace {
-template <typename Keep>
-Polyline2D simplify_if(const Polyline2D& line, double tolerance_m, Keep&& shortcut_ok) {
-  if (line.size() <= 2) return line;
-  std::vector<char> keep(line.size(), 0);
-  keep.front() = keep.back() = 1;
-  std::vector<std::pair<std::size_t, std::size_t>> stack{{0, line.size() - 1}};
-  while (!stack.empty()) {
-    const auto [a, b] = stack.back();
-    stack.pop_back();
-    if (b <= a + 1) continue;
-    const Eigen::Vector2d pa = line[a], ab = line[b] - line[a];
-    const double len2 = ab.squaredNorm();
-    double worst = -1.0;
-    std::size_t wi = a;
-    for (std::size_t i = a + 1; i < b; ++i) {
-      const Eigen::Vector2d ap = line[i] - pa;
-      const double t = len2 > 0.0 ? std::clamp(ap.dot(ab) / len2, 0.0, 1.0) : 0.0;
-      const double d = (ap - t * ab).norm();
-      if (d > worst) {
-        worst = d;
-        wi = i;
-      }
-    }
-    if (worst > tolerance_m || !shortcut_ok(line[a], line[b])) {
-      keep[wi] = 1;
-      stack.push_back({a, wi});
-      stack.push_back({wi, b});
-    }
-  }
-  Polyline2D out;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    if (keep[i]) out.push_back(line[i]);
-  }
-  return out;
-}
-}  // namespace
-
 Polyline2D simplify_polyline(const Polyline2D& line, double tolerance_m) {
-  return simplify_if(line, tolerance_m,
-                     [](const Eigen::Vector2d&, const Eigen::Vector2d&) { return true; });
+  return select_points(line, simplify_polyline_indices(line, tolerance_m));
 }
 
 Polyline2D simplify_polyline_free(const Polyline2D& line, double tolerance_m, const CostMap& cost,
                                   const ObstacleModel& obstacles) {
-  return simplify_if(line, tolerance_m, [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-    return segment_is_free(cost, a, b, obstacles);
-  });
+  return select_points(line, simplify_polyline_indices_if(
+                                 line, tolerance_m,
+                                 [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+                                   return segment_is_free(cost, a, b, obstacles);
+                                 }));
 }
 
 std::vector<Pose2D> resample_polyline(const Polyline2D& line, double step_m) {
