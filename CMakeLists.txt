@@ -87,7 +87,7 @@ endif()
 # --- the Python module ------------------------------------------------------------------------
 if(AGRONAV_BUILD_PYTHON)
   find_package(Python 3.8 REQUIRED COMPONENTS Interpreter Development.Module)
-  find_package(pybind11 CONFIG REQUIRED)
+  find_package(pybind11 3.0 CONFIG REQUIRED)  # typed **kwargs (py::KWArgs)
   pybind11_add_module(_core
     bindings/module.cpp
     bindings/core/io.cpp

@@ -19,7 +19,6 @@ from __future__ import annotations
 import argparse
 import resource
 import statistics
-import sys
 import time
 
 import numpy as np
@@ -32,8 +31,6 @@ LENGTH = (TREES - 1) * TREE_SP
 
 def build(source: str):
     if source == "cloud":
-        if not hasattr(agronav, "simulate_orchard"):
-            sys.exit("--source cloud needs agronav.simulate_orchard (the synthetic orchards)")
         orchard = agronav.simulate_orchard(agronav.orchard_preset("default"))
         return agronav.build_map(orchard.cloud)
     x, y = np.meshgrid(np.arange(TREES) * TREE_SP, np.arange(ROWS) * ROW_SP)

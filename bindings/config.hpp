@@ -4,6 +4,8 @@
 // every field.
 #pragma once
 
+#include <algorithm>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -75,7 +77,7 @@ std::string config_repr(const C& c) {
 template <typename C>
 py::class_<C> bind_config(py::module_& m, const char* doc) {
   py::class_<C> cls(m, ConfigFields<C>::name, doc);
-  cls.def(py::init([](const py::kwargs& kw) {
+  cls.def(py::init([](const py::KWArgs<py::object>& kw) {
             C c;
             set_fields(&c, kw, ConfigFields<C>::name);
             return c;
@@ -87,6 +89,75 @@ py::class_<C> bind_config(py::module_& m, const char* doc) {
   cls.def("__copy__", [](const C& c) { return C(c); });
   cls.def("__deepcopy__", [](const C& c, const py::dict&) { return C(c); }, py::arg("memo"));
   return cls;
+}
+
+/// Names of the read-write attributes of a bound class, in the order they were bound.
+inline std::vector<std::string> attribute_names(const py::handle& type) {
+  std::vector<std::string> names;
+  const auto property = py::module_::import("builtins").attr("property");
+  for (const auto& kv : type.attr("__dict__").attr("items")()) {
+    const auto item = kv.cast<py::tuple>();
+    const auto name = item[0].cast<std::string>();
+    if (name.rfind('_', 0) != 0 && py::isinstance(item[1], property) &&
+        !item[1].attr("fset").is_none()) {
+      names.push_back(name);
+    }
+  }
+  return names;
+}
+
+/// Sets attributes of the bound object `view` by name (a dict sets a nested config's own
+/// attributes); an unknown name or a value of the wrong type raises ValueError naming it.
+inline void set_attributes(const py::object& view, const py::dict& values,
+                           const std::string& where) {
+  const auto names = attribute_names(py::type::of(view));
+  for (const auto& kv : values) {
+    const auto key = py::cast<std::string>(kv.first);
+    if (std::find(names.begin(), names.end(), key) == names.end()) {
+      throw std::invalid_argument(where + ": unknown setting '" + key + "'" +
+                                  did_you_mean(key, names));
+    }
+    const py::object current = view.attr(key.c_str());
+    if (py::isinstance<py::dict>(kv.second) && !attribute_names(py::type::of(current)).empty()) {
+      set_attributes(current, kv.second.cast<py::dict>(), where + "." + key);
+      continue;
+    }
+    try {
+      view.attr(key.c_str()) = kv.second;
+    } catch (const py::error_already_set& e) {
+      if (!e.matches(PyExc_TypeError)) throw;
+      throw std::invalid_argument(where + "." + key + ": cannot take " +
+                                  std::string(py::str(py::repr(kv.second))));
+    }
+  }
+}
+
+/// "Name(a=1.0, b=True, nested=Other(...))" from the bound attributes of `self`.
+inline std::string attributes_repr(const py::object& self) {
+  const auto type = py::type::of(self);
+  std::string out = type.attr("__name__").cast<std::string>() + "(";
+  bool first = true;
+  for (const auto& name : attribute_names(type)) {
+    out += (first ? "" : ", ") + name + "=" +
+           std::string(py::str(py::repr(self.attr(name.c_str()))));
+    first = false;
+  }
+  return out + ")";
+}
+
+/// For a config bound by hand (def_readwrite, def_property): C(**settings) over the defaults from
+/// C++, and a repr that lists every attribute. Call it after the attributes are bound.
+template <typename C, typename... Options>
+void def_attribute_config(py::class_<C, Options...>& cls) {
+  const std::string name = cls.attr("__name__").template cast<std::string>();
+  cls.def(py::init([name](const py::KWArgs<py::object>& kw) {
+            C c;
+            set_attributes(py::cast(&c, py::return_value_policy::reference), kw, name);
+            return c;
+          }),
+          "Defaults from C++; keyword arguments override attributes by name (a nested config "
+          "takes its config object or a dict).");
+  cls.def("__repr__", [](const py::object& self) { return attributes_repr(self); });
 }
 
 }  // namespace agronav::py_bindings

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: Apache-2.0
 # Runs every test of agronav after scripts/setup.sh: GoogleTest (ctest), the symbol check of the
-# robot library, pytest, ruff, and the standalone consumer in examples/ built against the install
-# prefix.
+# robot library, pytest (including the check that the committed _core.pyi is current), ruff, mypy,
+# and the standalone consumer in examples/ built against the install prefix.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 ROOT=$PWD
@@ -25,7 +25,10 @@ echo "== pytest"
 "$VENV/bin/python" -m pytest -q
 
 echo "== ruff"
-"$VENV/bin/ruff" check python tests benchmarks
+"$VENV/bin/ruff" check python tests benchmarks scripts
+
+echo "== mypy (settings in pyproject.toml; the native module through python/agronav/_core.pyi)"
+"$VENV/bin/mypy" python/agronav tests/python
 
 echo "== examples/consumer against $PREFIX"
 rm -rf "$BUILD/consumer"

@@ -60,14 +60,15 @@ std::string summary_repr(const Summary& s) {
 }  // namespace
 
 void bind_eval(py::module_& m) {
-  py::class_<PathMetricsConfig>(m, "PathMetricsConfig", "Settings of the path metrics")
-      .def(py::init<>())
-      .def_readwrite("points_per_corridor", &PathMetricsConfig::points_per_corridor,
+  py::class_<PathMetricsConfig> metrics_config(m, "PathMetricsConfig",
+                                               "Settings of the path metrics");
+  metrics_config.def_readwrite("points_per_corridor", &PathMetricsConfig::points_per_corridor,
                      "reference points per traversed corridor, first to last tree")
       .def_readwrite("min_coverage", &PathMetricsConfig::min_coverage,
                      "fraction of a centerline the path must follow within half the spacing")
       .def_readwrite("coverage_step_m", &PathMetricsConfig::coverage_step_m,
                      "sampling of a centerline for the coverage test [m]");
+  def_attribute_config(metrics_config);
 
   py::class_<Summary>(m, "Summary", "mean, population std (ddof=0), min, max and count")
       .def(py::init<>())

@@ -12,7 +12,7 @@
 
 #include "agronav/mapping/costmap.hpp"
 #include "agronav/mapping/orchard_map.hpp"
-#include "common.hpp"
+#include "config.hpp"
 
 namespace agronav::py_bindings {
 namespace {
@@ -52,9 +52,9 @@ std::shared_ptr<OrchardMap> shared(OrchardMap&& m) {
 }  // namespace
 
 void bind_map(py::module_& m) {
-  py::class_<GridConfig>(m, "GridConfig", "Settings of the occupancy grid and the linear cost map")
-      .def(py::init<>())
-      .def_readwrite("resolution_m", &GridConfig::resolution_m, "cell size [m]")
+  py::class_<GridConfig> grid_config(m, "GridConfig",
+                             "Settings of the occupancy grid and the linear cost map");
+  grid_config.def_readwrite("resolution_m", &GridConfig::resolution_m, "cell size [m]")
       .def_readwrite("obstacle_min_m", &GridConfig::obstacle_min_m,
                      "lower edge of the obstacle band above local ground [m]")
       .def_readwrite("obstacle_max_m", &GridConfig::obstacle_max_m,
@@ -72,24 +72,20 @@ void bind_map(py::module_& m) {
       .def_readwrite("trunk_radius_m", &GridConfig::trunk_radius_m,
                      "disc drawn for a tree given without a radius [m]")
       .def_readwrite("line_half_width_m", &GridConfig::line_half_width_m,
-                     "half width of a surveyed tree line drawn as occupied [m]")
-      .def("__repr__", [](const GridConfig& c) {
-        return "GridConfig(resolution_m=" + std::to_string(c.resolution_m) +
-               ", d_max_m=" + std::to_string(c.d_max_m) + ", ...)";
-      });
+                     "half width of a surveyed tree line drawn as occupied [m]");
+  def_attribute_config(grid_config);
 
-  py::class_<MapConfig>(m, "MapConfig",
-                        "Every parameter of the offline stage; defaults come from the C++ structs")
-      .def(py::init<>())
-      .def_readwrite("trunks", &MapConfig::trunks, "trunk detection (and trunks.ground)")
+  py::class_<MapConfig> map_config(
+      m, "MapConfig", "Every parameter of the offline stage; defaults come from the C++ structs");
+  map_config.def_readwrite("trunks", &MapConfig::trunks, "trunk detection (and trunks.ground)")
       .def_readwrite("rows", &MapConfig::rows, "row fitting")
       .def_readwrite("grid", &MapConfig::grid, "occupancy and cost")
       .def_readwrite("graph", &MapConfig::graph, "the topological graph")
       .def_readwrite("poles", &MapConfig::poles, "poles in a Nav2 occupancy map")
       .def("to_yaml", &dump_map_config, "Every parameter as YAML")
       .def_static("from_yaml", &parse_map_config, py::arg("text"), py::arg("source") = "<string>",
-                  "Parse config YAML text (unknown keys and wrong types raise ValueError)")
-      .def("__repr__", [](const MapConfig&) { return std::string("<agronav.MapConfig>"); });
+                  "Parse config YAML text (unknown keys and wrong types raise ValueError)");
+  def_attribute_config(map_config);
 
   py::class_<BuildReport>(m, "BuildReport", "Figures of one map build")
       .def_readonly("input_kind", &BuildReport::input_kind)

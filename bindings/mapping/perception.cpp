@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 // Synthetic orchards, the ground model and trunk detection.
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -8,7 +9,7 @@
 #include "agronav/mapping/ground.hpp"
 #include "agronav/eval/synthetic.hpp"
 #include "agronav/mapping/trunks.hpp"
-#include "common.hpp"
+#include "config.hpp"
 
 namespace agronav::py_bindings {
 namespace {
@@ -43,68 +44,29 @@ py::array_t<double> polyline_to_numpy(const Polyline2D& l) {
   return move_to_numpy(std::move(v), {static_cast<py::ssize_t>(l.size()), 2});
 }
 
-template <typename T>
-std::string fields_repr(const char* name, const T& obj,
-                        const std::vector<std::pair<const char*, double T::*>>& fields) {
-  std::ostringstream os;
-  os << name << "(";
-  for (std::size_t i = 0; i < fields.size(); ++i) {
-    os << (i ? ", " : "") << fields[i].first << "=" << obj.*(fields[i].second);
-  }
-  os << ")";
-  return os.str();
-}
-
-/// A default object with the given fields set (Python keyword arguments); an unknown field name
-/// raises ValueError naming it.
-template <typename T>
-T from_kwargs(const char* type, const py::kwargs& kw) {
-  T obj;
-  py::object view = py::cast(&obj, py::return_value_policy::reference);
-  for (const auto& item : kw) {
-    const std::string key = py::str(item.first);
-    if (key.rfind("_", 0) == 0 || !py::hasattr(view, key.c_str())) {
-      throw std::invalid_argument(std::string(type) + ": unknown field '" + key + "'");
-    }
-    view.attr(key.c_str()) = item.second;
-  }
-  return obj;
-}
-
 }  // namespace
 
 void bind_perception(py::module_& m) {
   // ---- synthetic orchards ------------------------------------------------------------------
-  py::class_<OrchardBlockSpec>(m, "OrchardBlockSpec",
-                               "One block of parallel (or curved) rows. Fields can be given as "
-                               "keyword arguments; assign origin_m as a whole (a copy is read).")
-      .def(py::init([](const py::kwargs& kw) {
-        return from_kwargs<OrchardBlockSpec>("OrchardBlockSpec", kw);
-      }))
-      .def_readwrite("rows", &OrchardBlockSpec::rows)
+  py::class_<OrchardBlockSpec> block_spec(
+      m, "OrchardBlockSpec",
+      "One block of parallel (or curved) rows. Fields can be given as keyword arguments; assign "
+      "origin_m as a whole (a copy is read).");
+  block_spec.def_readwrite("rows", &OrchardBlockSpec::rows)
       .def_readwrite("trees_per_row", &OrchardBlockSpec::trees_per_row)
       .def_readwrite("row_spacing_m", &OrchardBlockSpec::row_spacing_m)
       .def_readwrite("tree_spacing_m", &OrchardBlockSpec::tree_spacing_m)
       .def_readwrite("heading_rad", &OrchardBlockSpec::heading_rad)
       .def_readwrite("origin_m", &OrchardBlockSpec::origin_m)
-      .def_readwrite("curve_radius_m", &OrchardBlockSpec::curve_radius_m)
-      .def("__repr__", [](const OrchardBlockSpec& b) {
-        std::ostringstream os;
-        os << "OrchardBlockSpec(rows=" << b.rows << ", trees_per_row=" << b.trees_per_row
-           << ", row_spacing_m=" << b.row_spacing_m << ", tree_spacing_m=" << b.tree_spacing_m
-           << ", heading_rad=" << b.heading_rad << ", origin_m=(" << b.origin_m.x() << ", "
-           << b.origin_m.y() << "), curve_radius_m=" << b.curve_radius_m << ")";
-        return os.str();
-      });
+      .def_readwrite("curve_radius_m", &OrchardBlockSpec::curve_radius_m);
+  def_attribute_config(block_spec);
 
   py::class_<OrchardSpec> spec(m, "OrchardSpec",
                                "A synthetic orchard (fields as keyword arguments). `blocks` is a "
                                "list: assign a new list to "
                                "change it (spec.blocks = [b]); editing an element of "
                                "spec.blocks in place changes a copy.");
-  spec.def(py::init(
-               [](const py::kwargs& kw) { return from_kwargs<OrchardSpec>("OrchardSpec", kw); }))
-      .def_readwrite("blocks", &OrchardSpec::blocks)
+  spec.def_readwrite("blocks", &OrchardSpec::blocks)
       .def_readwrite("seed", &OrchardSpec::seed)
       .def_readwrite("trunk_sides_only", &OrchardSpec::trunk_sides_only);
 #define AGRONAV_FIELD(f) spec.def_readwrite(#f, &OrchardSpec::f)
@@ -131,15 +93,7 @@ void bind_perception(py::module_& m) {
   AGRONAV_FIELD(point_spacing_m);
   AGRONAV_FIELD(headland_m);
 #undef AGRONAV_FIELD
-  spec.def("__repr__", [](const OrchardSpec& s) {
-    std::ostringstream os;
-    int trees = 0;
-    for (const auto& b : s.blocks) trees += b.rows * b.trees_per_row;
-    os << "OrchardSpec(" << s.blocks.size() << " blocks, " << trees << " positions, density="
-       << s.density << ", slope=" << s.ground_slope << ", undulation_m=" << s.undulation_m
-       << ", point_spacing_m=" << s.point_spacing_m << ", seed=" << s.seed << ")";
-    return os.str();
-  });
+  def_attribute_config(spec);
 
   m.def("orchard_preset", &orchard_preset, py::arg("name"),
         "A named OrchardSpec (see orchard_preset_names()).");
@@ -224,25 +178,16 @@ void bind_perception(py::module_& m) {
       py::arg("spec"), "(cloud (N, 3) float32 [m], OrchardTruth)");
 
   // ---- ground --------------------------------------------------------------------------------
-  py::class_<GroundConfig>(m, "GroundConfig", "Settings of the local-ground estimate.")
-      .def(py::init(
-          [](const py::kwargs& kw) { return from_kwargs<GroundConfig>("GroundConfig", kw); }))
-      .def_readwrite("cell_m", &GroundConfig::cell_m)
+  py::class_<GroundConfig> ground_config(m, "GroundConfig",
+                                         "Settings of the local-ground estimate.");
+  ground_config.def_readwrite("cell_m", &GroundConfig::cell_m)
       .def_readwrite("max_slope", &GroundConfig::max_slope)
       .def_readwrite("percentile", &GroundConfig::percentile)
       .def_readwrite("min_points", &GroundConfig::min_points)
       .def_readwrite("outlier_margin_m", &GroundConfig::outlier_margin_m)
       .def_readwrite("smoothing_passes", &GroundConfig::smoothing_passes)
-      .def_readwrite("refine_band_m", &GroundConfig::refine_band_m)
-      .def("__repr__", [](const GroundConfig& c) {
-        std::ostringstream os;
-        os << "GroundConfig(cell_m=" << c.cell_m << ", max_slope=" << c.max_slope
-           << ", percentile=" << c.percentile << ", min_points=" << c.min_points
-           << ", outlier_margin_m=" << c.outlier_margin_m
-           << ", smoothing_passes=" << c.smoothing_passes << ", refine_band_m=" << c.refine_band_m
-           << ")";
-        return os.str();
-      });
+      .def_readwrite("refine_band_m", &GroundConfig::refine_band_m);
+  def_attribute_config(ground_config);
 
   py::class_<GroundModel>(m, "GroundModel", "Grid of local ground heights.")
       .def_readonly("origin_x_m", &GroundModel::origin_x_m)
@@ -275,10 +220,7 @@ void bind_perception(py::module_& m) {
 
   // ---- trunks --------------------------------------------------------------------------------
   py::class_<TrunkDetectorConfig> tc(m, "TrunkDetectorConfig", "Settings of trunk detection.");
-  tc.def(py::init([](const py::kwargs& kw) {
-      return from_kwargs<TrunkDetectorConfig>("TrunkDetectorConfig", kw);
-    }))
-      .def_readwrite("ground", &TrunkDetectorConfig::ground)
+  tc.def_readwrite("ground", &TrunkDetectorConfig::ground)
       .def_readwrite("min_cluster_points", &TrunkDetectorConfig::min_cluster_points)
       .def_readwrite("max_cluster_points", &TrunkDetectorConfig::max_cluster_points);
 #define AGRONAV_FIELD(f) tc.def_readwrite(#f, &TrunkDetectorConfig::f)
@@ -294,25 +236,7 @@ void bind_perception(py::module_& m) {
   AGRONAV_FIELD(min_inlier_fraction);
   AGRONAV_FIELD(max_fit_rmse_m);
 #undef AGRONAV_FIELD
-  tc.def("__repr__", [](const TrunkDetectorConfig& c) {
-    std::string r = fields_repr<TrunkDetectorConfig>(
-        "TrunkDetectorConfig", c,
-        {{"band_min_m", &TrunkDetectorConfig::band_min_m},
-         {"band_max_m", &TrunkDetectorConfig::band_max_m},
-         {"voxel_m", &TrunkDetectorConfig::voxel_m},
-         {"cluster_tolerance_m", &TrunkDetectorConfig::cluster_tolerance_m},
-         {"min_radius_m", &TrunkDetectorConfig::min_radius_m},
-         {"max_radius_m", &TrunkDetectorConfig::max_radius_m},
-         {"max_footprint_m", &TrunkDetectorConfig::max_footprint_m},
-         {"min_vertical_fraction", &TrunkDetectorConfig::min_vertical_fraction},
-         {"circle_inlier_m", &TrunkDetectorConfig::circle_inlier_m},
-         {"min_inlier_fraction", &TrunkDetectorConfig::min_inlier_fraction},
-         {"max_fit_rmse_m", &TrunkDetectorConfig::max_fit_rmse_m}});
-    r.pop_back();  // the closing parenthesis
-    return r + ", min_cluster_points=" + std::to_string(c.min_cluster_points) +
-           ", max_cluster_points=" + std::to_string(c.max_cluster_points) +
-           ", ground=" + py::repr(py::cast(c.ground)).cast<std::string>() + ")";
-  });
+  def_attribute_config(tc);
 
   py::class_<TrunkStats>(m, "TrunkStats", "Counts and times of one detection run.")
       .def_readonly("input_points", &TrunkStats::input_points)
@@ -338,7 +262,7 @@ void bind_perception(py::module_& m) {
   m.def(
       "detect_trunks",
       [](const CloudArray& cloud, const TrunkDetectorConfig& config,
-         const GroundModel* ground) {
+         const std::optional<GroundModel>& ground) {
         const auto view = cloud_view(cloud);
         TrunkStats stats;
         std::vector<Trunk> trunks;
@@ -350,7 +274,7 @@ void bind_perception(py::module_& m) {
         }
         return py::make_tuple(trunks_to_numpy(trunks), stats);
       },
-      py::arg("cloud"), py::arg("config") = TrunkDetectorConfig{}, py::arg("ground") = nullptr,
+      py::arg("cloud"), py::arg("config") = TrunkDetectorConfig{}, py::arg("ground") = py::none(),
       "(trunks (M, 4) float64: x, y, radius [m], supporting points; TrunkStats); with a "
       "GroundModel, that ground instead of a new estimate");
 }

@@ -11,7 +11,7 @@
 #include "agronav/mapping/graph.hpp"
 #include "agronav/mapping/inputs.hpp"
 #include "agronav/mapping/rows.hpp"
-#include "common.hpp"
+#include "config.hpp"
 
 namespace agronav::py_bindings {
 namespace {
@@ -83,9 +83,9 @@ std::string fmt(double v) {
 }  // namespace
 
 void bind_rows_graph(py::module_& m) {
-  py::class_<RowFitConfig>(m, "RowFitConfig", "Settings of row fitting (defaults from C++).")
-      .def(py::init<>())
-      .def_readwrite("max_gap_m", &RowFitConfig::max_gap_m,
+  py::class_<RowFitConfig> row_config(m, "RowFitConfig",
+                                      "Settings of row fitting (defaults from C++).");
+  row_config.def_readwrite("max_gap_m", &RowFitConfig::max_gap_m,
                      "largest along-row gap between two trunks of one row [m]")
       .def_readwrite("max_lateral_m", &RowFitConfig::max_lateral_m,
                      "largest distance of a trunk from its row line [m]")
@@ -95,20 +95,12 @@ void bind_rows_graph(py::module_& m) {
       .def_readwrite("direction_radius_m", &RowFitConfig::direction_radius_m,
                      "neighbourhood that votes on the local row direction [m]")
       .def_readwrite("min_trunk_distance_m", &RowFitConfig::min_trunk_distance_m,
-                     "detections closer than this are one trunk [m]")
-      .def("__repr__", [](const RowFitConfig& c) {
-        return "RowFitConfig(max_gap_m=" + fmt(c.max_gap_m) +
-               ", max_lateral_m=" + fmt(c.max_lateral_m) +
-               ", min_trunks=" + std::to_string(c.min_trunks) +
-               ", max_segment_error_m=" + fmt(c.max_segment_error_m) +
-               ", direction_radius_m=" + fmt(c.direction_radius_m) +
-               ", min_trunk_distance_m=" + fmt(c.min_trunk_distance_m) + ")";
-      });
+                     "detections closer than this are one trunk [m]");
+  def_attribute_config(row_config);
 
-  py::class_<GraphConfig>(m, "GraphConfig",
-                          "Settings of the topological graph (defaults from C++).")
-      .def(py::init<>())
-      .def_readwrite("max_angle_deg", &GraphConfig::max_angle_deg,
+  py::class_<GraphConfig> graph_config(m, "GraphConfig",
+                                "Settings of the topological graph (defaults from C++).");
+  graph_config.def_readwrite("max_angle_deg", &GraphConfig::max_angle_deg,
                      "rows pair into a corridor below this angle [deg]")
       .def_readwrite("min_separation_m", &GraphConfig::min_separation_m,
                      "smallest separation of a row pair [m]")
@@ -126,15 +118,8 @@ void bind_rows_graph(py::module_& m) {
           [](GraphConfig& c, const py::object& o) {
             c.driving_region = array_to_polyline(o, "driving_region");
           },
-          "(K, 2) polygon Omega for every corridor [m]; empty: each row pair's box")
-      .def("__repr__", [](const GraphConfig& c) {
-        return "GraphConfig(max_angle_deg=" + fmt(c.max_angle_deg) +
-               ", min_separation_m=" + fmt(c.min_separation_m) +
-               ", max_separation_m=" + fmt(c.max_separation_m) + ", d_node_m=" + fmt(c.d_node_m) +
-               ", omega_margin_m=" + fmt(c.omega_margin_m) + ", tau_row_m=" + fmt(c.tau_row_m) +
-               ", l_max_m=" + fmt(c.l_max_m) +
-               ", driving_region=" + std::to_string(c.driving_region.size()) + " vertices)";
-      });
+          "(K, 2) polygon Omega for every corridor [m]; empty: each row pair's box");
+  def_attribute_config(graph_config);
 
   py::class_<TreeRow>(m, "TreeRow", "A tree-row line: a polyline of PCA segments.")
       .def(py::init([](const py::object& line, std::vector<int> trunk_ids) {
@@ -291,16 +276,16 @@ void bind_rows_graph(py::module_& m) {
       },
       py::arg("lon_deg"), py::arg("lat_deg"), py::arg("origin_lon_deg"), py::arg("origin_lat_deg"));
 
-  py::class_<PoleConfig>(m, "PoleConfig",
-                         "Settings for finding poles in an occupancy grid (defaults from C++).")
-      .def(py::init<>())
-      .def_readwrite("min_radius_m", &PoleConfig::min_radius_m)
+  py::class_<PoleConfig> pole_config(
+      m, "PoleConfig", "Settings for finding poles in an occupancy grid (defaults from C++).");
+  pole_config.def_readwrite("min_radius_m", &PoleConfig::min_radius_m)
       .def_readwrite("max_radius_m", &PoleConfig::max_radius_m)
       .def_readwrite("occupied_min", &PoleConfig::occupied_min)
       .def_readwrite("merge_m", &PoleConfig::merge_m)
       .def_readwrite("isolation_m", &PoleConfig::isolation_m)
       .def_readwrite("max_unknown_fraction", &PoleConfig::max_unknown_fraction)
       .def_readwrite("max_elongation", &PoleConfig::max_elongation);
+  def_attribute_config(pole_config);
   m.def(
       "extract_poles",
       [](const OccupancyGrid& grid, const PoleConfig& config) {

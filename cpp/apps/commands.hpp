@@ -7,7 +7,8 @@
 
 namespace agronav::cli {
 
-/// Exit codes shared by every subcommand (DESIGN.md): 0 success, 1 no path, 2 bad input or usage.
+/// Exit codes shared by every subcommand (README, "CLI reference"): 0 success, 1 no path, 2 bad
+/// input or usage.
 constexpr int kExitOk = 0;
 constexpr int kExitNoPath = 1;
 constexpr int kExitBadInput = 2;

@@ -295,19 +295,19 @@ class Row:
 
 
 def summarize_runs(runs: list[RunResult]) -> Row:
-    good = [r for r in runs if r.metrics is not None]
-    errors = np.concatenate([r.metrics.errors_m for r in good]) if good else np.zeros(0)
-    clear = np.concatenate([r.metrics.clearances_m for r in good]) if good else np.zeros(0)
+    good = [r.metrics for r in runs if r.metrics is not None]
+    errors = np.concatenate([m.errors_m for m in good]) if good else np.zeros(0)
+    clear = np.concatenate([m.clearances_m for m in good]) if good else np.zeros(0)
     return Row(
         method=runs[0].method,
         ok=len(good),
         routes=len(runs),
         error=am.summarize(errors),
         clearance=am.summarize(clear),
-        length_m=float(np.mean([r.metrics.length_m for r in good])) if good else float("nan"),
+        length_m=float(np.mean([m.length_m for m in good])) if good else float("nan"),
         time_ms=float(np.mean([np.mean(r.times_ms) for r in runs])),
-        crossings=int(sum(r.metrics.row_crossings for r in good)),
-        min_trunk_m=float(min(r.metrics.min_trunk_distance_m for r in good))
+        crossings=int(sum(m.row_crossings for m in good)),
+        min_trunk_m=float(min(m.min_trunk_distance_m for m in good))
         if good
         else float("nan"),
     )
@@ -347,7 +347,7 @@ def peer_planners() -> dict[str, Callable[[np.ndarray, int], Solver]]:
     """
     peers: dict[str, Callable[[np.ndarray, int], Solver]] = {}
     try:
-        import pyastar2d  # type: ignore[import-not-found]
+        import pyastar2d
 
         def prep_pyastar2d(cost: np.ndarray, lethal_from: int) -> Solver:
             w, blocked = _navfn_weights(cost, lethal_from)
@@ -364,7 +364,7 @@ def peer_planners() -> dict[str, Callable[[np.ndarray, int], Solver]]:
     except ImportError:
         pass
     try:
-        import tcod.path  # type: ignore[import-not-found]
+        import tcod.path
 
         def prep_tcod(cost: np.ndarray, lethal_from: int) -> Solver:
             w, blocked = _navfn_weights(cost, lethal_from)
@@ -381,9 +381,9 @@ def peer_planners() -> dict[str, Callable[[np.ndarray, int], Solver]]:
     except ImportError:
         pass
     try:
-        from pathplanning import plan_discrete  # type: ignore[import-not-found]
-        from pathplanning.core.contracts import DiscreteProblem  # type: ignore[import-not-found]
-        from pathplanning.spaces import TerrainCostGrid2D  # type: ignore[import-not-found]
+        from pathplanning import plan_discrete
+        from pathplanning.core.contracts import DiscreteProblem
+        from pathplanning.spaces import TerrainCostGrid2D
 
         def prep_pathplanning(cost: np.ndarray, lethal_from: int) -> Solver:
             w, blocked = _navfn_weights(cost, lethal_from)

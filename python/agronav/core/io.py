@@ -4,7 +4,7 @@
 from __future__ import annotations
 
 import os
-from typing import Literal, Union
+from typing import Literal, Union, overload
 
 import numpy as np
 import numpy.typing as npt
@@ -22,7 +22,19 @@ from .._core import (
 PathLike = Union[str, "os.PathLike[str]"]
 
 
-def read_cloud(path: PathLike, *, return_dropped: bool = False):
+@overload
+def read_cloud(path: PathLike, *, return_dropped: Literal[False] = ...) -> np.ndarray: ...
+@overload
+def read_cloud(path: PathLike, *, return_dropped: Literal[True]) -> tuple[np.ndarray, int]: ...
+@overload
+def read_cloud(
+    path: PathLike, *, return_dropped: bool = ...
+) -> np.ndarray | tuple[np.ndarray, int]: ...
+
+
+def read_cloud(
+    path: PathLike, *, return_dropped: bool = False
+) -> np.ndarray | tuple[np.ndarray, int]:
     """Read the x, y, z of a PCD (ascii, binary, binary_compressed) or PLY file.
 
     Returns an ``(N, 3)`` float32 array in metres. Points with a NaN or infinite coordinate are

@@ -244,7 +244,7 @@ def ransac_midline_plan(
     method="ransac")`` runs the same code with the default configuration and the planner's
     obstacle model.
     """
-    v = np.zeros((0, 2)) if via is None or len(via) == 0 else path_xy(via)
+    v = np.zeros((0, 2)) if via is None or np.size(via) == 0 else path_xy(via)
     result = _core.ransac_midline_plan(
         orchard_map,
         tuple(float(x) for x in start),

@@ -16,7 +16,16 @@ import numpy as np
 import numpy.typing as npt
 
 from .. import _core
-from .._core import BuildReport, CostMap, GridConfig, MapConfig, OccupancyGrid, OrchardMap
+from .._core import (
+    BuildReport,
+    CostMap,
+    GridConfig,
+    GroundModel,
+    MapConfig,
+    OccupancyGrid,
+    OrchardMap,
+    TreeRow,
+)
 
 PathLike = Union[str, "os.PathLike[str]"]
 Progress = Callable[[str, float], None]
@@ -84,7 +93,7 @@ def build_map_from_trees(trees: npt.ArrayLike, config: MapConfig | None = None) 
     return _core.build_map_from_trees(np.ascontiguousarray(arr), config or MapConfig())
 
 
-def build_map_from_rows(rows: Sequence[object], config: MapConfig | None = None) -> OrchardMap:
+def build_map_from_rows(rows: Sequence[TreeRow], config: MapConfig | None = None) -> OrchardMap:
     """Build a map from surveyed tree lines (a list of ``TreeRow``, e.g. from
     ``read_tree_lines_geojson``). The occupancy is a band of ``config.grid.line_half_width_m``
     along each line, free elsewhere."""
@@ -125,7 +134,7 @@ def dump_config(config: MapConfig | None = None) -> str:
 
 
 def build_occupancy(
-    cloud: npt.ArrayLike, ground: object, config: GridConfig | None = None
+    cloud: npt.ArrayLike, ground: GroundModel, config: GridConfig | None = None
 ) -> OccupancyGrid:
     """Occupancy grid of a cloud over a ``GroundModel``: 100 where obstacle-band points fall, 0
     where ground was seen, -1 where there is no data (``grid.data`` is ``(height, width)``)."""

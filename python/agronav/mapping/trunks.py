@@ -7,6 +7,8 @@ Clouds are ``(N, 3)`` float32 arrays of x, y, z in metres (map frame, z up). ``G
 
 from __future__ import annotations
 
+from typing import Literal, overload
+
 import numpy as np
 import numpy.typing as npt
 
@@ -22,13 +24,39 @@ def estimate_ground(cloud: npt.ArrayLike, config: GroundConfig | None = None) ->
     return _core.estimate_ground(_as_cloud(cloud), config if config is not None else GroundConfig())
 
 
+@overload
+def detect_trunks(
+    cloud: npt.ArrayLike,
+    config: TrunkDetectorConfig | None = ...,
+    *,
+    ground: GroundModel | None = ...,
+    return_stats: Literal[False] = ...,
+) -> np.ndarray: ...
+@overload
+def detect_trunks(
+    cloud: npt.ArrayLike,
+    config: TrunkDetectorConfig | None = ...,
+    *,
+    ground: GroundModel | None = ...,
+    return_stats: Literal[True],
+) -> tuple[np.ndarray, TrunkStats]: ...
+@overload
+def detect_trunks(
+    cloud: npt.ArrayLike,
+    config: TrunkDetectorConfig | None = ...,
+    *,
+    ground: GroundModel | None = ...,
+    return_stats: bool = ...,
+) -> np.ndarray | tuple[np.ndarray, TrunkStats]: ...
+
+
 def detect_trunks(
     cloud: npt.ArrayLike,
     config: TrunkDetectorConfig | None = None,
     *,
     ground: GroundModel | None = None,
     return_stats: bool = False,
-):
+) -> np.ndarray | tuple[np.ndarray, TrunkStats]:
     """Detect tree trunks in an ``(N, 3)`` cloud [m].
 
     Returns an ``(M, 4)`` float64 array, one row per trunk: x, y, radius [m] and the number of

@@ -16,6 +16,8 @@ import numpy.typing as npt
 from .. import _core
 from .._core import (
     CostMap,
+    ObstacleModel,
+    OrchardMap,
     PlannerConfig,
     PlanStatus,
     SmoothingConfig,
@@ -126,7 +128,7 @@ class Planner:
         config: a :class:`PlannerConfig`; ``None`` takes the C++ defaults.
     """
 
-    def __init__(self, map: object, config: PlannerConfig | None = None) -> None:  # noqa: A002
+    def __init__(self, map: OrchardMap, config: PlannerConfig | None = None) -> None:  # noqa: A002
         self._p = _core.Planner(map, config)
 
     @property
@@ -174,25 +176,55 @@ class Planner:
 
 
 def astar(
-    cost: CostMap, start: Sequence[int], goal: Sequence[int], **options: object
+    cost: CostMap,
+    start: Sequence[int],
+    goal: Sequence[int],
+    *,
+    allow_unknown: bool | None = None,
+    lethal_from: int | None = None,
 ) -> np.ndarray | None:
     """8-connected grid A* with NavFn's cost model between cells ``(col, row)``.
 
-    Options: ``allow_unknown``, ``lethal_from``. Returns an ``(N, 2)`` int array of cells from
-    start to goal, or ``None`` when the goal is blocked or unreachable.
+    ``allow_unknown`` and ``lethal_from`` default to :class:`ObstacleModel`'s. Returns an
+    ``(N, 2)`` int array of cells from start to goal, or ``None`` when the goal is blocked or
+    unreachable.
     """
-    return _core.astar(cost, start, goal, **options)
+    obstacles = ObstacleModel()
+    return _core.astar(
+        cost,
+        start,
+        goal,
+        allow_unknown=obstacles.allow_unknown if allow_unknown is None else allow_unknown,
+        lethal_from=obstacles.lethal_from if lethal_from is None else lethal_from,
+    )
 
 
 def theta_star(
-    cost: CostMap, start: Sequence[int], goal: Sequence[int], **options: object
+    cost: CostMap,
+    start: Sequence[int],
+    goal: Sequence[int],
+    *,
+    w_euc_cost: float | None = None,
+    w_traversal_cost: float | None = None,
+    allow_unknown: bool | None = None,
+    lethal_from: int | None = None,
 ) -> np.ndarray | None:
     """Theta* with nav2_theta_star_planner's semantics between cells ``(col, row)``.
 
-    Options: ``w_euc_cost``, ``w_traversal_cost``, ``allow_unknown``, ``lethal_from``. Returns the
-    ``(N, 2)`` int any-angle vertices from start to goal, or ``None``.
+    The weights default to :class:`ThetaStarConfig`'s, ``allow_unknown`` and ``lethal_from`` to
+    :class:`ObstacleModel`'s. Returns the ``(N, 2)`` int any-angle vertices from start to goal, or
+    ``None``.
     """
-    return _core.theta_star(cost, start, goal, **options)
+    weights, obstacles = ThetaStarConfig(), ObstacleModel()
+    return _core.theta_star(
+        cost,
+        start,
+        goal,
+        w_euc_cost=weights.w_euc_cost if w_euc_cost is None else w_euc_cost,
+        w_traversal_cost=weights.w_traversal_cost if w_traversal_cost is None else w_traversal_cost,
+        allow_unknown=obstacles.allow_unknown if allow_unknown is None else allow_unknown,
+        lethal_from=obstacles.lethal_from if lethal_from is None else lethal_from,
+    )
 
 
 def load_planner_config(path: str) -> PlannerConfig:

@@ -87,19 +87,6 @@ def test_ransac_recovers_the_midline_of_an_ideal_row_pair() -> None:
     assert not am.estimate_midline(trunks, (60.0, 2.0, 0.0)).ok
 
 
-def _have(*names: str) -> bool:
-    return all(hasattr(agronav, n) for n in names)
-
-
-STAGES = ("simulate_orchard", "orchard_preset", "build_map", "Planner")
-needs_stages = pytest.mark.skipif(
-    not _have(*STAGES),
-    reason="needs the synthetic orchards, the map build and the planner "
-    f"(agronav.{', agronav.'.join(STAGES)})",
-)
-
-
-@needs_stages
 def test_metrics_against_a_simulated_orchard_truth() -> None:
     orchard = agronav.simulate_orchard(agronav.orchard_preset("small"))
     truth = orchard.truth
@@ -112,7 +99,6 @@ def test_metrics_against_a_simulated_orchard_truth() -> None:
     assert am.evaluate_path(c, truth).corridors == [2]
 
 
-@needs_stages
 def test_bench_quick_smoke(tmp_path) -> None:
     pytest.importorskip("matplotlib")
     from agronav.bench.__main__ import main

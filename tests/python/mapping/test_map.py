@@ -178,7 +178,7 @@ def test_cli_bad_input_exits_2_with_one_line(tmp_path: Path):
     bad.write_text("graph:\n  d_nod: 3\n")
     cloud, _ = cylinder_orchard(rows=2, trees=5)
     agronav.write_cloud_pcd(tmp_path / "c.pcd", cloud)
-    cases = [
+    cases: list[tuple[list[str | Path], str]] = [
         ([exe, "map", tmp_path / "missing.pcd", "-o", tmp_path / "m"], "missing.pcd"),
         ([exe, "map", tmp_path / "c.pcd", "-o", tmp_path / "m", "--config", bad], "graph.d_nod"),
         ([exe, "map", tmp_path / "c.pcd", "-o", tmp_path / "m", "--input-kind", "trees"], "c.pcd"),

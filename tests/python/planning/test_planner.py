@@ -217,7 +217,7 @@ def test_cli_plan_render_and_exit_codes(orchard_map, tmp_path: Path):
     exe = _cli()
     orchard_map.save(str(tmp_path / "m"))
     start, goal, via = serpentine(1)
-    args = [exe, "plan", tmp_path / "m", "--start", ",".join(map(str, start)),
+    args: list[str | Path] = [exe, "plan", tmp_path / "m", "--start", ",".join(map(str, start)),
             "--goal", ",".join(map(str, goal))]
     for v in via:
         args += ["--via", f"{v[0]},{v[1]}"]

@@ -84,8 +84,8 @@ OrchardMap build_map_from_occupancy(const OccupancyGrid& occupancy, const MapCon
 /// Version of the map directory layout written by save_map (agronav.yaml `format_version`).
 constexpr int kMapFormatVersion = 1;
 
-/// Writes the map directory (DESIGN.md): map.yaml + map.pgm (Nav2 map_server, occupancy),
-/// costmap.pgm (Nav2 cost values, same geometry), trunks.csv (`x,y,radius,points`),
+/// Writes the map directory (README, "Map construction"): map.yaml + map.pgm (Nav2 map_server,
+/// occupancy), costmap.pgm (Nav2 cost values, same geometry), trunks.csv (`x,y,radius,points`),
 /// rows.geojson (write_rows_geojson), graph.geojson (Nav2 Route Server, corridors included) and
 /// agronav.yaml (format version, the files and the cost encoding, every parameter, the build
 /// report). The files go to a temporary sibling
