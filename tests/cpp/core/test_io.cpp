@@ -21,7 +21,7 @@ void write_text(const std::string& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
 }
 
-TEST(Version, MatchesCMakeProject) { EXPECT_STREQ(version(), "0.1.0"); }
+TEST(Version, MatchesCMakeProject) { EXPECT_STREQ(version(), "0.2.0"); }
 
 // ---- clouds ---------------------------------------------------------------------------------
 
