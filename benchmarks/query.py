@@ -1,24 +1,30 @@
 # SPDX-License-Identifier: Apache-2.0
 """Query benchmark: agronav's online planner next to the grid planners, in the same run.
 
-On the 8 x 40 block (4.0 m x 2.5 m), random serpentine routes over three corridors: two via
-points per corridor choose it and its direction, start and goal lie in the headlands. Every
-route is planned by ``method="agronav"``, ``"thetastar"`` and ``"astar"`` through the same
-Planner (same map, same cost map, same via points). Prints the medians, the ratios and the peak
-RSS of the process.
+1. Presets. For each orchard preset (built from its synthetic point cloud by the whole offline
+   pipeline), random serpentine routes over three corridors of the 8 x 40 block (4.0 m x 2.5 m):
+   two via points per corridor choose it and its direction, start and goal lie in the headlands.
+   Every route is planned by ``method="agronav"``, ``"thetastar"`` and ``"astar"`` through the
+   same Planner (same map, cost map, obstacle model and via points), and by pyastar2d on the same
+   cost map (NavFn cell weights, leg by leg) when it is installed. Prints p50/p90/p99, agronav's
+   stage breakdown, the ratios, the map build time per million points and the peak RSS.
+   ``lio_sam`` is the SLAM-like feature map; ``lio_sam_sparse_ground`` is that cloud with 90 % of
+   its ground points dropped (points within 0.15 m of the true terrain), so that much of the
+   ground is unknown. The SLAM-like maps are planned with ``allow_unknown`` on, as Nav2 users run
+   them.
+2. Scaling. Maps from tree positions (``build_map_from_trees``): blocks of 8, 32 and 128 rows of
+   40 trees, and a farm of 16 blocks of 8 rows (4 x 4, 12 m apart). Each is queried with a
+   three-corridor serpentine (fixed route length) and a serpentine over every corridor of one
+   block (growing route length): the query time follows the route, not the orchard's area.
 
-    python benchmarks/query.py [--queries 200] [--source cloud|trees] [--seed 1]
-
-``--source cloud`` (the default) builds the map from the synthetic point cloud of the "default"
-preset (the whole offline pipeline: 8 x 40 trees at 4.0 m x 2.5 m with slope, undulation and
-clutter); ``trees`` builds it from the tree positions of the same layout.
+    python benchmarks/query.py [--queries 300] [--grid-queries 20] [--presets default,lio_sam]
+                               [--no-scaling] [--seed 1]
 """
 
 from __future__ import annotations
 
 import argparse
 import resource
-import statistics
 import sys
 import time
 
@@ -26,95 +32,199 @@ import numpy as np
 
 import agronav
 
-ROWS, TREES, ROW_SP, TREE_SP = 8, 40, 4.0, 2.5
+ROW_SP, TREE_SP, TREES = 4.0, 2.5, 40
 LENGTH = (TREES - 1) * TREE_SP
+PRESETS = ("default", "flat", "lio_sam", "lio_sam_sparse_ground")
+STAGES = ("snap_ms", "graph_search_ms", "entry_exit_ms", "smoothing_ms", "grid_search_ms")
+
+try:
+    import pyastar2d
+except ImportError:  # optional third-party baseline
+    pyastar2d = None
 
 
-def build(source: str):
-    if source == "cloud":
-        if not hasattr(agronav, "simulate_orchard"):
-            sys.exit("--source cloud needs agronav.simulate_orchard (the synthetic orchards)")
-        orchard = agronav.simulate_orchard(agronav.orchard_preset("default"))
-        return agronav.build_map(orchard.cloud)
-    x, y = np.meshgrid(np.arange(TREES) * TREE_SP, np.arange(ROWS) * ROW_SP)
-    trees = np.column_stack([x.ravel(), y.ravel(), np.full(x.size, 0.09)])
-    return agronav.build_map_from_trees(trees)
+def rss_mb() -> float:
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
 
 
-def random_route(rng: np.random.Generator):
-    first = int(rng.integers(0, ROWS - 1 - 2))
+def pct(values, q) -> float:
+    return float(np.percentile(values, q)) if len(values) else float("nan")
+
+
+def serpentine(rng, first: int, count: int, origin=(0.0, 0.0)):
+    """Two jittered via points per corridor first .. first + count - 1, alternating direction;
+    start before the first corridor's entry, goal beyond the last one's exit."""
+    x0, y0 = origin
     via = []
-    for k in range(3):
-        y = (first + k + 0.5) * ROW_SP
+    for k in range(count):
+        y = y0 + (first + k + 0.5) * ROW_SP
         a, b = rng.uniform(0.1, 0.3), rng.uniform(0.7, 0.9)
         if k % 2 == 1:
             a, b = b, a
-        via += [(a * LENGTH, y + rng.uniform(-0.4, 0.4)), (b * LENGTH, y + rng.uniform(-0.4, 0.4))]
-    y0, y1 = (first + 0.5) * ROW_SP, (first + 2.5) * ROW_SP
-    start = (-rng.uniform(2.5, 4.5), y0 + rng.uniform(-0.8, 0.8), 0.0)
-    goal = (LENGTH + rng.uniform(2.5, 4.5), y1 + rng.uniform(-0.8, 0.8), 0.0)
+        via += [(x0 + a * LENGTH, y + rng.uniform(-0.4, 0.4)),
+                (x0 + b * LENGTH, y + rng.uniform(-0.4, 0.4))]
+    y_start = y0 + (first + 0.5) * ROW_SP
+    y_goal = y0 + (first + count - 0.5) * ROW_SP
+    start = (x0 - rng.uniform(2.5, 4.5), y_start + rng.uniform(-0.8, 0.8), 0.0)
+    x_goal = x0 + LENGTH + rng.uniform(2.5, 4.5) if count % 2 == 1 else x0 - rng.uniform(2.5, 4.5)
+    goal = (x_goal, y_goal + rng.uniform(-0.8, 0.8), 0.0)
     return start, goal, np.array(via)
+
+
+def preset_cloud(name: str):
+    base = "lio_sam" if name == "lio_sam_sparse_ground" else name
+    spec = agronav.orchard_preset(base)
+    cloud = np.asarray(agronav.simulate_orchard(spec).cloud)
+    if name == "lio_sam_sparse_ground":
+        ground = np.array([agronav.orchard_ground_height(spec, x, y) for x, y in cloud[:, :2]])
+        on_ground = np.abs(cloud[:, 2] - ground) < 0.15
+        keep = ~on_ground | (np.random.default_rng(0).random(len(cloud)) < 0.1)
+        cloud = np.ascontiguousarray(cloud[keep])
+    return cloud
+
+
+class PyAStar:
+    """pyastar2d on the same cost map: NavFn cell weights (50 + 0.8 c) / 50, blocked cells inf."""
+
+    def __init__(self, orchard_map, allow_unknown: bool):
+        cost = np.asarray(orchard_map.cost.data)
+        w = (50.0 + 0.8 * cost.astype(np.float32)) / 50.0
+        blocked = cost >= 253
+        if allow_unknown:
+            w[cost == 255] = 253.0 / 50.0
+            blocked &= cost != 255
+        w[blocked] = np.inf
+        self.weights = np.ascontiguousarray(w, dtype=np.float32)
+        self.geo = orchard_map.cost.geometry
+
+    def cell(self, p):
+        g = self.geo
+        return (int((p[1] - g.origin_y_m) // g.resolution_m),
+                int((p[0] - g.origin_x_m) // g.resolution_m))
+
+    def plan(self, start, goal, via) -> tuple[bool, float]:
+        pts = [start[:2]] + [tuple(v) for v in via] + [goal[:2]]
+        t0 = time.perf_counter()
+        for a, b in zip(pts, pts[1:]):
+            if pyastar2d.astar_path(self.weights, self.cell(a), self.cell(b),
+                                    allow_diagonal=True) is None:
+                return False, 0.0
+        return True, (time.perf_counter() - t0) * 1e3
+
+
+def run_agronav(planner, routes):
+    stages = {"total_ms": []}
+    repairs, failures = 0, 0
+    for r in routes:
+        res = planner.plan(*r)
+        if not res.ok:
+            failures += 1
+            continue
+        stages["total_ms"].append(res.times.total_ms)
+        for name in STAGES:
+            stages.setdefault(name, []).append(getattr(res.times, name))
+        repairs += res.repair_iterations > 0
+    return stages, repairs, failures
+
+
+def bench_preset(name: str, args, rng) -> dict:
+    t0 = time.perf_counter()
+    cloud = preset_cloud(name)
+    t1 = time.perf_counter()
+    orchard_map = agronav.build_map(cloud)
+    build_s = time.perf_counter() - t1
+    slam_like = name.startswith("lio_sam")
+    config = agronav.PlannerConfig(obstacles={"allow_unknown": slam_like})
+    planner = agronav.Planner(orchard_map, config)
+    geo = orchard_map.cost.geometry
+    print(f"\n## {name}: {len(cloud) / 1e6:.2f} M points, map built in {build_s:.2f} s "
+          f"({build_s / (len(cloud) / 1e6):.2f} s per M points; cloud made in {t1 - t0:.1f} s), "
+          f"cost map {geo.width} x {geo.height}, allow_unknown={slam_like}")
+    routes = [serpentine(rng, int(rng.integers(0, 8 - 1 - 2)), 3) for _ in range(args.queries)]
+    for r in routes[:5]:  # warm-up (page faults, thread-local buffers)
+        planner.plan(*r)
+    a, repairs, fail = run_agronav(planner, routes)
+    rows = {"agronav": a["total_ms"]}
+    grid = routes[: args.grid_queries]
+    for method in ("thetastar", "astar"):
+        rows[method] = [res.times.total_ms for res in (planner.plan(*r, method=method) for r in grid)
+                        if res.ok]
+    if pyastar2d is not None:
+        pa = PyAStar(orchard_map, slam_like)
+        rows["pyastar2d"] = [ms for ok, ms in (pa.plan(*r) for r in grid) if ok]
+    med = {m: pct(v, 50) for m, v in rows.items()}
+    print(f"agronav: {len(a['total_ms'])} ok, {fail} failed, {repairs} needed smoothing repairs")
+    print("| planner | queries | p50 [ms] | p90 [ms] | p99 [ms] | agronav faster by |")
+    print("|---|---|---|---|---|---|")
+    for m, v in rows.items():
+        print(f"| {m} | {len(v)} | {med[m]:.3f} | {pct(v, 90):.3f} | {pct(v, 99):.3f} | "
+              f"{med[m] / med['agronav']:.0f} x |")
+    if pyastar2d is None:
+        print("(pyastar2d not installed: pip install pyastar2d to add it)")
+    print("agronav stages, p50 [ms]: " + ", ".join(
+        f"{k.removesuffix('_ms')} {pct(v, 50):.4f}" for k, v in a.items() if k != "total_ms"))
+    print(f"peak RSS so far: {rss_mb():.0f} MB")
+    return {"p50": med["agronav"], "p99": pct(a["total_ms"], 99),
+            "thetastar": med["thetastar"] / med["agronav"], "astar": med["astar"] / med["agronav"]}
+
+
+def tree_block(rows: int, origin=(0.0, 0.0)) -> np.ndarray:
+    x, y = np.meshgrid(origin[0] + np.arange(TREES) * TREE_SP, origin[1] + np.arange(rows) * ROW_SP)
+    return np.column_stack([x.ravel(), y.ravel(), np.full(x.size, 0.09)])
+
+
+def bench_scaling(args, rng) -> None:
+    gap = 12.0
+    farm = [(i * (LENGTH + gap), j * (7 * ROW_SP + gap)) for i in range(4) for j in range(4)]
+    layouts = [("block of 8 rows", [(0.0, 0.0)], 8), ("block of 32 rows", [(0.0, 0.0)], 32),
+               ("block of 128 rows", [(0.0, 0.0)], 128), ("farm of 16 blocks x 8 rows", farm, 8)]
+    print("\n## Scaling (maps from tree positions; agronav only)")
+    print("| orchard | cost map cells | route | length [m] | p50 [ms] | p99 [ms] | smoothing p50 [ms] |")
+    print("|---|---|---|---|---|---|---|")
+    for label, origins, rows in layouts:
+        trees = np.vstack([tree_block(rows, o) for o in origins])
+        orchard_map = agronav.build_map_from_trees(trees)
+        planner = agronav.Planner(orchard_map)
+        geo = orchard_map.cost.geometry
+        # The first block's middle corridors: fixed; all of one block's corridors: growing.
+        o = origins[len(origins) // 2] if len(origins) > 1 else origins[0]
+        mid = max(0, (rows - 1) // 2 - 1)
+        for route_label, first, count in (("3 corridors", mid, 3), (f"{rows - 1} corridors", 0, rows - 1)):
+            routes = [serpentine(rng, first, count, o) for _ in range(args.scaling_queries)]
+            for r in routes[:3]:
+                planner.plan(*r)
+            a, _, fail = run_agronav(planner, routes)
+            res = planner.plan(*routes[0])
+            print(f"| {label} | {geo.width * geo.height / 1e6:.1f} M | {route_label} | "
+                  f"{res.length:.0f} | {pct(a['total_ms'], 50):.3f} | {pct(a['total_ms'], 99):.3f} | "
+                  f"{pct(a['smoothing_ms'], 50):.3f} |" + (f" ({fail} failed)" if fail else ""))
+    print(f"peak RSS so far: {rss_mb():.0f} MB")
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--queries", type=int, default=200, help="routes (>= 100)")
-    ap.add_argument("--grid-queries", type=int, default=100, help="routes for each grid planner")
-    ap.add_argument("--source", choices=["trees", "cloud"], default="cloud")
+    ap.add_argument("--queries", type=int, default=300, help="agronav routes per preset")
+    ap.add_argument("--grid-queries", type=int, default=20, help="routes for each grid planner")
+    ap.add_argument("--scaling-queries", type=int, default=100)
+    ap.add_argument("--presets", default=",".join(PRESETS))
+    ap.add_argument("--no-scaling", action="store_true")
     ap.add_argument("--seed", type=int, default=1)
     args = ap.parse_args()
-
-    t0 = time.perf_counter()
-    orchard_map = build(args.source)
-    planner = agronav.Planner(orchard_map)
-    setup_s = time.perf_counter() - t0
-    geo = orchard_map.cost.geometry
-    print(f"map ({args.source}): {orchard_map!r}, cost map {geo.width} x {geo.height} cells at "
-          f"{geo.resolution_m} m, {planner.usable_edges} usable edges (built in {setup_s:.1f} s)")
-
+    if not hasattr(agronav, "simulate_orchard"):
+        sys.exit("the presets need agronav.simulate_orchard (the synthetic orchards)")
     rng = np.random.default_rng(args.seed)
-    routes = [random_route(rng) for _ in range(max(args.queries, args.grid_queries))]
-    for r in routes[:3]:  # warm-up (page faults, thread-local buffers)
-        planner.plan(*r)
-
-    results: dict[str, dict[str, list[float]]] = {}
-    for method, n in (("agronav", args.queries), ("thetastar", args.grid_queries),
-                      ("astar", args.grid_queries)):
-        stages: dict[str, list[float]] = {"total": [], "wall": []}
-        failures = 0
-        for start, goal, via in routes[:n]:
-            w0 = time.perf_counter()
-            res = planner.plan(start, goal, via, method=method)
-            wall = (time.perf_counter() - w0) * 1e3
-            if not res.ok:
-                failures += 1
-                continue
-            t = res.times
-            stages["total"].append(t.total_ms)
-            stages["wall"].append(wall)
-            for name in ("snap_ms", "graph_search_ms", "entry_exit_ms", "smoothing_ms",
-                         "grid_search_ms"):
-                stages.setdefault(name, []).append(getattr(t, name))
-        results[method] = stages
-        print(f"{method:>9}: {len(stages['total'])} queries ok, {failures} failed")
-
-    med = {m: statistics.median(s["total"]) for m, s in results.items()}
-    print()
-    print("| planner | median [ms] | p90 [ms] | median incl. Python [ms] | agronav faster by |")
+    with open("/proc/loadavg") as f:
+        print(f"load average at start: {' '.join(f.read().split()[:3])}")
+    summary = {p: bench_preset(p, args, rng) for p in args.presets.split(",") if p}
+    print("\n| preset | p50 [ms] | p99 [ms] | vs Theta* | vs A* |")
     print("|---|---|---|---|---|")
-    for m, s in results.items():
-        p90 = float(np.percentile(s["total"], 90))
-        ratio = med[m] / med["agronav"]
-        print(f"| {m} | {med[m]:.3f} | {p90:.3f} | {statistics.median(s['wall']):.3f} | "
-              f"{ratio:.1f} |")
-    a = results["agronav"]
-    print()
-    print("agronav stages (median ms): " + ", ".join(
-        f"{k.removesuffix('_ms')} {statistics.median(v):.3f}"
-        for k, v in a.items() if k.endswith("_ms")))
+    for p, s in summary.items():
+        print(f"| {p} | {s['p50']:.3f} | {s['p99']:.3f} | {s['thetastar']:.0f} x | {s['astar']:.0f} x |")
+    if not args.no_scaling:
+        bench_scaling(args, rng)
     print("paper (AGRO-Nav, Table I, sim 100 %): 14.24 ms; A* 61.95 ms; Theta* 69.16 ms")
-    rss_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
-    print(f"peak RSS: {rss_mb:.0f} MB")
+    with open("/proc/loadavg") as f:
+        print(f"load average at end: {' '.join(f.read().split()[:3])}; peak RSS {rss_mb():.0f} MB")
 
 
 if __name__ == "__main__":

@@ -2,6 +2,6 @@
 # planning: online, per query — grid search, smoothing and the row-centered planner.
 agronav_add_stage(planning
   SOURCES src/grid_search.cpp src/smoothing.cpp src/plan_result.cpp src/grid_leg.cpp
-          src/route_graph.cpp src/edge_index.cpp src/route_search.cpp src/planner.cpp src/planner_config.cpp
+          src/route_graph.cpp src/edge_index.cpp src/clearance.cpp src/route_search.cpp src/planner.cpp src/planner_config.cpp
   STAGES core mapping
   DEPS yaml-cpp)

@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "agronav/core/util.hpp"
+#include "agronav/planning/clearance.hpp"
 #include "agronav/planning/edge_index.hpp"
 #include "agronav/planning/grid_leg.hpp"
 #include "agronav/planning/route_graph.hpp"
@@ -96,6 +97,8 @@ struct Planner::Impl {
   /// The cost map's geometry and size at construction: everything above was derived from them.
   GridGeometry cost_geometry;
   std::size_t cost_cells = 0;
+  /// The smoother's safety check looks up clearances here (see smooth()).
+  SmootherFields smoother_fields;
 
   Impl(std::shared_ptr<const OrchardMap> m, const PlannerConfig& c)
       : map(std::move(m)),
@@ -105,7 +108,8 @@ struct Planner::Impl {
         route_graph(map->graph, grid),
         edges(route_graph),
         cost_geometry(map->cost.geometry),
-        cost_cells(map->cost.data.size()) {}
+        cost_cells(map->cost.data.size()),
+        smoother_fields(map->cost, config.obstacles) {}
 
   PlanResult plan(const Pose2D& start, const Pose2D& goal,
                   const std::vector<Eigen::Vector2d>& via) const;
@@ -262,7 +266,8 @@ bool Planner::Impl::smooth(const Polyline2D& route, PlanResult* r) const {
   SmoothingReport rep;
   ObstacleModel model = config.obstacles;
   model.allow_unknown = model.allow_unknown || !r->unknown_legs.empty();
-  r->poses = smooth_path(route, map->cost, config.smoothing, model, &rep);
+  r->poses =
+      smooth_path(route, map->cost, config.smoothing, model, &rep, smoother_fields.for_model(model));
   r->times.smoothing_ms = ms_since(t0);
   r->repair_iterations = rep.repair_iterations;
   r->local_fallbacks = rep.local_fallbacks;

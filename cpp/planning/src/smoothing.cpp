@@ -1,11 +1,18 @@
 // SPDX-License-Identifier: Apache-2.0
+// One pass of the smoother evaluates the B-spline, resamples it and checks it as one stream of
+// samples, on per-thread scratch buffers that are reused across queries (after the first query of
+// a thread the only allocation is the returned poses). The safety check looks up a precomputed
+// clearance field where one is given and walks the cost map only next to obstacles.
 #include "agronav/planning/smoothing.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
+#include "agronav/planning/clearance.hpp"
 #include "agronav/planning/grid_search.hpp"
 
 namespace agronav {
@@ -17,20 +24,30 @@ struct Sample {
   double s;
 };
 
+void dedupe_into(const Polyline2D& line, Polyline2D* out) {
+  out->clear();
+  for (const auto& p : line) {
+    if (!p.allFinite()) throw std::invalid_argument("path: a route point is not finite");
+    if (out->empty() || (p - out->back()).norm() > 1e-9) out->push_back(p);
+  }
+}
+
 Polyline2D dedupe(const Polyline2D& line) {
   Polyline2D out;
   out.reserve(line.size());
-  for (const auto& p : line) {
-    if (!p.allFinite()) throw std::invalid_argument("path: a route point is not finite");
-    if (out.empty() || (p - out.back()).norm() > 1e-9) out.push_back(p);
-  }
+  dedupe_into(line, &out);
   return out;
 }
 
-std::vector<double> arc_lengths(const Polyline2D& line) {
-  std::vector<double> cum(line.size(), 0.0);
+void arc_lengths_into(const Polyline2D& line, std::vector<double>* cum) {
+  cum->assign(line.size(), 0.0);
   for (std::size_t i = 1; i < line.size(); ++i)
-    cum[i] = cum[i - 1] + (line[i] - line[i - 1]).norm();
+    (*cum)[i] = (*cum)[i - 1] + (line[i] - line[i - 1]).norm();
+}
+
+std::vector<double> arc_lengths(const Polyline2D& line) {
+  std::vector<double> cum;
+  arc_lengths_into(line, &cum);
   return cum;
 }
 
@@ -49,48 +66,120 @@ Eigen::Vector2d point_at(const Polyline2D& line, const std::vector<double>& cum,
   return line[i] + t * (line[i + 1] - line[i]);
 }
 
-/// Uniform cubic B-spline over controls with reflected phantom ends, carrying the route arc
-/// length of each control point along.
-std::vector<Sample> spline_samples(const Polyline2D& ctrl, const std::vector<double>& ctrl_s,
-                                   double sample_step) {
-  const std::size_t n = ctrl.size();
-  std::vector<Sample> out;
-  if (n == 1) return {{ctrl[0], ctrl_s[0]}};
-  Polyline2D q;
-  std::vector<double> qs;
-  q.reserve(n + 2);
-  qs.reserve(n + 2);
-  q.push_back(2.0 * ctrl[0] - ctrl[1]);
-  qs.push_back(2.0 * ctrl_s[0] - ctrl_s[1]);
-  q.insert(q.end(), ctrl.begin(), ctrl.end());
-  qs.insert(qs.end(), ctrl_s.begin(), ctrl_s.end());
-  q.push_back(2.0 * ctrl[n - 1] - ctrl[n - 2]);
-  qs.push_back(2.0 * ctrl_s[n - 1] - ctrl_s[n - 2]);
-  out.reserve(n * 4);
-  for (std::size_t i = 0; i + 1 < n; ++i) {
-    const double len = (ctrl[i + 1] - ctrl[i]).norm();
-    const int m = std::max(1, static_cast<int>(std::ceil(len / sample_step)));
-    for (int k = 0; k < m; ++k) {
-      const double u = static_cast<double>(k) / m;
-      const double u2 = u * u, u3 = u2 * u;
-      const double b0 = (1.0 - u) * (1.0 - u) * (1.0 - u) / 6.0;
-      const double b1 = (3.0 * u3 - 6.0 * u2 + 4.0) / 6.0;
-      const double b2 = (-3.0 * u3 + 3.0 * u2 + 3.0 * u + 1.0) / 6.0;
-      const double b3 = u3 / 6.0;
-      out.push_back({b0 * q[i] + b1 * q[i + 1] + b2 * q[i + 2] + b3 * q[i + 3],
-                     b0 * qs[i] + b1 * qs[i + 1] + b2 * qs[i + 2] + b3 * qs[i + 3]});
-    }
+/// Resamples a stream of curve samples every `step` of the curve's arc length, the first and the
+/// last sample exact; the route arc length s is interpolated alongside.
+class Resampler {
+ public:
+  Resampler(double step, std::vector<Sample>* out) : step_(step), next_(step), out_(out) {
+    out_->clear();
   }
-  out.front() = {ctrl.front(), ctrl_s.front()};  // exact ends (the algebra gives them too)
-  out.push_back({ctrl.back(), ctrl_s.back()});
-  return out;
+  void feed(const Sample& in) {
+    if (out_->empty()) {
+      out_->push_back(in);
+      prev_ = in;
+      return;
+    }
+    const double len = (in.p - prev_.p).norm();
+    while (len > 0.0 && acc_ + len >= next_) {
+      const double t = (next_ - acc_) / len;
+      out_->push_back({prev_.p + t * (in.p - prev_.p), prev_.s + t * (in.s - prev_.s)});
+      next_ += step_;
+    }
+    acc_ += len;
+    prev_ = in;
+  }
+  /// The last point exactly at the end.
+  void finish() {
+    std::vector<Sample>& out = *out_;
+    if (out.empty()) return;
+    if ((out.back().p - prev_.p).norm() > 1e-12 || out.size() == 1) out.push_back(prev_);
+    if (out.size() == 2 && (out[0].p - out[1].p).norm() <= 1e-12) out.pop_back();
+  }
+
+ private:
+  double step_, next_, acc_ = 0.0;
+  Sample prev_{};
+  std::vector<Sample>* out_;
+};
+
+/// Controls closer to collinear and evenly spaced than this count as such [m].
+constexpr double kLinearTol = 1e-9;
+
+/// Whether four controls are collinear and evenly spaced (both second differences vanish).
+bool linear(const Eigen::Vector2d& q0, const Eigen::Vector2d& q1, const Eigen::Vector2d& q2,
+            const Eigen::Vector2d& q3) {
+  return (q0 - 2.0 * q1 + q2).cwiseAbs().maxCoeff() < kLinearTol &&
+         (q1 - 2.0 * q2 + q3).cwiseAbs().maxCoeff() < kLinearTol;
 }
 
-/// Resamples samples every step by arc length of the curve, the ends exact.
-std::vector<Sample> resample_samples(const std::vector<Sample>& in, double step,
-                                     bool keep_corners = false) {
-  std::vector<Sample> out;
-  if (in.empty()) return out;
+/// Uniform cubic B-spline over controls with reflected phantom ends, carrying the route arc
+/// length of each control point along, sampled at most sample_step apart (the first and last
+/// samples exactly the end controls) into sink; with skip_straight, a straight interval gives only
+/// its start point.
+template <typename Sink>
+void spline_samples(const Polyline2D& ctrl, const std::vector<double>& ctrl_s, double sample_step,
+                    bool skip_straight, Sink&& sink) {
+  const std::size_t n = ctrl.size();
+  if (n == 1) {
+    sink({ctrl[0], ctrl_s[0]});
+    return;
+  }
+  // Control j of the extended sequence: the phantom 2·c0 − c1, the controls, the phantom at the end.
+  auto q = [&](std::size_t j) -> Eigen::Vector2d {
+    if (j == 0) return 2.0 * ctrl[0] - ctrl[1];
+    if (j == n + 1) return 2.0 * ctrl[n - 1] - ctrl[n - 2];
+    return ctrl[j - 1];
+  };
+  auto qs = [&](std::size_t j) {
+    if (j == 0) return 2.0 * ctrl_s[0] - ctrl_s[1];
+    if (j == n + 1) return 2.0 * ctrl_s[n - 1] - ctrl_s[n - 2];
+    return ctrl_s[j - 1];
+  };
+  sink({ctrl.front(), ctrl_s.front()});  // exact ends (the algebra gives them too)
+  // The basis weights of the m samples of an interval; most intervals have the same m (the
+  // control spacing over the sample step), so they are computed once per m.
+  thread_local std::vector<std::array<double, 4>> basis;
+  int basis_m = 0;
+  for (std::size_t i = 0; i + 1 < n; ++i) {
+    const Eigen::Vector2d q0 = q(i), q1 = q(i + 1), q2 = q(i + 2), q3 = q(i + 3);
+    const double s0 = qs(i), s1 = qs(i + 1), s2 = qs(i + 2), s3 = qs(i + 3);
+    const double len = (ctrl[i + 1] - ctrl[i]).norm();
+    const int m = std::max(1, static_cast<int>(std::ceil(len / sample_step)));
+    if (m != basis_m) {
+      basis.resize(static_cast<std::size_t>(m));
+      for (int k = 0; k < m; ++k) {
+        const double u = static_cast<double>(k) / m;
+        const double u2 = u * u, u3 = u2 * u;
+        basis[k] = {(1.0 - u) * (1.0 - u) * (1.0 - u) / 6.0, (3.0 * u3 - 6.0 * u2 + 4.0) / 6.0,
+                    (-3.0 * u3 + 3.0 * u2 + 3.0 * u + 1.0) / 6.0, u3 / 6.0};
+      }
+      basis_m = m;
+    }
+    // Four collinear, evenly spaced controls (a straight stretch of the route): the curve over
+    // this interval is the chord between its two middle controls, run at uniform speed, so the
+    // interval needs only its start point: the resampler interpolates along the chord (the same
+    // points up to rounding, ~1e-13 m).
+    if (skip_straight && linear(q0, q1, q2, q3) && std::abs(s0 - 2.0 * s1 + s2) < kLinearTol &&
+        std::abs(s1 - 2.0 * s2 + s3) < kLinearTol) {
+      if (i > 0) sink({ctrl[i], ctrl_s[i]});
+      continue;
+    }
+    for (int k = i == 0 ? 1 : 0; k < m; ++k) {
+      const auto& b = basis[k];
+      sink({b[0] * q0 + b[1] * q1 + b[2] * q2 + b[3] * q3,
+            b[0] * s0 + b[1] * s1 + b[2] * s2 + b[3] * s3});
+    }
+  }
+  sink({ctrl.back(), ctrl_s.back()});
+}
+
+/// Resamples samples every step by arc length of the curve into *out, the ends exact; with
+/// keep_corners, a corner of the polyline is kept as a sample.
+void resample_samples(const std::vector<Sample>& in, double step, bool keep_corners,
+                      std::vector<Sample>* out_ptr) {
+  std::vector<Sample>& out = *out_ptr;
+  out.clear();
+  if (in.empty()) return;
   out.push_back(in.front());
   double next = step, acc = 0.0;
   for (std::size_t i = 1; i < in.size(); ++i) {
@@ -116,7 +205,6 @@ std::vector<Sample> resample_samples(const std::vector<Sample>& in, double step,
   // The last point exactly at the end.
   if ((out.back().p - in.back().p).norm() > 1e-12 || out.size() == 1) out.push_back(in.back());
   if (out.size() == 2 && (out[0].p - out[1].p).norm() <= 1e-12) out.pop_back();
-  return out;
 }
 
 std::vector<Pose2D> to_poses(const std::vector<Sample>& pts) {
@@ -133,8 +221,8 @@ std::vector<Pose2D> to_poses(const std::vector<Sample>& pts) {
     const std::size_t b = i + 1 == pts.size() ? i : i + 1;
     const Eigen::Vector2d d = pts[b].p - pts[a].p;
     const double cross = d.x() * last_d.y() - d.y() * last_d.x();
-    const double norms = d.norm() * last_d.norm();
-    if (norms > 0.0 && d.dot(last_d) > 0.0 && std::abs(cross) <= 1e-9 * norms) {
+    const double norms2 = d.squaredNorm() * last_d.squaredNorm();  // (|d|·|last_d|)²
+    if (norms2 > 0.0 && d.dot(last_d) > 0.0 && cross * cross <= 1e-18 * norms2) {
       poses[i].yaw_rad = last_yaw;
     } else {
       last_yaw = poses[i].yaw_rad = std::atan2(d.y(), d.x());
@@ -144,45 +232,79 @@ std::vector<Pose2D> to_poses(const std::vector<Sample>& pts) {
   return poses;
 }
 
-/// Cost of the cell holding a point for comparisons: obstacles and outside the grid are 255.
-int cost_at(const CostMap& cost, const Eigen::Vector2d& p) {
-  const auto c = cost.geometry.world_to_cell(p.x(), p.y());
-  if (!c) return 255;
-  return cost.at(c->x(), c->y());
-}
-
 bool cell_blocked(const CostMap& cost, int c, int r, const ObstacleModel& obstacles) {
   return !cost.geometry.in_bounds(c, r) || obstacles.blocks(cost.at(c, r));
 }
 
-/// Route arc lengths where the curve is unsafe: it touches an obstacle cell, or its cost exceeds
-/// the route's cost at the corresponding place by more than the margin.
-std::vector<double> unsafe_places(const std::vector<Sample>& pts, const Polyline2D& route,
-                                  const std::vector<double>& cum, const CostMap& cost,
-                                  const SmoothingConfig& cfg, const ObstacleModel& obstacles,
-                                  bool check_margin, bool* lethal) {
-  std::vector<double> bad;
+/// The segment check of the smoother: the clearance field's when it was built for this cost map
+/// and obstacle model, else the supercover walk.
+struct SegmentCheck {
+  const CostMap& cost;
+  const ObstacleModel& obstacles;
+  const ClearanceField* field;
+
+  SegmentCheck(const CostMap& c, const ObstacleModel& o, const ClearanceField* f)
+      : cost(c), obstacles(o), field(f) {
+    if (field && (field->empty() || !(field->obstacles() == obstacles) ||
+                  !(field->geometry() == cost.geometry))) {
+      field = nullptr;
+    }
+  }
+  bool free(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const {
+    if (field) return field->segment_free(cost, a, b);
+    return for_each_segment_cell(cost.geometry, a, b,
+                                 [&](int c, int r) { return !cell_blocked(cost, c, r, obstacles); });
+  }
+  /// The same for a short segment whose end cells are known (in: inside the grid): every cell it
+  /// touches lies within max(|Δcol|, |Δrow|) + 1 of a's cell, so a's clearance decides at once
+  /// unless an obstacle is that near.
+  bool free(const Eigen::Vector2d& a, bool a_in, int ac, int ar, const Eigen::Vector2d& b,
+            bool b_in, int bc, int br) const {
+    if (field && a_in && b_in &&
+        field->at(ac, ar) > std::max(std::abs(bc - ac), std::abs(br - ar)) + 1) {
+      return true;
+    }
+    return free(a, b);
+  }
+};
+
+/// Route arc lengths where the curve is unsafe, into *bad: it touches an obstacle cell, or its
+/// cost exceeds the route's cost at the corresponding place by more than the margin (which needs
+/// the route's cost only where the curve's own cost exceeds the margin).
+void unsafe_places(const std::vector<Sample>& pts, const Polyline2D& route,
+                   const std::vector<double>& cum, const CostMap& cost, const SmoothingConfig& cfg,
+                   const SegmentCheck& check, bool check_margin, bool* lethal,
+                   std::vector<double>* bad) {
+  bad->clear();
   *lethal = false;
+  const CellLocator loc(cost.geometry);
+  auto cost_of = [&](bool in, int c, int r) {
+    return in ? static_cast<int>(cost.data[cost.geometry.index(c, r)]) : 255;
+  };
   std::size_t hint = 0;
+  int pc = 0, pr = 0;
+  bool p_in = false;
   for (std::size_t i = 0; i < pts.size(); ++i) {
+    int c = 0, r = 0;
+    const bool in = loc.cell(pts[i].p, &c, &r);
     bool is_bad = false;
-    if (i > 0) {
-      const bool free =
-          for_each_segment_cell(cost.geometry, pts[i - 1].p, pts[i].p,
-                                [&](int c, int r) { return !cell_blocked(cost, c, r, obstacles); });
-      if (!free) {
-        is_bad = true;
-        *lethal = true;
-      }
+    if (i > 0 && !check.free(pts[i - 1].p, p_in, pc, pr, pts[i].p, in, c, r)) {
+      is_bad = true;
+      *lethal = true;
     }
     if (!is_bad && check_margin) {
-      const int c_path = cost_at(cost, pts[i].p);
-      const int c_route = cost_at(cost, point_at(route, cum, pts[i].s, &hint));
-      is_bad = c_path > c_route + cfg.cost_margin;
+      const int c_path = cost_of(in, c, r);
+      if (c_path > cfg.cost_margin) {
+        int rc = 0, rr = 0;
+        const bool r_in = loc.cell(point_at(route, cum, pts[i].s, &hint), &rc, &rr);
+        is_bad = c_path > cost_of(r_in, rc, rr) + cfg.cost_margin;
+      }
     }
-    if (is_bad) bad.push_back(pts[i].s);
+    if (is_bad) bad->push_back(pts[i].s);
+    pc = c;
+    pr = r;
+    p_in = in;
   }
-  return bad;
 }
 
 /// Control points of the spline: every route corner, and in between at most the local spacing
@@ -190,8 +312,8 @@ std::vector<double> unsafe_places(const std::vector<Sample>& pts, const Polyline
 template <typename SpacingAt>
 void place_controls(const Polyline2D& simp, const std::vector<double>& cum, SpacingAt&& spacing_at,
                     Polyline2D* ctrl, std::vector<double>* ctrl_s) {
-  *ctrl = {simp[0]};
-  *ctrl_s = {0.0};
+  ctrl->assign(1, simp[0]);
+  ctrl_s->assign(1, 0.0);
   for (std::size_t i = 0; i + 1 < simp.size(); ++i) {
     const double len = cum[i + 1] - cum[i];
     double pos = 0.0;
@@ -207,130 +329,121 @@ void place_controls(const Polyline2D& simp, const std::vector<double>& cum, Spac
   }
 }
 
+using Spans = std::vector<std::pair<double, double>>;
+
 /// The stretches [a, b] of route arc length around the unsafe places, merged where they overlap.
 template <typename SpacingAt>
-std::vector<std::pair<double, double>> unsafe_spans(const std::vector<double>& bad,
-                                                    SpacingAt&& spacing_at, double step,
-                                                    double total) {
-  std::vector<std::pair<double, double>> spans;
+void unsafe_spans(const std::vector<double>& bad, SpacingAt&& spacing_at, double step,
+                  double total, Spans* spans) {
+  spans->clear();
   for (const double s : bad) {
     const double pad = 2.5 * spacing_at(s) + step;
     const double a = std::max(0.0, s - pad), b = std::min(total, s + pad);
-    if (!spans.empty() && a <= spans.back().second) {
-      spans.back().second = std::max(spans.back().second, b);
+    if (!spans->empty() && a <= spans->back().second) {
+      spans->back().second = std::max(spans->back().second, b);
     } else {
-      spans.emplace_back(a, b);
+      spans->emplace_back(a, b);
     }
   }
-  return spans;
 }
 
-/// The smoothed samples with the unsmoothed route spliced in over each span.
-std::vector<Sample> splice_route(const std::vector<Sample>& pts, const Polyline2D& simp,
-                                 const std::vector<double>& cum,
-                                 const std::vector<std::pair<double, double>>& spans) {
+/// The smoothed samples with the unsmoothed route spliced in over each span, into *clean
+/// (*hybrid is working space).
+void splice_route(const std::vector<Sample>& pts, const Polyline2D& simp,
+                  const std::vector<double>& cum, const Spans& spans, std::vector<Sample>* hybrid,
+                  std::vector<Sample>* clean) {
   const double total = cum.back();
-  std::vector<Sample> hybrid;
+  hybrid->clear();
   std::size_t k = 0, hint = 0;
   for (const auto& span : spans) {
     const double a = span.first, b = span.second;
-    while (k < pts.size() && pts[k].s < a) hybrid.push_back(pts[k++]);
-    hybrid.push_back({point_at(simp, cum, a, &hint), a});
+    while (k < pts.size() && pts[k].s < a) hybrid->push_back(pts[k++]);
+    hybrid->push_back({point_at(simp, cum, a, &hint), a});
     for (std::size_t v = 0; v < simp.size(); ++v) {
-      if (cum[v] > a && cum[v] < b) hybrid.push_back({simp[v], cum[v]});
+      if (cum[v] > a && cum[v] < b) hybrid->push_back({simp[v], cum[v]});
     }
-    hybrid.push_back({point_at(simp, cum, b, &hint), b});
+    hybrid->push_back({point_at(simp, cum, b, &hint), b});
     while (k < pts.size() && pts[k].s <= b) ++k;
   }
-  while (k < pts.size()) hybrid.push_back(pts[k++]);
-  hybrid.front() = {simp.front(), 0.0};
-  if (spans.back().second < total) hybrid.push_back({simp.back(), total});
-  std::vector<Sample> clean;
-  for (const auto& h : hybrid) {
-    if (clean.empty() || (h.p - clean.back().p).norm() > 1e-9) clean.push_back(h);
+  while (k < pts.size()) hybrid->push_back(pts[k++]);
+  hybrid->front() = {simp.front(), 0.0};
+  if (spans.back().second < total) hybrid->push_back({simp.back(), total});
+  clean->clear();
+  for (const auto& h : *hybrid) {
+    if (clean->empty() || (h.p - clean->back().p).norm() > 1e-9) clean->push_back(h);
   }
-  clean.back() = {simp.back(), total};
-  return clean;
+  clean->back() = {simp.back(), total};
 }
 
-}  // namespace
-
-namespace {
+/// Douglas–Peucker into *out, keeping a point also wherever shortcut_ok refuses the chord that
+/// would drop it; keep and stack are working space.
 template <typename Keep>
-Polyline2D simplify_if(const Polyline2D& line, double tolerance_m, Keep&& shortcut_ok) {
-  if (line.size() <= 2) return line;
-  std::vector<char> keep(line.size(), 0);
+void simplify_into(const Polyline2D& line, double tolerance_m, Keep&& shortcut_ok,
+                   std::vector<char>* keep_buf,
+                   std::vector<std::pair<std::size_t, std::size_t>>* stack, Polyline2D* out) {
+  if (line.size() <= 2) {
+    *out = line;
+    return;
+  }
+  std::vector<char>& keep = *keep_buf;
+  keep.assign(line.size(), 0);
   keep.front() = keep.back() = 1;
-  std::vector<std::pair<std::size_t, std::size_t>> stack{{0, line.size() - 1}};
-  while (!stack.empty()) {
-    const auto [a, b] = stack.back();
-    stack.pop_back();
+  stack->assign(1, {0, line.size() - 1});
+  while (!stack->empty()) {
+    const auto [a, b] = stack->back();
+    stack->pop_back();
     if (b <= a + 1) continue;
     const Eigen::Vector2d pa = line[a], ab = line[b] - line[a];
     const double len2 = ab.squaredNorm();
-    double worst = -1.0;
+    double worst = -1.0, worst2 = -1.0;
     std::size_t wi = a;
     for (std::size_t i = a + 1; i < b; ++i) {
       const Eigen::Vector2d ap = line[i] - pa;
       const double t = len2 > 0.0 ? std::clamp(ap.dot(ab) / len2, 0.0, 1.0) : 0.0;
-      const double d = (ap - t * ab).norm();
+      const double d2 = (ap - t * ab).squaredNorm();
+      if (d2 < worst2) continue;  // its distance cannot exceed the worst so far
+      const double d = std::sqrt(d2);
       if (d > worst) {
         worst = d;
+        worst2 = d2;
         wi = i;
       }
     }
     if (worst > tolerance_m || !shortcut_ok(line[a], line[b])) {
       keep[wi] = 1;
-      stack.push_back({a, wi});
-      stack.push_back({wi, b});
+      stack->push_back({a, wi});
+      stack->push_back({wi, b});
     }
   }
-  Polyline2D out;
+  out->clear();
   for (std::size_t i = 0; i < line.size(); ++i) {
-    if (keep[i]) out.push_back(line[i]);
+    if (keep[i]) out->push_back(line[i]);
   }
-  return out;
-}
-}  // namespace
-
-Polyline2D simplify_polyline(const Polyline2D& line, double tolerance_m) {
-  return simplify_if(line, tolerance_m,
-                     [](const Eigen::Vector2d&, const Eigen::Vector2d&) { return true; });
 }
 
-Polyline2D simplify_polyline_free(const Polyline2D& line, double tolerance_m, const CostMap& cost,
-                                  const ObstacleModel& obstacles) {
-  return simplify_if(line, tolerance_m, [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-    return segment_is_free(cost, a, b, obstacles);
-  });
+/// Per-thread working buffers of smooth_path, kept across calls.
+struct Scratch {
+  Polyline2D route, simp, ctrl;
+  std::vector<double> cum, ctrl_s, bad;
+  std::vector<int> level, next_level;
+  std::vector<Sample> pts, hybrid, clean;
+  std::vector<char> keep;
+  std::vector<std::pair<std::size_t, std::size_t>> stack;
+  Spans spans;
+
+  std::size_t bytes() const {
+    auto b = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+    return b(route) + b(simp) + b(ctrl) + b(cum) + b(ctrl_s) + b(bad) + b(level) +
+           b(next_level) + b(pts) + b(hybrid) + b(clean) + b(keep) + b(stack) + b(spans);
+  }
+};
+
+Scratch& scratch() {
+  thread_local Scratch s;
+  return s;
 }
 
-std::vector<Pose2D> resample_polyline(const Polyline2D& line, double step_m) {
-  if (!(step_m > 0.0)) throw std::invalid_argument("resample_polyline: step_m must be positive");
-  const Polyline2D clean = dedupe(line);
-  if (clean.empty()) return {};
-  std::vector<Sample> in;
-  in.reserve(clean.size());
-  const std::vector<double> cum = arc_lengths(clean);
-  for (std::size_t i = 0; i < clean.size(); ++i) in.push_back({clean[i], cum[i]});
-  return to_poses(resample_samples(in, step_m, true));
-}
-
-Polyline2D cubic_bspline(const Polyline2D& control, double sample_step_m) {
-  if (!(sample_step_m > 0.0))
-    throw std::invalid_argument("cubic_bspline: sample_step_m must be positive");
-  const Polyline2D clean = dedupe(control);
-  if (clean.empty()) return {};
-  const std::vector<Sample> samples = spline_samples(clean, arc_lengths(clean), sample_step_m);
-  Polyline2D out;
-  out.reserve(samples.size());
-  for (const auto& s : samples) out.push_back(s.p);
-  return out;
-}
-
-std::vector<Pose2D> smooth_path(const Polyline2D& route_in, const CostMap& cost,
-                                const SmoothingConfig& cfg, const ObstacleModel& obstacles,
-                                SmoothingReport* report) {
+void check_config(const SmoothingConfig& cfg) {
   if (!(cfg.control_spacing_m > 0.0)) {
     throw std::invalid_argument("smoothing: control_spacing_m must be positive");
   }
@@ -342,59 +455,135 @@ std::vector<Pose2D> smooth_path(const Polyline2D& route_in, const CostMap& cost,
   if (cfg.max_repair_iterations < 0 || cfg.max_repair_iterations > 10) {
     throw std::invalid_argument("smoothing: max_repair_iterations must be in [0, 10]");
   }
+}
+
+}  // namespace
+
+Polyline2D simplify_polyline(const Polyline2D& line, double tolerance_m) {
+  std::vector<char> keep;
+  std::vector<std::pair<std::size_t, std::size_t>> stack;
+  Polyline2D out;
+  simplify_into(
+      line, tolerance_m, [](const Eigen::Vector2d&, const Eigen::Vector2d&) { return true; },
+      &keep, &stack, &out);
+  return out;
+}
+
+Polyline2D simplify_polyline_free(const Polyline2D& line, double tolerance_m, const CostMap& cost,
+                                  const ObstacleModel& obstacles) {
+  std::vector<char> keep;
+  std::vector<std::pair<std::size_t, std::size_t>> stack;
+  Polyline2D out;
+  simplify_into(
+      line, tolerance_m,
+      [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+        return segment_is_free(cost, a, b, obstacles);
+      },
+      &keep, &stack, &out);
+  return out;
+}
+
+std::vector<Pose2D> resample_polyline(const Polyline2D& line, double step_m) {
+  if (!(step_m > 0.0)) throw std::invalid_argument("resample_polyline: step_m must be positive");
+  const Polyline2D clean = dedupe(line);
+  if (clean.empty()) return {};
+  std::vector<Sample> in;
+  in.reserve(clean.size());
+  const std::vector<double> cum = arc_lengths(clean);
+  for (std::size_t i = 0; i < clean.size(); ++i) in.push_back({clean[i], cum[i]});
+  std::vector<Sample> out;
+  resample_samples(in, step_m, true, &out);
+  return to_poses(out);
+}
+
+Polyline2D cubic_bspline(const Polyline2D& control, double sample_step_m) {
+  if (!(sample_step_m > 0.0))
+    throw std::invalid_argument("cubic_bspline: sample_step_m must be positive");
+  const Polyline2D clean = dedupe(control);
+  if (clean.empty()) return {};
+  Polyline2D out;
+  spline_samples(clean, arc_lengths(clean), sample_step_m, false,
+                 [&](const Sample& s) { out.push_back(s.p); });
+  return out;
+}
+
+std::vector<Pose2D> smooth_path(const Polyline2D& route_in, const CostMap& cost,
+                                const SmoothingConfig& cfg, const ObstacleModel& obstacles,
+                                SmoothingReport* report) {
+  return smooth_path(route_in, cost, cfg, obstacles, report, nullptr);
+}
+
+std::vector<Pose2D> smooth_path(const Polyline2D& route_in, const CostMap& cost,
+                                const SmoothingConfig& cfg, const ObstacleModel& obstacles,
+                                SmoothingReport* report, const ClearanceField* clearance) {
+  check_config(cfg);
   SmoothingReport local_report;
   SmoothingReport& rep = report ? *report : local_report;
   rep = SmoothingReport{};
-  const Polyline2D route = dedupe(route_in);
+  Scratch& w = scratch();
+  dedupe_into(route_in, &w.route);
+  const Polyline2D& route = w.route;
   if (route.empty()) throw std::invalid_argument("smoothing: the route is empty");
   if (route.size() == 1) return {Pose2D{route[0].x(), route[0].y(), 0.0}};
 
+  const SegmentCheck check(cost, obstacles, clearance);
   // Douglas–Peucker that never shortcuts over an obstacle cell: the unsmoothed fallback is safe.
-  const Polyline2D simp = simplify_polyline_free(route, cfg.simplify_tolerance_m, cost, obstacles);
-  const std::vector<double> cum = arc_lengths(simp);
+  simplify_into(
+      route, cfg.simplify_tolerance_m,
+      [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+        return check.field ? check.field->segment_free(cost, a, b)
+                           : segment_is_free(cost, a, b, obstacles);
+      },
+      &w.keep, &w.stack, &w.simp);
+  const Polyline2D& simp = w.simp;
+  arc_lengths_into(simp, &w.cum);
+  const std::vector<double>& cum = w.cum;
   const double total = cum.back();
   const double step = cfg.resample_step_m;
   const double sample_step = std::min(step, cfg.control_spacing_m * 0.25);
 
   // Refinement level along the route, in bins of a quarter metre: spacing = base / 2^level.
   constexpr double kBin = 0.25;
-  std::vector<int> level(static_cast<std::size_t>(total / kBin) + 2, 0);
+  std::vector<int>& level = w.level;
+  level.assign(static_cast<std::size_t>(total / kBin) + 2, 0);
   auto bin_of = [&](double s) {
     return std::min(level.size() - 1, static_cast<std::size_t>(std::max(0.0, s) / kBin));
   };
   auto spacing_at = [&](double s) { return cfg.control_spacing_m / (1 << level[bin_of(s)]); };
 
-  std::vector<Sample> pts;
-  std::vector<double> bad;
   bool lethal = false;
   for (int iter = 0;; ++iter) {
-    Polyline2D ctrl;
-    std::vector<double> ctrl_s;
-    place_controls(simp, cum, spacing_at, &ctrl, &ctrl_s);
-    pts = resample_samples(spline_samples(ctrl, ctrl_s, sample_step), step);
-    bad = unsafe_places(pts, simp, cum, cost, cfg, obstacles, true, &lethal);
-    if (bad.empty() || iter >= cfg.max_repair_iterations) break;
+    place_controls(simp, cum, spacing_at, &w.ctrl, &w.ctrl_s);
+    Resampler resampler(step, &w.pts);
+    spline_samples(w.ctrl, w.ctrl_s, sample_step, true, [&](const Sample& s) { resampler.feed(s); });
+    resampler.finish();
+    unsafe_places(w.pts, simp, cum, cost, cfg, check, true, &lethal, &w.bad);
+    if (w.bad.empty() || iter >= cfg.max_repair_iterations) break;
     ++rep.repair_iterations;
-    std::vector<int> next = level;
-    for (const double s : bad) {
+    w.next_level = level;
+    for (const double s : w.bad) {
       const double reach = 2.5 * spacing_at(s);
       for (std::size_t b = bin_of(s - reach); b <= bin_of(s + reach); ++b) {
-        next[b] = std::max(next[b], std::min(level[bin_of(s)] + 1, cfg.max_repair_iterations));
+        w.next_level[b] =
+            std::max(w.next_level[b], std::min(level[bin_of(s)] + 1, cfg.max_repair_iterations));
       }
     }
-    level.swap(next);
+    level.swap(w.next_level);
   }
 
-  if (!bad.empty()) {
+  if (!w.bad.empty()) {
     // Local fallback: the unsmoothed route over each unsafe stretch.
-    const auto spans = unsafe_spans(bad, spacing_at, step, total);
-    rep.local_fallbacks = static_cast<int>(spans.size());
-    pts = resample_samples(splice_route(pts, simp, cum, spans), step, true);
-    unsafe_places(pts, simp, cum, cost, cfg, obstacles, false, &lethal);
+    unsafe_spans(w.bad, spacing_at, step, total, &w.spans);
+    rep.local_fallbacks = static_cast<int>(w.spans.size());
+    splice_route(w.pts, simp, cum, w.spans, &w.hybrid, &w.clean);
+    resample_samples(w.clean, step, true, &w.pts);
+    unsafe_places(w.pts, simp, cum, cost, cfg, check, false, &lethal, &w.bad);
   }
   rep.safe = !lethal;
-  return to_poses(pts);
+  return to_poses(w.pts);
 }
+
+std::size_t smoothing_scratch_bytes() { return scratch().bytes(); }
 
 bool poses_are_free(const std::vector<Pose2D>& poses, const CostMap& cost,
                     const ObstacleModel& obstacles) {

@@ -10,6 +10,7 @@
 #include <queue>
 #include <random>
 
+#include "agronav/planning/clearance.hpp"
 #include "agronav/planning/edge_index.hpp"
 #include "agronav/planning/grid_leg.hpp"
 #include "agronav/planning/route_graph.hpp"
@@ -209,6 +210,92 @@ TEST(RouteSearch, ShortestLikeDijkstraOnTheUncontractedGraph) {
     }
   }
   EXPECT_GT(compared, 100);
+}
+
+
+/// A 12 m × 9 m map at 0.05 m with random lethal disks, unknown patches and a cost gradient.
+CostMap cluttered_map(std::mt19937_64* rng) {
+  GridGeometry g;
+  g.width = 240;
+  g.height = 180;
+  g.resolution_m = 0.05;
+  g.origin_x_m = -1.3;
+  g.origin_y_m = 0.7;
+  CostMap m(g, cost::kFree);
+  std::uniform_real_distribution<double> x(g.origin_x_m, g.origin_x_m + 12.0);
+  std::uniform_real_distribution<double> y(g.origin_y_m, g.origin_y_m + 9.0);
+  for (int k = 0; k < 40; ++k) {
+    const Eigen::Vector2d c(x(*rng), y(*rng));
+    const std::uint8_t v = k % 4 == 0 ? cost::kUnknown : (k % 4 == 1 ? 200 : cost::kLethal);
+    fill(&m, c.x() - 0.2, c.y() - 0.15, c.x() + 0.2, c.y() + 0.15, v);
+  }
+  return m;
+}
+
+TEST(ClearanceField, IsTheChessboardDistanceToTheNearestObstacleOrBorder) {
+  std::mt19937_64 rng(11);
+  const CostMap m = cluttered_map(&rng);
+  const GridGeometry& g = m.geometry;
+  for (const ObstacleModel model : {ObstacleModel{}, ObstacleModel{cost::kInscribed, true},
+                                    ObstacleModel{150, false}}) {
+    const ClearanceField field(m, model);
+    std::uniform_int_distribution<int> col(0, g.width - 1), row(0, g.height - 1);
+    for (int k = 0; k < 300; ++k) {
+      const int c = col(rng), r = row(rng);
+      // Brute force: the nearest blocked cell, the border counting as blocked just outside.
+      int best = std::min({c + 1, r + 1, g.width - c, g.height - r});
+      for (int rr = 0; rr < g.height; ++rr) {
+        for (int cc = 0; cc < g.width; ++cc) {
+          if (model.blocks(m.at(cc, rr))) best = std::min(best, std::max(std::abs(cc - c), std::abs(rr - r)));
+        }
+      }
+      ASSERT_EQ(field.at(c, r), std::min<int>(best, ClearanceField::kCap)) << c << ", " << r;
+    }
+  }
+}
+
+TEST(ClearanceField, SegmentsAreFreeExactlyWhenTheWalkSaysSo) {
+  std::mt19937_64 rng(12);
+  const CostMap m = cluttered_map(&rng);
+  const ClearanceField field(m, ObstacleModel{});
+  std::uniform_real_distribution<double> x(-2.0, 11.5), y(0.0, 10.5), d(-0.3, 0.3);
+  int free = 0;
+  for (int k = 0; k < 20000; ++k) {
+    const Eigen::Vector2d a(x(rng), y(rng));
+    const Eigen::Vector2d b = k % 3 == 0 ? Eigen::Vector2d(x(rng), y(rng))
+                                         : Eigen::Vector2d(a + Eigen::Vector2d(d(rng), d(rng)));
+    const bool expect = segment_is_free(m, a, b, ObstacleModel{});
+    ASSERT_EQ(field.segment_free(m, a, b), expect) << a.transpose() << " → " << b.transpose();
+    free += expect;
+  }
+  EXPECT_GT(free, 5000);  // both outcomes are exercised
+  EXPECT_LT(free, 19000);
+}
+
+TEST(Smoothing, TheClearanceFieldGivesTheSamePosesAsTheWalk) {
+  std::mt19937_64 rng(13);
+  const CostMap m = cluttered_map(&rng);
+  const ClearanceField field(m, ObstacleModel{});
+  std::uniform_real_distribution<double> x(0.0, 10.0), y(1.5, 9.0);
+  int repaired = 0;
+  for (int k = 0; k < 60; ++k) {
+    Polyline2D route{{x(rng), y(rng)}};
+    for (int j = 0; j < 4; ++j) route.emplace_back(x(rng), y(rng));
+    SmoothingReport ra, rb;
+    const auto a = smooth_path(route, m, {}, {}, &ra);
+    const auto b = smooth_path(route, m, {}, {}, &rb, &field);
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      ASSERT_EQ(a[i].x, b[i].x);
+      ASSERT_EQ(a[i].y, b[i].y);
+      ASSERT_EQ(a[i].yaw_rad, b[i].yaw_rad);
+    }
+    EXPECT_EQ(ra.repair_iterations, rb.repair_iterations);
+    EXPECT_EQ(ra.local_fallbacks, rb.local_fallbacks);
+    EXPECT_EQ(ra.safe, rb.safe);
+    repaired += ra.repair_iterations > 0;
+  }
+  EXPECT_GT(repaired, 5);  // the random routes run through the clutter
 }
 
 }  // namespace

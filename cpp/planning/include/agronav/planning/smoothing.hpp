@@ -3,12 +3,15 @@
 // points held, uniform resampling, and a safety check with local repair against the cost map.
 #pragma once
 
+#include <cstddef>
 #include <vector>
 
 #include "agronav/core/grid.hpp"
 #include "agronav/core/types.hpp"
 
 namespace agronav {
+
+class ClearanceField;
 
 /// Settings of smooth_path.
 struct SmoothingConfig {
@@ -73,6 +76,18 @@ std::vector<Pose2D> smooth_path(const Polyline2D& route, const CostMap& cost,
                                 const SmoothingConfig& config = {},
                                 const ObstacleModel& obstacles = {},
                                 SmoothingReport* report = nullptr);
+
+/// The same, checking short segments with a clearance field built from this cost map under this
+/// obstacle model (one lookup instead of a walk away from obstacles; the result is identical).
+/// A field built for another map or model is not used. Runs on per-thread scratch buffers: after
+/// a thread's first calls, the only allocation is the returned poses.
+std::vector<Pose2D> smooth_path(const Polyline2D& route, const CostMap& cost,
+                                const SmoothingConfig& config, const ObstacleModel& obstacles,
+                                SmoothingReport* report, const ClearanceField* clearance);
+
+/// Bytes held by this thread's smoothing scratch buffers (they grow to the longest route seen and
+/// are reused afterwards).
+std::size_t smoothing_scratch_bytes();
 
 /// True when every segment between consecutive poses passes only through passable cells.
 bool poses_are_free(const std::vector<Pose2D>& poses, const CostMap& cost,
