@@ -9,8 +9,8 @@
    cost map (NavFn cell weights, leg by leg) when it is installed. Prints p50/p90/p99, agronav's
    stage breakdown, the ratios, the map build time per million points and the peak RSS.
    ``lio_sam`` is the SLAM-like feature map; ``lio_sam_sparse_ground`` is that cloud with 90 % of
-   its ground points dropped (points within 0.15 m of the true terrain), so that much of the
-   ground is unknown. The SLAM-like maps are planned with ``allow_unknown`` on, as Nav2 users run
+   its ground points dropped (points within 0.15 m of the lowest point of their 1 m cell), so
+   that much of the ground is unknown. The SLAM-like maps are planned with ``allow_unknown`` on, as Nav2 users run
    them.
 2. Scaling. Maps from tree positions (``build_map_from_trees``): blocks of 8, 32 and 128 rows of
    40 trees, and a farm of 16 blocks of 8 rows (4 x 4, 12 m apart). Each is queried with a
@@ -34,6 +34,7 @@ import agronav
 
 ROW_SP, TREE_SP, TREES = 4.0, 2.5, 40
 LENGTH = (TREES - 1) * TREE_SP
+GROUND_KEPT = 0.3  # fraction of the ground points lio_sam_sparse_ground keeps
 PRESETS = ("default", "flat", "lio_sam", "lio_sam_sparse_ground")
 STAGES = ("snap_ms", "graph_search_ms", "entry_exit_ms", "smoothing_ms", "grid_search_ms")
 
@@ -51,9 +52,10 @@ def pct(values, q) -> float:
     return float(np.percentile(values, q)) if len(values) else float("nan")
 
 
-def serpentine(rng, first: int, count: int, origin=(0.0, 0.0)):
+def serpentine(rng, first: int, count: int, origin=(0.0, 0.0), out=(2.5, 4.5)):
     """Two jittered via points per corridor first .. first + count - 1, alternating direction;
-    start before the first corridor's entry, goal beyond the last one's exit."""
+    start before the first corridor's entry, goal beyond the last one's exit (out [m] beyond the
+    rows' ends)."""
     x0, y0 = origin
     via = []
     for k in range(count):
@@ -65,8 +67,8 @@ def serpentine(rng, first: int, count: int, origin=(0.0, 0.0)):
                 (x0 + b * LENGTH, y + rng.uniform(-0.4, 0.4))]
     y_start = y0 + (first + 0.5) * ROW_SP
     y_goal = y0 + (first + count - 0.5) * ROW_SP
-    start = (x0 - rng.uniform(2.5, 4.5), y_start + rng.uniform(-0.8, 0.8), 0.0)
-    x_goal = x0 + LENGTH + rng.uniform(2.5, 4.5) if count % 2 == 1 else x0 - rng.uniform(2.5, 4.5)
+    start = (x0 - rng.uniform(*out), y_start + rng.uniform(-0.8, 0.8), 0.0)
+    x_goal = x0 + LENGTH + rng.uniform(*out) if count % 2 == 1 else x0 - rng.uniform(*out)
     goal = (x_goal, y_goal + rng.uniform(-0.8, 0.8), 0.0)
     return start, goal, np.array(via)
 
@@ -76,9 +78,13 @@ def preset_cloud(name: str):
     spec = agronav.orchard_preset(base)
     cloud = np.asarray(agronav.simulate_orchard(spec).cloud)
     if name == "lio_sam_sparse_ground":
-        ground = np.array([agronav.orchard_ground_height(spec, x, y) for x, y in cloud[:, :2]])
-        on_ground = np.abs(cloud[:, 2] - ground) < 0.15
-        keep = ~on_ground | (np.random.default_rng(0).random(len(cloud)) < 0.1)
+        # Ground points: within 0.15 m of the lowest point of their 1 m cell.
+        cell = np.floor(cloud[:, :2] - cloud[:, :2].min(axis=0)).astype(np.int64)
+        key = cell[:, 0] * (cell[:, 1].max() + 1) + cell[:, 1]
+        lowest = np.full(key.max() + 1, np.inf)
+        np.minimum.at(lowest, key, cloud[:, 2])
+        on_ground = cloud[:, 2] < lowest[key] + 0.15
+        keep = ~on_ground | (np.random.default_rng(0).random(len(cloud)) < GROUND_KEPT)
         cloud = np.ascontiguousarray(cloud[keep])
     return cloud
 
@@ -190,7 +196,8 @@ def bench_scaling(args, rng) -> None:
         o = origins[len(origins) // 2] if len(origins) > 1 else origins[0]
         mid = max(0, (rows - 1) // 2 - 1)
         for route_label, first, count in (("3 corridors", mid, 3), (f"{rows - 1} corridors", 0, rows - 1)):
-            routes = [serpentine(rng, first, count, o) for _ in range(args.scaling_queries)]
+            routes = [serpentine(rng, first, count, o, (1.5, 3.0))
+                      for _ in range(args.scaling_queries)]
             for r in routes[:3]:
                 planner.plan(*r)
             a, _, fail = run_agronav(planner, routes)

@@ -42,9 +42,8 @@ ClearanceField::ClearanceField(const CostMap& cost, const ObstacleModel& obstacl
   }
 }
 
-bool ClearanceField::segment_free(const CostMap& cost, const Eigen::Vector2d& a,
-                                  const Eigen::Vector2d& b) const {
-  if (data_.empty() || !a.allFinite() || !b.allFinite()) return segment_is_free(cost, a, b, obstacles_);
+int ClearanceField::stride_check(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const {
+  if (data_.empty() || !a.allFinite() || !b.allFinite()) return 0;
   const CellLocator loc(geometry_);
   const Eigen::Vector2d d = b - a;
   // The stretch from a point p to a point q at most n cells away along each axis touches only
@@ -56,14 +55,23 @@ bool ClearanceField::segment_free(const CostMap& cost, const Eigen::Vector2d& a,
   while (true) {
     const Eigen::Vector2d p = t == 0.0 ? a : Eigen::Vector2d(a + t * d);
     int c = 0, r = 0;
-    if (!loc.cell(p, &c, &r)) return segment_is_free(cost, a, b, obstacles_);
+    if (!loc.cell(p, &c, &r)) return 0;
     const int k = data_[geometry_.index(c, r)];
-    if (k <= 3) return segment_is_free(cost, a, b, obstacles_);
+    if (k <= 3) return 0;
     const double left = (1.0 - t) * cells;  // cells still to go along the major axis
-    if (left < k - 3) return true;
+    if (left < k - 3) return 1;
     t += (k - 3) / cells;  // a stride of k − 3 ≥ 1 cells
-    if (!(t < 1.0)) return true;
+    if (!(t < 1.0)) return 1;
   }
+}
+
+bool ClearanceField::segment_free(const CostMap& cost, const Eigen::Vector2d& a,
+                                  const Eigen::Vector2d& b) const {
+  return stride_check(a, b) == 1 || segment_is_free(cost, a, b, obstacles_);
+}
+
+bool ClearanceField::segment_clear(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const {
+  return stride_check(a, b) == 1;
 }
 
 SmootherFields::SmootherFields(const CostMap& cost, const ObstacleModel& obstacles)

@@ -22,6 +22,9 @@ namespace {
 struct Sample {
   Eigen::Vector2d p;
   double s;
+  /// ≥ 0: the point lies on the straight spline interval of this index, whose chord was found
+  /// clear of obstacles (see spline_samples); −1 otherwise.
+  int chord = -1;
 };
 
 void dedupe_into(const Polyline2D& line, Polyline2D* out) {
@@ -73,16 +76,17 @@ class Resampler {
   Resampler(double step, std::vector<Sample>* out) : step_(step), next_(step), out_(out) {
     out_->clear();
   }
+  /// in.chord ≥ 0: the curve runs straight from in to the next sample fed, along a clear chord.
   void feed(const Sample& in) {
     if (out_->empty()) {
-      out_->push_back(in);
+      out_->push_back({in.p, in.s});
       prev_ = in;
       return;
     }
     const double len = (in.p - prev_.p).norm();
     while (len > 0.0 && acc_ + len >= next_) {
       const double t = (next_ - acc_) / len;
-      out_->push_back({prev_.p + t * (in.p - prev_.p), prev_.s + t * (in.s - prev_.s)});
+      out_->push_back({prev_.p + t * (in.p - prev_.p), prev_.s + t * (in.s - prev_.s), prev_.chord});
       next_ += step_;
     }
     acc_ += len;
@@ -92,13 +96,13 @@ class Resampler {
   void finish() {
     std::vector<Sample>& out = *out_;
     if (out.empty()) return;
-    if ((out.back().p - prev_.p).norm() > 1e-12 || out.size() == 1) out.push_back(prev_);
+    if ((out.back().p - prev_.p).norm() > 1e-12 || out.size() == 1) out.push_back({prev_.p, prev_.s});
     if (out.size() == 2 && (out[0].p - out[1].p).norm() <= 1e-12) out.pop_back();
   }
 
  private:
   double step_, next_, acc_ = 0.0;
-  Sample prev_{};
+  Sample prev_{Eigen::Vector2d::Zero(), 0.0, -1};
   std::vector<Sample>* out_;
 };
 
@@ -118,7 +122,7 @@ bool linear(const Eigen::Vector2d& q0, const Eigen::Vector2d& q1, const Eigen::V
 /// its start point.
 template <typename Sink>
 void spline_samples(const Polyline2D& ctrl, const std::vector<double>& ctrl_s, double sample_step,
-                    bool skip_straight, Sink&& sink) {
+                    bool skip_straight, const ClearanceField* field, Sink&& sink) {
   const std::size_t n = ctrl.size();
   if (n == 1) {
     sink({ctrl[0], ctrl_s[0]});
@@ -135,7 +139,7 @@ void spline_samples(const Polyline2D& ctrl, const std::vector<double>& ctrl_s, d
     if (j == n + 1) return 2.0 * ctrl_s[n - 1] - ctrl_s[n - 2];
     return ctrl_s[j - 1];
   };
-  sink({ctrl.front(), ctrl_s.front()});  // exact ends (the algebra gives them too)
+  if (!skip_straight) sink({ctrl.front(), ctrl_s.front()});  // exact ends (the algebra gives them too)
   // The basis weights of the m samples of an interval; most intervals have the same m (the
   // control spacing over the sample step), so they are computed once per m.
   thread_local std::vector<std::array<double, 4>> basis;
@@ -161,9 +165,12 @@ void spline_samples(const Polyline2D& ctrl, const std::vector<double>& ctrl_s, d
     // points up to rounding, ~1e-13 m).
     if (skip_straight && linear(q0, q1, q2, q3) && std::abs(s0 - 2.0 * s1 + s2) < kLinearTol &&
         std::abs(s1 - 2.0 * s2 + s3) < kLinearTol) {
-      if (i > 0) sink({ctrl[i], ctrl_s[i]});
+      // A chord clear of obstacles with a cell to spare needs no check of its poses.
+      const int chord = field && field->segment_clear(ctrl[i], ctrl[i + 1]) ? static_cast<int>(i) : -1;
+      sink({ctrl[i], ctrl_s[i], chord});
       continue;
     }
+    if (skip_straight && i == 0) sink({ctrl.front(), ctrl_s.front()});
     for (int k = i == 0 ? 1 : 0; k < m; ++k) {
       const auto& b = basis[k];
       sink({b[0] * q0 + b[1] * q1 + b[2] * q2 + b[3] * q3,
@@ -288,6 +295,16 @@ void unsafe_places(const std::vector<Sample>& pts, const Polyline2D& route,
     int c = 0, r = 0;
     const bool in = loc.cell(pts[i].p, &c, &r);
     bool is_bad = false;
+    // Both ends on clear chords of adjacent straight intervals: the segment lies on them, and the
+    // curve there is the route itself (the route's cost at the same place).
+    const bool on_chords = pts[i].chord >= 0 && i > 0 && pts[i - 1].chord >= 0 &&
+                           pts[i].chord - pts[i - 1].chord <= 1;
+    if (on_chords) {
+      pc = c;
+      pr = r;
+      p_in = in;
+      continue;
+    }
     if (i > 0 && !check.free(pts[i - 1].p, p_in, pc, pr, pts[i].p, in, c, r)) {
       is_bad = true;
       *lethal = true;
@@ -370,7 +387,8 @@ void splice_route(const std::vector<Sample>& pts, const Polyline2D& simp,
   if (spans.back().second < total) hybrid->push_back({simp.back(), total});
   clean->clear();
   for (const auto& h : *hybrid) {
-    if (clean->empty() || (h.p - clean->back().p).norm() > 1e-9) clean->push_back(h);
+    // (The spliced samples no longer vouch for their chords: every one is checked again.)
+    if (clean->empty() || (h.p - clean->back().p).norm() > 1e-9) clean->push_back({h.p, h.s});
   }
   clean->back() = {simp.back(), total};
 }
@@ -502,7 +520,7 @@ Polyline2D cubic_bspline(const Polyline2D& control, double sample_step_m) {
   const Polyline2D clean = dedupe(control);
   if (clean.empty()) return {};
   Polyline2D out;
-  spline_samples(clean, arc_lengths(clean), sample_step_m, false,
+  spline_samples(clean, arc_lengths(clean), sample_step_m, false, nullptr,
                  [&](const Sample& s) { out.push_back(s.p); });
   return out;
 }
@@ -555,7 +573,7 @@ std::vector<Pose2D> smooth_path(const Polyline2D& route_in, const CostMap& cost,
   for (int iter = 0;; ++iter) {
     place_controls(simp, cum, spacing_at, &w.ctrl, &w.ctrl_s);
     Resampler resampler(step, &w.pts);
-    spline_samples(w.ctrl, w.ctrl_s, sample_step, true, [&](const Sample& s) { resampler.feed(s); });
+    spline_samples(w.ctrl, w.ctrl_s, sample_step, true, check.field, [&](const Sample& s) { resampler.feed(s); });
     resampler.finish();
     unsafe_places(w.pts, simp, cum, cost, cfg, check, true, &lethal, &w.bad);
     if (w.bad.empty() || iter >= cfg.max_repair_iterations) break;

@@ -66,10 +66,16 @@ class ClearanceField {
   /// crossed in strides as long as the clearance where each starts allows; next to an obstacle
   /// (clearance ≤ 2) the supercover walk decides.
   bool segment_free(const CostMap& cost, const Eigen::Vector2d& a, const Eigen::Vector2d& b) const;
+  /// True when the strides alone show the segment free with a cell to spare on every side (so
+  /// any segment within a rounding error of it is free as well); false near obstacles.
+  bool segment_clear(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const;
 
   std::size_t bytes() const { return data_.capacity(); }
 
  private:
+  /// 1: free by strides; 0: an obstacle is near (or a is outside the grid), undecided.
+  int stride_check(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const;
+
   GridGeometry geometry_;
   ObstacleModel obstacles_;
   std::vector<std::uint8_t> data_;
