@@ -13,7 +13,7 @@
    that much of the ground is unknown. The SLAM-like maps are planned with ``allow_unknown`` on, as Nav2 users run
    them.
 2. Scaling. Maps from tree positions (``build_map_from_trees``): blocks of 8, 32 and 128 rows of
-   40 trees, and a farm of 16 blocks of 8 rows (4 x 4, 12 m apart). Each is queried with a
+   40 trees, and a farm of 16 blocks of 8 rows (4 x 4, 12 m apart, columns shifted by 1.7 m). Each is queried with a
    three-corridor serpentine (fixed route length) and a serpentine over every corridor of one
    block (growing route length): the query time follows the route, not the orchard's area.
 
@@ -181,7 +181,9 @@ def tree_block(rows: int, origin=(0.0, 0.0)) -> np.ndarray:
 
 def bench_scaling(args, rng) -> None:
     gap = 12.0
-    farm = [(i * (LENGTH + gap), j * (7 * ROW_SP + gap)) for i in range(4) for j in range(4)]
+    # Each column of blocks is shifted by 1.7 m across the rows, so that rows of neighbouring
+    # blocks do not line up into one long row.
+    farm = [(i * (LENGTH + gap), j * (7 * ROW_SP + gap) + 1.7 * i) for i in range(4) for j in range(4)]
     layouts = [("block of 8 rows", [(0.0, 0.0)], 8), ("block of 32 rows", [(0.0, 0.0)], 32),
                ("block of 128 rows", [(0.0, 0.0)], 128), ("farm of 16 blocks x 8 rows", farm, 8)]
     print("\n## Scaling (maps from tree positions; agronav only)")
