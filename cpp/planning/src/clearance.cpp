@@ -2,6 +2,7 @@
 #include "agronav/planning/clearance.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 
@@ -16,30 +17,38 @@ ClearanceField::ClearanceField(const CostMap& cost, const ObstacleModel& obstacl
     data_.clear();
     return;
   }
-  // The chessboard distance transform: 8-neighbour chamfer with unit weights is exact in two
-  // passes. Outside the grid counts as an obstacle at distance 0.
-  auto d = [&](int c, int r) -> int {
-    return (c < 0 || r < 0 || c >= w || r >= h) ? 0 : data_[geometry_.index(c, r)];
-  };
-  for (int r = 0; r < h; ++r) {
-    for (int c = 0; c < w; ++c) {
-      const std::size_t i = geometry_.index(c, r);
-      if (obstacles_.blocks(cost.data[i])) {
-        data_[i] = 0;
+  std::array<bool, 256> blocked{};
+  for (int v = 0; v < 256; ++v) blocked[v] = obstacles_.blocks(static_cast<std::uint8_t>(v));
+  // The chessboard distance transform: the 8-neighbour chamfer with unit weights is exact in two
+  // raster passes, each taking the minimum over the four neighbours already visited, + 1.
+  // Outside the grid counts as an obstacle (distance 0).
+  auto pass = [&](int r, int r_prev, int dc) {
+    std::uint8_t* cur = data_.data() + static_cast<std::size_t>(r) * w;
+    const std::uint8_t* prev =
+        r_prev >= 0 && r_prev < h ? data_.data() + static_cast<std::size_t>(r_prev) * w : nullptr;
+    const std::uint8_t* in = cost.data.data() + static_cast<std::size_t>(r) * w;
+    const int c_begin = dc > 0 ? 0 : w - 1, c_end = dc > 0 ? w : -1;
+    const bool first_pass = dc > 0;
+    for (int c = c_begin; c != c_end; c += dc) {
+      if (first_pass ? blocked[in[c]] : cur[c] == 0) {
+        cur[c] = 0;
         continue;
       }
-      const int m = std::min({d(c - 1, r), d(c - 1, r - 1), d(c, r - 1), d(c + 1, r - 1)});
-      data_[i] = static_cast<std::uint8_t>(std::min<int>(kCap, m + 1));
+      const int back = c - dc;  // the neighbour in this row already visited
+      int m = back >= 0 && back < w ? cur[back] : 0;
+      if (!prev) {
+        m = 0;
+      } else {
+        m = std::min<int>(m, prev[c]);
+        m = std::min<int>(m, c > 0 ? prev[c - 1] : 0);
+        m = std::min<int>(m, c + 1 < w ? prev[c + 1] : 0);
+      }
+      const int v = std::min<int>(kCap, m + 1);
+      cur[c] = static_cast<std::uint8_t>(first_pass ? v : std::min<int>(cur[c], v));
     }
-  }
-  for (int r = h - 1; r >= 0; --r) {
-    for (int c = w - 1; c >= 0; --c) {
-      const std::size_t i = geometry_.index(c, r);
-      if (data_[i] == 0) continue;
-      const int m = std::min({d(c + 1, r), d(c + 1, r + 1), d(c, r + 1), d(c - 1, r + 1)});
-      data_[i] = static_cast<std::uint8_t>(std::min<int>(data_[i], m + 1));
-    }
-  }
+  };
+  for (int r = 0; r < h; ++r) pass(r, r - 1, +1);
+  for (int r = h - 1; r >= 0; --r) pass(r, r + 1, -1);
 }
 
 int ClearanceField::stride_check(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const {
