@@ -86,7 +86,8 @@ class Resampler {
     const double len = (in.p - prev_.p).norm();
     while (len > 0.0 && acc_ + len >= next_) {
       const double t = (next_ - acc_) / len;
-      out_->push_back({prev_.p + t * (in.p - prev_.p), prev_.s + t * (in.s - prev_.s), prev_.chord});
+      out_->push_back(
+          {prev_.p + t * (in.p - prev_.p), prev_.s + t * (in.s - prev_.s), prev_.chord});
       next_ += step_;
     }
     acc_ += len;
@@ -96,7 +97,9 @@ class Resampler {
   void finish() {
     std::vector<Sample>& out = *out_;
     if (out.empty()) return;
-    if ((out.back().p - prev_.p).norm() > 1e-12 || out.size() == 1) out.push_back({prev_.p, prev_.s});
+    if ((out.back().p - prev_.p).norm() > 1e-12 || out.size() == 1) {
+      out.push_back({prev_.p, prev_.s});
+    }
     if (out.size() == 2 && (out[0].p - out[1].p).norm() <= 1e-12) out.pop_back();
   }
 
@@ -128,7 +131,7 @@ void spline_samples(const Polyline2D& ctrl, const std::vector<double>& ctrl_s, d
     sink({ctrl[0], ctrl_s[0]});
     return;
   }
-  // Control j of the extended sequence: the phantom 2·c0 − c1, the controls, the phantom at the end.
+  // Control j of the extended sequence: the phantom 2·c0 − c1, the controls, the end phantom.
   auto q = [&](std::size_t j) -> Eigen::Vector2d {
     if (j == 0) return 2.0 * ctrl[0] - ctrl[1];
     if (j == n + 1) return 2.0 * ctrl[n - 1] - ctrl[n - 2];
@@ -139,7 +142,8 @@ void spline_samples(const Polyline2D& ctrl, const std::vector<double>& ctrl_s, d
     if (j == n + 1) return 2.0 * ctrl_s[n - 1] - ctrl_s[n - 2];
     return ctrl_s[j - 1];
   };
-  if (!skip_straight) sink({ctrl.front(), ctrl_s.front()});  // exact ends (the algebra gives them too)
+  // Exact ends (the algebra gives them too).
+  if (!skip_straight) sink({ctrl.front(), ctrl_s.front()});
   // The basis weights of the m samples of an interval; most intervals have the same m (the
   // control spacing over the sample step), so they are computed once per m.
   thread_local std::vector<std::array<double, 4>> basis;
@@ -166,7 +170,8 @@ void spline_samples(const Polyline2D& ctrl, const std::vector<double>& ctrl_s, d
     if (skip_straight && linear(q0, q1, q2, q3) && std::abs(s0 - 2.0 * s1 + s2) < kLinearTol &&
         std::abs(s1 - 2.0 * s2 + s3) < kLinearTol) {
       // A chord clear of obstacles with a cell to spare needs no check of its poses.
-      const int chord = field && field->segment_clear(ctrl[i], ctrl[i + 1]) ? static_cast<int>(i) : -1;
+      const bool clear = field && field->segment_clear(ctrl[i], ctrl[i + 1]);
+      const int chord = clear ? static_cast<int>(i) : -1;
       sink({ctrl[i], ctrl_s[i], chord});
       continue;
     }
@@ -259,8 +264,8 @@ struct SegmentCheck {
   }
   bool free(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const {
     if (field) return field->segment_free(cost, a, b);
-    return for_each_segment_cell(cost.geometry, a, b,
-                                 [&](int c, int r) { return !cell_blocked(cost, c, r, obstacles); });
+    return for_each_segment_cell(
+        cost.geometry, a, b, [&](int c, int r) { return !cell_blocked(cost, c, r, obstacles); });
   }
   /// The same for a short segment whose end cells are known (in: inside the grid): every cell it
   /// touches lies within max(|Δcol|, |Δrow|) + 1 of a's cell, so a's clearance decides at once
@@ -573,7 +578,8 @@ std::vector<Pose2D> smooth_path(const Polyline2D& route_in, const CostMap& cost,
   for (int iter = 0;; ++iter) {
     place_controls(simp, cum, spacing_at, &w.ctrl, &w.ctrl_s);
     Resampler resampler(step, &w.pts);
-    spline_samples(w.ctrl, w.ctrl_s, sample_step, true, check.field, [&](const Sample& s) { resampler.feed(s); });
+    spline_samples(w.ctrl, w.ctrl_s, sample_step, true, check.field,
+                   [&](const Sample& s) { resampler.feed(s); });
     resampler.finish();
     unsafe_places(w.pts, simp, cum, cost, cfg, check, true, &lethal, &w.bad);
     if (w.bad.empty() || iter >= cfg.max_repair_iterations) break;

@@ -246,7 +246,8 @@ TEST(ClearanceField, IsTheChessboardDistanceToTheNearestObstacleOrBorder) {
       int best = std::min({c + 1, r + 1, g.width - c, g.height - r});
       for (int rr = 0; rr < g.height; ++rr) {
         for (int cc = 0; cc < g.width; ++cc) {
-          if (model.blocks(m.at(cc, rr))) best = std::min(best, std::max(std::abs(cc - c), std::abs(rr - r)));
+          if (!model.blocks(m.at(cc, rr))) continue;
+          best = std::min(best, std::max(std::abs(cc - c), std::abs(rr - r)));
         }
       }
       ASSERT_EQ(field.at(c, r), std::min<int>(best, ClearanceField::kCap)) << c << ", " << r;
