@@ -40,6 +40,7 @@ add_library(agronav
   cpp/src/map_io.cpp
   cpp/src/ground.cpp
   cpp/src/trunks.cpp
+  cpp/src/cloud_stats.cpp
   cpp/src/synthetic.cpp
   cpp/src/rows.cpp
   cpp/src/graph.cpp

@@ -26,13 +26,13 @@ using detail::format_double;
 // Every member of every config struct has a key in fields_of() below. These sizes (LP64) catch a
 // member added to a struct but not to the table: add its key there, then update the size here.
 static_assert(sizeof(GroundConfig) == 56, "GroundConfig changed: add the member to fields_of()");
-static_assert(sizeof(TrunkDetectorConfig) == 152,
+static_assert(sizeof(TrunkDetectorConfig) == 280,
               "TrunkDetectorConfig changed: add the member to fields_of()");
 static_assert(sizeof(RowFitConfig) == 48, "RowFitConfig changed: add the member to fields_of()");
 static_assert(sizeof(GridConfig) == 80, "GridConfig changed: add the member to fields_of()");
 static_assert(sizeof(GraphConfig) == 80, "GraphConfig changed: add the member to fields_of()");
 static_assert(sizeof(PoleConfig) == 56, "PoleConfig changed: add the member to fields_of()");
-static_assert(sizeof(MapConfig) == 416, "MapConfig changed: add the member to fields_of()");
+static_assert(sizeof(MapConfig) == 544, "MapConfig changed: add the member to fields_of()");
 #endif
 
 enum class Kind { kDouble, kInt, kPolygon };
@@ -74,6 +74,23 @@ std::vector<Field> fields_of(MapConfig& c) {
       d("trunks", "circle_inlier_m", t.circle_inlier_m),
       d("trunks", "min_inlier_fraction", t.min_inlier_fraction),
       d("trunks", "max_fit_rmse_m", t.max_fit_rmse_m),
+      i("trunks", "min_circle_inliers", t.min_circle_inliers),
+      i("trunks", "min_arc_sectors", t.min_arc_sectors),
+      d("trunks", "max_circle_offset", t.max_circle_offset),
+      d("trunks", "blob_radius_m", t.blob_radius_m),
+      d("trunks", "blob_background_m", t.blob_background_m),
+      d("trunks", "blob_separation_m", t.blob_separation_m),
+      i("trunks", "blob_min_points", t.blob_min_points),
+      d("trunks", "blob_sigma", t.blob_sigma),
+      i("trunks", "blob_weak_points", t.blob_weak_points),
+      d("trunks", "blob_weak_sigma", t.blob_weak_sigma),
+      d("trunks", "blob_min_roundness", t.blob_min_roundness),
+      i("trunks", "blob_min_levels", t.blob_min_levels),
+      d("trunks", "row_offset_m", t.row_offset_m),
+      d("trunks", "row_spacing_tolerance", t.row_spacing_tolerance),
+      d("trunks", "canopy_check_m", t.canopy_check_m),
+      d("trunks", "canopy_radius_m", t.canopy_radius_m),
+      d("trunks", "min_canopy_fraction", t.min_canopy_fraction),
       d("rows", "max_gap_m", r.max_gap_m),
       d("rows", "max_lateral_m", r.max_lateral_m),
       i("rows", "min_trunks", r.min_trunks),

@@ -213,6 +213,27 @@ void validate(const OrchardSpec& s) {
   check(s.point_spacing_m >= 0.005 && std::isfinite(s.point_spacing_m),
         "point_spacing_m must be >= 0.005");
   check(s.headland_m >= 0.0 && std::isfinite(s.headland_m), "headland_m must be >= 0");
+  check(s.max_missing_run >= 0, "max_missing_run must be >= 0");
+  check(s.ground_points_per_m2 >= 0.0 && s.ground_points_per_m2 <= 1e4,
+        "ground_points_per_m2 must be in [0, 1e4]");
+  check(s.ground_hole_fraction >= 0.0 && s.ground_hole_fraction < 1.0,
+        "ground_hole_fraction must be in [0, 1)");
+  check(s.trunk_points_per_m >= 0.0 && s.trunk_points_per_m <= 1e5,
+        "trunk_points_per_m must be in [0, 1e5]");
+  check(s.canopy_base_spread_m >= 0.0 && s.canopy_base_spread_m < s.canopy_base_m &&
+            s.canopy_base_m + s.canopy_base_spread_m < s.canopy_top_m,
+        "canopy_base_spread_m must be >= 0 and keep the base within (0, canopy_top_m)");
+  check(s.row_clutter_per_m2 >= 0.0 && s.row_clutter_per_m2 <= 1e4,
+        "row_clutter_per_m2 must be in [0, 1e4]");
+  check(s.row_clutter_half_width_m > 0.0 && std::isfinite(s.row_clutter_half_width_m),
+        "row_clutter_half_width_m must be > 0");
+  check(s.drift_m >= 0.0 && std::isfinite(s.drift_m), "drift_m must be >= 0");
+  check(s.drift_wavelength_m > 0.0 && std::isfinite(s.drift_wavelength_m),
+        "drift_wavelength_m must be > 0");
+  check(s.far_structures_m >= 0.0 && s.far_structures_m <= 1e4,
+        "far_structures_m must be in [0, 1e4]");
+  check(s.voxel_leaf_m == 0.0 || (s.voxel_leaf_m >= 0.01 && std::isfinite(s.voxel_leaf_m)),
+        "voxel_leaf_m must be 0 (off) or >= 0.01");
 }
 
 /// Accumulates points, thinning surface samples by surface_keep_fraction.
@@ -248,7 +269,198 @@ struct TreeSite {
   Eigen::Vector2d across;  ///< row normal at the tree
   double radius;
   int block, row;
+  double s = 0.0;          ///< along-row parameter [m]
+  Eigen::Vector2d seen = Eigen::Vector2d::Zero();  ///< where the map puts it (centre + drift)
 };
+
+/// splitmix64: per-cell decisions (ground holes) that leave the main sequence alone.
+double hash_uniform(std::uint64_t seed, std::int64_t ix, std::int64_t iy) {
+  std::uint64_t z = seed ^ (static_cast<std::uint64_t>(ix) * 0x9E3779B97F4A7C15ULL) ^
+                    (static_cast<std::uint64_t>(iy) * 0xC2B2AE3D27D4EB4FULL);
+  z += 0x9E3779B97F4A7C15ULL;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  z ^= z >> 31;
+  return static_cast<double>(z >> 11) * 0x1.0p-53;
+}
+
+/// Indices of the kept positions (sorted) of one block whose missing trees come in runs of 1 to
+/// max_run consecutive positions of a row, never merging into a longer run. Exactly `keep`
+/// positions stay; when the runs cannot reach the count, the rest go one by one.
+std::vector<std::size_t> keep_in_runs(Random& rng, int rows, int per_row, std::size_t keep,
+                                      int max_run) {
+  const std::size_t positions = static_cast<std::size_t>(rows) * per_row;
+  std::vector<char> gone(positions, 0);
+  std::size_t to_remove = positions - std::min(keep, positions);
+  auto run_from = [&](std::size_t row0, int t, int step) {
+    int n = 0;
+    for (int k = t; k >= 0 && k < per_row && gone[row0 + k]; k += step) ++n;
+    return n;
+  };
+  for (std::size_t attempt = 0; to_remove > 0 && attempt < 50 * positions; ++attempt) {
+    const std::size_t p = rng.index(positions);
+    const int want = 1 + static_cast<int>(rng.index(static_cast<std::uint64_t>(max_run)));
+    if (gone[p]) continue;
+    const std::size_t row0 = p - p % per_row;
+    const int t = static_cast<int>(p % per_row);
+    const int left = run_from(row0, t - 1, -1);
+    for (int k = 0; k < want && to_remove > 0 && t + k < per_row; ++k) {
+      if (gone[row0 + t + k]) break;
+      if (left + k + 1 + run_from(row0, t + k + 1, 1) > max_run) break;
+      gone[row0 + t + k] = 1;
+      --to_remove;
+    }
+  }
+  for (std::size_t p = 0; to_remove > 0 && p < positions; ++p) {
+    if (!gone[p]) {
+      gone[p] = 1;
+      --to_remove;
+    }
+  }
+  std::vector<std::size_t> kept;
+  for (std::size_t p = 0; p < positions; ++p) {
+    if (!gone[p]) kept.push_back(p);
+  }
+  return kept;
+}
+
+/// SLAM drift: every tree of a row shifts by a smooth function of its position along the row
+/// (mostly along the row, a third of it across); the truth keeps the surveyed centres.
+void apply_drift(Random& rng, const OrchardSpec& spec, int rows, std::vector<TreeSite>& sites,
+                 std::size_t first_site) {
+  std::vector<double> phase(2 * static_cast<std::size_t>(rows));
+  for (double& p : phase) p = rng.uniform(0.0, 2.0 * kPi);
+  const double k = 2.0 * kPi / spec.drift_wavelength_m;
+  for (std::size_t i = first_site; i < sites.size(); ++i) {
+    TreeSite& t = sites[i];
+    const Eigen::Vector2d along(t.across.y(), -t.across.x());
+    const double a = spec.drift_m * std::sin(k * t.s + phase[2 * t.row]);
+    const double c = spec.drift_m / 3.0 * std::sin(0.7 * k * t.s + phase[2 * t.row + 1]);
+    t.seen = t.center + a * along + c * t.across;
+  }
+}
+
+/// A trunk as a SLAM map keeps it: random points on the cylinder (each tree its own rate),
+/// spread by trunk_surface_noise_m, from the ground to `top` above it.
+void add_blob_trunk(CloudBuilder& cloud, Random& rng, const OrchardSpec& spec, const TreeSite& t,
+                    double z0, double top) {
+  const double rate = spec.trunk_points_per_m * rng.uniform(0.25, 1.75);
+  const std::size_t n = rng.count(rate * top);
+  const double cos_side = std::cos(spec.trunk_side_half_angle_rad);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double a = rng.uniform(0.0, 2.0 * kPi);
+    const double z = rng.uniform(0.0, top);
+    const double r = t.radius + rng.normal(spec.trunk_surface_noise_m);
+    const double dz = rng.normal(0.3 * spec.trunk_surface_noise_m);
+    const Eigen::Vector2d nrm(std::cos(a), std::sin(a));
+    if (spec.trunk_sides_only && std::abs(nrm.dot(t.across)) < cos_side) continue;
+    cloud.surface(t.center.x() + r * nrm.x(), t.center.y() + r * nrm.y(), z0 + z + dz);
+  }
+}
+
+/// Weeds, suckers and twigs under the trees: random points 0.2-1.0 m above the ground in a strip
+/// along every row line, gaps included.
+void add_row_clutter(CloudBuilder& cloud, Random& rng, const OrchardSpec& spec,
+                     const std::vector<BlockGeometry>& geoms, const Terrain& ground) {
+  const double w = spec.row_clutter_half_width_m;
+  for (std::size_t bi = 0; bi < geoms.size(); ++bi) {
+    const BlockGeometry& g = geoms[bi];
+    for (int r = 0; r < spec.blocks[bi].rows; ++r) {
+      const double v0 = r * spec.blocks[bi].row_spacing_m;
+      const std::size_t n = rng.count(spec.row_clutter_per_m2 * (g.length() + 2 * w) * 2 * w);
+      for (std::size_t i = 0; i < n; ++i) {
+        const double s = rng.uniform(-w, g.length() + w);
+        const double v = rng.uniform(v0 - w, v0 + w);
+        const double up = rng.uniform(0.2, 1.0);
+        const Eigen::Vector2d p = g.at(s, v);
+        cloud.add(p.x(), p.y(), ground(p.x(), p.y()) + up);
+      }
+    }
+  }
+}
+
+/// `points` random points (a mean count) uniform in the axis-aligned box [a, b]; a box flat along
+/// one axis is a wall, flat along two a wire.
+void add_box(CloudBuilder& cloud, Random& rng, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+             double points) {
+  const std::size_t n = rng.count(points);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double x = rng.uniform(a.x(), b.x());
+    const double y = rng.uniform(a.y(), b.y());
+    const double z = rng.uniform(a.z(), b.z());
+    cloud.add(x, y, z);
+  }
+}
+
+/// What a SLAM map holds beyond the block: a building, a fence, a block of bushes (hedges too
+/// wide for trunks) and stray returns, up to `far` beyond the headland box [lo, hi].
+void add_far_structures(CloudBuilder& cloud, Random& rng, const Terrain& ground,
+                        const Eigen::Vector2d& lo, const Eigen::Vector2d& hi, double far) {
+  const Eigen::Vector2d flo = lo - Eigen::Vector2d(far, far), fhi = hi + Eigen::Vector2d(far, far);
+  // A building 15 × 10 m, 5 m tall, beyond the far end of the rows: four walls, 20 points/m².
+  const Eigen::Vector2d b0(hi.x() + 0.5 * far, 0.5 * (lo.y() + hi.y()) - 5.0);
+  const double zb = ground(b0.x(), b0.y());
+  const Eigen::Vector2d b1 = b0 + Eigen::Vector2d(15.0, 10.0);
+  add_box(cloud, rng, {b0.x(), b0.y(), zb}, {b1.x(), b0.y(), zb + 5.0}, 20.0 * 15.0 * 5.0);
+  add_box(cloud, rng, {b0.x(), b1.y(), zb}, {b1.x(), b1.y(), zb + 5.0}, 20.0 * 15.0 * 5.0);
+  add_box(cloud, rng, {b0.x(), b0.y(), zb}, {b0.x(), b1.y(), zb + 5.0}, 20.0 * 10.0 * 5.0);
+  add_box(cloud, rng, {b1.x(), b0.y(), zb}, {b1.x(), b1.y(), zb + 5.0}, 20.0 * 10.0 * 5.0);
+  // A fence along the far side: wire netting 1.5 m high on a post every 3 m.
+  const double yf = hi.y() + 0.5 * far;
+  for (double x = lo.x() - 0.5 * far; x <= hi.x() + 0.5 * far; x += 3.0) {
+    const double z = ground(x, yf);
+    add_box(cloud, rng, {x - 0.05, yf - 0.05, z}, {x + 0.05, yf + 0.05, z + 1.5}, 12.0);
+    add_box(cloud, rng, {x, yf, z}, {x + 3.0, yf, z + 1.5}, 8.0 * 3.0 * 1.5);
+  }
+  // A block of bushes before the first trees: three hedges 1.2 m wide, 0.2-1.8 m tall.
+  for (int r = 0; r < 3; ++r) {
+    const double x0 = lo.x() - 0.8 * far, x1 = lo.x() - 0.3 * far;
+    const double y = lo.y() + r * 3.0;
+    const double z = ground(x0, y);
+    add_box(cloud, rng, {x0, y - 0.6, z + 0.2}, {x1, y + 0.6, z + 1.8}, 30.0 * (x1 - x0));
+  }
+  // Stray returns anywhere in the far box (birds, dust, multipath), ground to 8 m up.
+  const std::size_t strays = 3000;
+  for (std::size_t i = 0; i < strays; ++i) {
+    const double x = rng.uniform(flo.x(), fhi.x());
+    const double y = rng.uniform(flo.y(), fhi.y());
+    const double up = rng.uniform(-0.5, 8.0);
+    cloud.add(x, y, ground(x, y) + up);
+  }
+}
+
+/// One centroid per occupied voxel of `leaf` (in voxel order), as SLAM systems save maps.
+PointCloud voxel_downsample(const PointCloud& in, double leaf) {
+  struct Key {
+    std::int64_t x, y, z;
+    Eigen::Index i;
+    bool operator<(const Key& o) const {
+      return x != o.x ? x < o.x : y != o.y ? y < o.y : z != o.z ? z < o.z : i < o.i;
+    }
+  };
+  std::vector<Key> keys(static_cast<std::size_t>(in.rows()));
+  for (Eigen::Index i = 0; i < in.rows(); ++i) {
+    keys[static_cast<std::size_t>(i)] = {static_cast<std::int64_t>(std::floor(in(i, 0) / leaf)),
+                                         static_cast<std::int64_t>(std::floor(in(i, 1) / leaf)),
+                                         static_cast<std::int64_t>(std::floor(in(i, 2) / leaf)), i};
+  }
+  std::sort(keys.begin(), keys.end());
+  std::vector<float> pts;
+  for (std::size_t b = 0; b < keys.size();) {
+    std::size_t e = b;
+    double sum[3] = {0.0, 0.0, 0.0};
+    while (e < keys.size() && keys[e].x == keys[b].x && keys[e].y == keys[b].y &&
+           keys[e].z == keys[b].z) {
+      for (int c = 0; c < 3; ++c) sum[c] += in(keys[e].i, c);
+      ++e;
+    }
+    for (const double v : sum) pts.push_back(static_cast<float>(v / static_cast<double>(e - b)));
+    b = e;
+  }
+  PointCloud out(static_cast<Eigen::Index>(pts.size() / 3), 3);
+  std::copy(pts.begin(), pts.end(), out.data());
+  return out;
+}
 
 }  // namespace
 
@@ -285,10 +497,15 @@ SyntheticOrchard simulate_orchard(const OrchardSpec& spec) {
     std::vector<std::size_t> order(positions);
     for (std::size_t i = 0; i < positions; ++i) order[i] = i;
     const auto keep = static_cast<std::size_t>(std::llround(spec.density * positions));
-    for (std::size_t i = 0; i < keep; ++i) {
-      std::swap(order[i], order[i + rng.index(positions - i)]);
+    if (spec.max_missing_run > 0) {
+      order = keep_in_runs(rng, b.rows, b.trees_per_row, keep, spec.max_missing_run);
+    } else {
+      for (std::size_t i = 0; i < keep; ++i) {
+        std::swap(order[i], order[i + rng.index(positions - i)]);
+      }
+      std::sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(keep));
     }
-    std::sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(keep));
+    const std::size_t first_site = sites.size();
     for (std::size_t k = 0; k < keep; ++k) {
       const int r = static_cast<int>(order[k] / b.trees_per_row);
       const int t = static_cast<int>(order[k] % b.trees_per_row);
@@ -301,21 +518,35 @@ SyntheticOrchard simulate_orchard(const OrchardSpec& spec) {
       site.radius = rng.uniform(spec.trunk_radius_min_m, spec.trunk_radius_max_m);
       site.block = block;
       site.row = r;
+      site.s = s;
+      site.seen = site.center;
       sites.push_back(site);
       truth.trees.push_back({site.center, site.radius, block, r});
     }
+    if (spec.drift_m > 0.0) apply_drift(rng, spec, b.rows, sites, first_site);
   }
 
   CloudBuilder cloud(rng, spec.surface_keep_fraction);
   const double cos_side = std::cos(spec.trunk_side_half_angle_rad);
 
   // --- trees: trunk, canopy, low branches, suckers --------------------------------------------
-  for (const TreeSite& t : sites) {
+  for (const TreeSite& site : sites) {
+    // The map's view of the tree (drifted); the truth keeps site.center.
+    TreeSite t = site;
+    t.center = site.seen;
     const double z0 = ground(t.center.x(), t.center.y());
-    const double canopy_mid = 0.5 * (spec.canopy_base_m + spec.canopy_top_m);
-    // Trunk: a cylinder surface from the ground into the canopy, on a jittered (angle, z) grid.
+    double canopy_base = spec.canopy_base_m;
+    if (spec.canopy_base_spread_m > 0.0) {
+      canopy_base += rng.uniform(-spec.canopy_base_spread_m, spec.canopy_base_spread_m);
+    }
+    const double canopy_mid = 0.5 * (canopy_base + spec.canopy_top_m);
+    // Trunk: a cylinder surface from the ground into the canopy, on a jittered (angle, z) grid,
+    // or a sparse blob of random surface points.
+    if (spec.trunk_points_per_m > 0.0) add_blob_trunk(cloud, rng, spec, t, z0, canopy_mid);
     const int around = std::max(6, static_cast<int>(std::ceil(2.0 * kPi * t.radius / h)));
-    const int up = std::max(2, static_cast<int>(std::ceil(canopy_mid / h)));
+    const int up = spec.trunk_points_per_m > 0.0
+                       ? 0
+                       : std::max(2, static_cast<int>(std::ceil(canopy_mid / h)));
     for (int k = 0; k < up; ++k) {
       for (int j = 0; j < around; ++j) {
         const double a = 2.0 * kPi * (j + rng.uniform()) / around;
@@ -328,7 +559,7 @@ SyntheticOrchard simulate_orchard(const OrchardSpec& spec) {
     }
     // Canopy: an ellipsoid shell with some depth (foliage), bottom at canopy_base.
     const double ca = rng.uniform(spec.canopy_radius_min_m, spec.canopy_radius_max_m);
-    const double cc = 0.5 * (spec.canopy_top_m - spec.canopy_base_m);
+    const double cc = 0.5 * (spec.canopy_top_m - canopy_base);
     const Eigen::Vector2d cshift(rng.normal(0.08), rng.normal(0.08));
     const double p = 1.6;  // Knud Thomsen's approximation of the ellipsoid's area
     const double area = 4.0 * kPi *
@@ -349,7 +580,7 @@ SyntheticOrchard simulate_orchard(const OrchardSpec& spec) {
       const double az = rng.uniform(0.0, 2.0 * kPi);
       const double elev = rng.uniform(0.35, 0.8);
       const double len = rng.uniform(0.5, 1.0);
-      const double zb = rng.uniform(0.5, std::min(0.9, spec.canopy_base_m));
+      const double zb = rng.uniform(0.5, std::min(0.9, canopy_base));
       const Eigen::Vector2d d(std::cos(az), std::sin(az));
       const int n = std::max(2, static_cast<int>(std::ceil(len / h)));
       for (int i = 0; i <= n; ++i) {
@@ -406,7 +637,29 @@ SyntheticOrchard simulate_orchard(const OrchardSpec& spec) {
   const auto ny = static_cast<long>(std::ceil((hi.y() - lo.y()) / h));
   double ground_area = 0.0;
   double zmin = 1e300, zmax = -1e300;
-  for (long iy = 0; iy < ny; ++iy) {
+  if (spec.ground_points_per_m2 > 0.0) {
+    // Random ground points over the bounding box, kept on the ground outside the hole cells.
+    const double box_area = (hi.x() - lo.x()) * (hi.y() - lo.y());
+    const std::size_t n = rng.count(spec.ground_points_per_m2 * box_area);
+    std::size_t on = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double x = rng.uniform(lo.x(), hi.x());
+      const double y = rng.uniform(lo.y(), hi.y());
+      const double dz = rng.normal(spec.ground_noise_m);
+      const Eigen::Vector2d p(x, y);
+      if (!on_ground(p)) continue;
+      ++on;
+      const auto cx = static_cast<std::int64_t>(std::floor(x));
+      const auto cy = static_cast<std::int64_t>(std::floor(y));
+      if (hash_uniform(spec.seed, cx, cy) < spec.ground_hole_fraction) continue;
+      const double z = ground(x, y);
+      zmin = std::min(zmin, z);
+      zmax = std::max(zmax, z);
+      cloud.surface(x, y, z + dz);
+    }
+    ground_area = n > 0 ? box_area * static_cast<double>(on) / static_cast<double>(n) : 0.0;
+  }
+  for (long iy = 0; iy < (spec.ground_points_per_m2 > 0.0 ? 0 : ny); ++iy) {
     for (long ix = 0; ix < nx; ++ix) {
       const Eigen::Vector2d p(lo.x() + (ix + rng.uniform()) * h, lo.y() + (iy + rng.uniform()) * h);
       if (!on_ground(p)) continue;
@@ -446,7 +699,12 @@ SyntheticOrchard simulate_orchard(const OrchardSpec& spec) {
               rng.uniform(zmin - 1.0, zmax + spec.canopy_top_m + 2.0));
   }
 
-  out.cloud = cloud.take();
+  if (spec.row_clutter_per_m2 > 0.0) add_row_clutter(cloud, rng, spec, geoms, ground);
+  if (spec.far_structures_m > 0.0) {
+    add_far_structures(cloud, rng, ground, lo, hi, spec.far_structures_m);
+  }
+  out.cloud = spec.voxel_leaf_m > 0.0 ? voxel_downsample(cloud.take(), spec.voxel_leaf_m)
+                                      : cloud.take();
   return out;
 }
 
@@ -460,6 +718,34 @@ OrchardSpec orchard_preset(const std::string& name) {
     o.low_branch_probability = 0.3;
     o.sucker_probability = 0.2;
     o.outlier_fraction = 0.002;
+  };
+  // A LIO-SAM map of an apple block as saved (cloud_stats.hpp lists the real map's figures).
+  auto slam = [&realistic](OrchardSpec& o) {
+    realistic(o);
+    OrchardBlockSpec b;
+    b.rows = 4;
+    b.trees_per_row = 45;
+    b.row_spacing_m = 3.75;
+    b.tree_spacing_m = 1.4;
+    o.blocks = {b};
+    o.point_spacing_m = 0.17;
+    o.max_missing_run = 4;
+    o.ground_points_per_m2 = 15.0;
+    o.ground_hole_fraction = 0.25;
+    o.ground_noise_m = 0.02;
+    o.trunk_points_per_m = 40.0;
+    o.trunk_surface_noise_m = 0.04;
+    o.trunk_radius_min_m = 0.05;
+    o.trunk_radius_max_m = 0.1;
+    o.canopy_base_spread_m = 0.3;
+    o.canopy_radius_min_m = 0.6;
+    o.canopy_radius_max_m = 1.0;
+    o.sucker_probability = 0.4;
+    o.low_branch_probability = 0.4;
+    o.row_clutter_per_m2 = 20.0;
+    o.drift_m = 0.04;
+    o.far_structures_m = 50.0;
+    o.voxel_leaf_m = 0.1;
   };
   if (name == "default") {
     realistic(s);
@@ -507,6 +793,9 @@ OrchardSpec orchard_preset(const std::string& name) {
   } else if (name == "large") {
     realistic(s);
     s.point_spacing_m = 0.0285;
+  } else if (name == "slam" || name == "slam_sparse" || name == "slam_half") {
+    slam(s);
+    s.density = name == "slam" ? 1.0 : name == "slam_sparse" ? 0.7 : 0.5;
   } else {
     std::string known;
     for (const auto& n : orchard_preset_names()) known += (known.empty() ? "" : ", ") + n;
@@ -516,8 +805,8 @@ OrchardSpec orchard_preset(const std::string& name) {
 }
 
 std::vector<std::string> orchard_preset_names() {
-  return {"default", "sparse", "rotated", "curved", "two_blocks",
-          "lio_sam", "flat",   "small",   "large"};
+  return {"default", "sparse", "rotated", "curved", "two_blocks", "lio_sam",
+          "flat",    "small",  "large",   "slam",   "slam_sparse", "slam_half"};
 }
 
 std::string truth_to_json(const OrchardTruth& truth) {

@@ -9,6 +9,7 @@
 #include <pcl/segmentation/extract_clusters.h>
 
 #include <Eigen/Dense>
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -17,6 +18,8 @@
 #include <numeric>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "util.hpp"
@@ -47,6 +50,27 @@ void validate(const TrunkDetectorConfig& c) {
   need(c.min_inlier_fraction >= 0.0 && c.min_inlier_fraction <= 1.0,
        "min_inlier_fraction must be in [0, 1]");
   need(c.max_fit_rmse_m > 0.0, "max_fit_rmse_m must be positive");
+  need(c.blob_radius_m > 0.0 && std::isfinite(c.blob_radius_m), "blob_radius_m must be positive");
+  need(c.blob_background_m > 1.5 * c.blob_radius_m && std::isfinite(c.blob_background_m),
+       "blob_background_m must exceed 1.5 * blob_radius_m");
+  need(c.blob_separation_m >= c.blob_radius_m && std::isfinite(c.blob_separation_m),
+       "blob_separation_m must be >= blob_radius_m");
+  need(c.blob_weak_points >= 1 && c.blob_min_points >= c.blob_weak_points,
+       "blob points must satisfy 1 <= blob_weak_points <= blob_min_points");
+  need(c.blob_sigma >= c.blob_weak_sigma && c.blob_weak_sigma >= 0.0,
+       "blob sigmas must satisfy 0 <= blob_weak_sigma <= blob_sigma");
+  need(c.blob_min_levels >= 1, "blob_min_levels must be >= 1");
+  need(c.blob_min_roundness >= 0.0 && c.blob_min_roundness <= 1.0,
+       "blob_min_roundness must be in [0, 1]");
+  need(c.max_circle_offset >= 0.0, "max_circle_offset must be >= 0");
+  need(c.min_circle_inliers >= 3, "min_circle_inliers must be >= 3");
+  need(c.canopy_check_m >= 0.0 && c.canopy_radius_m > 0.0,
+       "canopy_check_m must be >= 0 and canopy_radius_m positive");
+  need(c.min_canopy_fraction >= 0.0, "min_canopy_fraction must be >= 0");
+  need(c.min_arc_sectors >= 0 && c.min_arc_sectors <= 8, "min_arc_sectors must be in [0, 8]");
+  need(c.row_offset_m > 0.0, "row_offset_m must be positive");
+  need(c.row_spacing_tolerance > 0.0 && c.row_spacing_tolerance < 0.5,
+       "row_spacing_tolerance must be in (0, 0.5)");
 }
 
 /// A band point (or voxel centroid): position, height above ground, supporting cloud points.
@@ -245,6 +269,284 @@ Circle fit_trunk_circle(const std::vector<Eigen::Vector2d>& p, double rmin, doub
   return g;
 }
 
+
+/// How many of the 8 45° sectors around the circle's centre hold an inlier.
+int arc_sectors(const std::vector<BandPoint>& vox, const std::vector<int>& idx, const Circle& c,
+                double inlier_m) {
+  unsigned mask = 0;
+  for (const int i : idx) {
+    const Eigen::Vector2d d = Eigen::Vector2d(vox[i].x, vox[i].y) - c.c;
+    if (std::abs(d.norm() - c.r) > inlier_m) continue;
+    const double a = std::atan2(d.y(), d.x()) + 3.14159265358979323846;
+    mask |= 1u << std::clamp(static_cast<int>(a / (3.14159265358979323846 / 4.0)), 0, 7);
+  }
+  int n = 0;
+  for (int s = 0; s < 8; ++s) n += (mask >> s) & 1u;
+  return n;
+}
+
+/// Indices of 2-D points bucketed on a square grid, for radius queries.
+class PointGrid {
+ public:
+  PointGrid(double cell) : cell_(cell) {}
+  void add(const Eigen::Vector2d& p, int index) { cells_[key(p.x(), p.y())].push_back(index); }
+  /// Calls f(index) for every index whose bucket lies within r of c (the caller checks the
+  /// exact distance).
+  template <typename F>
+  void near(const Eigen::Vector2d& c, double r, F&& f) const {
+    const auto x0 = cell_of(c.x() - r), x1 = cell_of(c.x() + r);
+    const auto y0 = cell_of(c.y() - r), y1 = cell_of(c.y() + r);
+    for (std::int64_t y = y0; y <= y1; ++y) {
+      for (std::int64_t x = x0; x <= x1; ++x) {
+        const auto it = cells_.find(pack(x, y));
+        if (it == cells_.end()) continue;
+        for (const int i : it->second) f(i);
+      }
+    }
+  }
+
+ private:
+  std::int64_t cell_of(double v) const { return static_cast<std::int64_t>(std::floor(v / cell_)); }
+  static std::int64_t pack(std::int64_t x, std::int64_t y) { return (x << 32) ^ (y & 0xFFFFFFFF); }
+  std::int64_t key(double x, double y) const { return pack(cell_of(x), cell_of(y)); }
+  double cell_;
+  std::unordered_map<std::int64_t, std::vector<int>> cells_;
+};
+
+/// What the band voxels around a blob centre say.
+struct Blob {
+  Eigen::Vector2d c = Eigen::Vector2d::Zero();
+  int n = 0;             ///< voxels within blob_radius_m
+  int points = 0;        ///< cloud points of those voxels
+  int levels = 0;        ///< occupied 0.1 m height levels of the band
+  double background = 0.0;  ///< voxels expected within blob_radius_m from the ring around
+  double radius = 0.0;   ///< median distance of the blob's voxels from the centre [m]
+  double roundness = 1.0;  ///< smaller / larger eigenvalue of the spread out to the ring's edge
+};
+
+/// Moves a blob centre to the mean of its voxels (those of the lower band when there are
+/// three, as low canopy and twigs reach the band's top), then measures it.
+Blob measure_blob(const std::vector<BandPoint>& vox, const PointGrid& grid,
+                  const std::vector<char>& free, Eigen::Vector2d c, const TrunkDetectorConfig& k) {
+  const double r = k.blob_radius_m;
+  const double low = k.band_min_m + 0.6 * (k.band_max_m - k.band_min_m);
+  for (int it = 0; it < 6; ++it) {
+    Eigen::Vector2d sum_all = Eigen::Vector2d::Zero(), sum_low = Eigen::Vector2d::Zero();
+    int n_all = 0, n_low = 0;
+    grid.near(c, r, [&](int i) {
+      const Eigen::Vector2d p(vox[i].x, vox[i].y);
+      if (!free[i] || (p - c).squaredNorm() > r * r) return;
+      sum_all += p;
+      ++n_all;
+      if (vox[i].h <= low) {
+        sum_low += p;
+        ++n_low;
+      }
+    });
+    if (n_all == 0) break;
+    const Eigen::Vector2d next = n_low >= 3 ? sum_low / n_low : sum_all / n_all;
+    const bool done = (next - c).squaredNorm() < 1e-8;
+    c = next;
+    if (done) break;
+  }
+  Blob b;
+  b.c = c;
+  const double ring0 = 1.5 * r, ring1 = k.blob_background_m;
+  std::vector<char> level(64, 0);
+  std::vector<double> dist;
+  int ring = 0, all = 0;
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d sum2 = Eigen::Matrix2d::Zero();
+  grid.near(c, ring1, [&](int i) {
+    if (!free[i]) return;
+    const Eigen::Vector2d p(vox[i].x, vox[i].y);
+    const double d = (p - c).norm();
+    if (d <= ring1) {
+      ++all;
+      sum += p - c;
+      sum2 += (p - c) * (p - c).transpose();
+    }
+    if (d <= r) {
+      ++b.n;
+      b.points += vox[i].count;
+      dist.push_back(d);
+      const int l = static_cast<int>((vox[i].h - k.band_min_m) / 0.1);
+      level[static_cast<std::size_t>(std::clamp(l, 0, 63))] = 1;
+    } else if (d >= ring0 && d <= ring1) {
+      ++ring;
+    }
+  });
+  b.levels = static_cast<int>(std::count(level.begin(), level.end(), 1));
+  if (all >= 3) {
+    const Eigen::Vector2d mean = sum / all;
+    const Eigen::Matrix2d cov = sum2 / all - mean * mean.transpose();
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(cov);
+    const double big = es.eigenvalues()(1);
+    b.roundness = big > 0.0 ? std::max(0.0, es.eigenvalues()(0)) / big : 1.0;
+  }
+  b.background = ring * (r * r) / (ring1 * ring1 - ring0 * ring0);
+  if (!dist.empty()) {
+    std::nth_element(dist.begin(), dist.begin() + dist.size() / 2, dist.end());
+    b.radius = dist[dist.size() / 2];
+  }
+  return b;
+}
+
+/// Whether the row structure confirms a weak blob at w: it lies on the line through two found
+/// trunks of a row (within row_offset_m), a whole number of local tree spacings from both.
+bool row_confirms(const Eigen::Vector2d& w, const std::vector<Trunk>& found,
+                  const PointGrid& grid, const TrunkDetectorConfig& k) {
+  // The local tree spacing: the median nearest-neighbour distance of the found trunks near w.
+  std::vector<int> near;
+  grid.near(w, 6.0, [&](int i) {
+    if ((found[i].center_m - w).norm() <= 6.0) near.push_back(i);
+  });
+  if (near.size() < 2) return false;
+  std::vector<double> nn;
+  for (const int i : near) {
+    double best = 1e300;
+    for (const int j : near) {
+      if (i != j) best = std::min(best, (found[i].center_m - found[j].center_m).norm());
+    }
+    nn.push_back(best);
+  }
+  std::nth_element(nn.begin(), nn.begin() + nn.size() / 2, nn.end());
+  const double s = nn[nn.size() / 2];
+  auto whole = [&](double d) {
+    const double q = d / s;
+    return q >= 0.5 && std::abs(q - std::round(q)) <= k.row_spacing_tolerance;
+  };
+  for (std::size_t a = 0; a < near.size(); ++a) {
+    const Eigen::Vector2d pa = found[near[a]].center_m;
+    if ((pa - w).norm() > 3.5 * s || !whole((pa - w).norm())) continue;
+    for (std::size_t b = a + 1; b < near.size(); ++b) {
+      const Eigen::Vector2d pb = found[near[b]].center_m;
+      const double ab = (pb - pa).norm();
+      if (ab < 0.5 * s || ab > 2.5 * s || (pb - w).norm() > 3.5 * s) continue;
+      if (!whole((pb - w).norm())) continue;
+      const Eigen::Vector2d u = (pb - pa) / ab;
+      const Eigen::Vector2d d = w - pa;
+      if (std::abs(d.x() * u.y() - d.y() * u.x()) <= k.row_offset_m) return true;
+    }
+  }
+  return false;
+}
+
+Trunk blob_trunk(const Blob& b, const TrunkDetectorConfig& k) {
+  Trunk t;
+  t.center_m = b.c;
+  t.radius_m = std::clamp(b.radius, k.min_radius_m, k.max_radius_m);
+  t.points = b.points;
+  return t;
+}
+
+/// Blobs among the band voxels farther than blob_separation_m from every trunk found so far;
+/// appends the strong ones and the weak ones the row structure confirms.
+/// Points of the canopy layer within canopy_radius_m of each position.
+std::vector<int> canopy_counts(const std::vector<Eigen::Vector2d>& canopy, const PointGrid& grid,
+                               const std::vector<Eigen::Vector2d>& at, double radius) {
+  std::vector<int> out;
+  for (const auto& c : at) {
+    int n = 0;
+    grid.near(c, radius, [&](int i) {
+      if ((canopy[i] - c).squaredNorm() <= radius * radius) ++n;
+    });
+    out.push_back(n);
+  }
+  return out;
+}
+
+void find_blobs(const std::vector<BandPoint>& vox, const std::vector<Eigen::Vector2d>& canopy,
+                std::vector<Trunk>& trunks, const TrunkDetectorConfig& k, TrunkStats& st) {
+  const double sep = k.blob_separation_m, r = k.blob_radius_m;
+  PointGrid found_grid(sep);
+  for (std::size_t i = 0; i < trunks.size(); ++i) {
+    found_grid.add(trunks[i].center_m, static_cast<int>(i));
+  }
+  std::vector<char> free(vox.size(), 1);
+  PointGrid grid(r);
+  for (std::size_t i = 0; i < vox.size(); ++i) {
+    const Eigen::Vector2d p(vox[i].x, vox[i].y);
+    found_grid.near(p, sep, [&](int t) {
+      if ((trunks[t].center_m - p).norm() <= sep) free[i] = 0;
+    });
+    if (free[i]) grid.add(p, static_cast<int>(i));
+  }
+  // Voxels by how many free voxels lie within r of them: the peaks first.
+  std::vector<std::pair<int, int>> order;
+  for (std::size_t i = 0; i < vox.size(); ++i) {
+    if (!free[i]) continue;
+    const Eigen::Vector2d p(vox[i].x, vox[i].y);
+    int n = 0;
+    grid.near(p, r, [&](int j) {
+      if (free[j] && (Eigen::Vector2d(vox[j].x, vox[j].y) - p).squaredNorm() <= r * r) ++n;
+    });
+    if (n >= k.blob_weak_points) order.emplace_back(-n, static_cast<int>(i));
+  }
+  std::sort(order.begin(), order.end());
+  std::vector<char> seen(vox.size(), 0);
+  std::vector<Blob> weak;
+  const std::size_t first_blob = trunks.size();
+  auto claim = [&](const Eigen::Vector2d& c, double radius) {
+    grid.near(c, radius, [&](int j) {
+      if ((Eigen::Vector2d(vox[j].x, vox[j].y) - c).norm() <= radius) seen[j] = 1;
+    });
+  };
+  for (const auto& [neg_n, i] : order) {
+    if (seen[i]) continue;
+    const Blob b = measure_blob(vox, grid, free, {vox[i].x, vox[i].y}, k);
+    ++st.blob_candidates;
+    const double sd = std::sqrt(b.background + 1.0);
+    const bool strong = b.n >= k.blob_min_points && b.n >= b.background + k.blob_sigma * sd &&
+                        b.levels >= k.blob_min_levels;
+    const bool maybe = b.n >= k.blob_weak_points && b.n >= b.background + k.blob_weak_sigma * sd &&
+                       b.levels >= k.blob_min_levels - 1;
+    const bool round = b.roundness >= k.blob_min_roundness;
+    bool clash = !round;  // along a line, or a trunk found already lies too close
+    found_grid.near(b.c, sep, [&](int t) {
+      if ((trunks[t].center_m - b.c).norm() < sep) clash = true;
+    });
+    if (clash || !(strong || maybe)) {
+      ++st.blob_rejected;
+      claim(b.c, r);
+      claim({vox[i].x, vox[i].y}, 0.5 * r);
+      continue;
+    }
+    claim(b.c, sep);
+    if (strong) {
+      found_grid.add(b.c, static_cast<int>(trunks.size()));
+      trunks.push_back(blob_trunk(b, k));
+    } else {
+      weak.push_back(b);
+    }
+  }
+  st.blob_trunks = trunks.size() - first_blob;
+  // Weak blobs: only where the row structure (the trunks found above) confirms them and, where
+  // the found trees carry a canopy, with a canopy above them (a row's gap has none).
+  PointGrid canopy_grid(k.canopy_radius_m);
+  for (std::size_t i = 0; i < canopy.size(); ++i) canopy_grid.add(canopy[i], static_cast<int>(i));
+  std::vector<Eigen::Vector2d> at;
+  for (const Trunk& t : trunks) at.push_back(t.center_m);
+  std::vector<int> typical = canopy_counts(canopy, canopy_grid, at, k.canopy_radius_m);
+  double need = 0.0;
+  if (!typical.empty()) {
+    std::nth_element(typical.begin(), typical.begin() + typical.size() / 2, typical.end());
+    need = k.min_canopy_fraction * typical[typical.size() / 2];
+  }
+  at.clear();
+  for (const Blob& b : weak) at.push_back(b.c);
+  const std::vector<int> above = canopy_counts(canopy, canopy_grid, at, k.canopy_radius_m);
+  const std::size_t confirmed_from = trunks.size();
+  for (std::size_t w = 0; w < weak.size(); ++w) {
+    const Blob& b = weak[w];
+    if (above[w] >= need && row_confirms(b.c, trunks, found_grid, k)) {
+      trunks.push_back(blob_trunk(b, k));
+    } else {
+      ++st.blob_rejected;
+    }
+  }
+  st.row_trunks = trunks.size() - confirmed_from;
+}
 }  // namespace
 
 std::vector<Trunk> detect_trunks(const Eigen::Ref<const PointCloud>& cloud,
@@ -278,6 +580,7 @@ std::vector<Trunk> detect_trunks(const Eigen::Ref<const PointCloud>& cloud,
   // 1. The band above the local ground (before any kd-tree).
   auto t = Clock::now();
   std::vector<BandPoint> band;
+  std::vector<Eigen::Vector2d> canopy;  // points in the canopy_check_m above the band
   for (Eigen::Index i = 0; i < cloud.rows(); ++i) {
     const float x = cloud(i, 0), y = cloud(i, 1), z = cloud(i, 2);
     if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z)) {
@@ -285,6 +588,9 @@ std::vector<Trunk> detect_trunks(const Eigen::Ref<const PointCloud>& cloud,
       continue;
     }
     const double h = z - ground.height_at(x, y);
+    if (h > config.band_max_m && h <= config.band_max_m + config.canopy_check_m) {
+      canopy.emplace_back(x, y);
+    }
     if (h < config.band_min_m || h > config.band_max_m) continue;
     band.push_back({x, y, z, static_cast<float>(h), 1});
   }
@@ -328,7 +634,7 @@ std::vector<Trunk> detect_trunks(const Eigen::Ref<const PointCloud>& cloud,
     const auto& idx = cl.indices;
     const int n = static_cast<int>(idx.size());
     if (n < config.min_cluster_points || n > config.max_cluster_points) {
-      ++st.rejected;
+      ++st.rejected_size;
       continue;
     }
     float x0 = vox[idx[0]].x, x1 = x0, y0 = vox[idx[0]].y, y1 = y0, h0 = vox[idx[0]].h, h1 = h0;
@@ -346,13 +652,13 @@ std::vector<Trunk> detect_trunks(const Eigen::Ref<const PointCloud>& cloud,
     const double footprint = std::max(x1 - x0, y1 - y0);
     if (footprint > config.max_footprint_m || footprint < config.min_radius_m ||
         (h1 - h0) < config.min_vertical_fraction * band_height) {
-      ++st.rejected;
+      ++st.rejected_shape;
       continue;
     }
     Circle c =
         fit_trunk_circle(xy, config.min_radius_m, config.max_radius_m, config.circle_inlier_m);
     if (!c.ok) {
-      ++st.rejected;
+      ++st.rejected_fit;
       continue;
     }
     // Refit on the inliers (drops branches, suckers and stray returns from the estimate).
@@ -368,18 +674,25 @@ std::vector<Trunk> detect_trunks(const Eigen::Ref<const PointCloud>& cloud,
     int support = 0;
     double sse = 0.0;
     int inliers = 0;
+    Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
     for (const int i : idx) {
-      const double e = std::abs((Eigen::Vector2d(vox[i].x, vox[i].y) - c.c).norm() - c.r);
+      const Eigen::Vector2d q(vox[i].x, vox[i].y);
+      const double e = std::abs((q - c.c).norm() - c.r);
       if (e <= config.circle_inlier_m) {
         ++inliers;
         sse += e * e;
         support += vox[i].count;
+        centroid += q;
       }
     }
     const double rmse = inliers > 0 ? std::sqrt(sse / inliers) : 1e9;
-    if (inliers < config.min_cluster_points || inliers < config.min_inlier_fraction * n ||
-        rmse > config.max_fit_rmse_m) {
-      ++st.rejected;
+    const double offset = inliers > 0 ? (centroid / inliers - c.c).norm() : 1e9;
+    if (inliers < std::max(config.min_cluster_points, config.min_circle_inliers) ||
+        inliers < config.min_inlier_fraction * n ||
+        rmse > config.max_fit_rmse_m ||
+        offset > config.max_circle_offset * c.r + config.circle_inlier_m ||
+        arc_sectors(vox, idx, c, config.circle_inlier_m) < config.min_arc_sectors) {
+      ++st.rejected_fit;
       continue;
     }
     Trunk tr;
@@ -388,6 +701,9 @@ std::vector<Trunk> detect_trunks(const Eigen::Ref<const PointCloud>& cloud,
     tr.points = support;
     trunks.push_back(tr);
   }
+  st.rejected = st.rejected_size + st.rejected_shape + st.rejected_fit;
+  st.circle_trunks = trunks.size();
+  find_blobs(vox, canopy, trunks, config, st);
   st.fit_ms = ms_since(t);
   // A stable order: by x, then y.
   std::sort(trunks.begin(), trunks.end(), [](const Trunk& a, const Trunk& b) {

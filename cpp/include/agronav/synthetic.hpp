@@ -65,6 +65,34 @@ struct OrchardSpec {
   double point_spacing_m = 0.09;      ///< sampling of surfaces [m]; see the point counts above
   double headland_m = 6.0;            ///< ground beyond the rows' ends and sides [m]
   std::uint64_t seed = 1;             ///< the same seed gives the same orchard
+
+  // SLAM-map realism (the "slam" presets). Every default leaves it off, and then the cloud is
+  // the same as without these fields.
+  int max_missing_run = 0;            ///< > 0: trees go missing in runs of 1 to this many
+                                      ///< consecutive positions (never longer), still exactly
+                                      ///< round(density · positions) kept; 0: one by one
+  double ground_points_per_m2 = 0.0;  ///< > 0: ground as uniform random points at this density
+                                      ///< instead of the jittered grid [1/m²]
+  double ground_hole_fraction = 0.0;  ///< with ground_points_per_m2: fraction of the 1 m ground
+                                      ///< cells that hold no ground point (unseen patches)
+  double trunk_points_per_m = 0.0;    ///< > 0: trunks as sparse blobs of random surface points,
+                                      ///< this many per metre of height on average (each tree
+                                      ///< draws its own rate, 0.25-1.75 times this), instead of
+                                      ///< the surface grid [1/m]
+  double canopy_base_spread_m = 0.0;  ///< each tree's canopy base is uniform in
+                                      ///< canopy_base_m ± this [m]
+  double row_clutter_per_m2 = 0.0;    ///< random points 0.2-1.0 m above ground within
+                                      ///< row_clutter_half_width_m of each row line, gaps
+                                      ///< included (weeds, suckers, twigs under the trees) [1/m²]
+  double row_clutter_half_width_m = 0.6;  ///< [m]
+  double drift_m = 0.0;               ///< SLAM drift: each tree's points shift along its row by
+                                      ///< up to this much, a smooth function of the position
+                                      ///< (the truth keeps the surveyed centre) [m]
+  double drift_wavelength_m = 25.0;   ///< wavelength of the drift along a row [m]
+  double far_structures_m = 0.0;      ///< > 0: a building, a fence, a block of bushes and stray
+                                      ///< returns up to this far beyond the headlands [m]
+  double voxel_leaf_m = 0.0;          ///< > 0: the whole cloud voxel-downsampled at the end (one
+                                      ///< centroid per occupied voxel), as SLAM maps are saved [m]
 };
 
 /// Ground truth of a synthetic orchard.
@@ -118,6 +146,14 @@ double orchard_ground_height(const OrchardSpec& spec, double x_m, double y_m);
 ///  - "flat":       "default" without slope, undulation or clutter
 ///  - "small":      4 rows × 10 trees, for quick checks
 ///  - "large":      "default" at 0.0285 m spacing (≈ 10 M points), for benchmarks
+///  - "slam":       a LIO-SAM map of an apple block as saved: 4 rows × 45 trees, 3.75 m × 1.4 m,
+///                  ground as 15 random points per m² with a quarter of the 1 m cells empty,
+///                  trunks as sparse noisy blobs (5-40 band points), canopy from 0.6-1.2 m,
+///                  weeds and suckers under the trees, 4 cm drift along the rows, runs of up to
+///                  4 missing trees, far structures (bounds ≈ 15 × the block), 0.1 m voxels
+///                  (≈ 0.1 M points; see cloud_stats)
+///  - "slam_sparse": "slam" at density 0.7
+///  - "slam_half":  "slam" at density 0.5
 /// Throws std::invalid_argument naming the preset when it is unknown.
 OrchardSpec orchard_preset(const std::string& name);
 

@@ -37,6 +37,43 @@ struct TrunkDetectorConfig {
   double min_inlier_fraction = 0.5;  ///< fewer circle inliers than this fraction: not a trunk
   double max_fit_rmse_m = 0.03;  ///< RMS distance of the inliers from the circle above this:
                                  ///< not a trunk [m]
+  int min_circle_inliers = 16;   ///< a circle needs this many inlier voxels (sparser trunks
+                                 ///< are left to the blob search, which centres them better)
+  int min_arc_sectors = 4;       ///< the inliers must cover this many of the 8 45° sectors
+                                 ///< around the centre (an arc too short to place a centre
+                                 ///< leaves the cluster to the blob search)
+  double max_circle_offset = 0.5;  ///< the circle's centre lies within this fraction of its
+                                   ///< radius (plus circle_inlier_m) of its inliers' centroid;
+                                   ///< farther, the arc is too lopsided to place the centre
+                                   ///< and the blob search takes the cluster
+
+  // Blobs: trunks as sparse SLAM maps keep them (a smeared column of a few points, not a circle),
+  // searched among the band points no circle fit explained. The point thresholds adapt to the
+  // local background: a blob must stand out of the points around it.
+  double blob_radius_m = 0.15;     ///< a blob's points lie within this of its centre [m]
+  double blob_background_m = 0.6;  ///< the background is counted in the ring from
+                                   ///< 1.5 · blob_radius_m out to this [m]
+  double blob_separation_m = 0.8;  ///< two trunks are at least this far apart [m]
+  int blob_min_points = 6;         ///< a blob on its own needs this many voxels and
+  double blob_sigma = 4.0;         ///< this many standard deviations above the background count
+  int blob_weak_points = 3;        ///< weaker blobs (this many voxels and
+  double blob_weak_sigma = 2.0;    ///< this many sigmas) count only where the row structure
+                                   ///< confirms them
+  double blob_min_roundness = 0.08;  ///< the voxels within blob_background_m of a blob must
+                                     ///< not lie along a line: the smaller over the larger
+                                     ///< eigenvalue of their spread is at least this (rejects
+                                     ///< walls, fences, hedges)
+  int blob_min_levels = 3;         ///< the blob's voxels occupy this many of the band's
+                                   ///< 0.1 m height levels (rejects grass and canopy tips)
+  double row_offset_m = 0.15;      ///< row structure: a weak blob lies this close to the line
+                                   ///< through two trunks of its row [m]
+  double row_spacing_tolerance = 0.25;  ///< and within this fraction of the local tree spacing
+                                        ///< of a whole number of spacings from both
+  double canopy_check_m = 1.2;     ///< a weak blob also needs canopy: points up to this far
+                                   ///< above the band [m]
+  double canopy_radius_m = 0.5;    ///< within this of its centre [m]
+  double min_canopy_fraction = 0.3;  ///< at least this fraction of the median count above the
+                                     ///< trunks found (no test where they carry none)
 };
 
 /// Counts from one detection run, for reports and tests.
@@ -46,7 +83,16 @@ struct TrunkStats {
   std::size_t band_points = 0;      ///< points inside the trunk band
   std::size_t voxels = 0;           ///< band points after voxel downsampling
   std::size_t clusters = 0;         ///< clusters before filtering
-  std::size_t rejected = 0;         ///< clusters the filters rejected
+  std::size_t rejected = 0;         ///< clusters the filters rejected (the sum of the three)
+  std::size_t rejected_size = 0;    ///< clusters with too few or too many voxels
+  std::size_t rejected_shape = 0;   ///< clusters too wide, too thin or too short
+  std::size_t rejected_fit = 0;     ///< clusters without a good circle
+  std::size_t circle_trunks = 0;    ///< trunks found by a circle fit
+  std::size_t blob_candidates = 0;  ///< blob candidates among the unexplained band points
+  std::size_t blob_trunks = 0;      ///< blobs strong enough on their own
+  std::size_t row_trunks = 0;       ///< weak blobs the row structure confirmed
+  std::size_t blob_rejected = 0;    ///< blob candidates rejected (weak and unconfirmed, too few
+                                    ///< levels, or no contrast to the background)
   double ground_ms = 0.0;           ///< wall time of the ground estimate (0 when given) [ms]
   double band_ms = 0.0;             ///< wall time of the band filter and voxel grid [ms]
   double cluster_ms = 0.0;          ///< wall time of the kd-tree and clustering [ms]
@@ -57,9 +103,14 @@ struct TrunkStats {
 /// clustering, filters on size, width and verticality, and a circle fit per cluster (algebraic
 /// Kåsa fit and three-point RANSAC candidates, refined by robust Gauss–Newton on the geometric
 /// distance; a cluster thinner than min_radius_m is rejected, and above max_radius_m the radius
-/// is clamped and only the centre fitted, as for trunks seen from one side). Points with a NaN
-/// or infinite coordinate are dropped and counted in the stats. Throws std::invalid_argument for
-/// an empty cloud or inconsistent settings.
+/// is clamped and only the centre fitted, as for trunks seen from one side). Then, among the
+/// band voxels no circle explained, blobs: peaks of the voxel count within blob_radius_m that
+/// stand blob_sigma above their background ring and span the band's height, centred by a
+/// mean shift over the lower band; weaker peaks are kept only where the row structure confirms
+/// them (on the line through two found trunks, a whole number of tree spacings from both), so
+/// no trunk is made up in a row's gap. Points with a NaN or infinite coordinate are dropped and
+/// counted in the stats. Throws std::invalid_argument for an empty cloud or inconsistent
+/// settings.
 std::vector<Trunk> detect_trunks(const PointCloud& cloud, const TrunkDetectorConfig& config = {},
                                  TrunkStats* stats = nullptr);
 
