@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "agronav/cloud_stats.hpp"
 #include "agronav/ground.hpp"
 #include "agronav/synthetic.hpp"
 #include "agronav/trunks.hpp"
@@ -115,6 +116,7 @@ void bind_perception(py::module_& m) {
   AGRONAV_FIELD(canopy_radius_min_m);
   AGRONAV_FIELD(canopy_radius_max_m);
   AGRONAV_FIELD(canopy_top_m);
+  AGRONAV_FIELD(canopy_offset_m);
   AGRONAV_FIELD(ground_slope);
   AGRONAV_FIELD(slope_heading_rad);
   AGRONAV_FIELD(undulation_m);
@@ -130,6 +132,18 @@ void bind_perception(py::module_& m) {
   AGRONAV_FIELD(surface_keep_fraction);
   AGRONAV_FIELD(point_spacing_m);
   AGRONAV_FIELD(headland_m);
+  AGRONAV_FIELD(max_missing_run);
+  AGRONAV_FIELD(ground_points_per_m2);
+  AGRONAV_FIELD(ground_hole_fraction);
+  AGRONAV_FIELD(trunk_points_per_m);
+  AGRONAV_FIELD(canopy_base_spread_m);
+  AGRONAV_FIELD(row_clutter_per_m2);
+  AGRONAV_FIELD(row_clutter_half_width_m);
+  AGRONAV_FIELD(tree_clutter_points);
+  AGRONAV_FIELD(drift_m);
+  AGRONAV_FIELD(drift_wavelength_m);
+  AGRONAV_FIELD(far_structures_m);
+  AGRONAV_FIELD(voxel_leaf_m);
 #undef AGRONAV_FIELD
   spec.def("__repr__", [](const OrchardSpec& s) {
     std::ostringstream os;
@@ -293,6 +307,23 @@ void bind_perception(py::module_& m) {
   AGRONAV_FIELD(circle_inlier_m);
   AGRONAV_FIELD(min_inlier_fraction);
   AGRONAV_FIELD(max_fit_rmse_m);
+  AGRONAV_FIELD(min_circle_inliers);
+  AGRONAV_FIELD(min_arc_sectors);
+  AGRONAV_FIELD(max_circle_offset);
+  AGRONAV_FIELD(blob_radius_m);
+  AGRONAV_FIELD(blob_background_m);
+  AGRONAV_FIELD(blob_separation_m);
+  AGRONAV_FIELD(blob_min_points);
+  AGRONAV_FIELD(blob_sigma);
+  AGRONAV_FIELD(blob_weak_points);
+  AGRONAV_FIELD(blob_weak_sigma);
+  AGRONAV_FIELD(blob_min_roundness);
+  AGRONAV_FIELD(blob_min_levels);
+  AGRONAV_FIELD(row_offset_m);
+  AGRONAV_FIELD(row_spacing_tolerance);
+  AGRONAV_FIELD(canopy_check_m);
+  AGRONAV_FIELD(canopy_radius_m);
+  AGRONAV_FIELD(min_canopy_fraction);
 #undef AGRONAV_FIELD
   tc.def("__repr__", [](const TrunkDetectorConfig& c) {
     std::string r = fields_repr<TrunkDetectorConfig>(
@@ -321,6 +352,14 @@ void bind_perception(py::module_& m) {
       .def_readonly("voxels", &TrunkStats::voxels)
       .def_readonly("clusters", &TrunkStats::clusters)
       .def_readonly("rejected", &TrunkStats::rejected)
+      .def_readonly("rejected_size", &TrunkStats::rejected_size)
+      .def_readonly("rejected_shape", &TrunkStats::rejected_shape)
+      .def_readonly("rejected_fit", &TrunkStats::rejected_fit)
+      .def_readonly("circle_trunks", &TrunkStats::circle_trunks)
+      .def_readonly("blob_candidates", &TrunkStats::blob_candidates)
+      .def_readonly("blob_trunks", &TrunkStats::blob_trunks)
+      .def_readonly("row_trunks", &TrunkStats::row_trunks)
+      .def_readonly("blob_rejected", &TrunkStats::blob_rejected)
       .def_readonly("ground_ms", &TrunkStats::ground_ms)
       .def_readonly("band_ms", &TrunkStats::band_ms)
       .def_readonly("cluster_ms", &TrunkStats::cluster_ms)
@@ -329,7 +368,11 @@ void bind_perception(py::module_& m) {
         std::ostringstream os;
         os << "TrunkStats(input_points=" << s.input_points << ", dropped_points="
            << s.dropped_points << ", band_points=" << s.band_points << ", voxels=" << s.voxels
-           << ", clusters=" << s.clusters << ", rejected=" << s.rejected << ", ms: ground "
+           << ", clusters=" << s.clusters << ", rejected=" << s.rejected << " (size "
+           << s.rejected_size << ", shape " << s.rejected_shape << ", fit " << s.rejected_fit
+           << "), circle_trunks=" << s.circle_trunks << ", blob_trunks=" << s.blob_trunks
+           << ", row_trunks=" << s.row_trunks << ", blob_rejected=" << s.blob_rejected
+           << ", ms: ground "
            << s.ground_ms << ", band " << s.band_ms << ", cluster " << s.cluster_ms << ", fit "
            << s.fit_ms << ")";
         return os.str();
@@ -353,6 +396,70 @@ void bind_perception(py::module_& m) {
       py::arg("cloud"), py::arg("config") = TrunkDetectorConfig{}, py::arg("ground") = nullptr,
       "(trunks (M, 4) float64: x, y, radius [m], supporting points; TrunkStats); with a "
       "GroundModel, that ground instead of a new estimate");
+  // ---- cloud statistics ----------------------------------------------------------------------
+  py::class_<CloudStatsConfig>(m, "CloudStatsConfig", "What the figures of cloud_stats count.")
+      .def(py::init([](const py::kwargs& kw) {
+        return from_kwargs<CloudStatsConfig>("CloudStatsConfig", kw);
+      }))
+      .def_readwrite("margin_m", &CloudStatsConfig::margin_m)
+      .def_readwrite("cell_m", &CloudStatsConfig::cell_m)
+      .def_readwrite("ground_percentile", &CloudStatsConfig::ground_percentile)
+      .def_readwrite("ground_above_m", &CloudStatsConfig::ground_above_m)
+      .def_readwrite("band_min_m", &CloudStatsConfig::band_min_m)
+      .def_readwrite("band_max_m", &CloudStatsConfig::band_max_m)
+      .def_readwrite("trunk_gate_m", &CloudStatsConfig::trunk_gate_m)
+      .def_readwrite("spread_gate_m", &CloudStatsConfig::spread_gate_m)
+      .def_readwrite("canopy_min_m", &CloudStatsConfig::canopy_min_m)
+      .def_readwrite("canopy_max_m", &CloudStatsConfig::canopy_max_m)
+      .def_readwrite("canopy_gate_m", &CloudStatsConfig::canopy_gate_m)
+      .def_readwrite("robust_quantile", &CloudStatsConfig::robust_quantile)
+      .def_readwrite("ground", &CloudStatsConfig::ground);
+
+  using CS = CloudStats;
+  static const std::vector<std::pair<const char*, double CS::*>> kStatFields = {
+      {"block_area_m2", &CS::block_area_m2},
+      {"bbox_area_m2", &CS::bbox_area_m2},
+      {"bbox_to_block", &CS::bbox_to_block},
+      {"points_per_m2", &CS::points_per_m2},
+      {"ground_points_per_m2", &CS::ground_points_per_m2},
+      {"ground_empty_cell_fraction", &CS::ground_empty_cell_fraction},
+      {"ground_nn_median_m", &CS::ground_nn_median_m},
+      {"ground_nn_p90_m", &CS::ground_nn_p90_m},
+      {"band_points_median", &CS::band_points_median},
+      {"band_points_min", &CS::band_points_min},
+      {"band_spread_rms_median_m", &CS::band_spread_rms_median_m},
+      {"centroid_offset_median_m", &CS::centroid_offset_median_m},
+      {"centroid_offset_p90_m", &CS::centroid_offset_p90_m},
+      {"band_non_trunk_fraction", &CS::band_non_trunk_fraction},
+      {"canopy_points_median", &CS::canopy_points_median},
+  };
+  py::class_<CS> cs(m, "CloudStats", "Figures of a cloud around its trees (see cloud_stats).");
+  cs.def_readonly("points", &CS::points).def_readonly("trunks", &CS::trunks);
+  for (const auto& [name, member] : kStatFields) {
+    const auto mp = member;
+    cs.def_property_readonly(name, [mp](const CS& s) { return s.*mp; });
+  }
+  cs.def("to_dict", [](const CS& s) {
+    py::dict d;
+    d["points"] = s.points;
+    d["trunks"] = s.trunks;
+    for (const auto& [name, member] : kStatFields) d[name] = s.*member;
+    return d;
+  });
+  cs.def("__repr__", [](const CS& s) { return fields_repr<CS>("CloudStats", s, kStatFields); });
+
+  m.def(
+      "cloud_stats",
+      [](const CloudArray& cloud, const std::vector<Eigen::Vector2d>& trunks,
+         const CloudStatsConfig& config) {
+        const auto view = cloud_view(cloud);
+        py::gil_scoped_release release;
+        return cloud_stats(Eigen::Ref<const PointCloud>(view), trunks, config);
+      },
+      py::arg("cloud"), py::arg("trunks"), py::arg("config") = CloudStatsConfig{},
+      "CloudStats of an (N, 3) cloud around the trunk centres [(x, y), ...] [m]");
+  m.def("lio_sam_apple_reference", &lio_sam_apple_reference,
+        "The figures of a real LIO-SAM apple-orchard map (CloudStats; 0 where not given).");
 }
 
 }  // namespace agronav::py_bindings

@@ -4,7 +4,15 @@
 #include <iostream>
 #include <stdexcept>
 
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "agronav/cloud_stats.hpp"
 #include "agronav/io.hpp"
+#include "agronav/synthetic.hpp"
+#include "agronav/trunks.hpp"
 #include "commands.hpp"
 
 namespace agronav::cli {
@@ -47,6 +55,57 @@ void print_map_info(const std::string& path) {
               100.0 * s.free, 100.0 * s.unknown);
 }
 
+/// The figures of cloud_stats beside those of the real LIO-SAM apple block, around the true
+/// trunks of a truth.json or, without one, the trunks detect_trunks finds.
+void print_cloud_stats(const std::string& path, const std::string& truth_path) {
+  const PointCloud cloud = read_cloud(path);
+  std::vector<Eigen::Vector2d> trunks;
+  std::string source;
+  if (!truth_path.empty()) {
+    std::ifstream in(truth_path);
+    if (!in) throw std::invalid_argument("--truth '" + truth_path + "': cannot read the file");
+    std::stringstream text;
+    text << in.rdbuf();
+    trunks = truth_trunks_from_json(text.str(), "--truth '" + truth_path + "'");
+    source = "from " + truth_path;
+  } else {
+    for (const Trunk& t : detect_trunks(cloud)) trunks.push_back(t.center_m);
+    source = "detected";
+  }
+  const CloudStats s = cloud_stats(cloud, trunks);
+  const CloudStats r = lio_sam_apple_reference();
+  std::printf("stats:      %s, %zu trunks (%s)\n", path.c_str(), s.trunks, source.c_str());
+  std::printf("%-44s %10s %10s\n", "figure", "cloud", "real map");
+  auto row = [](const char* name, double v, double ref, const char* fmt) {
+    char a[32], b[32];
+    std::snprintf(a, sizeof a, fmt, v);
+    if (ref > 0.0) {
+      std::snprintf(b, sizeof b, fmt, ref);
+    } else {
+      std::snprintf(b, sizeof b, "-");
+    }
+    std::printf("%-44s %10s %10s\n", name, a, b);
+  };
+  row("points per m2 (block + 5 m)", s.points_per_m2, r.points_per_m2, "%.1f");
+  row("ground points per m2", s.ground_points_per_m2, r.ground_points_per_m2, "%.1f");
+  row("block cells without ground", s.ground_empty_cell_fraction, r.ground_empty_cell_fraction,
+      "%.2f");
+  row("ground NN spacing, median [m]", s.ground_nn_median_m, r.ground_nn_median_m, "%.3f");
+  row("ground NN spacing, p90 [m]", s.ground_nn_p90_m, r.ground_nn_p90_m, "%.3f");
+  row("band points within 0.3 m of a trunk, median", s.band_points_median, r.band_points_median,
+      "%.0f");
+  row("band points within 0.3 m of a trunk, min", s.band_points_min, r.band_points_min, "%.0f");
+  row("band spread around centroid, rms [m]", s.band_spread_rms_median_m,
+      r.band_spread_rms_median_m, "%.3f");
+  row("centroid offset, median [m]", s.centroid_offset_median_m, r.centroid_offset_median_m,
+      "%.3f");
+  row("centroid offset, p90 [m]", s.centroid_offset_p90_m, r.centroid_offset_p90_m, "%.3f");
+  row("band points not trunk", s.band_non_trunk_fraction, r.band_non_trunk_fraction, "%.2f");
+  row("0.8-2.0 m points within 1 m of a tree", s.canopy_points_median, r.canopy_points_median,
+      "%.0f");
+  row("bbox area / block area", s.bbox_to_block, r.bbox_to_block, "%.1f");
+}
+
 }  // namespace
 
 void print_info(const std::string& path) {
@@ -64,8 +123,30 @@ void add_info_command(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "info", "Describe a point cloud (.pcd, .ply), a map YAML or a map directory");
   auto path = std::make_shared<std::string>();
+  auto stats = std::make_shared<bool>(false);
+  auto truth = std::make_shared<std::string>();
   cmd->add_option("PATH", *path, "cloud file, map_server YAML, or map directory")->required();
-  cmd->callback([path] { print_info(*path); });
+  cmd->add_flag("--stats", *stats,
+                "for a cloud: density, ground cover, trunk blobs, clutter and bounds, beside "
+                "the figures of a real LIO-SAM orchard map");
+  cmd->add_option("--truth", *truth,
+                  "with --stats: truth.json whose trunks the figures use (default: the trunks "
+                  "detected in the cloud)")
+      ->check(CLI::ExistingFile);
+  cmd->callback([path, stats, truth] {
+    if (!*stats) {
+      if (!truth->empty()) throw std::invalid_argument("--truth: needs --stats");
+      print_info(*path);
+      return;
+    }
+    std::error_code ec;
+    if (!fs::exists(*path, ec)) {
+      throw std::invalid_argument("PATH '" + *path + "': no such file or directory");
+    }
+    if (is_map_path(*path)) throw std::invalid_argument("--stats: PATH must be a cloud file");
+    print_cloud_info(*path);
+    print_cloud_stats(*path, *truth);
+  });
 }
 
 }  // namespace agronav::cli

@@ -31,6 +31,12 @@ struct SimulateArgs {
   double heading_deg = -1000.0;
   double curve_radius_m = -1.0;
   bool sides_only = false;
+  double ground_points_per_m2 = -1.0;
+  double ground_hole_fraction = -1.0;
+  double voxel_leaf_m = -1.0;
+  double drift_m = -1.0;
+  int max_missing_run = -1;
+  double far_structures_m = -1.0;
 };
 
 void run_simulate(const SimulateArgs& a) {
@@ -43,6 +49,12 @@ void run_simulate(const SimulateArgs& a) {
   if (a.ground_slope > -100.0) spec.ground_slope = a.ground_slope;
   if (a.undulation_m >= 0.0) spec.undulation_m = a.undulation_m;
   if (a.sides_only) spec.trunk_sides_only = true;
+  if (a.ground_points_per_m2 >= 0.0) spec.ground_points_per_m2 = a.ground_points_per_m2;
+  if (a.ground_hole_fraction >= 0.0) spec.ground_hole_fraction = a.ground_hole_fraction;
+  if (a.voxel_leaf_m >= 0.0) spec.voxel_leaf_m = a.voxel_leaf_m;
+  if (a.drift_m >= 0.0) spec.drift_m = a.drift_m;
+  if (a.max_missing_run >= 0) spec.max_missing_run = a.max_missing_run;
+  if (a.far_structures_m >= 0.0) spec.far_structures_m = a.far_structures_m;
   for (auto& b : spec.blocks) {
     if (a.rows > 0) b.rows = a.rows;
     if (a.trees_per_row > 0) b.trees_per_row = a.trees_per_row;
@@ -110,6 +122,23 @@ void add_simulate_commands(CLI::App& app) {
       ->check(CLI::Range(0.0, 1e6));
   cmd->add_flag("--sides-only", args->sides_only,
                 "keep only trunk sides facing the corridors (sparse feature map)");
+  cmd->add_option("--ground-density", args->ground_points_per_m2,
+                  "ground as random points at this density [1/m2] (0: the jittered grid)")
+      ->check(CLI::Range(0.0, 10000.0));
+  cmd->add_option("--ground-holes", args->ground_hole_fraction,
+                  "with --ground-density: fraction of 1 m cells without ground points")
+      ->check(CLI::Range(0.0, 0.99));
+  cmd->add_option("--voxel-leaf", args->voxel_leaf_m,
+                  "voxel-downsample the whole cloud at this leaf [m] (0: off)")
+      ->check(CLI::Number);
+  cmd->add_option("--drift", args->drift_m, "SLAM drift of the trees along their rows [m]")
+      ->check(CLI::Range(0.0, 10.0));
+  cmd->add_option("--max-missing-run", args->max_missing_run,
+                  "missing trees come in runs of 1 to N positions (0: one by one)")
+      ->check(CLI::Range(0, 100000));
+  cmd->add_option("--far-structures", args->far_structures_m,
+                  "a building, a fence, bushes and stray returns up to this far out [m] (0: none)")
+      ->check(CLI::Range(0.0, 10000.0));
   cmd->callback([args] { run_simulate(*args); });
 }
 

@@ -220,11 +220,15 @@ void validate(const OrchardSpec& s) {
         "ground_hole_fraction must be in [0, 1)");
   check(s.trunk_points_per_m >= 0.0 && s.trunk_points_per_m <= 1e5,
         "trunk_points_per_m must be in [0, 1e5]");
+  check(s.canopy_offset_m >= 0.0 && std::isfinite(s.canopy_offset_m),
+        "canopy_offset_m must be >= 0");
   check(s.canopy_base_spread_m >= 0.0 && s.canopy_base_spread_m < s.canopy_base_m &&
             s.canopy_base_m + s.canopy_base_spread_m < s.canopy_top_m,
         "canopy_base_spread_m must be >= 0 and keep the base within (0, canopy_top_m)");
   check(s.row_clutter_per_m2 >= 0.0 && s.row_clutter_per_m2 <= 1e4,
         "row_clutter_per_m2 must be in [0, 1e4]");
+  check(s.tree_clutter_points >= 0.0 && s.tree_clutter_points <= 1e5,
+        "tree_clutter_points must be in [0, 1e5]");
   check(s.row_clutter_half_width_m > 0.0 && std::isfinite(s.row_clutter_half_width_m),
         "row_clutter_half_width_m must be > 0");
   check(s.drift_m >= 0.0 && std::isfinite(s.drift_m), "drift_m must be >= 0");
@@ -355,6 +359,21 @@ void add_blob_trunk(CloudBuilder& cloud, Random& rng, const OrchardSpec& spec, c
     const Eigen::Vector2d nrm(std::cos(a), std::sin(a));
     if (spec.trunk_sides_only && std::abs(nrm.dot(t.across)) < cos_side) continue;
     cloud.surface(t.center.x() + r * nrm.x(), t.center.y() + r * nrm.y(), z0 + z + dz);
+  }
+}
+
+/// Weeds and shoots at one side of a tree's foot: random points 0.2-1.0 m up, 0.2-0.5 m from
+/// the trunk's centre, in a 120° sector around a random direction.
+void add_tree_clutter(CloudBuilder& cloud, Random& rng, const OrchardSpec& spec, const TreeSite& t,
+                      const Terrain& ground) {
+  const double side = rng.uniform(0.0, 2.0 * kPi);
+  const std::size_t n = rng.count(spec.tree_clutter_points);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double a = side + rng.uniform(-kPi / 3.0, kPi / 3.0);
+    const double d = rng.uniform(0.2, 0.5);
+    const double up = rng.uniform(0.2, 1.0);
+    const double x = t.center.x() + d * std::cos(a), y = t.center.y() + d * std::sin(a);
+    cloud.add(x, y, ground(x, y) + up);
   }
 }
 
@@ -560,7 +579,11 @@ SyntheticOrchard simulate_orchard(const OrchardSpec& spec) {
     // Canopy: an ellipsoid shell with some depth (foliage), bottom at canopy_base.
     const double ca = rng.uniform(spec.canopy_radius_min_m, spec.canopy_radius_max_m);
     const double cc = 0.5 * (spec.canopy_top_m - canopy_base);
-    const Eigen::Vector2d cshift(rng.normal(0.08), rng.normal(0.08));
+    // One draw per statement (argument order is unspecified); y is drawn first, as the clouds
+    // of earlier releases built with gcc had it.
+    const double cshift_y = rng.normal(spec.canopy_offset_m);
+    const double cshift_x = rng.normal(spec.canopy_offset_m);
+    const Eigen::Vector2d cshift(cshift_x, cshift_y);
     const double p = 1.6;  // Knud Thomsen's approximation of the ellipsoid's area
     const double area = 4.0 * kPi *
                         std::pow((2.0 * std::pow(ca * ca, p) + 2.0 * std::pow(ca * cc, p)) / 3.0,
@@ -587,8 +610,10 @@ SyntheticOrchard simulate_orchard(const OrchardSpec& spec) {
         const double l = len * i / n;
         const double x = t.center.x() + d.x() * (t.radius + l * std::cos(elev));
         const double y = t.center.y() + d.y() * (t.radius + l * std::cos(elev));
-        cloud.surface(x + rng.normal(0.01), y + rng.normal(0.01),
-                      z0 + zb + l * std::sin(elev) + rng.normal(0.01));
+        const double nz = rng.normal(0.01);
+        const double ny = rng.normal(0.01);
+        const double nx = rng.normal(0.01);
+        cloud.surface(x + nx, y + ny, z0 + zb + l * std::sin(elev) + nz);
       }
     }
     // A sucker: a thin shoot from the ground beside the trunk.
@@ -600,10 +625,13 @@ SyntheticOrchard simulate_orchard(const OrchardSpec& spec) {
       const double y = t.center.y() + dist * std::sin(az);
       const int n = std::max(2, static_cast<int>(std::ceil(top / h)));
       for (int i = 0; i <= n; ++i) {
-        cloud.surface(x + rng.normal(0.01), y + rng.normal(0.01),
-                      ground(x, y) + top * i / n + rng.normal(0.005));
+        const double nz = rng.normal(0.005);
+        const double ny = rng.normal(0.01);
+        const double nx = rng.normal(0.01);
+        cloud.surface(x + nx, y + ny, ground(x, y) + top * i / n + nz);
       }
     }
+    if (spec.tree_clutter_points > 0.0) add_tree_clutter(cloud, rng, spec, t, ground);
   }
 
   // --- ground: a jittered grid over the blocks grown by the headland --------------------------
@@ -661,7 +689,9 @@ SyntheticOrchard simulate_orchard(const OrchardSpec& spec) {
   }
   for (long iy = 0; iy < (spec.ground_points_per_m2 > 0.0 ? 0 : ny); ++iy) {
     for (long ix = 0; ix < nx; ++ix) {
-      const Eigen::Vector2d p(lo.x() + (ix + rng.uniform()) * h, lo.y() + (iy + rng.uniform()) * h);
+      const double jy = rng.uniform();
+      const double jx = rng.uniform();
+      const Eigen::Vector2d p(lo.x() + (ix + jx) * h, lo.y() + (iy + jy) * h);
       if (!on_ground(p)) continue;
       ground_area += h * h;
       const double z = ground(p.x(), p.y());
@@ -695,8 +725,10 @@ SyntheticOrchard simulate_orchard(const OrchardSpec& spec) {
   const std::size_t outliers = rng.count(spec.outlier_fraction * static_cast<double>(cloud.size()));
   if (zmin > zmax) zmin = zmax = 0.0;
   for (std::size_t i = 0; i < outliers; ++i) {
-    cloud.add(rng.uniform(lo.x(), hi.x()), rng.uniform(lo.y(), hi.y()),
-              rng.uniform(zmin - 1.0, zmax + spec.canopy_top_m + 2.0));
+    const double z = rng.uniform(zmin - 1.0, zmax + spec.canopy_top_m + 2.0);
+    const double y = rng.uniform(lo.y(), hi.y());
+    const double x = rng.uniform(lo.x(), hi.x());
+    cloud.add(x, y, z);
   }
 
   if (spec.row_clutter_per_m2 > 0.0) add_row_clutter(cloud, rng, spec, geoms, ground);
@@ -730,8 +762,8 @@ OrchardSpec orchard_preset(const std::string& name) {
     o.blocks = {b};
     o.point_spacing_m = 0.17;
     o.max_missing_run = 4;
-    o.ground_points_per_m2 = 15.0;
-    o.ground_hole_fraction = 0.25;
+    o.ground_points_per_m2 = 20.0;
+    o.ground_hole_fraction = 0.45;
     o.ground_noise_m = 0.02;
     o.trunk_points_per_m = 40.0;
     o.trunk_surface_noise_m = 0.04;
@@ -740,10 +772,12 @@ OrchardSpec orchard_preset(const std::string& name) {
     o.canopy_base_spread_m = 0.3;
     o.canopy_radius_min_m = 0.6;
     o.canopy_radius_max_m = 1.0;
-    o.sucker_probability = 0.4;
+    o.sucker_probability = 0.8;
     o.low_branch_probability = 0.4;
     o.row_clutter_per_m2 = 20.0;
+    o.tree_clutter_points = 6.0;
     o.drift_m = 0.04;
+    o.canopy_offset_m = 0.2;
     o.far_structures_m = 50.0;
     o.voxel_leaf_m = 0.1;
   };
@@ -841,6 +875,27 @@ std::string truth_to_json(const OrchardTruth& truth) {
   }
   j["corridors"] = corridors;
   return j.dump(1);
+}
+
+std::vector<Eigen::Vector2d> truth_trunks_from_json(const std::string& text,
+                                                    const std::string& what) {
+  using nlohmann::json;
+  const json j = json::parse(text, nullptr, false);
+  if (j.is_discarded()) throw std::invalid_argument(what + ": is not valid JSON");
+  if (!j.is_object() || !j.contains("trunks") || !j["trunks"].is_array()) {
+    throw std::invalid_argument(what + ": has no \"trunks\" array");
+  }
+  std::vector<Eigen::Vector2d> out;
+  for (std::size_t i = 0; i < j["trunks"].size(); ++i) {
+    const json& t = j["trunks"][i];
+    if (!t.is_object() || !t.contains("x") || !t.contains("y") || !t["x"].is_number() ||
+        !t["y"].is_number()) {
+      throw std::invalid_argument(what + ": trunks[" + std::to_string(i) +
+                                  "] needs numeric x and y");
+    }
+    out.emplace_back(t["x"].get<double>(), t["y"].get<double>());
+  }
+  return out;
 }
 
 }  // namespace agronav

@@ -330,21 +330,29 @@ Blob measure_blob(const std::vector<BandPoint>& vox, const PointGrid& grid,
                   const std::vector<char>& free, Eigen::Vector2d c, const TrunkDetectorConfig& k) {
   const double r = k.blob_radius_m;
   const double low = k.band_min_m + 0.6 * (k.band_max_m - k.band_min_m);
-  for (int it = 0; it < 6; ++it) {
-    Eigen::Vector2d sum_all = Eigen::Vector2d::Zero(), sum_low = Eigen::Vector2d::Zero();
-    int n_all = 0, n_low = 0;
+  // The coordinate-wise median: a clump of weeds at one side does not drag it.
+  auto median = [](std::vector<double>& v) {
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    double m = v[v.size() / 2];
+    if (v.size() % 2 == 0) m = 0.5 * (m + *std::max_element(v.begin(), v.begin() + v.size() / 2));
+    return m;
+  };
+  std::vector<double> xa, ya, xl, yl;
+  for (int it = 0; it < 8; ++it) {
+    xa.clear(), ya.clear(), xl.clear(), yl.clear();
     grid.near(c, r, [&](int i) {
       const Eigen::Vector2d p(vox[i].x, vox[i].y);
       if (!free[i] || (p - c).squaredNorm() > r * r) return;
-      sum_all += p;
-      ++n_all;
+      xa.push_back(p.x());
+      ya.push_back(p.y());
       if (vox[i].h <= low) {
-        sum_low += p;
-        ++n_low;
+        xl.push_back(p.x());
+        yl.push_back(p.y());
       }
     });
-    if (n_all == 0) break;
-    const Eigen::Vector2d next = n_low >= 3 ? sum_low / n_low : sum_all / n_all;
+    if (xa.empty()) break;
+    const bool use_low = xl.size() >= 3;
+    const Eigen::Vector2d next(median(use_low ? xl : xa), median(use_low ? yl : ya));
     const bool done = (next - c).squaredNorm() < 1e-8;
     c = next;
     if (done) break;

@@ -15,6 +15,8 @@ import numpy.typing as npt
 
 from . import _core
 from ._core import (
+    CloudStats,
+    CloudStatsConfig,
     GroundConfig,
     GroundModel,
     OrchardBlockSpec,
@@ -48,8 +50,10 @@ def orchard_preset(name: str = "default") -> OrchardSpec:
     """A named :class:`OrchardSpec`; :func:`orchard_preset_names` lists them.
 
     ``"default"`` is 8 rows x 40 trees at 4.0 m x 2.5 m with slope, undulation and clutter
-    (about 1.0 M points); ``"large"`` is the same at about 10 M points. Raises ``ValueError`` for
-    an unknown name.
+    (about 1.0 M points); ``"large"`` is the same at about 10 M points. ``"slam"``,
+    ``"slam_sparse"`` (density 0.7) and ``"slam_half"`` (0.5) are 4 x 45 trees as a LIO-SAM map
+    saves them (random ground with holes, sparse noisy trunk blobs, clutter, drift, far
+    structures, 0.1 m voxels; about 0.1 M points). Raises ``ValueError`` for an unknown name.
     """
     return _core.orchard_preset(name)
 
@@ -102,6 +106,33 @@ def detect_trunks(
     return (trunks, stats) if return_stats else trunks
 
 
+def cloud_stats(
+    cloud: npt.ArrayLike,
+    trunks: npt.ArrayLike | None = None,
+    config: CloudStatsConfig | None = None,
+) -> CloudStats:
+    """Figures of an ``(N, 3)`` cloud [m] around trunk centres ``(T, >=2)`` [m] (x, y first).
+
+    Points per m^2 of the block (the trunks' extent + 5 m), ground points per m^2, empty ground
+    cells, ground spacing, band points per trunk, their spread and centroid offset, band points
+    that are not trunk, canopy points per tree and the bounding box over the block; compare with
+    :func:`lio_sam_apple_reference`. Without trunks the block is the cloud's robust extent and the
+    per-tree figures are 0.
+    """
+    t = np.zeros((0, 2)) if trunks is None else np.asarray(trunks, dtype=np.float64)
+    if t.ndim != 2 or (len(t) and t.shape[1] < 2):
+        raise ValueError(f"trunks: must have shape (T, 2) or more columns, got {t.shape}")
+    centres = [(float(x), float(y)) for x, y in t[:, :2]] if len(t) else []
+    return _core.cloud_stats(
+        _as_cloud(cloud), centres, config if config is not None else CloudStatsConfig()
+    )
+
+
+def lio_sam_apple_reference() -> CloudStats:
+    """The figures of a real LIO-SAM apple-orchard map (0 where the survey gives none)."""
+    return _core.lio_sam_apple_reference()
+
+
 def _as_cloud(cloud: npt.ArrayLike) -> np.ndarray:
     a = np.asarray(cloud)
     if a.dtype != np.float32 or not a.flags.c_contiguous:
@@ -112,6 +143,8 @@ def _as_cloud(cloud: npt.ArrayLike) -> np.ndarray:
 
 
 __all__ = [
+    "CloudStats",
+    "CloudStatsConfig",
     "GroundConfig",
     "GroundModel",
     "OrchardBlockSpec",
@@ -123,8 +156,10 @@ __all__ = [
     "SyntheticOrchard",
     "TrunkDetectorConfig",
     "TrunkStats",
+    "cloud_stats",
     "detect_trunks",
     "estimate_ground",
+    "lio_sam_apple_reference",
     "orchard_ground_height",
     "orchard_preset",
     "orchard_preset_names",

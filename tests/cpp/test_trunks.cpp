@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <cstdio>
 #include <cmath>
 #include <filesystem>
@@ -266,6 +267,97 @@ TEST_P(LfujiFrames, TrunksLieOnOneLineWithPlausibleSpacing) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Real, LfujiFrames, ::testing::Range(0, 10));
+
+// ---- SLAM-density clouds: sparse random ground with holes, trunks as noisy blobs, clutter ----
+
+struct SlamCase {
+  std::string preset;
+  double ground_per_m2;
+};
+
+std::ostream& operator<<(std::ostream& os, const SlamCase& c) {
+  return os << c.preset << " ground " << c.ground_per_m2;
+}
+
+class SlamTrunks : public ::testing::TestWithParam<SlamCase> {};
+
+TEST_P(SlamTrunks, FindsTheTrunksAndInventsNoneInTheGaps) {
+  const SlamCase& c = GetParam();
+  int trees = 0, found_total = 0, matched = 0, gaps = 0, invented = 0;
+  double sse = 0.0;
+  for (const std::uint64_t seed : {1u, 2u, 3u, 4u, 5u}) {
+    OrchardSpec spec = orchard_preset(c.preset);
+    spec.seed = seed;
+    spec.ground_points_per_m2 = c.ground_per_m2;
+    const SyntheticOrchard o = simulate_orchard(spec);
+    TrunkStats stats;
+    const std::vector<Trunk> all = detect_trunks(o.cloud, TrunkDetectorConfig{}, &stats);
+    // Precision counts the orchard (the trees' extent and 2 m): the far structures' posts and
+    // corners are poles, not trees of the truth.
+    Eigen::Vector2d lo(1e300, 1e300), hi(-1e300, -1e300);
+    for (const auto& t : o.truth.trees) {
+      lo = lo.cwiseMin(t.center_m);
+      hi = hi.cwiseMax(t.center_m);
+    }
+    std::vector<Trunk> found;
+    for (const Trunk& t : all) {
+      if ((t.center_m.array() >= lo.array() - 2.0).all() &&
+          (t.center_m.array() <= hi.array() + 2.0).all()) {
+        found.push_back(t);
+      }
+    }
+    const Score s = score(found, o.truth);
+    std::cout << "[ slam     ] " << c << " seed " << seed << ": " << o.cloud.rows() << " points, "
+              << o.truth.trees.size() << " trees, " << found.size() << " found in the orchard ("
+              << all.size() - found.size() << " poles outside); recall "
+              << s.recall << ", precision " << s.precision << ", RMSE " << s.rmse_m
+              << " m; circles " << stats.circle_trunks << ", blobs " << stats.blob_trunks
+              << ", by rows " << stats.row_trunks << ", blobs rejected " << stats.blob_rejected
+              << "\n";
+    EXPECT_GE(s.recall, 0.9) << c << " seed " << seed;
+    EXPECT_GE(s.precision, 0.9) << c << " seed " << seed;
+    EXPECT_EQ(stats.circle_trunks + stats.blob_trunks + stats.row_trunks, all.size());
+    trees += static_cast<int>(o.truth.trees.size());
+    found_total += static_cast<int>(found.size());
+    matched += s.matched;
+    sse += s.rmse_m * s.rmse_m * s.matched;
+    // The empty layout positions (the block is straight, at the origin, heading +x).
+    const OrchardBlockSpec& b = spec.blocks[0];
+    for (int r = 0; r < b.rows; ++r) {
+      for (int k = 0; k < b.trees_per_row; ++k) {
+        const Eigen::Vector2d p(k * b.tree_spacing_m, r * b.row_spacing_m);
+        bool held = false;
+        for (const auto& t : o.truth.trees) held = held || (t.center_m - p).norm() < 1e-6;
+        if (held) continue;
+        ++gaps;
+        for (const auto& f : found) {
+          if ((f.center_m - p).norm() <= 0.3) {
+            ++invented;
+            break;
+          }
+        }
+      }
+    }
+  }
+  const double recall = double(matched) / trees, precision = double(matched) / found_total;
+  const double rmse = std::sqrt(sse / matched);
+  std::cout << "[ slam     ] " << c << " pooled: recall " << recall << ", precision " << precision
+            << ", RMSE " << rmse << " m, " << invented << " trunks in " << gaps << " gaps\n";
+  // The aim is 0.95 for both; at density 0.5 with 8 ground points per m² the detector reaches
+  // 0.95 pooled over 20 seeds (benchmarks/slam_realism.py), a little less on some 5 seeds.
+  EXPECT_GE(recall, 0.94) << c;
+  EXPECT_GE(precision, 0.95) << c;
+  EXPECT_LE(rmse, 0.08) << c;
+  EXPECT_LE(invented, std::max(1, gaps / 50)) << c;  // at most 2 % of the empty positions
+}
+
+INSTANTIATE_TEST_SUITE_P(Slam, SlamTrunks,
+                         ::testing::Values(SlamCase{"slam_half", 8.0}, SlamCase{"slam", 15.0},
+                                           SlamCase{"slam_sparse", 5.0}),
+                         [](const ::testing::TestParamInfo<SlamCase>& p) {
+                           return p.param.preset + "_ground" +
+                                  std::to_string(static_cast<int>(p.param.ground_per_m2));
+                         });
 
 }  // namespace
 }  // namespace agronav

@@ -41,6 +41,7 @@ struct OrchardSpec {
   double canopy_radius_min_m = 0.7;   ///< horizontal semi-axis of the canopy shell, lower bound [m]
   double canopy_radius_max_m = 1.1;   ///< horizontal semi-axis of the canopy shell, upper bound [m]
   double canopy_top_m = 3.0;          ///< height of the canopy top above ground [m]
+  double canopy_offset_m = 0.08;      ///< std. dev. of the canopy centre around the trunk [m]
   double ground_slope = 0.0;          ///< rise per metre along slope_heading_rad
   double slope_heading_rad = 0.0;     ///< [rad]
   double undulation_m = 0.0;          ///< amplitude of sinusoidal ground undulation [m]
@@ -85,6 +86,9 @@ struct OrchardSpec {
                                       ///< row_clutter_half_width_m of each row line, gaps
                                       ///< included (weeds, suckers, twigs under the trees) [1/m²]
   double row_clutter_half_width_m = 0.6;  ///< [m]
+  double tree_clutter_points = 0.0;   ///< mean count of random points 0.2-1.0 m up at one side of
+                                      ///< each tree's foot, 0.2-0.5 m from its centre (weeds,
+                                      ///< shoots)
   double drift_m = 0.0;               ///< SLAM drift: each tree's points shift along its row by
                                       ///< up to this much, a smooth function of the position
                                       ///< (the truth keeps the surveyed centre) [m]
@@ -162,5 +166,11 @@ std::vector<std::string> orchard_preset_names();
 
 /// The truth as JSON (trunks, rows, corridors), the `truth.json` of `agronav_plan simulate`.
 std::string truth_to_json(const OrchardTruth& truth);
+
+/// The trunk centres of a `truth.json` text (its "trunks" array of {x, y, ...}; other members
+/// are not read). Throws std::invalid_argument naming `what` (a file name, say) when the text is
+/// not JSON or a trunk lacks a numeric x or y.
+std::vector<Eigen::Vector2d> truth_trunks_from_json(const std::string& text,
+                                                    const std::string& what = "truth");
 
 }  // namespace agronav

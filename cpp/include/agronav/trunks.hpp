@@ -54,8 +54,8 @@ struct TrunkDetectorConfig {
   double blob_background_m = 0.6;  ///< the background is counted in the ring from
                                    ///< 1.5 · blob_radius_m out to this [m]
   double blob_separation_m = 0.8;  ///< two trunks are at least this far apart [m]
-  int blob_min_points = 6;         ///< a blob on its own needs this many voxels and
-  double blob_sigma = 4.0;         ///< this many standard deviations above the background count
+  int blob_min_points = 5;         ///< a blob on its own needs this many voxels and
+  double blob_sigma = 3.5;         ///< this many standard deviations above the background count
   int blob_weak_points = 3;        ///< weaker blobs (this many voxels and
   double blob_weak_sigma = 2.0;    ///< this many sigmas) count only where the row structure
                                    ///< confirms them

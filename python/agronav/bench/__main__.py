@@ -1,5 +1,6 @@
 # SPDX-License-Identifier: Apache-2.0
-"""``python -m agronav.bench table1 [--plots DIR] [--markdown FILE] [--quick]``."""
+"""``python -m agronav.bench table1 [--plots DIR] [--markdown FILE] [--quick]`` and
+``python -m agronav.bench slam [--seeds N] [--markdown FILE]``."""
 
 from __future__ import annotations
 
@@ -21,6 +22,19 @@ def replace_marked(path: Path, text: str) -> None:
     head, rest = doc.split(BEGIN, 1)
     _, tail = rest.split(END, 1)
     path.write_text(f"{head}{BEGIN}\n{text}\n{END}{tail}", encoding="utf-8")
+
+
+def run_slam(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
+    from .slam import run_sweep
+
+    if args.seeds < 1:
+        parser.error("--seeds: must be at least 1")
+    report = run_sweep(args.seeds, log=lambda s: print(s, file=sys.stderr, flush=True))
+    print(report.markdown)
+    print(f"(total {report.seconds:.0f} s)", file=sys.stderr)
+    if args.markdown:
+        Path(args.markdown).write_text(report.markdown + "\n", encoding="utf-8")
+    return 0
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -58,8 +72,13 @@ def main(argv: list[str] | None = None) -> int:
         default=None,
         help="timing repetitions in the paper settings (default 10)",
     )
+    sl = sub.add_parser("slam", help="trunk detection on SLAM-density clouds, and their realism")
+    sl.add_argument("--seeds", type=int, default=20, help="seeds per preset x ground density")
+    sl.add_argument("--markdown", metavar="FILE", help="write the tables (Markdown) to FILE")
     args = parser.parse_args(argv)
 
+    if args.command == "slam":
+        return run_slam(args, parser)
     settings = Settings.quick() if args.quick else Settings()
     if args.repeats is not None:
         if args.repeats < 1:
