@@ -695,11 +695,15 @@ std::vector<Trunk> detect_trunks(const Eigen::Ref<const PointCloud>& cloud,
     }
     const double rmse = inliers > 0 ? std::sqrt(sse / inliers) : 1e9;
     const double offset = inliers > 0 ? (centroid / inliers - c.c).norm() : 1e9;
+    // A densely sampled arc places the centre even when seen from one side; a sparse one must
+    // go round the trunk.
+    const bool dense_arc = inliers >= 3 * config.min_circle_inliers;
+    const bool round_arc =
+        offset <= config.max_circle_offset * c.r + config.circle_inlier_m &&
+        arc_sectors(vox, idx, c, config.circle_inlier_m) >= config.min_arc_sectors;
     if (inliers < std::max(config.min_cluster_points, config.min_circle_inliers) ||
-        inliers < config.min_inlier_fraction * n ||
-        rmse > config.max_fit_rmse_m ||
-        offset > config.max_circle_offset * c.r + config.circle_inlier_m ||
-        arc_sectors(vox, idx, c, config.circle_inlier_m) < config.min_arc_sectors) {
+        inliers < config.min_inlier_fraction * n || rmse > config.max_fit_rmse_m ||
+        !(dense_arc || round_arc)) {
       ++st.rejected_fit;
       continue;
     }

@@ -343,8 +343,8 @@ TEST_P(SlamTrunks, FindsTheTrunksAndInventsNoneInTheGaps) {
   const double rmse = std::sqrt(sse / matched);
   std::cout << "[ slam     ] " << c << " pooled: recall " << recall << ", precision " << precision
             << ", RMSE " << rmse << " m, " << invented << " trunks in " << gaps << " gaps\n";
-  // The aim is 0.95 for both; at density 0.5 with 8 ground points per m² the detector reaches
-  // 0.95 pooled over 20 seeds (benchmarks/slam_realism.py), a little less on some 5 seeds.
+  // The aim is 0.95 for both. At density 0.5 the recall is 0.93-0.95 pooled over 20 seeds
+  // (benchmarks/slam_realism.py): the floor here is 0.94 until the weakest trunks are found.
   EXPECT_GE(recall, 0.94) << c;
   EXPECT_GE(precision, 0.95) << c;
   EXPECT_LE(rmse, 0.08) << c;

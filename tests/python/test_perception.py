@@ -266,8 +266,8 @@ def test_trunks_on_a_half_density_slam_map_with_sparse_ground():
         matched, found, total = matched + m, found + len(t), total + len(orchard.truth.trees)
         sq += rmse**2 * m
         assert stats.rejected == stats.rejected_size + stats.rejected_shape + stats.rejected_fit
-    # The aim is 0.95 for recall too; pooled over 20 seeds the detector reaches about that
-    # (benchmarks/slam_realism.py), a little less on some 3 seeds.
+    # The aim is 0.95 for recall too; at density 0.5 it is 0.93-0.95 pooled over 20 seeds
+    # (benchmarks/slam_realism.py), so the floor here is 0.94.
     assert matched / total >= 0.94
     assert matched / found >= 0.95
     assert np.sqrt(sq / matched) <= 0.08

@@ -39,13 +39,14 @@ struct TrunkDetectorConfig {
                                  ///< not a trunk [m]
   int min_circle_inliers = 16;   ///< a circle needs this many inlier voxels (sparser trunks
                                  ///< are left to the blob search, which centres them better)
-  int min_arc_sectors = 4;       ///< the inliers must cover this many of the 8 45° sectors
-                                 ///< around the centre (an arc too short to place a centre
-                                 ///< leaves the cluster to the blob search)
-  double max_circle_offset = 0.5;  ///< the circle's centre lies within this fraction of its
+  int min_arc_sectors = 4;       ///< below 3 · min_circle_inliers inliers, they must cover this
+                                 ///< many of the 8 45° sectors around the centre (a sparse arc
+                                 ///< too short to place a centre leaves the cluster to the blob
+                                 ///< search)
+  double max_circle_offset = 0.5;  ///< and the circle's centre lies within this fraction of its
                                    ///< radius (plus circle_inlier_m) of its inliers' centroid;
-                                   ///< farther, the arc is too lopsided to place the centre
-                                   ///< and the blob search takes the cluster
+                                   ///< farther, the sparse arc is too lopsided to place the
+                                   ///< centre and the blob search takes the cluster
 
   // Blobs: trunks as sparse SLAM maps keep them (a smeared column of a few points, not a circle),
   // searched among the band points no circle fit explained. The point thresholds adapt to the
