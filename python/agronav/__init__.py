@@ -63,6 +63,8 @@ from .eval import (
 )
 from .mapping import (
     BuildReport,
+    CloudStats,
+    CloudStatsConfig,
     Corridor,
     GraphConfig,
     GridConfig,
@@ -83,12 +85,14 @@ from .mapping import (
     build_map_from_rows,
     build_map_from_trees,
     build_occupancy,
+    cloud_stats,
     detect_trunks,
     dump_config,
     estimate_ground,
     extract_poles,
     fit_rows,
     linear_cost,
+    lio_sam_apple_reference,
     load_map,
     load_map_config,
     lonlat_to_local,
@@ -122,6 +126,10 @@ except PackageNotFoundError:  # running from a source tree with a built _core on
     __version__ = _core.version()
 
 __all__ = [
+    "CloudStats",
+    "CloudStatsConfig",
+    "cloud_stats",
+    "lio_sam_apple_reference",
     "BuildReport",
     "CloudInfo",
     "Corridor",
@@ -163,6 +171,10 @@ __all__ = [
     "TreeRow",
     "TrunkDetectorConfig",
     "TrunkStats",
+    "CloudStats",
+    "CloudStatsConfig",
+    "cloud_stats",
+    "lio_sam_apple_reference",
     "__version__",
     "astar",
     "build_costmap",

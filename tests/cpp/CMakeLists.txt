@@ -21,6 +21,7 @@ agronav_add_test(test_io core/test_io.cpp)
 agronav_add_test(test_geometry core/test_geometry.cpp)
 # mapping
 agronav_add_test(test_trunks mapping/test_trunks.cpp)
+agronav_add_test(test_cloud_stats mapping/test_cloud_stats.cpp)
 agronav_add_test(test_rows mapping/test_rows.cpp)
 agronav_add_test(test_graph mapping/test_graph.cpp)
 agronav_add_test(test_inputs mapping/test_inputs.cpp)

@@ -43,8 +43,10 @@ def orchard_preset(name: str = "default") -> OrchardSpec:
     """A named :class:`OrchardSpec`; :func:`orchard_preset_names` lists them.
 
     ``"default"`` is 8 rows x 40 trees at 4.0 m x 2.5 m with slope, undulation and clutter
-    (about 1.0 M points); ``"large"`` is the same at about 10 M points. Raises ``ValueError`` for
-    an unknown name.
+    (about 1.0 M points); ``"large"`` is the same at about 10 M points. ``"slam"``,
+    ``"slam_sparse"`` (density 0.7) and ``"slam_half"`` (0.5) are 4 x 45 trees as a LIO-SAM map
+    saves them (random ground with holes, sparse noisy trunk blobs, clutter, drift, far
+    structures, 0.1 m voxels; about 0.1 M points). Raises ``ValueError`` for an unknown name.
     """
     return _core.orchard_preset(name)
 

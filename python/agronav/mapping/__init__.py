@@ -41,15 +41,23 @@ from .render import (
     render,
 )
 from .trunks import (
+    CloudStats,
+    CloudStatsConfig,
     GroundConfig,
     GroundModel,
     TrunkDetectorConfig,
     TrunkStats,
+    cloud_stats,
     detect_trunks,
     estimate_ground,
+    lio_sam_apple_reference,
 )
 
 __all__ = [
+    "CloudStats",
+    "CloudStatsConfig",
+    "cloud_stats",
+    "lio_sam_apple_reference",
     "BuildReport",
     "Corridor",
     "GraphConfig",
