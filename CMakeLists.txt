@@ -47,6 +47,7 @@ add_library(agronav
   cpp/src/inputs.cpp
   cpp/src/costmap.cpp
   cpp/src/orchard_map.cpp
+  cpp/src/map_report.cpp
   cpp/src/map_config.cpp
   cpp/src/grid_search.cpp
   cpp/src/planner.cpp

@@ -58,17 +58,27 @@ void bind_map(py::module_& m) {
       .def_readwrite("obstacle_min_m", &GridConfig::obstacle_min_m,
                      "lower edge of the obstacle band above local ground [m]")
       .def_readwrite("obstacle_max_m", &GridConfig::obstacle_max_m,
-                     "upper edge of the obstacle band above local ground [m]")
+                     "upper edge of the obstacle band above local ground: the robot's height "
+                     "with clearance; canopy above it is no obstacle [m]")
       .def_readwrite("max_ground_depth_m", &GridConfig::max_ground_depth_m,
                      "points deeper below the local ground are noise [m]")
       .def_readwrite("margin_m", &GridConfig::margin_m, "border around the data's extent [m]")
+      .def_readwrite("crop_margin_m", &GridConfig::crop_margin_m,
+                     "build_map: the grid covers the trunks' extent grown by this; farther points "
+                     "are cropped and counted (0: no crop) [m]")
       .def_readwrite("d_max_m", &GridConfig::d_max_m, "cost reaches 0 at this distance [m]")
       .def_readwrite("min_obstacle_points", &GridConfig::min_obstacle_points,
                      "band points in a cell that make it occupied")
       .def_readwrite("min_blob_points", &GridConfig::min_blob_points,
                      "occupied blobs with fewer band points in all are cleared as stray returns")
       .def_readwrite("seen_dilation_m", &GridConfig::seen_dilation_m,
-                     "radius by which the seen mask grows over ground-sampling gaps [m]")
+                     "least radius by which the seen mask grows over ground-sampling gaps [m]")
+      .def_readwrite("seen_spacing_factor", &GridConfig::seen_spacing_factor,
+                     "the seen mask grows by at least this many measured ground spacings")
+      .def_readwrite("max_seen_radius_m", &GridConfig::max_seen_radius_m,
+                     "largest growth of the seen mask [m]")
+      .def_readwrite("max_hole_m2", &GridConfig::max_hole_m2,
+                     "enclosed unseen patches up to this area are free [m^2]")
       .def_readwrite("trunk_radius_m", &GridConfig::trunk_radius_m,
                      "disc drawn for a tree given without a radius [m]")
       .def_readwrite("line_half_width_m", &GridConfig::line_half_width_m,
@@ -104,6 +114,23 @@ void bind_map(py::module_& m) {
       .def_readonly("edges", &BuildReport::edges)
       .def_readonly("components", &BuildReport::components)
       .def_readonly("component_sizes", &BuildReport::component_sizes)
+      .def_readonly("trunk_rejections", &BuildReport::trunk_rejections,
+                    "(filter, clusters rejected) per trunk filter")
+      .def_readonly("cropped_points", &BuildReport::cropped_points,
+                    "finite points outside the grid (far structures, stray returns)")
+      .def_readonly("cloud_extent_m", &BuildReport::cloud_extent_m,
+                    "xmin, ymin, xmax, ymax of the input cloud [m]")
+      .def_readonly("grid_extent_m", &BuildReport::grid_extent_m,
+                    "xmin, ymin, xmax, ymax of the grid [m]")
+      .def_readonly("ground_spacing_m", &BuildReport::ground_spacing_m,
+                    "measured spacing of the ground points [m]")
+      .def_readonly("seen_radius_m", &BuildReport::seen_radius_m,
+                    "growth of the seen mask at that spacing [m]")
+      .def_readonly("holes_filled", &BuildReport::holes_filled,
+                    "enclosed unseen patches taken as free")
+      .def_readonly("unknown_inside", &BuildReport::unknown_inside,
+                    "share of unknown cells inside the orchard (trunks' hull with the headlands)")
+      .def_readonly("warnings", &BuildReport::warnings, "quality warnings, one line each")
       .def_property_readonly(
           "stage_ms",
           [](const BuildReport& r) {

@@ -111,9 +111,12 @@ void bind_rows_graph(py::module_& m) {
       .def_readwrite("max_angle_deg", &GraphConfig::max_angle_deg,
                      "rows pair into a corridor below this angle [deg]")
       .def_readwrite("min_separation_m", &GraphConfig::min_separation_m,
-                     "smallest separation of a row pair [m]")
+                     "narrowest lane that is a corridor [m]")
       .def_readwrite("max_separation_m", &GraphConfig::max_separation_m,
-                     "largest separation of a row pair [m]")
+                     "widest lane that is a corridor [m]")
+      .def_readwrite("max_spacing_ratio", &GraphConfig::max_spacing_ratio,
+                     "a pair farther apart than this times the nearer spacing of its rows is a "
+                     "lane between blocks, not a corridor [ratio]")
       .def_readwrite("d_node_m", &GraphConfig::d_node_m, "node spacing along a corridor [m]")
       .def_readwrite("omega_margin_m", &GraphConfig::omega_margin_m,
                      "growth of a row pair's box into Omega [m]")
@@ -130,7 +133,8 @@ void bind_rows_graph(py::module_& m) {
       .def("__repr__", [](const GraphConfig& c) {
         return "GraphConfig(max_angle_deg=" + fmt(c.max_angle_deg) +
                ", min_separation_m=" + fmt(c.min_separation_m) +
-               ", max_separation_m=" + fmt(c.max_separation_m) + ", d_node_m=" + fmt(c.d_node_m) +
+               ", max_separation_m=" + fmt(c.max_separation_m) +
+               ", max_spacing_ratio=" + fmt(c.max_spacing_ratio) + ", d_node_m=" + fmt(c.d_node_m) +
                ", omega_margin_m=" + fmt(c.omega_margin_m) + ", tau_row_m=" + fmt(c.tau_row_m) +
                ", l_max_m=" + fmt(c.l_max_m) +
                ", driving_region=" + std::to_string(c.driving_region.size()) + " vertices)";

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "agronav/io.hpp"
+#include "agronav/orchard_map.hpp"
 #include "commands.hpp"
 
 namespace agronav::cli {
@@ -47,6 +48,29 @@ void print_map_info(const std::string& path) {
               100.0 * s.free, 100.0 * s.unknown);
 }
 
+// A map directory's contents beside its grid: trunks, rows, corridors, the graph, warnings.
+void print_orchard_info(const std::string& dir) {
+  const OrchardMap m = load_map(dir);
+  const BuildReport& r = m.report;
+  const auto comps = m.graph.components();
+  std::size_t edges = m.graph.edges.size();
+  std::printf("built from: %s (%zu in)\n", r.input_kind.c_str(), r.input_points);
+  std::printf("trunks:     %zu\n", m.trunks.size());
+  std::printf("rows:       %zu\n", m.rows.size());
+  std::printf("corridors:  %zu\n", m.graph.corridors.size());
+  std::printf("graph:      %zu nodes, %zu edges, %zu component%s", m.graph.nodes.size(), edges,
+              comps.size(), comps.size() == 1 ? "" : "s");
+  if (comps.size() > 1) {
+    std::printf(" (nodes per component:");
+    for (std::size_t i = 0; i < comps.size(); ++i) std::printf("%s %zu", i ? "," : "", comps[i].size());
+    std::printf(")");
+  }
+  std::printf("\n");
+  std::printf("orchard:    %.2f %% unknown inside\n", 100.0 * r.unknown_inside);
+  std::printf("warnings:   %zu\n", r.warnings.size());
+  for (const auto& w : r.warnings) std::printf("  - %s\n", w.c_str());
+}
+
 }  // namespace
 
 void print_info(const std::string& path) {
@@ -55,6 +79,9 @@ void print_info(const std::string& path) {
     throw std::invalid_argument("PATH '" + path + "': no such file or directory");
   if (is_map_path(path)) {
     print_map_info(path);
+    if (fs::is_directory(path, ec) && fs::exists(fs::path(path) / "agronav.yaml", ec)) {
+      print_orchard_info(path);
+    }
   } else {
     print_cloud_info(path);
   }

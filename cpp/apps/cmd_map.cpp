@@ -84,6 +84,34 @@ std::string json_escape(const std::string& s) {
   return out;
 }
 
+// The quality section: trunk filters, free-space estimate, crop, unknown area, warnings.
+void print_quality(const BuildReport& r, const std::string& kind) {
+  if (kind == "cloud") {
+    std::printf("filters:   ");
+    for (std::size_t i = 0; i < r.trunk_rejections.size(); ++i) {
+      std::printf("%s %s rejected %zu", i ? "," : "", r.trunk_rejections[i].first.c_str(),
+                  r.trunk_rejections[i].second);
+    }
+    std::printf(" (of %zu clusters)\n", r.trunk_clusters);
+    std::printf("ground:     points %.2f m apart; seen grown by %.2f m, %zu enclosed gaps free\n",
+                r.ground_spacing_m, r.seen_radius_m, r.holes_filled);
+    if (r.cloud_extent_m.size() == 4 && r.grid_extent_m.size() == 4) {
+      std::printf("bounds:     cloud %.1f x %.1f m, grid %.1f x %.1f m; %zu points cropped\n",
+                  r.cloud_extent_m[2] - r.cloud_extent_m[0],
+                  r.cloud_extent_m[3] - r.cloud_extent_m[1], r.grid_extent_m[2] - r.grid_extent_m[0],
+                  r.grid_extent_m[3] - r.grid_extent_m[1], r.cropped_points);
+    }
+  }
+  std::printf("orchard:    %.2f %% unknown inside (the trunks' hull with the headlands)\n",
+              100.0 * r.unknown_inside);
+  if (r.warnings.empty()) {
+    std::printf("warnings:   none\n");
+  } else {
+    std::printf("warnings:   %zu\n", r.warnings.size());
+    for (const auto& w : r.warnings) std::printf("  - %s\n", w.c_str());
+  }
+}
+
 void print_summary(const OrchardMap& m, const MapArgs& a, const std::string& kind, double wall_s) {
   const BuildReport& r = m.report;
   const GridGeometry& g = m.occupancy.geometry;
@@ -120,6 +148,7 @@ void print_summary(const OrchardMap& m, const MapArgs& a, const std::string& kin
   std::printf(
       "grid:       %d x %d cells at %g m: %.1f %% occupied, %.1f %% free, %.1f %% unknown\n",
       g.width, g.height, g.resolution_m, 100.0 * st.occupied, 100.0 * st.free, 100.0 * st.unknown);
+  print_quality(r, kind);
   std::printf("stages:    ");
   for (std::size_t i = 0; i < r.stage_ms.size(); ++i) {
     std::printf("%s %s %.1f ms", i ? "," : "", r.stage_ms[i].first.c_str(), r.stage_ms[i].second);

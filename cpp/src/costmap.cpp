@@ -53,6 +53,18 @@ void check_config(const GridConfig& c) {
   if (!(std::isfinite(c.seen_dilation_m) && c.seen_dilation_m >= 0.0)) {
     bad("seen_dilation_m must be >= 0, got " + num(c.seen_dilation_m));
   }
+  if (!(std::isfinite(c.seen_spacing_factor) && c.seen_spacing_factor >= 0.0)) {
+    bad("seen_spacing_factor must be >= 0, got " + num(c.seen_spacing_factor));
+  }
+  if (!(std::isfinite(c.max_seen_radius_m) && c.max_seen_radius_m >= 0.0)) {
+    bad("max_seen_radius_m must be >= 0, got " + num(c.max_seen_radius_m));
+  }
+  if (!(std::isfinite(c.max_hole_m2) && c.max_hole_m2 >= 0.0)) {
+    bad("max_hole_m2 must be >= 0, got " + num(c.max_hole_m2));
+  }
+  if (!(std::isfinite(c.crop_margin_m) && c.crop_margin_m >= 0.0)) {
+    bad("crop_margin_m must be >= 0, got " + num(c.crop_margin_m));
+  }
   if (!(std::isfinite(c.trunk_radius_m) && c.trunk_radius_m > 0.0)) {
     bad("trunk_radius_m must be positive, got " + num(c.trunk_radius_m));
   }
@@ -88,21 +100,8 @@ cv::Mat as_mat(std::vector<T>& data, const GridGeometry& g) {
   return cv::Mat(g.height, g.width, CV_8UC1, static_cast<void*>(data.data()));
 }
 
-}  // namespace
-
-std::uint8_t linear_cost(double d_m, double d_max_m) {
-  if (!(d_m > 0.0)) return cost::kLethal;
-  if (d_m >= d_max_m) return cost::kFree;
-  const long v = std::lround(static_cast<double>(cost::kLethal) * (1.0 - d_m / d_max_m));
-  return static_cast<std::uint8_t>(std::clamp<long>(v, 0, cost::kMaxNonObstacle));
-}
-
-OccupancyGrid build_occupancy(const Eigen::Ref<const PointCloud>& cloud, const GroundModel& ground,
-                              const GridConfig& config) {
-  check_config(config);
-  if (cloud.rows() == 0) throw std::invalid_argument("occupancy: the cloud is empty");
-
-  // Extent of the finite points.
+// XY extent of the finite points of a cloud; throws when there is none.
+Extent2D finite_extent(const Eigen::Ref<const PointCloud>& cloud) {
   float lo_x = std::numeric_limits<float>::max(), lo_y = lo_x;
   float hi_x = std::numeric_limits<float>::lowest(), hi_y = hi_x;
   const Eigen::Index n = cloud.rows();
@@ -118,72 +117,230 @@ OccupancyGrid build_occupancy(const Eigen::Ref<const PointCloud>& cloud, const G
     hi_y = std::max(hi_y, p[1]);
   }
   if (finite == 0) throw std::invalid_argument("occupancy: the cloud has no finite point");
+  return {Eigen::Vector2d(lo_x, lo_y), Eigen::Vector2d(hi_x, hi_y)};
+}
 
-  const GridGeometry g = make_geometry(lo_x, lo_y, hi_x, hi_y, config);
+// What the one pass over the points gathers.
+struct Accumulated {
+  std::vector<std::uint8_t> band;  // band points per cell, saturating at 255
+  std::vector<std::uint8_t> seen;  // 255 where ground or band points fall
+  std::size_t outside = 0;         // finite points off the grid
+  double ground_spacing_m = 0.0;   // 1 / sqrt(median ground density of the 1 m cells with ground)
+};
+
+constexpr double kDensityCell = 1.0;  // cell of the ground-density estimate [m]
+
+Accumulated accumulate(const Eigen::Ref<const PointCloud>& cloud, const GroundModel& ground,
+                       const GridGeometry& g, const GridConfig& config) {
+  Accumulated acc;
   const std::size_t cells = g.size();
-  std::vector<std::uint8_t> band(cells, 0);  // band points per cell, saturating at 255
-  std::vector<std::uint8_t> seen(cells, 0);  // 255 where ground or band points fall
-
-  // The one pass over the points.
+  acc.band.assign(cells, 0);
+  acc.seen.assign(cells, 0);
   const double inv_res = 1.0 / g.resolution_m;
+  const int dw = std::max(1, static_cast<int>(std::ceil(g.width * g.resolution_m / kDensityCell)));
+  const int dh = std::max(1, static_cast<int>(std::ceil(g.height * g.resolution_m / kDensityCell)));
+  std::vector<std::uint32_t> ground_count(static_cast<std::size_t>(dw) * dh, 0);
   const double zmin = config.obstacle_min_m, zmax = config.obstacle_max_m;
   const double zdeep = -config.max_ground_depth_m;
-  p = cloud.data();
+  const Eigen::Index n = cloud.rows();
+  const Eigen::Index stride = cloud.outerStride();
+  const float* p = cloud.data();
   for (Eigen::Index i = 0; i < n; ++i, p += stride) {
     const float x = p[0], y = p[1], z = p[2];
     if (!(std::isfinite(x) && std::isfinite(y) && std::isfinite(z))) continue;
-    const int col = static_cast<int>((x - g.origin_x_m) * inv_res);
-    const int row = static_cast<int>((y - g.origin_y_m) * inv_res);
-    if (col < 0 || row < 0 || col >= g.width || row >= g.height) continue;  // float rounding
+    const double fx = (x - g.origin_x_m) * inv_res, fy = (y - g.origin_y_m) * inv_res;
+    if (!(fx >= 0.0 && fy >= 0.0 && fx < g.width && fy < g.height)) {
+      ++acc.outside;
+      continue;
+    }
+    const int col = static_cast<int>(fx), row = static_cast<int>(fy);
     const double h = z - ground.height_at(x, y);
     const std::size_t k = g.index(col, row);
     if (h < zmin) {
-      if (h >= zdeep) seen[k] = 255;
+      if (h >= zdeep) {
+        acc.seen[k] = 255;
+        const int dc = std::min(dw - 1, static_cast<int>(col * g.resolution_m / kDensityCell));
+        const int dr = std::min(dh - 1, static_cast<int>(row * g.resolution_m / kDensityCell));
+        ++ground_count[static_cast<std::size_t>(dr) * dw + dc];
+      }
     } else if (h <= zmax) {
-      seen[k] = 255;
-      if (band[k] < 255) ++band[k];
+      acc.seen[k] = 255;
+      if (acc.band[k] < 255) ++acc.band[k];
     }
     // Points above the band (canopy) say nothing about the cell's floor.
   }
+  std::vector<std::uint32_t> held;
+  for (const auto c : ground_count) {
+    if (c > 0) held.push_back(c);
+  }
+  if (!held.empty()) {
+    const auto mid = held.begin() + static_cast<std::ptrdiff_t>(held.size() / 2);
+    std::nth_element(held.begin(), mid, held.end());
+    acc.ground_spacing_m = kDensityCell / std::sqrt(static_cast<double>(*mid));
+  }
+  return acc;
+}
 
-  // Close the sampling gaps between ground points.
-  const int k = static_cast<int>(std::lround(config.seen_dilation_m / g.resolution_m));
-  if (k >= 1) {
-    cv::Mat m = as_mat(seen, g);
+// Grows the seen mask by a radius [m]: a small elliptic kernel for the few-cell radii of dense
+// clouds, the exact distance transform for the wide ones of sparse clouds.
+void grow_seen(std::vector<std::uint8_t>* seen, const GridGeometry& g, double radius_m) {
+  const double rc = radius_m / g.resolution_m;
+  const int k = static_cast<int>(std::lround(rc));
+  if (k < 1) return;
+  cv::Mat m = as_mat(*seen, g);
+  if (k <= 3) {
     const cv::Mat kernel =
         cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * k + 1, 2 * k + 1));
     cv::dilate(m, m, kernel);
+    return;
   }
+  cv::Mat unseen;
+  cv::compare(m, 0, unseen, cv::CMP_EQ);  // 255 where unseen: distances to the nearest seen cell
+  cv::Mat dist;
+  cv::distanceTransform(unseen, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
+  const auto limit = static_cast<float>(rc);
+  for (int r = 0; r < g.height; ++r) {
+    const float* d = dist.ptr<float>(r);
+    std::uint8_t* o = m.ptr<std::uint8_t>(r);
+    for (int c = 0; c < g.width; ++c) {
+      if (d[c] <= limit) o[c] = 255;
+    }
+  }
+}
 
-  OccupancyGrid grid(g, occupancy::kUnknown);
+// Marks seen the unseen 4-connected patches of at most max_m2 that do not touch the grid's
+// border (so seen or occupied cells enclose them). Returns how many were filled.
+std::size_t fill_enclosed_holes(std::vector<std::uint8_t>* seen,
+                                const std::vector<std::uint8_t>& occ, const GridGeometry& g,
+                                double max_m2) {
+  const double max_cells = max_m2 / (g.resolution_m * g.resolution_m);
+  if (!(max_cells >= 1.0)) return 0;
+  const std::size_t cells = g.size();
+  std::vector<std::uint8_t> unknown(cells, 0);
+  for (std::size_t i = 0; i < cells; ++i) unknown[i] = ((*seen)[i] || occ[i]) ? 0 : 255;
+  cv::Mat labels, box, centroids;
+  const int n = cv::connectedComponentsWithStats(as_mat(unknown, g), labels, box, centroids, 4,
+                                                 CV_32S, cv::CCL_DEFAULT);
+  std::vector<char> fill(static_cast<std::size_t>(n), 0);
+  std::size_t filled = 0;
+  for (int l = 1; l < n; ++l) {
+    const int x = box.at<int>(l, cv::CC_STAT_LEFT), y = box.at<int>(l, cv::CC_STAT_TOP);
+    const int w = box.at<int>(l, cv::CC_STAT_WIDTH), h = box.at<int>(l, cv::CC_STAT_HEIGHT);
+    const bool border = x == 0 || y == 0 || x + w == g.width || y + h == g.height;
+    if (border || box.at<int>(l, cv::CC_STAT_AREA) > max_cells) continue;
+    fill[static_cast<std::size_t>(l)] = 1;
+    ++filled;
+  }
+  if (filled == 0) return 0;
+  const int* lab = labels.ptr<int>(0);
+  for (std::size_t i = 0; i < cells; ++i) {
+    if (fill[static_cast<std::size_t>(lab[i])]) (*seen)[i] = 255;
+  }
+  return filled;
+}
+
+// Clears occupied blobs of too few band points: stray returns, not obstacles. Their cells were
+// seen.
+void clear_small_blobs(OccupancyGrid* grid, std::vector<std::uint8_t>& occ,
+                       const std::vector<std::uint8_t>& band, int min_blob_points) {
+  const GridGeometry& g = grid->geometry;
+  const std::size_t cells = g.size();
+  cv::Mat labels;
+  const int n_labels = cv::connectedComponents(as_mat(occ, g), labels, 8, CV_32S, cv::CCL_DEFAULT);
+  std::vector<std::size_t> points(static_cast<std::size_t>(n_labels), 0);
+  const int* lab = labels.ptr<int>(0);
+  for (std::size_t i = 0; i < cells; ++i) {
+    if (lab[i] > 0) points[static_cast<std::size_t>(lab[i])] += band[i];
+  }
+  const auto min_blob = static_cast<std::size_t>(min_blob_points);
+  for (std::size_t i = 0; i < cells; ++i) {
+    if (lab[i] > 0 && points[static_cast<std::size_t>(lab[i])] < min_blob) {
+      grid->data[i] = occupancy::kFree;
+    }
+  }
+}
+
+}  // namespace
+
+std::uint8_t linear_cost(double d_m, double d_max_m) {
+  if (!(d_m > 0.0)) return cost::kLethal;
+  if (d_m >= d_max_m) return cost::kFree;
+  const long v = std::lround(static_cast<double>(cost::kLethal) * (1.0 - d_m / d_max_m));
+  return static_cast<std::uint8_t>(std::clamp<long>(v, 0, cost::kMaxNonObstacle));
+}
+
+OccupancyGrid build_occupancy(const Eigen::Ref<const PointCloud>& cloud, const GroundModel& ground,
+                              const GridConfig& config, const Extent2D* extent,
+                              OccupancyBuildStats* stats) {
+  check_config(config);
+  if (cloud.rows() == 0) throw std::invalid_argument("occupancy: the cloud is empty");
+  OccupancyBuildStats st;
+  st.cloud_extent = finite_extent(cloud);
+  Extent2D box = st.cloud_extent;
+  if (extent) {
+    if (!(extent->lo.allFinite() && extent->hi.allFinite() &&
+          (extent->lo.array() <= extent->hi.array()).all())) {
+      throw std::invalid_argument("occupancy: the extent to cover is empty or not finite");
+    }
+    box.lo = extent->lo;
+    box.hi = extent->hi;
+  }
+  const GridGeometry g = make_geometry(box.lo.x(), box.lo.y(), box.hi.x(), box.hi.y(), config);
+  Accumulated acc = accumulate(cloud, ground, g, config);
+  st.cropped_points = acc.outside;
+  st.ground_spacing_m = acc.ground_spacing_m;
+  st.seen_radius_m = std::min(config.max_seen_radius_m,
+                              std::max(config.seen_dilation_m,
+                                       config.seen_spacing_factor * acc.ground_spacing_m));
+  grow_seen(&acc.seen, g, st.seen_radius_m);
+
+  const std::size_t cells = g.size();
   const auto min_pts = static_cast<std::uint8_t>(config.min_obstacle_points);
   std::vector<std::uint8_t> occ(cells, 0);
+  for (std::size_t i = 0; i < cells; ++i) occ[i] = acc.band[i] >= min_pts ? 255 : 0;
+  st.holes_filled = fill_enclosed_holes(&acc.seen, occ, g, config.max_hole_m2);
+
+  OccupancyGrid grid(g, occupancy::kUnknown);
   for (std::size_t i = 0; i < cells; ++i) {
-    if (band[i] >= min_pts) {
-      occ[i] = 255;
+    if (occ[i]) {
       grid.data[i] = occupancy::kOccupied;
-    } else if (seen[i]) {
+    } else if (acc.seen[i]) {
       grid.data[i] = occupancy::kFree;
     }
   }
-  // Clear blobs of too few band points: stray returns, not obstacles. Their cells were seen.
-  if (config.min_blob_points > 1) {
-    cv::Mat labels;
-    const int n_labels =
-        cv::connectedComponents(as_mat(occ, g), labels, 8, CV_32S, cv::CCL_DEFAULT);
-    std::vector<std::size_t> points(static_cast<std::size_t>(n_labels), 0);
-    const int* lab = labels.ptr<int>(0);
-    for (std::size_t i = 0; i < cells; ++i) {
-      if (lab[i] > 0) points[static_cast<std::size_t>(lab[i])] += band[i];
-    }
-    const auto min_blob = static_cast<std::size_t>(config.min_blob_points);
-    for (std::size_t i = 0; i < cells; ++i) {
-      if (lab[i] > 0 && points[static_cast<std::size_t>(lab[i])] < min_blob) {
-        grid.data[i] = occupancy::kFree;
-      }
+  if (config.min_blob_points > 1) clear_small_blobs(&grid, occ, acc.band, config.min_blob_points);
+  if (stats) *stats = st;
+  return grid;
+}
+
+double unknown_fraction_inside(const OccupancyGrid& grid,
+                               const std::vector<Eigen::Vector2d>& points) {
+  const GridGeometry& g = grid.geometry;
+  if (points.size() < 3 || g.size() == 0 || grid.data.size() != g.size()) return 0.0;
+  std::vector<cv::Point2f> px;
+  for (const auto& p : points) {
+    if (!p.allFinite()) continue;
+    px.emplace_back(static_cast<float>((p.x() - g.origin_x_m) / g.resolution_m),
+                    static_cast<float>((p.y() - g.origin_y_m) / g.resolution_m));
+  }
+  if (px.size() < 3) return 0.0;
+  std::vector<cv::Point2f> hull_f;
+  cv::convexHull(px, hull_f);
+  std::vector<cv::Point> hull;
+  for (const auto& q : hull_f) hull.emplace_back(cvRound(q.x), cvRound(q.y));
+  cv::Mat mask = cv::Mat::zeros(g.height, g.width, CV_8UC1);
+  cv::fillConvexPoly(mask, hull, cv::Scalar(255));
+  std::size_t inside = 0, unknown = 0;
+  for (int r = 0; r < g.height; ++r) {
+    const std::uint8_t* m = mask.ptr<std::uint8_t>(r);
+    const std::int8_t* d = grid.data.data() + static_cast<std::size_t>(r) * g.width;
+    for (int c = 0; c < g.width; ++c) {
+      if (!m[c]) continue;
+      ++inside;
+      unknown += d[c] < 0;
     }
   }
-  return grid;
+  return inside ? static_cast<double>(unknown) / static_cast<double>(inside) : 0.0;
 }
 
 CostMap build_costmap(const OccupancyGrid& occupancy, double d_max_m) {

@@ -9,6 +9,7 @@
 #include <limits>
 #include <map>
 #include <numeric>
+#include <optional>
 #include <queue>
 #include <set>
 #include <stdexcept>
@@ -301,6 +302,9 @@ void validate(const std::vector<TreeRow>& rows, const GraphConfig& c) {
   if (!(c.min_separation_m >= 0.0 && c.max_separation_m > c.min_separation_m)) {
     throw std::invalid_argument(stage + "need 0 <= min_separation_m < max_separation_m");
   }
+  if (!(c.max_spacing_ratio >= 1.0)) {
+    throw std::invalid_argument(stage + "max_spacing_ratio must be >= 1");
+  }
   if (!(c.d_node_m > 0.0)) throw std::invalid_argument(stage + "d_node_m must be positive");
   if (!(c.omega_margin_m >= 0.0))
     throw std::invalid_argument(stage + "omega_margin_m must be >= 0");
@@ -364,60 +368,109 @@ std::vector<std::vector<int>> TopoGraph::components() const {
   return out;
 }
 
-TopoGraph build_graph(const std::vector<TreeRow>& rows, const GraphConfig& config) {
-  validate(rows, config);
-  const int nr = static_cast<int>(rows.size());
-  if (nr < 2) {
-    throw std::invalid_argument("build_graph: no corridor: " + std::to_string(nr) +
-                                " tree row(s) given, a corridor needs two adjacent rows");
-  }
-  std::vector<RowInfo> info;
-  info.reserve(nr);
-  for (const auto& r : rows) {
-    RowInfo ri{Path(r.line),   row_direction(r), sample(r.line, kSampleStep),
-               r.line.front(), r.line.front(),   {}};
-    for (const auto& p : r.line) {
-      ri.lo = ri.lo.cwiseMin(p);
-      ri.hi = ri.hi.cwiseMax(p);
-    }
-    const std::size_t ns = ri.samples.size();
-    for (std::size_t k = 0; k < 12; ++k)
-      ri.coarse.push_back(ri.samples[std::min(ns - 1, k * ns / 11)]);
-    info.push_back(std::move(ri));
+namespace {
+
+/// The steps of build_graph over one set of rows (see graph.hpp for the method).
+class GraphBuilder {
+ public:
+  GraphBuilder(const std::vector<TreeRow>& rows, const GraphConfig& config)
+      : rows_(rows),
+        c_(config),
+        nr_(static_cast<int>(rows.size())),
+        cos_max_(std::cos(config.max_angle_deg * kPi / 180.0)),
+        reach_sep_(2.0 * config.max_separation_m) {
+    info_.reserve(rows.size());
+    for (const auto& r : rows) info_.push_back(row_info(r));
   }
 
-  // 1. GroupAdjacentLines.
-  const double cos_max = std::cos(config.max_angle_deg * kPi / 180.0);
-  std::map<std::pair<int, int>, Relation> relations;  // computed once per ordered pair
-  auto related = [&](int i, int j, double dmax) {
-    const auto key = std::make_pair(i, j);
-    const auto it = relations.find(key);
-    if (it != relations.end()) return it->second;
-    Relation rel;
-    if (std::abs(info[i].u.dot(info[j].u)) >= cos_max && boxes_near(info[i], info[j], dmax) &&
-        maybe_beside(info[i], info[j], dmax + 1.0)) {
-      rel = relate(info[i], info[j]);
-    }
-    relations[key] = rel;
-    return rel;
-  };
-  const double reach_sep = 2.0 * config.max_separation_m;  // rows this far apart may face a lane
+  std::set<std::pair<int, int>> pair_rows();
+  std::vector<CorridorBuild> corridors(const std::set<std::pair<int, int>>& pairs);
+  TopoGraph graph(std::vector<CorridorBuild> cbs);
+
+ private:
   struct Cand {
     int j;
     Relation rel;
   };
-  std::vector<std::vector<Cand>> cands(nr);
-  for (int i = 0; i < nr; ++i) {
-    for (int j = 0; j < nr; ++j) {
+
+  static RowInfo row_info(const TreeRow& r);
+  Relation related(int i, int j);
+  std::vector<std::vector<Cand>> candidates();
+  std::optional<CorridorBuild> corridor(int a, int b);
+  bool centerline_clear(const CorridorBuild& cb, double s_from, double s_to) const;
+  void place_nodes(CorridorBuild* cb) const;
+  void longitudinal_edges(std::vector<CorridorBuild>* cbs, TopoGraph* g) const;
+  double adjacency_spacing(const Corridor& A, const Corridor& B);
+  void lateral_edges(const std::vector<CorridorBuild>& cbs, TopoGraph* g);
+  int pieces_for(double len) const {
+    int p = 1;
+    while (len / p > c_.l_max_m) p *= 2;
+    return p;
+  }
+  static int add_node(TopoGraph* g, const Eigen::Vector2d& p, int corridor) {
+    g->nodes.push_back(p);
+    g->node_corridor.push_back(corridor);
+    return static_cast<int>(g->nodes.size()) - 1;
+  }
+
+  const std::vector<TreeRow>& rows_;
+  const GraphConfig& c_;
+  const int nr_;
+  const double cos_max_;
+  const double reach_sep_;  // rows this far apart may face each other across a lane [m]
+  std::vector<RowInfo> info_;
+  std::map<std::pair<int, int>, Relation> relations_;  // computed once per ordered pair
+};
+
+RowInfo GraphBuilder::row_info(const TreeRow& r) {
+  RowInfo ri{Path(r.line),   row_direction(r), sample(r.line, kSampleStep),
+             r.line.front(), r.line.front(),   {}};
+  for (const auto& p : r.line) {
+    ri.lo = ri.lo.cwiseMin(p);
+    ri.hi = ri.hi.cwiseMax(p);
+  }
+  const std::size_t ns = ri.samples.size();
+  for (std::size_t k = 0; k < 12; ++k)
+    ri.coarse.push_back(ri.samples[std::min(ns - 1, k * ns / 11)]);
+  return ri;
+}
+
+Relation GraphBuilder::related(int i, int j) {
+  const auto key = std::make_pair(i, j);
+  const auto it = relations_.find(key);
+  if (it != relations_.end()) return it->second;
+  Relation rel;
+  if (std::abs(info_[i].u.dot(info_[j].u)) >= cos_max_ &&
+      boxes_near(info_[i], info_[j], reach_sep_) &&
+      maybe_beside(info_[i], info_[j], reach_sep_ + 1.0)) {
+    rel = relate(info_[i], info_[j]);
+  }
+  relations_[key] = rel;
+  return rel;
+}
+
+/// Per row, the rows beside it (parallel, overlapping) within the absolute separation bounds.
+std::vector<std::vector<GraphBuilder::Cand>> GraphBuilder::candidates() {
+  std::vector<std::vector<Cand>> cands(nr_);
+  for (int i = 0; i < nr_; ++i) {
+    for (int j = 0; j < nr_; ++j) {
       if (i == j) continue;
-      const Relation rel = related(i, j, reach_sep);
-      if (!rel.ok || rel.separation < config.min_separation_m ||
-          rel.separation > config.max_separation_m) {
+      const Relation rel = related(i, j);
+      if (!rel.ok || rel.separation < c_.min_separation_m ||
+          rel.separation > c_.max_separation_m) {
         continue;
       }
       cands[i].push_back({j, rel});
     }
   }
+  return cands;
+}
+
+/// Step 1, GroupAdjacentLines: each row pairs with its nearest neighbour on each side; a pair
+/// whose separation exceeds max_spacing_ratio times the nearer spacing of either of its rows is
+/// a lane between blocks (or a missing row), not a corridor. The spacing comes from the rows.
+std::set<std::pair<int, int>> GraphBuilder::pair_rows() {
+  const auto cands = candidates();
   auto nearest = [&](int i, int side) {
     int best = -1;
     double d = kInf;
@@ -429,8 +482,19 @@ TopoGraph build_graph(const std::vector<TreeRow>& rows, const GraphConfig& confi
     }
     return best;
   };
+  // The spacing of each row: its nearest unblocked neighbour on either side.
+  std::vector<double> own(nr_, kInf);
+  for (int i = 0; i < nr_; ++i) {
+    for (int side : {-1, 1}) {
+      const int j = nearest(i, side);
+      if (j < 0) continue;
+      for (const auto& c : cands[i]) {
+        if (c.j == j) own[i] = std::min(own[i], c.rel.separation);
+      }
+    }
+  }
   std::set<std::pair<int, int>> pairs;
-  for (int i = 0; i < nr; ++i) {
+  for (int i = 0; i < nr_; ++i) {
     for (const auto& c : cands[i]) {
       const int a = std::min(i, c.j), b = std::max(i, c.j);
       if (pairs.count({a, b})) continue;
@@ -438,10 +502,273 @@ TopoGraph build_graph(const std::vector<TreeRow>& rows, const GraphConfig& confi
       for (const auto& back : cands[c.j]) {
         if (back.j == i && nearest(c.j, back.rel.side) == i) nearest_either = true;
       }
-      if (!nearest_either || blocked(info, i, c.j, c.rel, cos_max)) continue;
+      if (!nearest_either) continue;
+      if (c.rel.separation > c_.max_spacing_ratio * std::min(own[i], own[c.j])) continue;
+      if (blocked(info_, i, c.j, c.rel, cos_max_)) continue;
       pairs.insert({a, b});
     }
   }
+  return pairs;
+}
+
+/// True when the centerline between s_from and s_to crosses no tree line other than the
+/// corridor's own (a headland row, a cross structure): nodes stop where it would.
+bool GraphBuilder::centerline_clear(const CorridorBuild& cb, double s_from, double s_to) const {
+  const int steps = std::max(1, static_cast<int>(std::ceil(std::abs(s_to - s_from) / 1.0)));
+  for (int q = 0; q < steps; ++q) {
+    const Eigen::Vector2d p0 = cb.center.at(s_from + (s_to - s_from) * q / steps);
+    const Eigen::Vector2d p1 = cb.center.at(s_from + (s_to - s_from) * (q + 1) / steps);
+    for (int r = 0; r < nr_; ++r) {
+      if (r == cb.corridor.row_a || r == cb.corridor.row_b || !box_overlaps(info_[r], p0, p1)) {
+        continue;
+      }
+      if (segment_hits_polyline(p0, p1, rows_[r].line)) return false;
+    }
+  }
+  return true;
+}
+
+/// Step 2, the nodes: s0 + k·d_node inside Ω from the seed outwards until they leave Ω, and the
+/// guaranteed headland node at each end (trap b).
+void GraphBuilder::place_nodes(CorridorBuild* cbp) const {
+  CorridorBuild& cb = *cbp;
+  const int a = cb.corridor.row_a, b = cb.corridor.row_b;
+  // Ω: the user's polygon, or the row pair's box in the corridor frame grown by the margin.
+  const Eigen::Vector2d n = perp(cb.u);
+  double ulo = kInf, uhi = -kInf, nlo = kInf, nhi = -kInf;
+  Eigen::Vector2d seed = Eigen::Vector2d::Zero();
+  for (int r : {a, b}) {
+    seed += 0.25 * (rows_[r].line.front() + rows_[r].line.back());
+    for (const auto& p : rows_[r].line) {
+      ulo = std::min(ulo, p.dot(cb.u));
+      uhi = std::max(uhi, p.dot(cb.u));
+      nlo = std::min(nlo, p.dot(n));
+      nhi = std::max(nhi, p.dot(n));
+    }
+  }
+  const double m = c_.omega_margin_m;
+  const Polyline2D& region = c_.driving_region;
+  auto in_omega = [&](const Eigen::Vector2d& p) {
+    if (!region.empty()) return inside_polygon(p, region);
+    const double pu = p.dot(cb.u), pn = p.dot(n);
+    return pu >= ulo - m - 1e-9 && pu <= uhi + m + 1e-9 && pn >= nlo - m - 1e-9 &&
+           pn <= nhi + m + 1e-9;
+  };
+  double reach = 2.0 * m + c_.d_node_m;  // how far beyond the row ends nodes may go
+  if (!region.empty()) {
+    Eigen::Vector2d plo = region.front(), phi = plo;
+    for (const auto& p : region) {
+      plo = plo.cwiseMin(p);
+      phi = phi.cwiseMax(p);
+    }
+    reach = std::max(reach, (phi - plo).norm());
+  }
+  const double s0 = cb.center.project(seed).s;
+  std::vector<double> ss;
+  double reach_lo = s0, reach_hi = s0;  // the stretch reachable from the seed
+  for (int dirn : {1, -1}) {
+    double prev = s0;
+    for (int k = dirn > 0 ? 0 : -1;; k += dirn) {
+      const double s = s0 + k * c_.d_node_m;
+      if (s < cb.s_lo - reach || s > cb.s_hi + reach) break;
+      const bool in = in_omega(cb.center.at(s));
+      if (!in && (s < cb.s_lo || s > cb.s_hi)) break;  // left Ω beyond the rows
+      if (!centerline_clear(cb, prev, s)) break;
+      prev = s;
+      (dirn > 0 ? reach_hi : reach_lo) = s;
+      if (in) ss.push_back(s);
+    }
+  }
+  // Trap (b): omega_margin_m beyond the farther row end (the edge of the default Ω, clear of the
+  // end trees' canopies), moved inwards into a user Ω.
+  const double off = std::max(m, 0.05);
+  for (int end : {-1, 1}) {
+    const double row_end = end < 0 ? cb.s_lo : cb.s_hi;
+    const double from = end < 0 ? reach_lo : reach_hi;
+    for (double o = off; o > 1e-3; o -= 0.05) {
+      const double s = row_end + end * o;
+      if (in_omega(cb.center.at(s)) && centerline_clear(cb, from, s)) {
+        ss.push_back(s);
+        break;
+      }
+    }
+  }
+  std::sort(ss.begin(), ss.end());
+  for (double s : ss) {
+    if (cb.node_s.empty() || s - cb.node_s.back() > 0.01) cb.node_s.push_back(s);
+  }
+}
+
+/// A corridor between rows a and b: its centerline, spacing, row-end span and nodes.
+std::optional<CorridorBuild> GraphBuilder::corridor(int a, int b) {
+  CorridorBuild cb;
+  cb.corridor.row_a = a;
+  cb.corridor.row_b = b;
+  Polyline2D center = centerline_of(info_[a], info_[b]);
+  if (center.size() < 2) return std::nullopt;
+  if ((center.back() - center.front()).dot(info_[a].u) < 0)
+    std::reverse(center.begin(), center.end());
+  cb.center = Path(center);
+  cb.corridor.centerline = center;
+  cb.u = info_[a].u;
+  std::vector<double> seps;
+  for (const auto& p : info_[b].samples) {
+    const auto pr = info_[a].path.project(p);
+    if (pr.interior) seps.push_back(pr.dist);
+  }
+  for (const auto& p : info_[a].samples) {
+    const auto pr = info_[b].path.project(p);
+    if (pr.interior) seps.push_back(pr.dist);
+  }
+  cb.corridor.spacing_m = median(seps);
+  cb.s_lo = kInf;
+  cb.s_hi = -kInf;
+  for (const auto& e : {rows_[a].line.front(), rows_[a].line.back(), rows_[b].line.front(),
+                        rows_[b].line.back()}) {
+    const double s = cb.center.project(e).s;
+    cb.s_lo = std::min(cb.s_lo, s);
+    cb.s_hi = std::max(cb.s_hi, s);
+  }
+  place_nodes(&cb);
+  if (cb.node_s.empty()) return std::nullopt;
+  return cb;
+}
+
+std::vector<CorridorBuild> GraphBuilder::corridors(const std::set<std::pair<int, int>>& pairs) {
+  std::vector<CorridorBuild> cbs;
+  for (const auto& [a, b] : pairs) {
+    auto cb = corridor(a, b);
+    if (cb) cbs.push_back(std::move(*cb));
+  }
+  return cbs;
+}
+
+/// Steps 3 + 5: longitudinal edges between consecutive nodes, bisected along the centerline.
+void GraphBuilder::longitudinal_edges(std::vector<CorridorBuild>* cbs, TopoGraph* g) const {
+  for (std::size_t c = 0; c < cbs->size(); ++c) {
+    auto& cb = (*cbs)[c];
+    std::vector<int> ordered{cb.node_ids.front()};
+    for (std::size_t k = 0; k + 1 < cb.node_s.size(); ++k) {
+      const double s0 = cb.node_s[k], s1 = cb.node_s[k + 1];
+      const int p = pieces_for(s1 - s0);
+      int prev = cb.node_ids[k];
+      for (int q = 1; q <= p; ++q) {
+        const int next = q == p ? cb.node_ids[k + 1]
+                                : add_node(g, cb.center.at(s0 + (s1 - s0) * q / p),
+                                           static_cast<int>(c));
+        g->edges.push_back({prev, next, (g->nodes[next] - g->nodes[prev]).norm(), false});
+        ordered.push_back(next);
+        prev = next;
+      }
+    }
+    cb.corridor.nodes = ordered;
+  }
+}
+
+/// The spacing across which two corridors are adjacent, or −1: they share a row, or a row of one
+/// faces a row of the other across a lane that is no corridor, with no row in between.
+double GraphBuilder::adjacency_spacing(const Corridor& A, const Corridor& B) {
+  if (A.row_a == B.row_a || A.row_a == B.row_b || A.row_b == B.row_a || A.row_b == B.row_b) {
+    return 0.5 * (A.spacing_m + B.spacing_m);
+  }
+  for (int ra : {A.row_a, A.row_b}) {
+    for (int rb : {B.row_a, B.row_b}) {
+      const Relation rel = related(ra, rb);
+      if (!rel.ok || rel.separation > reach_sep_) continue;
+      if (blocked(info_, ra, rb, rel, cos_max_)) continue;
+      // Not across one of the two corridors: the other rows lie on the far sides.
+      const int oa = ra == A.row_a ? A.row_b : A.row_a, ob = rb == B.row_a ? B.row_b : B.row_a;
+      const auto pa = info_[ra].path.project(info_[oa].samples[info_[oa].samples.size() / 2]);
+      const auto pb = info_[ra].path.project(info_[ob].samples[info_[ob].samples.size() / 2]);
+      if ((pa.lateral > 0) == (pb.lateral > 0)) continue;
+      return 0.5 * A.spacing_m + rel.separation + 0.5 * B.spacing_m;
+    }
+  }
+  return -1.0;
+}
+
+/// Step 4: lateral edges between adjacent corridors, headland nodes only (trap a): the outermost
+/// node at each end of a corridor (beyond its rows' ends) to the nearest such node of the other
+/// corridor that passes line of sight against every tree line and the τ_row test; bisected.
+void GraphBuilder::lateral_edges(const std::vector<CorridorBuild>& cbs, TopoGraph* g) {
+  const std::size_t nc = cbs.size();
+  auto ends_of = [](const CorridorBuild& c) {
+    std::vector<std::size_t> e;
+    if (c.node_s.front() < c.s_lo - 1e-6) e.push_back(0);
+    if (c.node_s.size() > 1 && c.node_s.back() > c.s_hi + 1e-6) e.push_back(c.node_s.size() - 1);
+    return e;
+  };
+  auto sight = [&](const Eigen::Vector2d& va, const Eigen::Vector2d& vb) {
+    for (int r = 0; r < nr_; ++r) {
+      if (box_overlaps(info_[r], va, vb) && segment_hits_polyline(va, vb, rows_[r].line)) {
+        return false;
+      }
+    }
+    return true;
+  };
+  std::set<std::pair<int, int>> lateral;
+  for (std::size_t c1 = 0; c1 < nc; ++c1) {
+    for (std::size_t c2 = c1 + 1; c2 < nc; ++c2) {
+      const double sp = adjacency_spacing(cbs[c1].corridor, cbs[c2].corridor);
+      if (sp < 0.0) continue;
+      const double tau = c_.tau_row_m > 0.0 ? c_.tau_row_m : 1.25 * sp;
+      for (const auto& [A, B] : {std::make_pair(&cbs[c1], &cbs[c2]),
+                                 std::make_pair(&cbs[c2], &cbs[c1])}) {
+        const Eigen::Vector2d nb = perp(B->u);
+        for (const std::size_t ka : ends_of(*A)) {
+          const Eigen::Vector2d va = g->nodes[A->node_ids[ka]];
+          int best = -1;
+          double best_d = kInf;
+          for (const std::size_t kb : ends_of(*B)) {
+            const Eigen::Vector2d vb = g->nodes[B->node_ids[kb]];
+            const double d = (vb - va).norm();
+            if (d >= best_d || std::abs(nb.dot(va - vb)) >= tau) continue;  // ‖Π⊥j(v_i−v_j)‖<τ
+            if (!sight(va, vb)) continue;
+            best_d = d;
+            best = B->node_ids[kb];
+          }
+          const int from = A->node_ids[ka];
+          if (best >= 0) lateral.insert({std::min(from, best), std::max(from, best)});
+        }
+      }
+    }
+  }
+  for (const auto& [a, b] : lateral) {
+    const Eigen::Vector2d pa = g->nodes[a], pb = g->nodes[b];
+    const int p = pieces_for((pb - pa).norm());
+    int prev = a;
+    for (int q = 1; q <= p; ++q) {
+      const int next = q == p ? b : add_node(g, pa + (pb - pa) * (static_cast<double>(q) / p), -1);
+      g->edges.push_back({prev, next, (g->nodes[next] - g->nodes[prev]).norm(), true});
+      prev = next;
+    }
+  }
+}
+
+TopoGraph GraphBuilder::graph(std::vector<CorridorBuild> cbs) {
+  TopoGraph g;
+  for (std::size_t c = 0; c < cbs.size(); ++c) {
+    for (double s : cbs[c].node_s) {
+      cbs[c].node_ids.push_back(add_node(&g, cbs[c].center.at(s), static_cast<int>(c)));
+    }
+  }
+  longitudinal_edges(&cbs, &g);
+  lateral_edges(cbs, &g);
+  for (auto& cb : cbs) g.corridors.push_back(std::move(cb.corridor));
+  return g;
+}
+
+}  // namespace
+
+TopoGraph build_graph(const std::vector<TreeRow>& rows, const GraphConfig& config) {
+  validate(rows, config);
+  const int nr = static_cast<int>(rows.size());
+  if (nr < 2) {
+    throw std::invalid_argument("build_graph: no corridor: " + std::to_string(nr) +
+                                " tree row(s) given, a corridor needs two adjacent rows");
+  }
+  GraphBuilder builder(rows, config);
+  const auto pairs = builder.pair_rows();
   if (pairs.empty()) {
     throw std::invalid_argument(
         "build_graph: no corridor: no two of the " + std::to_string(nr) + " tree rows are within " +
@@ -449,251 +776,12 @@ TopoGraph build_graph(const std::vector<TreeRow>& rows, const GraphConfig& confi
         std::to_string(config.min_separation_m) + "-" + std::to_string(config.max_separation_m) +
         " m apart along a common stretch");
   }
-
-  // 2. Corridors and their nodes.
-  std::vector<CorridorBuild> cbs;
-  for (const auto& [a, b] : pairs) {
-    CorridorBuild cb;
-    cb.corridor.row_a = a;
-    cb.corridor.row_b = b;
-    Polyline2D center = centerline_of(info[a], info[b]);
-    if (center.size() < 2) continue;
-    if ((center.back() - center.front()).dot(info[a].u) < 0)
-      std::reverse(center.begin(), center.end());
-    cb.center = Path(center);
-    cb.corridor.centerline = center;
-    cb.u = info[a].u;
-    std::vector<double> seps;
-    for (const auto& p : info[b].samples) {
-      const auto pr = info[a].path.project(p);
-      if (pr.interior) seps.push_back(pr.dist);
-    }
-    for (const auto& p : info[a].samples) {
-      const auto pr = info[b].path.project(p);
-      if (pr.interior) seps.push_back(pr.dist);
-    }
-    cb.corridor.spacing_m = median(seps);
-    const std::array<Eigen::Vector2d, 4> ends{rows[a].line.front(), rows[a].line.back(),
-                                              rows[b].line.front(), rows[b].line.back()};
-    cb.s_lo = kInf;
-    cb.s_hi = -kInf;
-    Eigen::Vector2d seed = Eigen::Vector2d::Zero();
-    for (const auto& e : ends) {
-      const double s = cb.center.project(e).s;
-      cb.s_lo = std::min(cb.s_lo, s);
-      cb.s_hi = std::max(cb.s_hi, s);
-      seed += 0.25 * e;
-    }
-    // Ω: the user's polygon, or the row pair's box in the corridor frame grown by the margin.
-    const Eigen::Vector2d n = perp(cb.u);
-    double ulo = kInf, uhi = -kInf, nlo = kInf, nhi = -kInf;
-    for (int r : {a, b}) {
-      for (const auto& p : rows[r].line) {
-        ulo = std::min(ulo, p.dot(cb.u));
-        uhi = std::max(uhi, p.dot(cb.u));
-        nlo = std::min(nlo, p.dot(n));
-        nhi = std::max(nhi, p.dot(n));
-      }
-    }
-    const double m = config.omega_margin_m;
-    auto in_omega = [&](const Eigen::Vector2d& p) {
-      if (!config.driving_region.empty()) return inside_polygon(p, config.driving_region);
-      const double pu = p.dot(cb.u), pn = p.dot(n);
-      return pu >= ulo - m - 1e-9 && pu <= uhi + m + 1e-9 && pn >= nlo - m - 1e-9 &&
-             pn <= nhi + m + 1e-9;
-    };
-    double reach = 2.0 * m + config.d_node_m;  // how far beyond the row ends nodes may go
-    if (!config.driving_region.empty()) {
-      Eigen::Vector2d plo = config.driving_region.front(), phi = plo;
-      for (const auto& p : config.driving_region) {
-        plo = plo.cwiseMin(p);
-        phi = phi.cwiseMax(p);
-      }
-      reach = std::max(reach, (phi - plo).norm());
-    }
-    // The centerline between s_from and s_to crosses no other tree line (a headland row, a
-    // cross structure): nodes stop where it would.
-    auto clear = [&](double s_from, double s_to) {
-      const int steps = std::max(1, static_cast<int>(std::ceil(std::abs(s_to - s_from) / 1.0)));
-      for (int q = 0; q < steps; ++q) {
-        const Eigen::Vector2d p0 = cb.center.at(s_from + (s_to - s_from) * q / steps);
-        const Eigen::Vector2d p1 = cb.center.at(s_from + (s_to - s_from) * (q + 1) / steps);
-        for (int r = 0; r < nr; ++r) {
-          if (r == a || r == b || !box_overlaps(info[r], p0, p1)) continue;
-          if (segment_hits_polyline(p0, p1, rows[r].line)) return false;
-        }
-      }
-      return true;
-    };
-    // Paper nodes: s0 + k·d_node inside Ω, from the seed outwards until they leave Ω.
-    const double s0 = cb.center.project(seed).s;
-    std::vector<double> ss;
-    double reach_lo = s0, reach_hi = s0;  // the stretch reachable from the seed
-    for (int dirn : {1, -1}) {
-      double prev = s0;
-      for (int k = dirn > 0 ? 0 : -1;; k += dirn) {
-        const double s = s0 + k * config.d_node_m;
-        if (s < cb.s_lo - reach || s > cb.s_hi + reach) break;
-        const bool in = in_omega(cb.center.at(s));
-        if (!in && (s < cb.s_lo || s > cb.s_hi)) break;  // left Ω beyond the rows
-        if (!clear(prev, s)) break;
-        prev = s;
-        (dirn > 0 ? reach_hi : reach_lo) = s;
-        if (in) ss.push_back(s);
-      }
-    }
-    // Trap (b): one headland node at each end, omega_margin_m beyond the farther row end (on the
-    // edge of the default Ω, clear of the end trees' canopies), moved inwards into a user Ω.
-    const double off = std::max(m, 0.05);
-    for (int end : {-1, 1}) {
-      const double row_end = end < 0 ? cb.s_lo : cb.s_hi;
-      const double from = end < 0 ? reach_lo : reach_hi;
-      for (double o = off; o > 1e-3; o -= 0.05) {
-        const double s = row_end + end * o;
-        if (in_omega(cb.center.at(s)) && clear(from, s)) {
-          ss.push_back(s);
-          break;
-        }
-      }
-    }
-    std::sort(ss.begin(), ss.end());
-    for (double s : ss) {
-      if (cb.node_s.empty() || s - cb.node_s.back() > 0.01) cb.node_s.push_back(s);
-    }
-    if (cb.node_s.empty()) continue;
-    cbs.push_back(std::move(cb));
-  }
+  auto cbs = builder.corridors(pairs);
   if (cbs.empty()) {
     throw std::invalid_argument(
         "build_graph: no corridor: no row pair has a node inside the driving region");
   }
-
-  TopoGraph g;
-  for (std::size_t c = 0; c < cbs.size(); ++c) {
-    for (double s : cbs[c].node_s) {
-      cbs[c].node_ids.push_back(static_cast<int>(g.nodes.size()));
-      g.nodes.push_back(cbs[c].center.at(s));
-      g.node_corridor.push_back(static_cast<int>(c));
-    }
-  }
-  auto add_node = [&](const Eigen::Vector2d& p, int corridor) {
-    g.nodes.push_back(p);
-    g.node_corridor.push_back(corridor);
-    return static_cast<int>(g.nodes.size()) - 1;
-  };
-  auto pieces_for = [&](double len) {
-    int p = 1;
-    while (len / p > config.l_max_m) p *= 2;
-    return p;
-  };
-
-  // 3 + 5. Longitudinal edges, bisected along the centerline.
-  for (std::size_t c = 0; c < cbs.size(); ++c) {
-    auto& cb = cbs[c];
-    std::vector<int> ordered{cb.node_ids.front()};
-    for (std::size_t k = 0; k + 1 < cb.node_s.size(); ++k) {
-      const double s0 = cb.node_s[k], s1 = cb.node_s[k + 1];
-      const int p = pieces_for(s1 - s0);
-      int prev = cb.node_ids[k];
-      for (int q = 1; q <= p; ++q) {
-        const int next = q == p
-                             ? cb.node_ids[k + 1]
-                             : add_node(cb.center.at(s0 + (s1 - s0) * q / p), static_cast<int>(c));
-        g.edges.push_back({prev, next, (g.nodes[next] - g.nodes[prev]).norm(), false});
-        ordered.push_back(next);
-        prev = next;
-      }
-    }
-    cb.corridor.nodes = ordered;
-  }
-
-  // 4. Lateral edges between adjacent corridors, headland nodes only (trap a). Corridors are
-  // adjacent when they share a row, or when a row of one faces a row of the other across a lane
-  // that is no corridor (too wide or too narrow) with no row in between.
-  const std::size_t nc = cbs.size();
-  std::vector<std::vector<char>> adjacent(nc, std::vector<char>(nc, 0));
-  std::vector<std::vector<double>> spacing(nc, std::vector<double>(nc, 0.0));
-  for (std::size_t c1 = 0; c1 < nc; ++c1) {
-    for (std::size_t c2 = c1 + 1; c2 < nc; ++c2) {
-      const auto& A = cbs[c1].corridor;
-      const auto& B = cbs[c2].corridor;
-      double sp = -1.0;
-      if (A.row_a == B.row_a || A.row_a == B.row_b || A.row_b == B.row_a || A.row_b == B.row_b) {
-        sp = 0.5 * (A.spacing_m + B.spacing_m);
-      } else {
-        for (int ra : {A.row_a, A.row_b}) {
-          for (int rb : {B.row_a, B.row_b}) {
-            if (sp >= 0.0) continue;
-            const Relation rel = related(ra, rb, reach_sep);
-            if (!rel.ok || rel.separation > reach_sep) continue;
-            if (blocked(info, ra, rb, rel, cos_max)) continue;
-            // Not across one of the two corridors: the other rows lie on the far sides.
-            const int oa = ra == A.row_a ? A.row_b : A.row_a,
-                      ob = rb == B.row_a ? B.row_b : B.row_a;
-            const auto pa = info[ra].path.project(info[oa].samples[info[oa].samples.size() / 2]);
-            const auto pb = info[ra].path.project(info[ob].samples[info[ob].samples.size() / 2]);
-            if ((pa.lateral > 0) == (pb.lateral > 0)) continue;
-            sp = 0.5 * A.spacing_m + rel.separation + 0.5 * B.spacing_m;
-          }
-        }
-      }
-      if (sp >= 0.0) {
-        adjacent[c1][c2] = adjacent[c2][c1] = 1;
-        spacing[c1][c2] = spacing[c2][c1] = sp;
-      }
-    }
-  }
-  std::set<std::pair<int, int>> lateral;
-  // The headland nodes that take part: the outermost node at each end, when it lies beyond the
-  // ends of the corridor's rows.
-  auto ends_of = [](const CorridorBuild& c) {
-    std::vector<std::size_t> e;
-    if (c.node_s.front() < c.s_lo - 1e-6) e.push_back(0);
-    if (c.node_s.size() > 1 && c.node_s.back() > c.s_hi + 1e-6) e.push_back(c.node_s.size() - 1);
-    return e;
-  };
-  for (std::size_t c1 = 0; c1 < nc; ++c1) {
-    for (std::size_t c2 = 0; c2 < nc; ++c2) {
-      if (c1 == c2) continue;
-      const auto& A = cbs[c1];
-      const auto& B = cbs[c2];
-      if (!adjacent[c1][c2]) continue;
-      const double tau = config.tau_row_m > 0.0 ? config.tau_row_m : 1.25 * spacing[c1][c2];
-      const Eigen::Vector2d nb = perp(B.u);
-      for (const std::size_t ka : ends_of(A)) {
-        const Eigen::Vector2d va = g.nodes[A.node_ids[ka]];
-        int best = -1;
-        double best_d = kInf;
-        for (const std::size_t kb : ends_of(B)) {
-          const Eigen::Vector2d vb = g.nodes[B.node_ids[kb]];
-          const double d = (vb - va).norm();
-          if (d >= best_d) continue;
-          if (std::abs(nb.dot(va - vb)) >= tau) continue;  // ‖Π⊥j (v_i − v_j)‖ < τ_row
-          bool hit = false;
-          for (int r = 0; r < nr && !hit; ++r) {
-            hit = box_overlaps(info[r], va, vb) && segment_hits_polyline(va, vb, rows[r].line);
-          }
-          if (hit) continue;
-          best_d = d;
-          best = B.node_ids[kb];
-        }
-        const int from = A.node_ids[ka];
-        if (best >= 0) lateral.insert({std::min(from, best), std::max(from, best)});
-      }
-    }
-  }
-  for (const auto& [a, b] : lateral) {
-    const Eigen::Vector2d pa = g.nodes[a], pb = g.nodes[b];
-    const int p = pieces_for((pb - pa).norm());
-    int prev = a;
-    for (int q = 1; q <= p; ++q) {
-      const int next = q == p ? b : add_node(pa + (pb - pa) * (static_cast<double>(q) / p), -1);
-      g.edges.push_back({prev, next, (g.nodes[next] - g.nodes[prev]).norm(), true});
-      prev = next;
-    }
-  }
-  for (auto& cb : cbs) g.corridors.push_back(std::move(cb.corridor));
-  return g;
+  return builder.graph(std::move(cbs));
 }
 
 }  // namespace agronav

@@ -29,10 +29,10 @@ static_assert(sizeof(GroundConfig) == 56, "GroundConfig changed: add the member 
 static_assert(sizeof(TrunkDetectorConfig) == 152,
               "TrunkDetectorConfig changed: add the member to fields_of()");
 static_assert(sizeof(RowFitConfig) == 48, "RowFitConfig changed: add the member to fields_of()");
-static_assert(sizeof(GridConfig) == 80, "GridConfig changed: add the member to fields_of()");
-static_assert(sizeof(GraphConfig) == 80, "GraphConfig changed: add the member to fields_of()");
+static_assert(sizeof(GridConfig) == 112, "GridConfig changed: add the member to fields_of()");
+static_assert(sizeof(GraphConfig) == 88, "GraphConfig changed: add the member to fields_of()");
 static_assert(sizeof(PoleConfig) == 56, "PoleConfig changed: add the member to fields_of()");
-static_assert(sizeof(MapConfig) == 416, "MapConfig changed: add the member to fields_of()");
+static_assert(sizeof(MapConfig) == 456, "MapConfig changed: add the member to fields_of()");
 #endif
 
 enum class Kind { kDouble, kInt, kPolygon };
@@ -85,15 +85,20 @@ std::vector<Field> fields_of(MapConfig& c) {
       d("grid", "obstacle_max_m", g.obstacle_max_m),
       d("grid", "max_ground_depth_m", g.max_ground_depth_m),
       d("grid", "margin_m", g.margin_m),
+      d("grid", "crop_margin_m", g.crop_margin_m),
       d("grid", "d_max_m", g.d_max_m),
       i("grid", "min_obstacle_points", g.min_obstacle_points),
       i("grid", "min_blob_points", g.min_blob_points),
       d("grid", "seen_dilation_m", g.seen_dilation_m),
+      d("grid", "seen_spacing_factor", g.seen_spacing_factor),
+      d("grid", "max_seen_radius_m", g.max_seen_radius_m),
+      d("grid", "max_hole_m2", g.max_hole_m2),
       d("grid", "trunk_radius_m", g.trunk_radius_m),
       d("grid", "line_half_width_m", g.line_half_width_m),
       d("graph", "max_angle_deg", gr.max_angle_deg),
       d("graph", "min_separation_m", gr.min_separation_m),
       d("graph", "max_separation_m", gr.max_separation_m),
+      d("graph", "max_spacing_ratio", gr.max_spacing_ratio),
       d("graph", "d_node_m", gr.d_node_m),
       d("graph", "omega_margin_m", gr.omega_margin_m),
       d("graph", "tau_row_m", gr.tau_row_m),

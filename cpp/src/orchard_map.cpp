@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
@@ -89,6 +90,44 @@ void fill_counts(OrchardMap* m) {
   r.components = comps.size();
   r.component_sizes.clear();
   for (const auto& c : comps) r.component_sizes.push_back(c.size());
+  const GridGeometry& g = m->occupancy.geometry;
+  r.grid_extent_m = {g.origin_x_m, g.origin_y_m, g.origin_x_m + g.width * g.resolution_m,
+                     g.origin_y_m + g.height * g.resolution_m};
+  std::vector<Eigen::Vector2d> orchard;
+  for (const Trunk& t : m->trunks) orchard.push_back(t.center_m);
+  orchard.insert(orchard.end(), m->graph.nodes.begin(), m->graph.nodes.end());
+  r.unknown_inside = unknown_fraction_inside(m->occupancy, orchard);
+  r.warnings = map_warnings(*m);
+}
+
+// The region the grid of a cloud covers: the trunks' extent grown by crop_margin_m, within the
+// cloud's extent (none: the whole cloud).
+std::optional<Extent2D> crop_extent(const OrchardMap& m, const PointCloud& cloud) {
+  const double margin = m.config.grid.crop_margin_m;
+  if (!(margin > 0.0) || m.trunks.empty()) return std::nullopt;
+  Extent2D e;
+  e.lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::max());
+  e.hi = -e.lo;
+  for (const Trunk& t : m.trunks) {
+    e.lo = e.lo.cwiseMin(t.center_m);
+    e.hi = e.hi.cwiseMax(t.center_m);
+  }
+  for (const auto& p : m.graph.nodes) {
+    e.lo = e.lo.cwiseMin(p);
+    e.hi = e.hi.cwiseMax(p);
+  }
+  const Eigen::Vector2f clo = cloud.leftCols<2>().colwise().minCoeff().transpose();
+  const Eigen::Vector2f chi = cloud.leftCols<2>().colwise().maxCoeff().transpose();
+  e.lo = (e.lo.array() - margin).max(clo.cast<double>().array()).matrix();
+  e.hi = (e.hi.array() + margin).min(chi.cast<double>().array()).matrix();
+  if (!(e.lo.array() <= e.hi.array()).all()) return std::nullopt;
+  return e;
+}
+
+// The trunk filters' rejections. TrunkStats counts the rejected clusters of all filters together;
+// a detector that counts them per filter lists each here.
+std::vector<std::pair<std::string, std::size_t>> trunk_rejections(const TrunkStats& st) {
+  return {{"all filters", st.rejected}};
 }
 
 // Rows and graph, shared by every input kind.
@@ -155,10 +194,20 @@ OrchardMap build_from_finite(const PointCloud& cloud, std::size_t input_points, 
                    [&] { return detect_trunks(cloud, ground, config.trunks, &stats); });
   m.report.trunk_clusters = stats.clusters;
   m.report.trunk_rejected = stats.rejected;
+  m.report.trunk_rejections = trunk_rejections(stats);
   rows_and_graph(&m, &s);
   m.occupancy = s.run("occupancy", "occupancy", [&] {
-    OccupancyGrid grid = build_occupancy(cloud, ground, config.grid);
+    const auto crop = crop_extent(m, cloud);
+    OccupancyBuildStats st;
+    OccupancyGrid grid = build_occupancy(cloud, ground, config.grid, crop ? &*crop : nullptr, &st);
     mark_trunks(&grid, m.trunks, config.grid.trunk_radius_m);  // solid, not hollow rings
+    BuildReport& r = m.report;
+    r.cropped_points = st.cropped_points;
+    r.cloud_extent_m = {st.cloud_extent.lo.x(), st.cloud_extent.lo.y(), st.cloud_extent.hi.x(),
+                        st.cloud_extent.hi.y()};
+    r.ground_spacing_m = st.ground_spacing_m;
+    r.seen_radius_m = st.seen_radius_m;
+    r.holes_filled = st.holes_filled;
     return grid;
   });
   m.cost =
@@ -279,6 +328,54 @@ std::string list_yaml(const std::vector<T>& v) {
   return s + "]";
 }
 
+std::string quoted(const std::string& text) {
+  std::string q = "\"";
+  for (const char c : text) {
+    if (c == '"' || c == '\\') q += '\\';
+    q += c;
+  }
+  return q + "\"";
+}
+
+std::string doubles_yaml(const std::vector<double>& v) {
+  std::string s = "[";
+  for (std::size_t k = 0; k < v.size(); ++k) s += (k ? ", " : "") + format_double(v[k]);
+  return s + "]";
+}
+
+// The report's quality section: bounds and crop, free-space estimate, trunk filters, warnings.
+std::string report_quality_yaml(const BuildReport& r) {
+  std::ostringstream o;
+  o << "  trunk_rejections:" << (r.trunk_rejections.empty() ? " {}" : "") << "\n";
+  for (const auto& [filter, n] : r.trunk_rejections) o << "    " << quoted(filter) << ": " << n << "\n";
+  o << "  cropped_points: " << r.cropped_points << "\n"
+    << "  cloud_extent_m: " << doubles_yaml(r.cloud_extent_m) << "\n"
+    << "  grid_extent_m: " << doubles_yaml(r.grid_extent_m) << "\n"
+    << "  ground_spacing_m: " << format_double(r.ground_spacing_m) << "\n"
+    << "  seen_radius_m: " << format_double(r.seen_radius_m) << "\n"
+    << "  holes_filled: " << r.holes_filled << "\n"
+    << "  unknown_inside: " << format_double(r.unknown_inside) << "\n"
+    << "  warnings:" << (r.warnings.empty() ? " []" : "") << "\n";
+  for (const auto& w : r.warnings) o << "    - " << quoted(w) << "\n";
+  return o.str();
+}
+
+void parse_report_quality(const YAML::Node& r, BuildReport* rep) {
+  if (r["trunk_rejections"] && r["trunk_rejections"].IsMap()) {
+    for (const auto& kv : r["trunk_rejections"]) {
+      rep->trunk_rejections.emplace_back(kv.first.as<std::string>(), kv.second.as<std::size_t>());
+    }
+  }
+  rep->cropped_points = r["cropped_points"].as<std::size_t>(0);
+  if (r["cloud_extent_m"]) rep->cloud_extent_m = r["cloud_extent_m"].as<std::vector<double>>();
+  if (r["grid_extent_m"]) rep->grid_extent_m = r["grid_extent_m"].as<std::vector<double>>();
+  rep->ground_spacing_m = r["ground_spacing_m"].as<double>(0.0);
+  rep->seen_radius_m = r["seen_radius_m"].as<double>(0.0);
+  rep->holes_filled = r["holes_filled"].as<std::size_t>(0);
+  rep->unknown_inside = r["unknown_inside"].as<double>(0.0);
+  if (r["warnings"]) rep->warnings = r["warnings"].as<std::vector<std::string>>();
+}
+
 std::string agronav_yaml(const OrchardMap& m) {
   std::ostringstream o;
   o << "# agronav map directory (open map.yaml in Nav2's map_server, graph.geojson in its Route "
@@ -317,6 +414,7 @@ std::string agronav_yaml(const OrchardMap& m) {
     << "  edges: " << r.edges << "\n"
     << "  components: " << r.components << "\n"
     << "  component_sizes: " << list_yaml(r.component_sizes) << "\n"
+    << report_quality_yaml(r)
     << "  total_ms: " << format_double(r.total_ms) << "\n"
     << "  stage_ms:\n";
   for (const auto& [name, ms] : r.stage_ms)
@@ -359,6 +457,7 @@ void parse_agronav_yaml(const std::string& path, OrchardMap* m) {
       if (r["component_sizes"]) {
         rep.component_sizes = r["component_sizes"].as<std::vector<std::size_t>>();
       }
+      parse_report_quality(r, &rep);
       rep.total_ms = r["total_ms"].as<double>(0.0);
       if (r["stage_ms"]) {
         for (const auto& st : r["stage_ms"]) {
@@ -546,6 +645,8 @@ OrchardMap load_map(const std::string& dir) {
 std::string report_to_json(const BuildReport& r) {
   nlohmann::ordered_json stages = nlohmann::ordered_json::object();
   for (const auto& [name, ms] : r.stage_ms) stages[name] = ms;
+  nlohmann::ordered_json rejections = nlohmann::ordered_json::object();
+  for (const auto& [filter, n] : r.trunk_rejections) rejections[filter] = n;
   const nlohmann::ordered_json j = {{"input_kind", r.input_kind},
                                     {"input_points", r.input_points},
                                     {"dropped_points", r.dropped_points},
@@ -558,6 +659,15 @@ std::string report_to_json(const BuildReport& r) {
                                     {"edges", r.edges},
                                     {"components", r.components},
                                     {"component_sizes", r.component_sizes},
+                                    {"trunk_rejections", rejections},
+                                    {"cropped_points", r.cropped_points},
+                                    {"cloud_extent_m", r.cloud_extent_m},
+                                    {"grid_extent_m", r.grid_extent_m},
+                                    {"ground_spacing_m", r.ground_spacing_m},
+                                    {"seen_radius_m", r.seen_radius_m},
+                                    {"holes_filled", r.holes_filled},
+                                    {"unknown_inside", r.unknown_inside},
+                                    {"warnings", r.warnings},
                                     {"stage_ms", stages},
                                     {"total_ms", r.total_ms}};
   return j.dump();

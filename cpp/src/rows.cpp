@@ -258,6 +258,127 @@ double lateral_tolerance(const RowFitConfig& c, double along) {
   return c.max_lateral_m + 0.05 * std::abs(along);
 }
 
+/// A chain end's partner across a gap: another chain's end that lies on its extension. A chain
+/// of fewer than kSureTrunks trunks has no direction of its own worth testing (its trunks'
+/// local directions may point across the rows); it may join a longer chain that it extends.
+constexpr int kSureTrunks = 3;
+
+struct EndRef {
+  int chain = -1;
+  bool back = false;
+};
+
+/// The best partner of end (a, back) among `ends`, or chain −1: the nearest end within max_gap
+/// that lines up with it (both ways when both chains are sure of their direction).
+EndRef best_partner(const std::vector<std::vector<int>>& chains,
+                    const std::vector<std::array<ChainEnd, 2>>& ends, int a, bool a_back,
+                    const RowFitConfig& config) {
+  const double cos_join = std::cos(15.0 * kPi / 180.0);
+  const bool a_sure = static_cast<int>(chains[a].size()) >= kSureTrunks;
+  const ChainEnd& A = ends[a][a_back ? 1 : 0];
+  EndRef best;
+  double best_gap = std::numeric_limits<double>::infinity();
+  for (int b = 0; b < static_cast<int>(chains.size()); ++b) {
+    if (b == a || chains[b].empty()) continue;
+    const bool b_sure = static_cast<int>(chains[b].size()) >= kSureTrunks;
+    if (!a_sure && !b_sure) continue;
+    for (int eb = 0; eb < 2; ++eb) {
+      const ChainEnd& B = ends[b][eb];
+      const Eigen::Vector2d g = B.p - A.p;
+      const double gap = g.norm();
+      if (gap > config.max_gap_m || gap < 1e-6 || gap >= best_gap) continue;
+      const double tol = lateral_tolerance(config, gap);
+      if (a_sure && (g.dot(A.out) <= 0.0 || std::abs(cross2(A.out, g)) > tol)) continue;
+      if (b_sure && ((-g).dot(B.out) <= 0.0 || std::abs(cross2(B.out, g)) > tol)) continue;
+      if (a_sure && b_sure && A.out.dot(-B.out) < cos_join) continue;
+      best_gap = gap;
+      best = {b, eb == 1};
+    }
+  }
+  return best;
+}
+
+/// Joins chains end to end while some two ends are each other's best partner.
+void join_chains(const std::vector<Eigen::Vector2d>& pos, const std::vector<Eigen::Vector2d>& dir,
+                 const RowFitConfig& config, std::vector<std::vector<int>>* chains_io) {
+  auto& chains = *chains_io;
+  auto ends_of = [&](const std::vector<int>& c) {
+    return std::array<ChainEnd, 2>{chain_end(pos, c, false, dir[c.front()]),
+                                   chain_end(pos, c, true, dir[c.front()])};
+  };
+  std::vector<std::array<ChainEnd, 2>> ends;
+  for (const auto& c : chains) ends.push_back(ends_of(c));
+  for (bool merged = true; merged;) {
+    merged = false;
+    for (int a = 0; a < static_cast<int>(chains.size()); ++a) {
+      for (int ea = 0; ea < 2 && !chains[a].empty(); ++ea) {
+        const EndRef p = best_partner(chains, ends, a, ea == 1, config);
+        if (p.chain < 0) continue;
+        const EndRef back = best_partner(chains, ends, p.chain, p.back, config);
+        if (back.chain != a || back.back != (ea == 1)) continue;
+        std::vector<int> A = chains[a], B = chains[p.chain];
+        if (ea == 0) std::reverse(A.begin(), A.end());
+        if (p.back) std::reverse(B.begin(), B.end());
+        A.insert(A.end(), B.begin(), B.end());
+        chains[a] = std::move(A);
+        ends[a] = ends_of(chains[a]);
+        chains[p.chain].clear();
+        merged = true;
+      }
+    }
+  }
+  chains.erase(std::remove_if(chains.begin(), chains.end(),
+                              [](const std::vector<int>& c) { return c.empty(); }),
+               chains.end());
+}
+
+/// Splits into single trunks every chain shorter than kSureTrunks (a link of two trunks may run
+/// across the rows), and every chain whose direction differs by more than 30° from the
+/// direction the surrounding chains agree on (each trunk within `radius` votes with its chain's
+/// direction, weighted by that chain's size: the rows of a block outvote a chain across them).
+void dissolve_cross_chains(const std::vector<Eigen::Vector2d>& pos, const SpatialHash& hash,
+                           double radius, std::vector<std::vector<int>>* chains_io) {
+  auto& chains = *chains_io;
+  const int n = static_cast<int>(pos.size());
+  std::vector<int> chain_of(n, -1);
+  std::vector<Eigen::Vector2d> cdir(chains.size(), Eigen::Vector2d::Zero());
+  for (std::size_t c = 0; c < chains.size(); ++c) {
+    for (int i : chains[c]) chain_of[i] = static_cast<int>(c);
+    if (static_cast<int>(chains[c].size()) < kSureTrunks) continue;
+    std::vector<Eigen::Vector2d> pts;
+    for (int i : chains[c]) pts.push_back(pos[i]);
+    cdir[c] = pca_fit(pts).dir;
+  }
+  const double cos_max = std::cos(30.0 * kPi / 180.0);
+  std::vector<std::vector<int>> out;
+  for (std::size_t c = 0; c < chains.size(); ++c) {
+    if (cdir[c].isZero()) {  // too short to trust its links: its trunks join one by one
+      for (int i : chains[c]) out.push_back({i});
+      continue;
+    }
+    double sx = 0.0, sy = 0.0;  // doubled-angle sum of the other chains' votes
+    for (int i : chains[c]) {
+      for (int j : hash.within(pos[i], radius)) {
+        const int cj = chain_of[j];
+        if (cj < 0 || cj == static_cast<int>(c) || cdir[cj].isZero()) continue;
+        const double a = 2.0 * std::atan2(cdir[cj].y(), cdir[cj].x());
+        const double w = static_cast<double>(chains[cj].size());
+        sx += w * std::cos(a);
+        sy += w * std::sin(a);
+      }
+    }
+    const double mean = 0.5 * std::atan2(sy, sx);
+    const Eigen::Vector2d m(std::cos(mean), std::sin(mean));
+    const bool across = (sx != 0.0 || sy != 0.0) && std::abs(m.dot(cdir[c])) < cos_max;
+    if (!across) {
+      out.push_back(chains[c]);
+      continue;
+    }
+    for (int i : chains[c]) out.push_back({i});
+  }
+  chains = std::move(out);
+}
+
 }  // namespace
 
 Eigen::Vector2d row_direction(const TreeRow& row) {
@@ -389,53 +510,13 @@ std::vector<TreeRow> fit_rows(const std::vector<Trunk>& trunks, const RowFitConf
     if (!seen[i]) walk(i);  // a cycle (degenerate layouts): cut anywhere
   }
 
-  // 5. Join chains whose ends line up across a gap (the safety net for asymmetric links).
-  const double cos_join = std::cos(15.0 * kPi / 180.0);
-  auto ends_of = [&](const std::vector<int>& c) {
-    return std::array<ChainEnd, 2>{chain_end(pos, c, false, dir[c.front()]),
-                                   chain_end(pos, c, true, dir[c.front()])};
-  };
-  std::vector<std::array<ChainEnd, 2>> ends;
-  for (const auto& c : chains) ends.push_back(ends_of(c));
-  for (bool merged = true; merged;) {
-    merged = false;
-    double best_gap = std::numeric_limits<double>::infinity();
-    int ba = -1, bb = -1;
-    bool ba_back = false, bb_back = false;
-    for (int a = 0; a < static_cast<int>(chains.size()); ++a) {
-      for (int b = a + 1; b < static_cast<int>(chains.size()); ++b) {
-        for (int ea = 0; ea < 2; ++ea) {
-          for (int eb = 0; eb < 2; ++eb) {
-            const ChainEnd& A = ends[a][ea];
-            const ChainEnd& B = ends[b][eb];
-            const Eigen::Vector2d g = B.p - A.p;
-            const double gap = g.norm();
-            if (gap > config.max_gap_m || gap < 1e-6 || gap >= best_gap) continue;
-            if (A.out.dot(-B.out) < cos_join) continue;
-            const double tol = lateral_tolerance(config, gap);
-            if (g.dot(A.out) <= 0.0 || std::abs(cross2(A.out, g)) > tol) continue;
-            if (std::abs(cross2(B.out, g)) > tol) continue;
-            best_gap = gap;
-            ba = a;
-            bb = b;
-            ba_back = ea == 1;
-            bb_back = eb == 1;
-          }
-        }
-      }
-    }
-    if (ba >= 0) {
-      std::vector<int> A = chains[ba], B = chains[bb];
-      if (!ba_back) std::reverse(A.begin(), A.end());
-      if (bb_back) std::reverse(B.begin(), B.end());
-      A.insert(A.end(), B.begin(), B.end());
-      chains[ba] = std::move(A);
-      ends[ba] = ends_of(chains[ba]);
-      chains.erase(chains.begin() + bb);
-      ends.erase(ends.begin() + bb);
-      merged = true;
-    }
-  }
+  // 4b. Dissolve chains that run across the rows around them (the end trunks of neighbouring rows
+  // linked to each other where their local direction pointed across the rows).
+  dissolve_cross_chains(pos, hash, config.direction_radius_m, &chains);
+
+  // 5. Join chains whose ends line up across a gap (the safety net for asymmetric links, and
+  // for trunks whose local direction was wrong: sparse rows, row ends).
+  join_chains(pos, dir, config, &chains);
 
   // 6. Fit the chains with enough trunks.
   std::vector<TreeRow> rows;

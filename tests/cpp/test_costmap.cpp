@@ -195,6 +195,7 @@ TEST(Occupancy, SparseGroundGapsAreClosedByTheSeenDilation) {
   }
   const PointCloud cloud = to_cloud(pts);
   GridConfig cfg;
+  cfg.seen_spacing_factor = 0.0;  // the fixed radius alone
   cfg.seen_dilation_m = 0.0;
   const OccupancyGrid raw = build_occupancy(cloud, flat_ground(), cfg);
   EXPECT_EQ(occ_at(raw, 1.525, 1.525), occupancy::kFree);

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
+#include <cstddef>
 #include <vector>
 
 #include "agronav/grid.hpp"
@@ -15,16 +16,27 @@ struct GridConfig {
   double resolution_m = 0.05;       ///< cell size [m]
   double obstacle_min_m = 0.3;      ///< lower edge of the obstacle band above local ground;
                                     ///< grass and clutter below it are traversable [m]
-  double obstacle_max_m = 2.0;      ///< upper edge of the obstacle band above local ground [m]
+  double obstacle_max_m = 1.5;      ///< upper edge of the obstacle band above local ground: the
+                                    ///< robot's height with its sensors plus clearance. Canopy
+                                    ///< above it overhangs the robot and is no obstacle [m]
   double max_ground_depth_m = 0.5;  ///< points deeper below the local ground are noise and
                                     ///< ignored (they do not make a cell seen) [m]
   double margin_m = 2.0;            ///< border added around the data's extent (unknown) [m]
+  double crop_margin_m = 10.0;      ///< build_map: the grid covers the trunks' extent grown by
+                                    ///< this (the headlands); farther points (far structures,
+                                    ///< stray returns) are cropped and counted (0: no crop) [m]
   double d_max_m = 1.0;             ///< cost falls linearly from 254 to 0 at this distance [m]
   int min_obstacle_points = 1;      ///< band points in a cell that make it occupied
   int min_blob_points = 3;          ///< occupied 8-connected blobs with fewer band points in all
                                     ///< are stray returns and are cleared (1 keeps every blob)
-  double seen_dilation_m = 0.1;     ///< "seen" grown by this radius: ground-sampling gaps are
-                                    ///< free, not unknown (0 turns it off) [m]
+  double seen_dilation_m = 0.1;     ///< "seen" grown by at least this radius: ground-sampling
+                                    ///< gaps are free, not unknown (0 turns it off) [m]
+  double seen_spacing_factor = 2.0;  ///< ... and by at least this many times the measured ground
+                                     ///< point spacing, so that a sparse cloud's gaps close at
+                                     ///< its own scale (0 turns it off)
+  double max_seen_radius_m = 1.0;   ///< the grown radius never exceeds this [m]
+  double max_hole_m2 = 9.0;         ///< unseen patches up to this area, enclosed by seen or
+                                    ///< occupied cells, are gaps in the survey: free (0: none) [m²]
   double trunk_radius_m = 0.1;      ///< disc drawn for a tree given without a radius [m]
   double line_half_width_m = 0.15;  ///< half width of a surveyed tree line drawn as occupied [m]
 };
@@ -33,21 +45,48 @@ struct GridConfig {
 /// map_server's occupied_thresh 0.65).
 constexpr int kOccupiedMin = 65;
 
+/// An axis-aligned region of the map frame [m].
+struct Extent2D {
+  Eigen::Vector2d lo = Eigen::Vector2d::Zero();
+  Eigen::Vector2d hi = Eigen::Vector2d::Zero();
+};
+
+/// Figures of one occupancy build.
+struct OccupancyBuildStats {
+  double ground_spacing_m = 0.0;   ///< typical spacing of the ground points, 1/sqrt of the median
+                                   ///< density of the 1 m cells that hold ground (0: none) [m]
+  double seen_radius_m = 0.0;      ///< radius the seen mask was grown by [m]
+  std::size_t holes_filled = 0;    ///< enclosed unseen patches taken as free
+  std::size_t cropped_points = 0;  ///< finite points outside the grid
+  Extent2D cloud_extent;           ///< XY extent of the finite points [m]
+};
+
 /// Occupancy from the points of the obstacle band, in one pass over the cloud. The grid covers
-/// the cloud's XY extent plus `margin_m`, its origin on a multiple of the resolution. A cell is
+/// `extent` (default: the cloud's XY extent) plus `margin_m`, its origin on a multiple of the
+/// resolution; points outside it are skipped and counted. A cell is
 ///  - occupied (100) where at least `min_obstacle_points` points have a height above the local
 ///    ground in [obstacle_min_m, obstacle_max_m], unless the cell's 8-connected blob of such
 ///    cells holds fewer than `min_blob_points` band points in all (isolated outliers);
 ///  - free (0) where the cloud saw the ground (points below the band, at most
-///    `max_ground_depth_m` under the local ground) and the cell is not
-///    occupied; the seen mask (ground or band points) is first dilated by `seen_dilation_m`, so
-///    that the sampling gaps between the ground points of a sparse cloud are free, not unknown;
-///  - unknown (−1) elsewhere (no data, or only points above the band, such as canopy).
+///    `max_ground_depth_m` under the local ground) and the cell is not occupied. What counts as
+///    seen is estimated at the scale of the cloud's own spacing: the mask of cells with ground
+///    or band points is grown by max(seen_dilation_m, seen_spacing_factor × the measured ground
+///    spacing), at most max_seen_radius_m, and unseen patches of up to max_hole_m2 that seen or
+///    occupied cells enclose (holes in a sparse SLAM map's ground) are free as well;
+///  - unknown (−1) elsewhere (unsurveyed: no data, or only points above the band, such as
+///    canopy, in a patch too large or open to the outside).
 /// Non-finite points are skipped. Throws std::invalid_argument for an empty cloud, inconsistent
 /// settings or a grid too large for the resolution.
 /// The cloud is read in place (a PointCloud or a mapped (N, 3) float array, no copy).
 OccupancyGrid build_occupancy(const Eigen::Ref<const PointCloud>& cloud, const GroundModel& ground,
-                              const GridConfig& config = {});
+                              const GridConfig& config = {}, const Extent2D* extent = nullptr,
+                              OccupancyBuildStats* stats = nullptr);
+
+/// The share of the cells inside the convex hull of `points` (e.g. the trunks and the graph's
+/// headland nodes: the orchard) that are unknown, in [0, 1]; 0 for fewer than 3 points or a hull
+/// outside the grid.
+double unknown_fraction_inside(const OccupancyGrid& grid,
+                               const std::vector<Eigen::Vector2d>& points);
 
 /// Marks a disc per trunk occupied (its radius, or `default_radius_m` when it has none; at least
 /// the cell that holds its centre). A cloud shows a trunk's surface, never its inside: build_map

@@ -28,8 +28,11 @@ namespace agronav {
 ///      clear of the end trees' canopies; moved inwards when a user Ω cuts it).
 struct GraphConfig {
   double max_angle_deg = 25.0;    ///< rows pair into a corridor below this angle [deg]
-  double min_separation_m = 3.0;  ///< smallest perpendicular separation of a row pair [m]
-  double max_separation_m = 5.0;  ///< largest perpendicular separation of a row pair [m]
+  double min_separation_m = 1.2;  ///< narrowest lane that is a corridor (vineyards: 1.8 m) [m]
+  double max_separation_m = 8.0;  ///< widest lane that is a corridor (orchards: up to 7 m) [m]
+  double max_spacing_ratio = 1.5;  ///< a row pair farther apart than this times the spacing of
+                                   ///< either row to its nearest neighbour is a lane between
+                                   ///< blocks or a missing row, not a corridor [ratio]
   double d_node_m = 2.5;          ///< node spacing along a corridor [m]
   double omega_margin_m = 2.0;    ///< growth of a row pair's bounding box into Ω [m]
   double tau_row_m = 0.0;         ///< lateral-edge threshold; 0 derives it from the spacing [m]
@@ -82,10 +85,14 @@ struct TopoGraph {
 /// Builds the graph from tree-row lines (the paper's Algorithm 1, with the fixes above).
 ///
 ///  1. GroupAdjacentLines: rows i, j pair into a corridor when the angle between their directions
-///     is below max_angle_deg, their perpendicular separation (median over the stretch where they
-///     overlap along the rows) lies in [min_separation_m, max_separation_m], and no other row
-///     lies between them. Each row pairs only with its nearest neighbour on each side, so three
-///     rows make two corridors, not three.
+///     is below max_angle_deg, their perpendicular separation d (median over the stretch where
+///     they overlap along the rows) lies in the absolute bounds [min_separation_m,
+///     max_separation_m], and no other row lies between them. Each row pairs only with its
+///     nearest neighbour on each side, so three rows make two corridors, not three. The spacing
+///     comes from the data: every row's own spacing is the separation to its nearest neighbour,
+///     and a pair with d > max_spacing_ratio × the smaller own spacing of its two rows is the lane
+///     between two blocks (or across a missing row), which gets lateral edges, not a corridor.
+///     Vineyards (1.8–3 m) and orchards (3–7 m) pair with the same defaults.
 ///  2. Nodes: the seed s (mean of the four endpoints) projected onto the corridor's centerline
 ///     (midway between the two row polylines, a straight line for straight rows); nodes every
 ///     d_node_m from the seed along the centerline, extended straight beyond its ends, as long as

@@ -41,6 +41,18 @@ struct BuildReport {
   std::size_t edges = 0;             ///< graph edges (undirected)
   std::size_t components = 0;        ///< connected components of the graph (1 = connected)
   std::vector<std::size_t> component_sizes;              ///< nodes per component, largest first
+  std::vector<std::pair<std::string, std::size_t>> trunk_rejections;  ///< clusters rejected per
+                                                                      ///< trunk filter (cloud)
+  std::size_t cropped_points = 0;       ///< finite points outside the grid: far structures and
+                                        ///< stray returns beyond grid.crop_margin_m (cloud)
+  std::vector<double> cloud_extent_m;   ///< xmin, ymin, xmax, ymax of the input (cloud) [m]
+  std::vector<double> grid_extent_m;    ///< xmin, ymin, xmax, ymax of the grid [m]
+  double ground_spacing_m = 0.0;        ///< measured spacing of the ground points (cloud) [m]
+  double seen_radius_m = 0.0;           ///< the seen mask's growth at that spacing (cloud) [m]
+  std::size_t holes_filled = 0;         ///< enclosed unseen patches taken as free (cloud)
+  double unknown_inside = 0.0;          ///< share of unknown cells inside the orchard: the convex
+                                        ///< hull of the trunks and the graph's nodes [0, 1]
+  std::vector<std::string> warnings;    ///< what a field user should check (map_warnings)
   std::vector<std::pair<std::string, double>> stage_ms;  ///< wall time per stage [ms]
   double total_ms = 0.0;                                 ///< wall time of the whole build [ms]
 };
@@ -80,6 +92,19 @@ OrchardMap build_map_from_rows(const std::vector<TreeRow>& rows, const MapConfig
 /// The same from an existing Nav2 occupancy map: trunks and poles by extract_poles, rows, graph;
 /// the occupancy is the given grid, the cost computed from it.
 OrchardMap build_map_from_occupancy(const OccupancyGrid& occupancy, const MapConfig& config = {});
+
+/// Thresholds of the quality warnings.
+struct WarningConfig {
+  double few_trunks_ratio = 0.4;     ///< a row with fewer trunks than this times the median row
+  double long_gap_ratio = 3.0;       ///< a gap longer than this times its row's median spacing
+  double max_unknown_inside = 0.01;  ///< unknown share of the orchard above which it warns
+  std::size_t max_listed = 8;        ///< warnings listed per kind, the rest counted
+};
+
+/// The quality warnings of a built map, one line each: rows with few trunks, long gaps between
+/// the trunks of a row, unknown area inside the orchard, a graph of more than one component, and
+/// trunk filters that rejected most clusters. build_map fills BuildReport::warnings with them.
+std::vector<std::string> map_warnings(const OrchardMap& map, const WarningConfig& config = {});
 
 /// Version of the map directory layout written by save_map (agronav.yaml `format_version`).
 constexpr int kMapFormatVersion = 1;
