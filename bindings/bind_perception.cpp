@@ -230,7 +230,6 @@ void bind_perception(py::module_& m) {
       .def_readwrite("cell_m", &GroundConfig::cell_m)
       .def_readwrite("max_slope", &GroundConfig::max_slope)
       .def_readwrite("percentile", &GroundConfig::percentile)
-      .def_readwrite("max_rank", &GroundConfig::max_rank)
       .def_readwrite("min_points", &GroundConfig::min_points)
       .def_readwrite("outlier_margin_m", &GroundConfig::outlier_margin_m)
       .def_readwrite("smoothing_passes", &GroundConfig::smoothing_passes)

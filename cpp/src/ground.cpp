@@ -38,7 +38,6 @@ GroundModel estimate_ground(const Eigen::Ref<const PointCloud>& cloud, const Gro
     throw std::invalid_argument("GroundConfig.percentile must be in [0, 1]");
   }
   if (config.min_points < 1) throw std::invalid_argument("GroundConfig.min_points must be >= 1");
-  if (config.max_rank < 0) throw std::invalid_argument("GroundConfig.max_rank must be >= 0");
   if (!(config.outlier_margin_m >= 0.0)) {
     throw std::invalid_argument("GroundConfig.outlier_margin_m must be >= 0");
   }
@@ -142,14 +141,6 @@ GroundModel estimate_ground(const Eigen::Ref<const PointCloud>& cloud, const Gro
     const auto k = static_cast<std::uint32_t>(config.percentile * (e - b - 1) + 0.5);
     std::nth_element(zs.begin() + b, zs.begin() + b + k, zs.begin() + e);
     z[c] = zs[b + k];
-    // A few ground points among many trunk and canopy points: the quantile lies on the trunk,
-    // well above the cell's lowest points; then the (max_rank + 1)-th lowest is the ground.
-    const auto cap = static_cast<std::uint32_t>(config.max_rank);
-    if (cap < k) {
-      std::nth_element(zs.begin() + b, zs.begin() + b + cap, zs.begin() + b + k);
-      const double band = config.refine_band_m > 0.0 ? config.refine_band_m : 0.12;
-      if (z[c] - zs[b + cap] > band) z[c] = zs[b + cap];
-    }
   }
   zs.clear();
   zs.shrink_to_fit();

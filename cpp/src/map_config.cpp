@@ -57,7 +57,6 @@ std::vector<Field> fields_of(MapConfig& c) {
       d("ground", "cell_m", t.ground.cell_m),
       d("ground", "max_slope", t.ground.max_slope),
       d("ground", "percentile", t.ground.percentile),
-      i("ground", "max_rank", t.ground.max_rank),
       i("ground", "min_points", t.ground.min_points),
       d("ground", "outlier_margin_m", t.ground.outlier_margin_m),
       i("ground", "smoothing_passes", t.ground.smoothing_passes),

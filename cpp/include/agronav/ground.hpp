@@ -13,10 +13,6 @@ struct GroundConfig {
   double cell_m = 1.0;         ///< size of the ground grid's cells [m]
   double max_slope = 0.5;      ///< steepest ground the estimate follows [rise / run]
   double percentile = 0.05;    ///< the cell's ground is this low quantile of its z values
-  int max_rank = 1;            ///< ... unless that lies more than refine_band_m above the cell's
-                               ///< (max_rank + 1)-th lowest point, which is then the ground: in
-                               ///< a sparse cloud a tree's cell holds a few ground points among
-                               ///< hundreds of trunk and canopy points
   int min_points = 5;          ///< cells with fewer points hold no estimate (filled from around)
   double outlier_margin_m = 0.3;  ///< a cell farther than this (plus max_slope · distance) from
                                   ///< the median of its 5 × 5 neighbours is rejected [m]
@@ -41,8 +37,7 @@ struct GroundModel {
 };
 
 /// Estimates the ground under a cloud in O(N): the points are bucketed into a grid of cell_m
-/// cells (a counting sort); each cell's ground is a low percentile of its heights (or its (max_rank + 1)-th lowest point when
-/// the percentile lies more than refine_band_m above it); cells that
+/// cells (a counting sort); each cell's ground is a low percentile of its heights; cells that
 /// disagree with their 5 × 5 neighbourhood by more than outlier_margin_m + max_slope · distance
 /// (canopy without ground below, stray returns) or that have fewer than 3 supported neighbours are
 /// rejected; holes are filled outwards from the supported cells (breadth first, mean of the filled
