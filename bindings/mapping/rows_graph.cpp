@@ -103,9 +103,12 @@ void bind_rows_graph(py::module_& m) {
   graph_config.def_readwrite("max_angle_deg", &GraphConfig::max_angle_deg,
                      "rows pair into a corridor below this angle [deg]")
       .def_readwrite("min_separation_m", &GraphConfig::min_separation_m,
-                     "smallest separation of a row pair [m]")
+                     "narrowest lane that is a corridor [m]")
       .def_readwrite("max_separation_m", &GraphConfig::max_separation_m,
-                     "largest separation of a row pair [m]")
+                     "widest lane that is a corridor [m]")
+      .def_readwrite("max_spacing_ratio", &GraphConfig::max_spacing_ratio,
+                     "a pair farther apart than this times the nearer spacing of its rows is a "
+                     "lane between blocks, not a corridor [ratio]")
       .def_readwrite("d_node_m", &GraphConfig::d_node_m, "node spacing along a corridor [m]")
       .def_readwrite("omega_margin_m", &GraphConfig::omega_margin_m,
                      "growth of a row pair's box into Omega [m]")

@@ -1168,15 +1168,23 @@ class GraphConfig:
     @property
     def max_separation_m(self) -> float:
         """
-        largest separation of a row pair [m]
+        widest lane that is a corridor [m]
         """
     @max_separation_m.setter
     def max_separation_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def max_spacing_ratio(self) -> float:
+        """
+        a pair farther apart than this times the nearer spacing of its rows is a lane between blocks, not a corridor [ratio]
+        """
+    @max_spacing_ratio.setter
+    def max_spacing_ratio(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def min_separation_m(self) -> float:
         """
-        smallest separation of a row pair [m]
+        narrowest lane that is a corridor [m]
         """
     @min_separation_m.setter
     def min_separation_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -1361,6 +1369,14 @@ class GridConfig:
     def __repr__(self) -> str:
         ...
     @property
+    def crop_margin_m(self) -> float:
+        """
+        build_map: the grid covers the trunks' extent grown by this; farther points are cropped and counted (0: no crop) [m]
+        """
+    @crop_margin_m.setter
+    def crop_margin_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def d_max_m(self) -> float:
         """
         cost reaches 0 at this distance [m]
@@ -1393,6 +1409,22 @@ class GridConfig:
     def max_ground_depth_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def max_hole_m2(self) -> float:
+        """
+        enclosed unseen patches up to this area are free [m^2]
+        """
+    @max_hole_m2.setter
+    def max_hole_m2(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_seen_radius_m(self) -> float:
+        """
+        largest growth of the seen mask [m]
+        """
+    @max_seen_radius_m.setter
+    def max_seen_radius_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def min_blob_points(self) -> int:
         """
         occupied blobs with fewer band points in all are cleared as stray returns
@@ -1411,7 +1443,7 @@ class GridConfig:
     @property
     def obstacle_max_m(self) -> float:
         """
-        upper edge of the obstacle band above local ground [m]
+        upper edge of the obstacle band above local ground: the robot's height with clearance; canopy above it is no obstacle [m]
         """
     @obstacle_max_m.setter
     def obstacle_max_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -1435,10 +1467,18 @@ class GridConfig:
     @property
     def seen_dilation_m(self) -> float:
         """
-        radius by which the seen mask grows over ground-sampling gaps [m]
+        least radius by which the seen mask grows over ground-sampling gaps [m]
         """
     @seen_dilation_m.setter
     def seen_dilation_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def seen_spacing_factor(self) -> float:
+        """
+        the seen mask grows by at least this many measured ground spacings
+        """
+    @seen_spacing_factor.setter
+    def seen_spacing_factor(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def trunk_radius_m(self) -> float:
@@ -1516,6 +1556,11 @@ class BuildReport:
     def to_json(self) -> str:
         ...
     @property
+    def cloud_extent_m(self) -> list[float]:
+        """
+        xmin, ymin, xmax, ymax of the input cloud [m]
+        """
+    @property
     def component_sizes(self) -> list[int]:
         ...
     @property
@@ -1525,11 +1570,31 @@ class BuildReport:
     def corridors(self) -> int:
         ...
     @property
+    def cropped_points(self) -> int:
+        """
+        finite points outside the grid (far structures, stray returns)
+        """
+    @property
     def dropped_points(self) -> int:
         ...
     @property
     def edges(self) -> int:
         ...
+    @property
+    def grid_extent_m(self) -> list[float]:
+        """
+        xmin, ymin, xmax, ymax of the grid [m]
+        """
+    @property
+    def ground_spacing_m(self) -> float:
+        """
+        measured spacing of the ground points [m]
+        """
+    @property
+    def holes_filled(self) -> int:
+        """
+        enclosed unseen patches taken as free
+        """
     @property
     def input_kind(self) -> str:
         ...
@@ -1542,6 +1607,11 @@ class BuildReport:
     @property
     def rows(self) -> int:
         ...
+    @property
+    def seen_radius_m(self) -> float:
+        """
+        growth of the seen mask at that spacing [m]
+        """
     @property
     def stage_ms(self) -> dict:
         """
@@ -1557,8 +1627,23 @@ class BuildReport:
     def trunk_rejected(self) -> int:
         ...
     @property
+    def trunk_rejections(self) -> list[tuple[str, int]]:
+        """
+        (filter, clusters rejected) per trunk filter
+        """
+    @property
     def trunks(self) -> int:
         ...
+    @property
+    def unknown_inside(self) -> float:
+        """
+        share of unknown cells inside the orchard (trunks' hull with the headlands)
+        """
+    @property
+    def warnings(self) -> list[str]:
+        """
+        quality warnings, one line each
+        """
 class OrchardMap:
     """
     Occupancy, cost, trunks, rows, graph and the parameters used
