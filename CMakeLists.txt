@@ -8,6 +8,9 @@ option(AGRONAV_BUILD_CLI "Build the agronav_plan command-line tool" ON)
 option(AGRONAV_BUILD_EXAMPLES "Build examples/ in-tree against the library target" OFF)
 option(AGRONAV_WERROR "Treat compiler warnings as errors (CI)" OFF)
 option(BUILD_SHARED_LIBS "Build libagronav as a shared library" ON)
+option(AGRONAV_SANITIZE "Instrument every target with AddressSanitizer and UBSan" OFF)
+option(AGRONAV_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; implies AGRONAV_SANITIZE)"
+       OFF)
 include(CTest)  # defines BUILD_TESTING (ON by default)
 
 # Default to Release only when nothing was asked for; never override a choice.
@@ -16,6 +19,17 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+if(AGRONAV_SANITIZE OR AGRONAV_FUZZ)
+  # Every object, so that a report points into agronav's own code too; UBSan stops at the first
+  # finding instead of printing and going on.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(AGRONAV_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)  # coverage feedback for libFuzzer
+endif()
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(AgronavWarnings)
@@ -35,6 +49,7 @@ find_package(Threads REQUIRED)
 add_library(agronav
   cpp/src/version.cpp
   cpp/src/cloud_io.cpp
+  cpp/src/limits.cpp
   cpp/src/grid.cpp
   cpp/src/geometry.cpp
   cpp/src/map_io.cpp
@@ -116,6 +131,9 @@ if(BUILD_TESTING)
 endif()
 if(AGRONAV_BUILD_EXAMPLES)
   add_subdirectory(examples/consumer)
+endif()
+if(AGRONAV_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 # --- install and export (not part of the wheel: the wheel installs only COMPONENT python) ----

@@ -5,7 +5,9 @@ function(agronav_target_warnings target)
   if(MSVC)
     target_compile_options(${target} PRIVATE /W4 $<$<BOOL:${AGRONAV_WERROR}>:/WX>)
   else()
-    target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow=local
+    # -Wshadow=local is gcc's; clang's -Wshadow also flags members and globals.
+    target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic
+                                             $<$<CXX_COMPILER_ID:GNU>:-Wshadow=local>
                                              -Wnon-virtual-dtor
                                              $<$<BOOL:${AGRONAV_WERROR}>:-Werror>)
   endif()

@@ -4,9 +4,27 @@
 #include <exception>
 #include <iostream>
 #include <stdexcept>
+#include <string>
 
 #include "agronav/version.hpp"
 #include "commands.hpp"
+
+namespace {
+
+// An error on one line: third-party messages (OpenCV's) may hold several.
+std::string one_line(const std::string& text) {
+  std::string out;
+  for (const char c : text) {
+    if (c == '\n') {
+      out += ' ';
+    } else if (c != '\r') {
+      out += c;
+    }
+  }
+  return out;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace agronav::cli;
@@ -28,11 +46,8 @@ int main(int argc, char** argv) {
     return kExitBadInput;
   } catch (const ExitRequest& e) {
     return e.code;
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "agronav_plan: error: " << e.what() << "\n";
-    return kExitBadInput;
   } catch (const std::exception& e) {
-    std::cerr << "agronav_plan: error: " << e.what() << "\n";
+    std::cerr << "agronav_plan: error: " << one_line(e.what()) << "\n";
     return kExitBadInput;
   }
   return kExitOk;

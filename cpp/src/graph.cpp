@@ -452,7 +452,10 @@ TopoGraph build_graph(const std::vector<TreeRow>& rows, const GraphConfig& confi
 
   // 2. Corridors and their nodes.
   std::vector<CorridorBuild> cbs;
-  for (const auto& [a, b] : pairs) {
+  for (const auto& pair : pairs) {
+    // Plain variables, not structured bindings: the lambdas below capture them (C++17 forbids
+    // capturing a structured binding).
+    const int a = pair.first, b = pair.second;
     CorridorBuild cb;
     cb.corridor.row_a = a;
     cb.corridor.row_b = b;

@@ -13,6 +13,8 @@
 #include <vector>
 
 #include "agronav/graph.hpp"
+#include "agronav/io.hpp"
+#include "util.hpp"
 
 namespace agronav {
 namespace {
@@ -45,7 +47,11 @@ Eigen::Vector2d to_point(const json& c, const std::string& where) {
   if (!c.is_array() || c.size() < 2 || !c[0].is_number() || !c[1].is_number()) {
     throw std::invalid_argument(where + ": a coordinate must be an array of at least two numbers");
   }
-  return {c[0].get<double>(), c[1].get<double>()};
+  const Eigen::Vector2d p(c[0].get<double>(), c[1].get<double>());
+  if (!p.allFinite() || p.cwiseAbs().maxCoeff() > 1e9) {
+    throw std::invalid_argument(where + ": a coordinate is not finite or beyond 1e9 m");
+  }
+  return p;
 }
 
 const json& features_of(const json& doc, const std::string& path) {
@@ -54,6 +60,9 @@ const json& features_of(const json& doc, const std::string& path) {
   }
   return doc["features"];
 }
+
+TopoGraph read_route_graph(const std::string& path);
+std::vector<TreeRow> read_rows(const std::string& path);
 
 }  // namespace
 
@@ -107,6 +116,16 @@ void write_route_graph_geojson(const std::string& path, const TopoGraph& graph) 
 }
 
 TopoGraph read_route_graph_geojson(const std::string& path) {
+  return detail::guard_file("route graph", path, [&] { return read_route_graph(path); });
+}
+
+std::vector<TreeRow> read_rows_geojson(const std::string& path) {
+  return detail::guard_file("tree rows", path, [&] { return read_rows(path); });
+}
+
+namespace {
+
+TopoGraph read_route_graph(const std::string& path) {
   const json doc = read_json(path, "route graph");
   const json& features = features_of(doc, path);
   struct NodeIn {
@@ -159,6 +178,25 @@ TopoGraph read_route_graph_geojson(const std::string& path) {
   }
   if (nodes_in.empty())
     throw std::invalid_argument(path + ": the route graph has no nodes (Point features)");
+  if (nodes_in.size() > input_limits().max_graph_nodes) {
+    throw std::invalid_argument(path + ": " + std::to_string(nodes_in.size()) +
+                                " nodes, over the limit of " +
+                                std::to_string(input_limits().max_graph_nodes) +
+                                " (InputLimits::max_graph_nodes)");
+  }
+  // A corridor index names one of the corridors: at most one per node or per listed corridor.
+  const std::size_t n_listed =
+      doc.contains("agronav") && doc["agronav"].is_object() &&
+              doc["agronav"].contains("corridors") && doc["agronav"]["corridors"].is_array()
+          ? doc["agronav"]["corridors"].size()
+          : 0;
+  const auto max_corridor = static_cast<long long>(nodes_in.size() + n_listed);
+  for (const auto& nd : nodes_in) {
+    if (nd.corridor < -1 || nd.corridor >= max_corridor) {
+      throw std::invalid_argument(path + ": node " + std::to_string(nd.id) + " names corridor " +
+                                  std::to_string(nd.corridor) + ", which cannot exist");
+    }
+  }
   std::sort(nodes_in.begin(), nodes_in.end(),
             [](const auto& a, const auto& b) { return a.id < b.id; });
   std::sort(edges_in.begin(), edges_in.end(),
@@ -193,7 +231,7 @@ TopoGraph read_route_graph_geojson(const std::string& path) {
   int n_corr = 0;
   for (int c : g.node_corridor) n_corr = std::max(n_corr, c + 1);
   try {
-    if (doc.contains("agronav") && doc["agronav"].contains("corridors")) {
+    if (n_listed > 0) {
       const json& cs = doc["agronav"]["corridors"];
       n_corr = std::max(n_corr, static_cast<int>(cs.size()));
       g.corridors.resize(n_corr);
@@ -224,6 +262,8 @@ TopoGraph read_route_graph_geojson(const std::string& path) {
   return g;
 }
 
+}  // namespace
+
 void write_rows_geojson(const std::string& path, const std::vector<TreeRow>& rows) {
   ojson features = ojson::array();
   for (std::size_t k = 0; k < rows.size(); ++k) {
@@ -239,7 +279,9 @@ void write_rows_geojson(const std::string& path, const std::vector<TreeRow>& row
   write_text(path, doc.dump(1), "tree rows");
 }
 
-std::vector<TreeRow> read_rows_geojson(const std::string& path) {
+namespace {
+
+std::vector<TreeRow> read_rows(const std::string& path) {
   const json doc = read_json(path, "tree rows");
   const json& features = features_of(doc, path);
   std::vector<std::pair<long long, TreeRow>> rows;
@@ -271,5 +313,7 @@ std::vector<TreeRow> read_rows_geojson(const std::string& path) {
   for (auto& r : rows) out.push_back(std::move(r.second));
   return out;
 }
+
+}  // namespace
 
 }  // namespace agronav

@@ -6,6 +6,8 @@
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
+#include <limits>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
@@ -16,12 +18,15 @@
 #include <utility>
 #include <vector>
 
+#include "util.hpp"
+
 namespace agronav {
 namespace {
 
 using json = nlohmann::json;
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kEarthRadiusM = 6378137.0;  // WGS84 semi-major axis
+constexpr double kMaxCoordinate = 1e9;  // [m]; beyond, lengths and areas overflow downstream
 
 std::string trim(const std::string& s) {
   const auto b = s.find_first_not_of(" \t\r\n\"");
@@ -51,6 +56,11 @@ bool parse_double(const std::string& s, double* v) {
   return end == s.c_str() + s.size();
 }
 
+std::vector<Trunk> read_trees(const std::string& path);
+std::vector<TreeRow> read_tree_lines(const std::string& path, const TreeLinesOptions& options,
+                                     std::vector<std::string>* labels,
+                                     std::optional<GeoOrigin>* origin_used);
+
 }  // namespace
 
 Eigen::Vector2d lonlat_to_local(double lon_deg, double lat_deg, const GeoOrigin& origin) {
@@ -60,6 +70,31 @@ Eigen::Vector2d lonlat_to_local(double lon_deg, double lat_deg, const GeoOrigin&
 }
 
 std::vector<Trunk> read_tree_csv(const std::string& path) {
+  return detail::guard_file("tree CSV", path, [&] { return read_trees(path); });
+}
+
+std::vector<TreeRow> read_tree_lines_geojson(const std::string& path,
+                                             const TreeLinesOptions& options,
+                                             std::vector<std::string>* labels,
+                                             std::optional<GeoOrigin>* origin_used) {
+  return detail::guard_file("tree-line GeoJSON", path,
+                            [&] { return read_tree_lines(path, options, labels, origin_used); });
+}
+
+std::vector<TreeRow> read_tree_lines_geojson(const std::string& path,
+                                             std::optional<GeoOrigin> origin) {
+  TreeLinesOptions o;
+  o.origin = origin;
+  return read_tree_lines_geojson(path, o);
+}
+
+namespace {
+
+std::vector<Trunk> read_trees(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw std::invalid_argument(path + ": a directory, not a tree CSV");
+  }
   std::ifstream f(path);
   if (!f) throw std::invalid_argument(path + ": cannot open the tree CSV (missing or unreadable)");
   std::string line;
@@ -104,28 +139,35 @@ std::vector<Trunk> read_tree_csv(const std::string& path) {
     };
     Trunk t;
     t.center_m = {num(cx, "x"), num(cy, "y")};
+    if (t.center_m.cwiseAbs().maxCoeff() > kMaxCoordinate) {
+      throw std::invalid_argument(where + "x and y must lie within 1e9 m of the origin");
+    }
     if (cr >= 0) {
       t.radius_m = num(cr, "radius");
       if (t.radius_m < 0.0) throw std::invalid_argument(where + "column 'radius' is negative");
     }
-    if (cp >= 0) t.points = static_cast<int>(num(cp, "points"));
+    if (cp >= 0) {
+      const double v = num(cp, "points");
+      if (!(v >= 0.0 && v <= std::numeric_limits<int>::max() && v == std::floor(v))) {
+        throw std::invalid_argument(where + "column 'points' must be a whole number in [0, " +
+                                    std::to_string(std::numeric_limits<int>::max()) + "], got '" +
+                                    cols[cp] + "'");
+      }
+      t.points = static_cast<int>(v);
+    }
     trees.push_back(t);
   }
   if (trees.empty()) throw std::invalid_argument(path + ": the tree CSV holds no tree positions");
   return trees;
 }
 
-std::vector<TreeRow> read_tree_lines_geojson(const std::string& path,
-                                             std::optional<GeoOrigin> origin) {
-  TreeLinesOptions o;
-  o.origin = origin;
-  return read_tree_lines_geojson(path, o);
-}
-
-std::vector<TreeRow> read_tree_lines_geojson(const std::string& path,
-                                             const TreeLinesOptions& options,
-                                             std::vector<std::string>* labels,
-                                             std::optional<GeoOrigin>* origin_used) {
+std::vector<TreeRow> read_tree_lines(const std::string& path, const TreeLinesOptions& options,
+                                     std::vector<std::string>* labels,
+                                     std::optional<GeoOrigin>* origin_used) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw std::invalid_argument(path + ": a directory, not a tree-line GeoJSON");
+  }
   std::ifstream f(path, std::ios::binary);
   if (!f)
     throw std::invalid_argument(path +
@@ -181,9 +223,9 @@ std::vector<TreeRow> read_tree_lines_geojson(const std::string& path,
                                         ": a coordinate must be an array of two numbers");
           }
           const Eigen::Vector2d p(c[0].get<double>(), c[1].get<double>());
-          if (!p.allFinite()) {
+          if (!p.allFinite() || p.cwiseAbs().maxCoeff() > kMaxCoordinate) {
             throw std::invalid_argument(path + ": feature " + std::to_string(k) +
-                                        ": non-finite coordinate");
+                                        ": a coordinate is not finite or beyond 1e9 m");
           }
           if (line.empty() || (p - line.back()).norm() > 0.0) line.push_back(p);
         }
@@ -256,6 +298,8 @@ std::vector<TreeRow> read_tree_lines_geojson(const std::string& path,
   if (labels) *labels = std::move(raw_labels);
   return rows;
 }
+
+}  // namespace
 
 std::vector<Trunk> extract_poles(const OccupancyGrid& grid, const PoleConfig& config) {
   const auto& g = grid.geometry;

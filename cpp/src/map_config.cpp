@@ -42,70 +42,78 @@ struct Field {
   const char* key;
   Kind kind;
   void* value;
+  double lo = 0.0;  ///< smallest allowed value (numbers)
+  double hi = 0.0;  ///< largest allowed value (numbers)
   std::string name() const { return std::string(section) + "." + key; }
 };
 
 // Every member of every config struct, in dump order.
 std::vector<Field> fields_of(MapConfig& c) {
-  auto d = [](const char* s, const char* k, double& v) { return Field{s, k, Kind::kDouble, &v}; };
-  auto i = [](const char* s, const char* k, int& v) { return Field{s, k, Kind::kInt, &v}; };
+  // Each number with the range it must lie in: beyond it a value means nothing physical, or asks
+  // for unbounded work (an l_max_m of 1e-6 m bisects a corridor into millions of nodes).
+  auto d = [](const char* s, const char* k, double lo, double hi, double& v) {
+    return Field{s, k, Kind::kDouble, &v, lo, hi};
+  };
+  auto i = [](const char* s, const char* k, double lo, double hi, int& v) {
+    return Field{s, k, Kind::kInt, &v, lo, hi};
+  };
   TrunkDetectorConfig& t = c.trunks;
   RowFitConfig& r = c.rows;
   GridConfig& g = c.grid;
   GraphConfig& gr = c.graph;
   return {
-      d("ground", "cell_m", t.ground.cell_m),
-      d("ground", "max_slope", t.ground.max_slope),
-      d("ground", "percentile", t.ground.percentile),
-      i("ground", "min_points", t.ground.min_points),
-      d("ground", "outlier_margin_m", t.ground.outlier_margin_m),
-      i("ground", "smoothing_passes", t.ground.smoothing_passes),
-      d("ground", "refine_band_m", t.ground.refine_band_m),
-      d("trunks", "band_min_m", t.band_min_m),
-      d("trunks", "band_max_m", t.band_max_m),
-      d("trunks", "voxel_m", t.voxel_m),
-      d("trunks", "cluster_tolerance_m", t.cluster_tolerance_m),
-      i("trunks", "min_cluster_points", t.min_cluster_points),
-      i("trunks", "max_cluster_points", t.max_cluster_points),
-      d("trunks", "min_radius_m", t.min_radius_m),
-      d("trunks", "max_radius_m", t.max_radius_m),
-      d("trunks", "max_footprint_m", t.max_footprint_m),
-      d("trunks", "min_vertical_fraction", t.min_vertical_fraction),
-      d("trunks", "circle_inlier_m", t.circle_inlier_m),
-      d("trunks", "min_inlier_fraction", t.min_inlier_fraction),
-      d("trunks", "max_fit_rmse_m", t.max_fit_rmse_m),
-      d("rows", "max_gap_m", r.max_gap_m),
-      d("rows", "max_lateral_m", r.max_lateral_m),
-      i("rows", "min_trunks", r.min_trunks),
-      d("rows", "max_segment_error_m", r.max_segment_error_m),
-      d("rows", "direction_radius_m", r.direction_radius_m),
-      d("rows", "min_trunk_distance_m", r.min_trunk_distance_m),
-      d("grid", "resolution_m", g.resolution_m),
-      d("grid", "obstacle_min_m", g.obstacle_min_m),
-      d("grid", "obstacle_max_m", g.obstacle_max_m),
-      d("grid", "max_ground_depth_m", g.max_ground_depth_m),
-      d("grid", "margin_m", g.margin_m),
-      d("grid", "d_max_m", g.d_max_m),
-      i("grid", "min_obstacle_points", g.min_obstacle_points),
-      i("grid", "min_blob_points", g.min_blob_points),
-      d("grid", "seen_dilation_m", g.seen_dilation_m),
-      d("grid", "trunk_radius_m", g.trunk_radius_m),
-      d("grid", "line_half_width_m", g.line_half_width_m),
-      d("graph", "max_angle_deg", gr.max_angle_deg),
-      d("graph", "min_separation_m", gr.min_separation_m),
-      d("graph", "max_separation_m", gr.max_separation_m),
-      d("graph", "d_node_m", gr.d_node_m),
-      d("graph", "omega_margin_m", gr.omega_margin_m),
-      d("graph", "tau_row_m", gr.tau_row_m),
-      d("graph", "l_max_m", gr.l_max_m),
+      d("ground", "cell_m", 0.05, 100, t.ground.cell_m),
+      d("ground", "max_slope", 0, 100, t.ground.max_slope),
+      d("ground", "percentile", 0, 1, t.ground.percentile),
+      i("ground", "min_points", 1, 1e6, t.ground.min_points),
+      d("ground", "outlier_margin_m", 0, 1000, t.ground.outlier_margin_m),
+      i("ground", "smoothing_passes", 0, 1000, t.ground.smoothing_passes),
+      d("ground", "refine_band_m", 0, 100, t.ground.refine_band_m),
+      d("trunks", "band_min_m", -100, 100, t.band_min_m),
+      d("trunks", "band_max_m", -100, 100, t.band_max_m),
+      d("trunks", "voxel_m", 0.001, 10, t.voxel_m),
+      d("trunks", "cluster_tolerance_m", 0.001, 10, t.cluster_tolerance_m),
+      i("trunks", "min_cluster_points", 1, 1e9, t.min_cluster_points),
+      i("trunks", "max_cluster_points", 1, 2147483647, t.max_cluster_points),
+      d("trunks", "min_radius_m", 0, 10, t.min_radius_m),
+      d("trunks", "max_radius_m", 0, 10, t.max_radius_m),
+      d("trunks", "max_footprint_m", 0.001, 100, t.max_footprint_m),
+      d("trunks", "min_vertical_fraction", 0, 1, t.min_vertical_fraction),
+      d("trunks", "circle_inlier_m", 0, 10, t.circle_inlier_m),
+      d("trunks", "min_inlier_fraction", 0, 1, t.min_inlier_fraction),
+      d("trunks", "max_fit_rmse_m", 0, 10, t.max_fit_rmse_m),
+      d("rows", "max_gap_m", 0.001, 10000, r.max_gap_m),
+      d("rows", "max_lateral_m", 0.001, 100, r.max_lateral_m),
+      i("rows", "min_trunks", 2, 1e6, r.min_trunks),
+      d("rows", "max_segment_error_m", 0.0001, 100, r.max_segment_error_m),
+      d("rows", "direction_radius_m", 0.001, 10000, r.direction_radius_m),
+      d("rows", "min_trunk_distance_m", 0, 100, r.min_trunk_distance_m),
+      d("grid", "resolution_m", 0.005, 100, g.resolution_m),
+      d("grid", "obstacle_min_m", -100, 100, g.obstacle_min_m),
+      d("grid", "obstacle_max_m", -100, 100, g.obstacle_max_m),
+      d("grid", "max_ground_depth_m", 0, 100, g.max_ground_depth_m),
+      d("grid", "margin_m", 0, 1000, g.margin_m),
+      d("grid", "d_max_m", 0.001, 100, g.d_max_m),
+      i("grid", "min_obstacle_points", 1, 255, g.min_obstacle_points),
+      i("grid", "min_blob_points", 1, 1e9, g.min_blob_points),
+      d("grid", "seen_dilation_m", 0, 100, g.seen_dilation_m),
+      d("grid", "trunk_radius_m", 0.001, 100, g.trunk_radius_m),
+      d("grid", "line_half_width_m", 0.001, 100, g.line_half_width_m),
+      d("graph", "max_angle_deg", 0.001, 90, gr.max_angle_deg),
+      d("graph", "min_separation_m", 0, 1000, gr.min_separation_m),
+      d("graph", "max_separation_m", 0.001, 1000, gr.max_separation_m),
+      d("graph", "d_node_m", 0.05, 1000, gr.d_node_m),
+      d("graph", "omega_margin_m", 0, 100, gr.omega_margin_m),
+      d("graph", "tau_row_m", 0, 1000, gr.tau_row_m),
+      d("graph", "l_max_m", 0.01, 1000, gr.l_max_m),
       Field{"graph", "driving_region", Kind::kPolygon, &gr.driving_region},
-      d("poles", "min_radius_m", c.poles.min_radius_m),
-      d("poles", "max_radius_m", c.poles.max_radius_m),
-      i("poles", "occupied_min", c.poles.occupied_min),
-      d("poles", "merge_m", c.poles.merge_m),
-      d("poles", "isolation_m", c.poles.isolation_m),
-      d("poles", "max_unknown_fraction", c.poles.max_unknown_fraction),
-      d("poles", "max_elongation", c.poles.max_elongation),
+      d("poles", "min_radius_m", 0, 100, c.poles.min_radius_m),
+      d("poles", "max_radius_m", 0.001, 100, c.poles.max_radius_m),
+      i("poles", "occupied_min", 1, 100, c.poles.occupied_min),
+      d("poles", "merge_m", 0, 100, c.poles.merge_m),
+      d("poles", "isolation_m", 0, 100, c.poles.isolation_m),
+      d("poles", "max_unknown_fraction", 0, 1, c.poles.max_unknown_fraction),
+      d("poles", "max_elongation", 1, 1000, c.poles.max_elongation),
   };
 }
 
@@ -193,10 +201,79 @@ void parse_field(const Field& f, const YAML::Node& n, const std::string& where) 
   }
 }
 
+std::string range_text(const Field& f) {
+  return "[" + format_double(f.lo) + ", " + format_double(f.hi) + "]";
+}
+
+void check_field(const Field& f, const std::string& where) {
+  if (f.kind == Kind::kPolygon) {
+    const auto& poly = *static_cast<const Polyline2D*>(f.value);
+    if (poly.size() > 100000) {
+      throw std::invalid_argument(where + ": key '" + f.name() + "' has more than 100000 points");
+    }
+    for (const auto& p : poly) {
+      if (!p.allFinite() || p.cwiseAbs().maxCoeff() > 1e9) {
+        throw std::invalid_argument(where + ": key '" + f.name() +
+                                    "' holds a point that is not finite or beyond 1e9 m");
+      }
+    }
+    return;
+  }
+  const double v = f.kind == Kind::kDouble ? *static_cast<const double*>(f.value)
+                                           : *static_cast<const int*>(f.value);
+  if (!(v >= f.lo && v <= f.hi)) {  // also false for NaN
+    throw std::invalid_argument(where + ": key '" + f.name() + "' must lie in " + range_text(f) +
+                                ", got " + format_double(v));
+  }
+}
+
+MapConfig parse_config(const std::string& yaml_text, const std::string& where);
+
 }  // namespace
+
+void validate_map_config(const MapConfig& config, const std::string& source) {
+  MapConfig copy = config;
+  const std::string where = "config '" + source + "'";
+  for (const Field& f : fields_of(copy)) check_field(f, where);
+  auto order = [&](double lo, const char* lo_name, double hi, const char* hi_name) {
+    if (!(lo < hi)) {
+      throw std::invalid_argument(where + ": key '" + lo_name + "' (" + format_double(lo) +
+                                  ") must be below '" + hi_name + "' (" + format_double(hi) + ")");
+    }
+  };
+  order(config.trunks.band_min_m, "trunks.band_min_m", config.trunks.band_max_m,
+        "trunks.band_max_m");
+  order(config.trunks.min_radius_m, "trunks.min_radius_m", config.trunks.max_radius_m,
+        "trunks.max_radius_m");
+  order(config.grid.obstacle_min_m, "grid.obstacle_min_m", config.grid.obstacle_max_m,
+        "grid.obstacle_max_m");
+  order(config.graph.min_separation_m, "graph.min_separation_m", config.graph.max_separation_m,
+        "graph.max_separation_m");
+  order(config.poles.min_radius_m, "poles.min_radius_m", config.poles.max_radius_m,
+        "poles.max_radius_m");
+  if (config.trunks.min_cluster_points > config.trunks.max_cluster_points) {
+    throw std::invalid_argument(where + ": key 'trunks.min_cluster_points' must not exceed " +
+                                "'trunks.max_cluster_points'");
+  }
+}
 
 MapConfig parse_map_config(const std::string& yaml_text, const std::string& source) {
   const std::string where = "config '" + source + "'";
+  MapConfig config;
+  try {
+    config = parse_config(yaml_text, where);
+  } catch (const std::invalid_argument&) {
+    throw;
+  } catch (const std::exception& e) {  // yaml-cpp's conversions of odd keys, bad_alloc
+    throw std::invalid_argument(where + ": " + detail::one_line(e.what()));
+  }
+  validate_map_config(config, source);
+  return config;
+}
+
+namespace {
+
+MapConfig parse_config(const std::string& yaml_text, const std::string& where) {
   YAML::Node root;
   try {
     root = YAML::Load(yaml_text);
@@ -245,16 +322,20 @@ MapConfig parse_map_config(const std::string& yaml_text, const std::string& sour
   return config;
 }
 
+}  // namespace
+
 MapConfig load_map_config(const std::string& yaml_path) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(yaml_path, ec)) {
-    throw std::invalid_argument("config '" + yaml_path + "': no such file");
-  }
-  std::ifstream in(yaml_path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  if (!in) throw std::invalid_argument("config '" + yaml_path + "': cannot be read");
-  return parse_map_config(ss.str(), yaml_path);
+  return detail::guard_file("config", yaml_path, [&] {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(yaml_path, ec)) {
+      throw std::invalid_argument("config '" + yaml_path + "': no such file");
+    }
+    std::ifstream in(yaml_path);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    if (!in) throw std::invalid_argument("config '" + yaml_path + "': cannot be read");
+    return parse_map_config(ss.str(), yaml_path);
+  });
 }
 
 std::string dump_map_config(const MapConfig& config) {

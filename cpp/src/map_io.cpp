@@ -4,6 +4,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <opencv2/core.hpp>
@@ -74,6 +75,70 @@ void pixel_gray_alpha(const cv::Mat& img, int r, int c, int* gray, int* alpha) {
   *alpha = static_cast<int>(std::lround(a));
 }
 
+// Width and height from the header of a PGM or PNG image (other formats: 0 x 0, left to OpenCV),
+// checked against the grid-cell limit and against what the file's size can hold, before decoding.
+void check_image_header(const std::string& yaml, const std::string& image) {
+  std::ifstream in(image, std::ios::binary);
+  char head[32] = {};
+  in.read(head, sizeof head);
+  const auto got = static_cast<std::size_t>(in.gcount());
+  std::error_code ec;
+  const std::uintmax_t file_size = fs::file_size(image, ec);
+  std::uint64_t w = 0, h = 0, max_pixels = 0;
+  if (got >= 24 && std::memcmp(head, "\x89PNG\r\n\x1a\n", 8) == 0) {
+    auto be32 = [&](int at) {
+      std::uint64_t v = 0;
+      for (int k = 0; k < 4; ++k) v = (v << 8) | static_cast<unsigned char>(head[at + k]);
+      return v;
+    };
+    w = be32(16);
+    h = be32(20);
+    max_pixels = 8 * 1032 * static_cast<std::uint64_t>(file_size);  // 1-bit pixels, deflate
+  } else if (got >= 2 && head[0] == 'P' && (head[1] == '5' || head[1] == '2')) {
+    std::ifstream pgm(image, std::ios::binary);
+    std::string magic, tok[3];
+    pgm >> magic;
+    for (auto& t : tok) {
+      while (pgm >> std::ws && pgm.peek() == '#') pgm.ignore(1 << 20, '\n');
+      pgm >> t;
+    }
+    for (int k = 0; k < 3; ++k) {
+      if (tok[k].empty() || tok[k].find_first_not_of("0123456789") != std::string::npos ||
+          tok[k].size() > 9) {
+        fail(yaml, "its image '" + image + "' has a malformed PGM header");
+      }
+    }
+    w = std::stoull(tok[0]);
+    h = std::stoull(tok[1]);
+    const std::uint64_t bytes = std::stoull(tok[2]) > 255 ? 2 : 1;
+    max_pixels = head[1] == '5' ? file_size / bytes : file_size / 2 + 1;
+  } else {
+    return;
+  }
+  const std::uint64_t cells = w * h, limit = input_limits().max_grid_cells;
+  if (w == 0 || h == 0) fail(yaml, "its image '" + image + "' has no pixels");
+  if (cells > limit) {
+    fail(yaml, "its image '" + image + "' of " + std::to_string(w) + " x " + std::to_string(h) +
+                   " pixels is over the limit of " + std::to_string(limit) +
+                   " grid cells (InputLimits::max_grid_cells)");
+  }
+  if (cells > max_pixels) {
+    fail(yaml, "its image '" + image + "' claims " + std::to_string(w) + " x " +
+                   std::to_string(h) + " pixels, more than its " + std::to_string(file_size) +
+                   " bytes can hold (truncated)");
+  }
+}
+
+void check_decoded_cells(const std::string& yaml, const std::string& image, const cv::Mat& img) {
+  const std::uint64_t cells = static_cast<std::uint64_t>(img.cols) * img.rows;
+  if (cells > input_limits().max_grid_cells) {
+    fail(yaml, "its image '" + image + "' of " + std::to_string(img.cols) + " x " +
+                   std::to_string(img.rows) + " pixels is over the limit of " +
+                   std::to_string(input_limits().max_grid_cells) +
+                   " grid cells (InputLimits::max_grid_cells)");
+  }
+}
+
 }  // namespace
 
 const char* to_string(MapMode mode) {
@@ -95,7 +160,9 @@ MapMode map_mode_from_string(const std::string& s) {
   throw std::invalid_argument("map mode '" + s + "' is not one of trinary, scale, raw");
 }
 
-OccupancyGrid read_nav2_map(const std::string& yaml_or_dir, MapMetadata* metadata) {
+namespace {
+
+OccupancyGrid read_nav2(const std::string& yaml_or_dir, MapMetadata* metadata) {
   std::error_code ec;
   fs::path yaml_path(yaml_or_dir);
   if (fs::is_directory(yaml_path, ec)) yaml_path /= "map.yaml";
@@ -117,8 +184,8 @@ OccupancyGrid read_nav2_map(const std::string& yaml_or_dir, MapMetadata* metadat
   MapMetadata m;
   m.image = scalar<std::string>(doc, "image", path);
   m.resolution_m = scalar<double>(doc, "resolution", path);
-  if (!(std::isfinite(m.resolution_m) && m.resolution_m > 0.0)) {
-    fail(path, "resolution must be a positive number of metres per pixel, got " +
+  if (!(std::isfinite(m.resolution_m) && m.resolution_m > 0.0 && m.resolution_m <= 1000.0)) {
+    fail(path, "resolution must be a positive number of metres per pixel, at most 1000, got " +
                    doc["resolution"].Scalar());
   }
   const YAML::Node origin = doc["origin"];
@@ -133,6 +200,9 @@ OccupancyGrid read_nav2_map(const std::string& yaml_or_dir, MapMetadata* metadat
   if (!std::isfinite(m.origin_x_m) || !std::isfinite(m.origin_y_m) ||
       !std::isfinite(m.origin_yaw_rad)) {
     fail(path, "origin holds a value that is not finite");
+  }
+  if (std::abs(m.origin_x_m) > 1e9 || std::abs(m.origin_y_m) > 1e9) {
+    fail(path, "origin lies farther than 1e9 m from the map frame's zero");
   }
   if (std::abs(m.origin_yaw_rad) > 1e-9) {
     fail(path, "origin yaw must be 0 (rotated map_server maps are not supported)");
@@ -166,9 +236,12 @@ OccupancyGrid read_nav2_map(const std::string& yaml_or_dir, MapMetadata* metadat
   if (!fs::exists(image_path, ec)) {
     fail(path, "its image '" + image + "' does not exist");
   }
+  if (!fs::is_regular_file(image_path, ec)) fail(path, "its image '" + image + "' is not a file");
+  check_image_header(path, image);
   const cv::Mat img = cv::imread(image, cv::IMREAD_UNCHANGED);
   if (img.empty())
     fail(path, "its image '" + image + "' cannot be decoded (truncated or not an image)");
+  check_decoded_cells(path, image, img);
   if (img.depth() != CV_8U && img.depth() != CV_16U) {
     fail(path, "its image '" + image + "' is neither 8-bit nor 16-bit");
   }
@@ -189,6 +262,13 @@ OccupancyGrid read_nav2_map(const std::string& yaml_or_dir, MapMetadata* metadat
   }
   if (metadata) *metadata = m;
   return grid;
+}
+
+}  // namespace
+
+OccupancyGrid read_nav2_map(const std::string& yaml_or_dir, MapMetadata* metadata) {
+  return detail::guard_file("map file", yaml_or_dir,
+                            [&] { return read_nav2(yaml_or_dir, metadata); });
 }
 
 void write_nav2_map(const std::string& yaml_path, const OccupancyGrid& grid,
@@ -307,9 +387,18 @@ void write_cost_image(const std::string& path, const CostMap& costmap) {
   if (!ok) throw std::runtime_error("cannot write cost image '" + path + "'");
 }
 
-CostMap read_cost_image(const std::string& path, const GridGeometry& geometry) {
+namespace {
+
+CostMap read_cost(const std::string& path, const GridGeometry& geometry) {
   std::error_code ec;
-  if (!fs::exists(path, ec)) throw std::invalid_argument("cost image '" + path + "': no such file");
+  if (!fs::is_regular_file(path, ec)) {
+    throw std::invalid_argument("cost image '" + path + "': no such file");
+  }
+  if (geometry.size() == 0 || geometry.size() > input_limits().max_grid_cells) {
+    throw std::invalid_argument("cost image '" + path + "': the map's geometry is empty or over " +
+                                "the grid-cell limit");
+  }
+  check_image_header(path, path);
   const cv::Mat img = cv::imread(path, cv::IMREAD_UNCHANGED);
   if (img.empty() || img.type() != CV_8UC1) {
     throw std::invalid_argument("cost image '" + path + "': not a readable 8-bit grayscale image");
@@ -325,6 +414,12 @@ CostMap read_cost_image(const std::string& path, const GridGeometry& geometry) {
     for (int c = 0; c < img.cols; ++c) cm.at(c, img.rows - 1 - r) = img.at<std::uint8_t>(r, c);
   }
   return cm;
+}
+
+}  // namespace
+
+CostMap read_cost_image(const std::string& path, const GridGeometry& geometry) {
+  return detail::guard_file("cost image", path, [&] { return read_cost(path, geometry); });
 }
 
 }  // namespace agronav

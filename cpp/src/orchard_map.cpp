@@ -3,7 +3,12 @@
 // directory: written to a temporary sibling and renamed into place, read back equal.
 #include "agronav/orchard_map.hpp"
 
+#include <fcntl.h>  // AT_FDCWD
+#include <stdio.h>  // renameat2, RENAME_EXCHANGE (glibc 2.28)
 #include <yaml-cpp/yaml.h>
+
+#include <cerrno>
+#include <cstring>
 
 #include <algorithm>
 #include <charconv>
@@ -91,6 +96,44 @@ void fill_counts(OrchardMap* m) {
   for (const auto& c : comps) r.component_sizes.push_back(c.size());
 }
 
+// An upper estimate of the graph's nodes, refused over InputLimits::max_graph_nodes before the
+// graph is built: every row bounds at most two corridors, each grown by omega_margin_m at both
+// ends, and bisection to l_max_m at most doubles the pieces a stretch needs.
+void check_graph_size(const std::vector<TreeRow>& rows, const GraphConfig& c) {
+  double length = 0.0;
+  for (const TreeRow& r : rows) {
+    for (std::size_t k = 1; k < r.line.size(); ++k) length += (r.line[k] - r.line[k - 1]).norm();
+    length += 2.0 * (c.omega_margin_m + c.max_separation_m);
+  }
+  const double step = std::min(c.l_max_m, c.d_node_m);
+  const double estimate = 2.0 * 2.0 * length / step;
+  const auto limit = static_cast<double>(input_limits().max_graph_nodes);
+  if (!(estimate <= limit)) {
+    throw std::invalid_argument(
+        "graph: " + std::to_string(rows.size()) + " rows of " + format_double(length) +
+        " m with l_max_m " + format_double(c.l_max_m) + " would make up to " +
+        format_double(std::ceil(estimate)) + " nodes, over the limit of " +
+        std::to_string(input_limits().max_graph_nodes) +
+        " (InputLimits::max_graph_nodes); use a larger graph.l_max_m");
+  }
+}
+
+// The cells of a grid over [lo, hi] grown by the margin, refused over
+// InputLimits::max_grid_cells before anything is allocated.
+void check_grid_cells(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi, const GridConfig& g) {
+  const Eigen::Vector2d span = (hi - lo).array() + 2.0 * g.margin_m;
+  const double cells = (span.x() / g.resolution_m + 2.0) * (span.y() / g.resolution_m + 2.0);
+  const auto limit = static_cast<double>(input_limits().max_grid_cells);
+  if (!(cells <= limit)) {
+    throw std::invalid_argument(
+        "occupancy: an extent of " + format_double(span.x()) + " x " + format_double(span.y()) +
+        " m at grid.resolution_m " + format_double(g.resolution_m) + " needs " +
+        format_double(std::ceil(cells)) + " cells, over the limit of " +
+        std::to_string(input_limits().max_grid_cells) +
+        " (InputLimits::max_grid_cells); use a coarser resolution");
+  }
+}
+
 // Rows and graph, shared by every input kind.
 void rows_and_graph(OrchardMap* m, StageRunner* s) {
   if (m->trunks.empty()) {
@@ -98,6 +141,7 @@ void rows_and_graph(OrchardMap* m, StageRunner* s) {
   }
   m->rows = s->run("rows", "row fitting", [&] { return fit_rows(m->trunks, m->config.rows); });
   if (m->rows.empty()) throw std::invalid_argument("row fitting: no tree rows found");
+  check_graph_size(m->rows, m->config.graph);
   m->graph = s->run("graph", "graph", [&] { return build_graph(m->rows, m->config.graph); });
 }
 
@@ -123,7 +167,9 @@ void rasterized_grids(OrchardMap* m, StageRunner* s) {
   if (m->report.input_kind == "lines") {
     for (const TreeRow& r : m->rows) lines.push_back(r.line);
   }
-  const auto [lo, hi] = extent_of(*m);
+  const auto extent = extent_of(*m);  // captured below: no structured binding (C++17)
+  const Eigen::Vector2d lo = extent.first, hi = extent.second;
+  check_grid_cells(lo, hi, m->config.grid);
   m->occupancy = s->run("occupancy", "occupancy", [&] {
     return rasterize_occupancy(m->trunks, lines, lo, hi, m->config.grid);
   });
@@ -148,6 +194,9 @@ OrchardMap build_from_finite(const PointCloud& cloud, std::size_t input_points, 
         (dropped ? " (all " + std::to_string(dropped) + " points are NaN or infinite)"
                  : std::string()));
   }
+  check_grid_cells(cloud.leftCols<2>().colwise().minCoeff().transpose().cast<double>(),
+                   cloud.leftCols<2>().colwise().maxCoeff().transpose().cast<double>(),
+                   config.grid);
   const GroundModel ground =
       s.run("ground", "ground", [&] { return estimate_ground(cloud, config.trunks.ground); });
   TrunkStats stats;
@@ -267,6 +316,11 @@ std::vector<Trunk> parse_trunks_csv(const std::string& text) {
       throw std::invalid_argument("line " + std::to_string(line_no) + ": '" + line +
                                   "' is not x,y,radius,points numbers");
     }
+    if (!t.center_m.allFinite() || t.center_m.cwiseAbs().maxCoeff() > 1e9 ||
+        !std::isfinite(t.radius_m) || t.radius_m < 0.0 || t.points < 0) {
+      throw std::invalid_argument("line " + std::to_string(line_no) + ": '" + line +
+                                  "' holds a non-finite position or a negative radius or count");
+    }
     out.push_back(t);
   }
   return out;
@@ -361,7 +415,13 @@ void parse_agronav_yaml(const std::string& path, OrchardMap* m) {
       }
       rep.total_ms = r["total_ms"].as<double>(0.0);
       if (r["stage_ms"]) {
+        if (!r["stage_ms"].IsSequence()) {
+          throw std::invalid_argument("malformed report: stage_ms must be a list of [stage, ms]");
+        }
         for (const auto& st : r["stage_ms"]) {
+          if (!st.IsSequence() || st.size() != 2) {
+            throw std::invalid_argument("malformed report: stage_ms must be a list of [stage, ms]");
+          }
           rep.stage_ms.emplace_back(st[0].as<std::string>(), st[1].as<double>());
         }
       }
@@ -371,12 +431,122 @@ void parse_agronav_yaml(const std::string& path, OrchardMap* m) {
   }
 }
 
+// map.yaml and agronav.yaml describe one map: the grid's resolution is the config's, and the graph
+// lies on the grid (its nodes within the grid's extent, grown by what corridors may reach past
+// the data).
+void check_agreement(const OrchardMap& m) {
+  const GridGeometry& g = m.occupancy.geometry;
+  const double res = m.config.grid.resolution_m;
+  if (!(std::abs(g.resolution_m - res) <= 1e-9 * res)) {
+    throw std::invalid_argument("resolution " + format_double(g.resolution_m) +
+                                " differs from agronav.yaml's grid.resolution_m " +
+                                format_double(res));
+  }
+  const double grow = m.config.grid.margin_m + m.config.graph.omega_margin_m +
+                      m.config.graph.max_separation_m + m.config.graph.d_node_m;
+  const Eigen::Vector2d lo(g.origin_x_m - grow, g.origin_y_m - grow);
+  const Eigen::Vector2d hi(g.origin_x_m + g.width * g.resolution_m + grow,
+                           g.origin_y_m + g.height * g.resolution_m + grow);
+  for (const Eigen::Vector2d& p : m.graph.nodes) {
+    if (!(p.x() >= lo.x() && p.y() >= lo.y() && p.x() <= hi.x() && p.y() <= hi.y())) {
+      throw std::invalid_argument("the grid (origin " + format_double(g.origin_x_m) + ", " +
+                                  format_double(g.origin_y_m) + ", " + std::to_string(g.width) +
+                                  " x " + std::to_string(g.height) + " cells) does not hold " +
+                                  "graph.geojson's node at (" + format_double(p.x()) + ", " +
+                                  format_double(p.y()) + ")");
+    }
+  }
+}
+
+// ---- atomic replacement -----------------------------------------------------------------------
+//
+// A new map is written to the hidden sibling `.NAME.tmp-<random>`. A first save renames it to
+// NAME. A replacement swaps it with NAME in one renameat2(RENAME_EXCHANGE) and then removes the
+// old map (now under the temporary name): a kill at any point leaves the old or the new map at
+// NAME. Where the file system cannot exchange, the old map is renamed to `.NAME.old-<random>` just
+// before the new one takes its place; a kill between those two renames is repaired by the next
+// save_map or load_map, which rename the old map back. Every save removes the temporaries that
+// killed saves left behind (one writer per map directory at a time).
+
+constexpr const char* kTmpTag = ".tmp-";
+constexpr const char* kOldTag = ".old-";
+
+fs::path sibling(const fs::path& target, const char* tag) {
+  return target.parent_path() / ("." + target.filename().string() + tag + random_suffix());
+}
+
+// Siblings of `target` named `.NAME<tag>*`.
+std::vector<fs::path> siblings(const fs::path& target, const char* tag) {
+  const std::string prefix = "." + target.filename().string() + tag;
+  std::vector<fs::path> out;
+  std::error_code ec;
+  for (fs::directory_iterator it(target.parent_path(), ec), end; !ec && it != end;
+       it.increment(ec)) {
+    if (it->path().filename().string().rfind(prefix, 0) == 0) out.push_back(it->path());
+  }
+  return out;
+}
+
+// A map directory missing after a kill between the two renames of the fallback: its old map is
+// renamed back.
+void recover_map_dir(const fs::path& target) {
+  std::error_code ec;
+  if (fs::symlink_status(target, ec).type() != fs::file_type::not_found) return;
+  for (const fs::path& old : siblings(target, kOldTag)) {
+    if (fs::is_regular_file(old / kAgronavYaml, ec)) {
+      fs::rename(old, target, ec);
+      if (!ec) return;
+    }
+  }
+}
+
+void remove_stale_temporaries(const fs::path& target) {
+  std::error_code ec;
+  for (const char* tag : {kTmpTag, kOldTag}) {
+    for (const fs::path& p : siblings(target, tag)) fs::remove_all(p, ec);
+  }
+}
+
+void replace_dir(const fs::path& target, const fs::path& tmp) {
+  if (::renameat2(AT_FDCWD, tmp.c_str(), AT_FDCWD, target.c_str(), RENAME_EXCHANGE) == 0) {
+    std::error_code ec;
+    fs::remove_all(tmp, ec);  // the old map; a leftover is removed by the next save
+    return;
+  }
+  if (errno != EINVAL && errno != ENOSYS && errno != ENOTSUP) {
+    throw std::runtime_error("cannot swap '" + tmp.string() + "' into place: " +
+                             std::strerror(errno));
+  }
+  const fs::path old = sibling(target, kOldTag);
+  fs::rename(target, old);
+  std::error_code ec;
+  fs::rename(tmp, target, ec);
+  if (ec) {
+    fs::rename(old, target, ec);
+    throw std::runtime_error("cannot rename '" + tmp.string() + "' into place");
+  }
+  fs::remove_all(old, ec);
+}
+
+void write_map_files(const OrchardMap& map, const fs::path& tmp) {
+  write_nav2_map((tmp / kOccupancyYaml).string(), map.occupancy);
+  if (!(map.cost.geometry == map.occupancy.geometry)) {
+    throw std::invalid_argument("the cost map's geometry differs from the occupancy grid's");
+  }
+  write_cost_image((tmp / kCostImage).string(), map.cost);
+  write_text(tmp / kTrunksCsv, trunks_csv(map.trunks));
+  write_rows_geojson((tmp / kRowsGeojson).string(), map.rows);
+  write_route_graph_geojson((tmp / kGraphGeojson).string(), map.graph);
+  write_text(tmp / kAgronavYaml, agronav_yaml(map));  // last: its presence marks a complete map
+}
+
 }  // namespace
 
 // ---- builds ------------------------------------------------------------------------------------
 
 OrchardMap build_map(const PointCloud& cloud, const MapConfig& config,
                      const ProgressCallback& progress) {
+  validate_map_config(config);
   const auto t0 = Clock::now();
   if (all_finite(cloud.data(), cloud.rows())) {
     return build_from_finite(cloud, cloud.rows(), 0, ms_since(t0), config, progress);
@@ -387,6 +557,7 @@ OrchardMap build_map(const PointCloud& cloud, const MapConfig& config,
 }
 
 OrchardMap build_map_from_trees(const std::vector<Trunk>& trees, const MapConfig& config) {
+  validate_map_config(config);
   OrchardMap m;
   m.config = config;
   m.report.input_kind = "trees";
@@ -402,6 +573,7 @@ OrchardMap build_map_from_trees(const std::vector<Trunk>& trees, const MapConfig
 }
 
 OrchardMap build_map_from_rows(const std::vector<TreeRow>& rows, const MapConfig& config) {
+  validate_map_config(config);
   OrchardMap m;
   m.config = config;
   m.report.input_kind = "lines";
@@ -424,8 +596,12 @@ OrchardMap build_map_from_rows(const std::vector<TreeRow>& rows, const MapConfig
 }
 
 OrchardMap build_map_from_occupancy(const OccupancyGrid& occupancy, const MapConfig& config) {
+  validate_map_config(config);
   OrchardMap m;
   m.config = config;
+  // The map's grid is the given one: its resolution is the one the map directory records.
+  m.config.grid.resolution_m = occupancy.geometry.resolution_m;
+  validate_map_config(m.config, "the occupancy grid's resolution");
   m.report.input_kind = "nav2";
   m.report.input_points = occupancy.data.size();
   StageRunner s(&m.report, {}, 4);
@@ -450,12 +626,12 @@ void save_map(const OrchardMap& map, const std::string& dir) {
   fs::path target = fs::absolute(fs::path(dir)).lexically_normal();
   if (target.filename().empty()) target = target.parent_path();  // a trailing slash
   const fs::path parent = target.parent_path();
-  const std::string name = target.filename().string();
   std::error_code ec;
   if (!fs::is_directory(parent, ec)) {
     throw std::invalid_argument("map directory '" + dir + "': its parent '" + parent.string() +
                                 "' is not an existing directory");
   }
+  recover_map_dir(target);
   const bool replace = fs::exists(target, ec);
   if (replace) {
     if (!fs::is_directory(target, ec)) {
@@ -467,31 +643,16 @@ void save_map(const OrchardMap& map, const std::string& dir) {
                                   kAgronavYaml + "); refusing to replace it");
     }
   }
-  const fs::path tmp = parent / ("." + name + ".tmp-" + random_suffix());
+  remove_stale_temporaries(target);
+  const fs::path tmp = sibling(target, kTmpTag);
   if (!fs::create_directory(tmp, ec)) {
     throw std::runtime_error("map directory '" + dir + "': cannot create '" + tmp.string() +
                              "': " + ec.message());
   }
   try {
-    write_nav2_map((tmp / kOccupancyYaml).string(), map.occupancy);
-    if (!(map.cost.geometry == map.occupancy.geometry)) {
-      throw std::invalid_argument("the cost map's geometry differs from the occupancy grid's");
-    }
-    write_cost_image((tmp / kCostImage).string(), map.cost);
-    write_text(tmp / kTrunksCsv, trunks_csv(map.trunks));
-    write_rows_geojson((tmp / kRowsGeojson).string(), map.rows);
-    write_route_graph_geojson((tmp / kGraphGeojson).string(), map.graph);
-    write_text(tmp / kAgronavYaml, agronav_yaml(map));
+    write_map_files(map, tmp);
     if (replace) {
-      const fs::path old = parent / ("." + name + ".old-" + random_suffix());
-      fs::rename(target, old);
-      try {
-        fs::rename(tmp, target);
-      } catch (...) {
-        fs::rename(old, target, ec);
-        throw;
-      }
-      fs::remove_all(old, ec);
+      replace_dir(target, tmp);
     } else {
       fs::rename(tmp, target);
     }
@@ -507,6 +668,7 @@ void save_map(const OrchardMap& map, const std::string& dir) {
 OrchardMap load_map(const std::string& dir) {
   const fs::path d(dir);
   std::error_code ec;
+  if (!dir.empty()) recover_map_dir(fs::absolute(d, ec).lexically_normal());
   if (!fs::is_directory(d, ec)) {
     throw std::invalid_argument("map directory '" + dir + "': no such directory");
   }
@@ -531,6 +693,7 @@ OrchardMap load_map(const std::string& dir) {
   step(kRowsGeojson, [&](const std::string& p) { m.rows = read_rows_geojson(p); });
   step(kGraphGeojson, [&](const std::string& p) { m.graph = read_route_graph_geojson(p); });
   step(kAgronavYaml, [&](const std::string& p) { parse_agronav_yaml(p, &m); });
+  step(kOccupancyYaml, [&](const std::string&) { check_agreement(m); });
   for (const TreeRow& r : m.rows) {
     for (int id : r.trunk_ids) {
       if (id < 0 || static_cast<std::size_t>(id) >= m.trunks.size()) {

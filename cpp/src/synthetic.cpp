@@ -329,7 +329,9 @@ SyntheticOrchard simulate_orchard(const OrchardSpec& spec) {
     // Canopy: an ellipsoid shell with some depth (foliage), bottom at canopy_base.
     const double ca = rng.uniform(spec.canopy_radius_min_m, spec.canopy_radius_max_m);
     const double cc = 0.5 * (spec.canopy_top_m - spec.canopy_base_m);
-    const Eigen::Vector2d cshift(rng.normal(0.08), rng.normal(0.08));
+    const double cshift_y = rng.normal(0.08);
+    const double cshift_x = rng.normal(0.08);
+    const Eigen::Vector2d cshift(cshift_x, cshift_y);
     const double p = 1.6;  // Knud Thomsen's approximation of the ellipsoid's area
     const double area = 4.0 * kPi *
                         std::pow((2.0 * std::pow(ca * ca, p) + 2.0 * std::pow(ca * cc, p)) / 3.0,
@@ -356,8 +358,8 @@ SyntheticOrchard simulate_orchard(const OrchardSpec& spec) {
         const double l = len * i / n;
         const double x = t.center.x() + d.x() * (t.radius + l * std::cos(elev));
         const double y = t.center.y() + d.y() * (t.radius + l * std::cos(elev));
-        cloud.surface(x + rng.normal(0.01), y + rng.normal(0.01),
-                      z0 + zb + l * std::sin(elev) + rng.normal(0.01));
+        const double nz = rng.normal(0.01), ny = rng.normal(0.01), nx = rng.normal(0.01);
+        cloud.surface(x + nx, y + ny, z0 + zb + l * std::sin(elev) + nz);
       }
     }
     // A sucker: a thin shoot from the ground beside the trunk.
@@ -369,8 +371,8 @@ SyntheticOrchard simulate_orchard(const OrchardSpec& spec) {
       const double y = t.center.y() + dist * std::sin(az);
       const int n = std::max(2, static_cast<int>(std::ceil(top / h)));
       for (int i = 0; i <= n; ++i) {
-        cloud.surface(x + rng.normal(0.01), y + rng.normal(0.01),
-                      ground(x, y) + top * i / n + rng.normal(0.005));
+        const double nz = rng.normal(0.005), ny = rng.normal(0.01), nx = rng.normal(0.01);
+        cloud.surface(x + nx, y + ny, ground(x, y) + top * i / n + nz);
       }
     }
   }
@@ -408,7 +410,8 @@ SyntheticOrchard simulate_orchard(const OrchardSpec& spec) {
   double zmin = 1e300, zmax = -1e300;
   for (long iy = 0; iy < ny; ++iy) {
     for (long ix = 0; ix < nx; ++ix) {
-      const Eigen::Vector2d p(lo.x() + (ix + rng.uniform()) * h, lo.y() + (iy + rng.uniform()) * h);
+      const double uy = rng.uniform(), ux = rng.uniform();
+      const Eigen::Vector2d p(lo.x() + (ix + ux) * h, lo.y() + (iy + uy) * h);
       if (!on_ground(p)) continue;
       ground_area += h * h;
       const double z = ground(p.x(), p.y());
@@ -423,7 +426,8 @@ SyntheticOrchard simulate_orchard(const OrchardSpec& spec) {
   for (std::size_t i = 0; i < tufts; ++i) {
     Eigen::Vector2d c;
     do {
-      c = {rng.uniform(lo.x(), hi.x()), rng.uniform(lo.y(), hi.y())};
+      const double cx = rng.uniform(lo.x(), hi.x());
+      c = {cx, rng.uniform(lo.y(), hi.y())};
     } while (!on_ground(c));
     const double rad = rng.uniform(0.1, 0.3);
     const double tall = rng.uniform(0.1, 0.5);
@@ -442,8 +446,9 @@ SyntheticOrchard simulate_orchard(const OrchardSpec& spec) {
   const std::size_t outliers = rng.count(spec.outlier_fraction * static_cast<double>(cloud.size()));
   if (zmin > zmax) zmin = zmax = 0.0;
   for (std::size_t i = 0; i < outliers; ++i) {
-    cloud.add(rng.uniform(lo.x(), hi.x()), rng.uniform(lo.y(), hi.y()),
-              rng.uniform(zmin - 1.0, zmax + spec.canopy_top_m + 2.0));
+    const double z = rng.uniform(zmin - 1.0, zmax + spec.canopy_top_m + 2.0);
+    const double y = rng.uniform(lo.y(), hi.y()), x = rng.uniform(lo.x(), hi.x());
+    cloud.add(x, y, z);
   }
 
   out.cloud = cloud.take();

@@ -4,6 +4,9 @@
 
 #include <charconv>
 #include <chrono>
+#include <exception>
+#include <new>
+#include <stdexcept>
 #include <string>
 
 namespace agronav::detail {
@@ -26,6 +29,38 @@ inline std::string format_double(double v) {
   if (s == "nan" || s == "-nan") return ".nan";
   if (s.find_first_of(".e") == std::string::npos) s += ".0";
   return s;
+}
+
+/// `text` on one line: newlines (OpenCV's messages hold several) become "; ".
+inline std::string one_line(std::string text) {
+  std::string out;
+  for (char c : text) {
+    if (c == '\r') continue;
+    if (c == '\n') {
+      if (!out.empty() && out.back() != ' ') out += "; ";
+    } else {
+      out += c;
+    }
+  }
+  while (!out.empty() && (out.back() == ' ' || out.back() == ';')) out.pop_back();
+  return out;
+}
+
+/// Runs a parser of the file `path` at the library's boundary: std::invalid_argument passes
+/// unchanged; any other exception (yaml-cpp, OpenCV, PCL, nlohmann_json, std::bad_alloc,
+/// std::out_of_range, std::length_error) becomes std::invalid_argument naming `what` and `path`.
+template <typename F>
+auto guard_file(const char* what, const std::string& path, F&& parse) -> decltype(parse()) {
+  try {
+    return parse();
+  } catch (const std::invalid_argument&) {
+    throw;
+  } catch (const std::bad_alloc&) {
+    throw std::invalid_argument(std::string(what) + " '" + path +
+                                "': the file asks for more memory than is available");
+  } catch (const std::exception& e) {
+    throw std::invalid_argument(std::string(what) + " '" + path + "': " + one_line(e.what()));
+  }
 }
 
 }  // namespace agronav::detail

@@ -11,6 +11,22 @@
 
 namespace agronav {
 
+// ---- input limits -----------------------------------------------------------------------------
+
+/// Ceilings on what one input makes agronav allocate. Beyond these, and beyond what a file's size
+/// can hold, a reader refuses the input with std::invalid_argument naming the file and the limit,
+/// before allocating.
+struct InputLimits {
+  std::size_t max_points = 400'000'000;      ///< points of one cloud (12 bytes each in memory)
+  std::size_t max_grid_cells = 400'000'000;  ///< cells of one occupancy or cost grid (1 byte each)
+  std::size_t max_graph_nodes = 20'000'000;  ///< nodes of one topological graph
+};
+
+/// The limits in force (process-wide; the defaults above until set_input_limits is called).
+InputLimits input_limits();
+/// Replaces the limits in force. Throws std::invalid_argument when a limit is 0.
+void set_input_limits(const InputLimits& limits);
+
 // ---- point clouds -----------------------------------------------------------------------------
 
 /// What a cloud file holds, read without keeping the points.

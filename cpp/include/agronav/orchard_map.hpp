@@ -103,6 +103,11 @@ OrchardMap load_map(const std::string& dir);
 /// Unknown keys are errors naming the key and the file; values of the wrong type are named too.
 /// Missing keys keep the defaults of the C++ structs.
 MapConfig load_map_config(const std::string& yaml_path);
+/// Throws std::invalid_argument naming `source` and the key when a value lies outside its range
+/// (every number has one: e.g. graph.l_max_m in [0.01, 1000] m, grid.resolution_m in
+/// [0.005, 100] m) or two values are out of order (band_min_m below band_max_m, ...). Called by
+/// load_map_config, parse_map_config and every build_map*.
+void validate_map_config(const MapConfig& config, const std::string& source = "<MapConfig>");
 /// Parses MapConfig YAML text; `source` names it in errors.
 MapConfig parse_map_config(const std::string& yaml_text, const std::string& source = "<string>");
 /// Every parameter with its value, as YAML that load_map_config reads back to the same config.

@@ -1,0 +1,63 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
+# CI's reliability steps, after scripts/test.sh (see .ci/run), each timed:
+#   sanitize  gcc with AddressSanitizer + UBSan and -Werror (build-asan): the whole ctest suite
+#   clang     clang with -Werror (build-clang): the whole ctest suite (same synthetic clouds as gcc)
+#   fuzz      scripts/fuzz.sh: every fuzz target over the regression corpus, then 30 s each
+#
+#   scripts/ci_extra.sh deps          install what the steps need (clang, libFuzzer, strace)
+#   scripts/ci_extra.sh [STEP...]     run the steps (default: all three)
+# Environment: AGRONAV_FUZZ_SECONDS (default 30). The Python module is not built here.
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+ROOT=$PWD
+
+if [ "${1:-}" = deps ]; then
+  need=()
+  for p in clang libclang-rt-14-dev strace ccache; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || need+=("$p")
+  done
+  if ((${#need[@]})); then
+    echo "== installing Debian packages: ${need[*]}"
+    export DEBIAN_FRONTEND=noninteractive
+    apt-get update -qq
+    apt-get install -y -qq --no-install-recommends "${need[@]}" >/dev/null
+  fi
+  exit 0
+fi
+
+STEPS=("$@")
+((${#STEPS[@]})) || STEPS=(sanitize clang fuzz)
+launcher=()
+command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
+common=(-G Ninja -DAGRONAV_WERROR=ON -DAGRONAV_BUILD_PYTHON=OFF "${launcher[@]}")
+export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1}
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+
+step_sanitize() {
+  cmake -S "$ROOT" -B "$ROOT/build-asan" "${common[@]}" -DCMAKE_BUILD_TYPE=Release \
+    -DAGRONAV_SANITIZE=ON >/dev/null
+  cmake --build "$ROOT/build-asan"
+  ctest --test-dir "$ROOT/build-asan" --output-on-failure -j 2
+}
+
+step_clang() {
+  cmake -S "$ROOT" -B "$ROOT/build-clang" "${common[@]}" -DCMAKE_BUILD_TYPE=Release \
+    -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ >/dev/null
+  cmake --build "$ROOT/build-clang"
+  ctest --test-dir "$ROOT/build-clang" --output-on-failure -j 2
+}
+
+step_fuzz() {
+  bash "$ROOT/scripts/fuzz.sh" "${AGRONAV_FUZZ_SECONDS:-30}"
+}
+
+summary=()
+for s in "${STEPS[@]}"; do
+  echo "== ci_extra: $s"
+  t0=$(date +%s)
+  "step_$s"
+  summary+=("$(printf '%-9s %5d s' "$s" $(($(date +%s) - t0)))")
+done
+echo "== ci_extra step times"
+printf '%s\n' "${summary[@]}"

@@ -1,0 +1,150 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
+# Builds agronav's libFuzzer targets (clang, ASan + UBSan, -Werror) and runs them.
+#
+#   scripts/fuzz.sh [SECONDS] [TARGET...]
+#
+# First every target reads every file of the regression corpus (tests/fuzz/corpus/regressions)
+# once; then each target fuzzes for SECONDS (default 60; 0 runs the regression corpus only) from
+# seeds made of the shared real data (../shared/data) and of files agronav and PCL write, with
+# -rss_limit_mb=1024. Crashers go to $BUILD/crashes/TARGET/: add each to the regression corpus
+# (tests/fuzz/corpus/regressions/TARGET/). A summary line per target gives the executions, the
+# peak RSS and the crashes found.
+# Environment: AGRONAV_FUZZ_BUILD_DIR (default ./build-fuzz), AGRONAV_DATA (default ../shared/data),
+# AGRONAV_FUZZ_JOBS (parallel fuzz processes, default 1).
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+ROOT=$PWD
+BUILD=${AGRONAV_FUZZ_BUILD_DIR:-$ROOT/build-fuzz}
+DATA=${AGRONAV_DATA:-$ROOT/../shared/data}
+REG=$ROOT/tests/fuzz/corpus/regressions
+SECONDS_EACH=${1:-60}
+shift || true
+TARGETS=("$@")
+if ((${#TARGETS[@]} == 0)); then
+  TARGETS=(fuzz_pcd fuzz_ply fuzz_nav2 fuzz_mapdir fuzz_tree_csv fuzz_geojson fuzz_config)
+fi
+
+launcher=()
+command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
+echo "== building the fuzz targets in $BUILD"
+cmake -S "$ROOT" -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ "${launcher[@]}" \
+  -DAGRONAV_FUZZ=ON -DAGRONAV_WERROR=ON -DBUILD_SHARED_LIBS=OFF -DBUILD_TESTING=OFF >/dev/null
+cmake --build "$BUILD" --target agronav_plan fuzz_make_seeds "${TARGETS[@]}"
+
+export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:allocator_may_return_null=1}
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+WORK=$BUILD/fuzz-work
+rm -rf "$WORK"
+mkdir -p "$WORK"
+
+# ---- seeds and regression inputs, one directory per target ------------------------------------
+seeds() { mkdir -p "$BUILD/seeds/$1" && echo "$BUILD/seeds/$1"; }
+make_inputs() {
+  rm -rf "$BUILD/seeds" "$WORK/reg"
+  mkdir -p "$WORK/reg"
+  local s m
+  m=$WORK/map
+  printf 'x,y,radius\n' >"$WORK/trees.csv"
+  for r in 0 1 2; do for i in 0 1 2 3 4; do printf '%d,%d,0.1\n' $((2 * i)) $((4 * r)); done; done >>"$WORK/trees.csv"
+  printf 'grid:\n  resolution_m: 0.2\n' >"$WORK/coarse.yaml"
+  "$BUILD/agronav_plan" map "$WORK/trees.csv" --config "$WORK/coarse.yaml" -o "$m" -q
+  "$BUILD/fuzz_make_seeds" "$WORK"
+
+  s=$(seeds fuzz_pcd)
+  cp "$WORK"/*.pcd "$DATA/lfuji_vlp16/frame_0000.pcd" "$s/"
+  s=$(seeds fuzz_ply)
+  cp "$WORK"/*.ply "$s/"
+  s=$(seeds fuzz_tree_csv)
+  cp "$WORK/trees.csv" "$m/trunks.csv" "$DATA/jojo_vineyard/jojo_rows_enu.csv" "$s/"
+  s=$(seeds fuzz_geojson)
+  cp "$m/graph.geojson" "$m/rows.geojson" "$s/"
+  head -c 60000 "$DATA/jojo_vineyard/jojo.geojson" >"$s/jojo_head.geojson"
+  s=$(seeds fuzz_config)
+  cp "$m/agronav.yaml" "$ROOT"/examples/configs/*.yaml "$WORK/coarse.yaml" "$s/"
+  "$BUILD/agronav_plan" dump-config >"$s/defaults.yaml"
+  s=$(seeds fuzz_nav2)
+  nav2_input "$m/map.yaml" "$m/map.pgm" >"$s/agronav_map"
+  for y in "$DATA"/polytunnel_maps/*.yaml; do
+    python3 - "$y" "${y%.yaml}.pgm" >"$s/$(basename "${y%.yaml}")" <<'PY'
+import sys
+# The YAML, and a 64 x 64 crop of the PGM (a whole map is megabytes).
+yaml, pgm = open(sys.argv[1], "rb").read(), open(sys.argv[2], "rb").read()
+magic, w, h, maxval, body = pgm.split(maxsplit=4)
+w, h = int(w), int(h)
+rows = [body[r * w + w // 2: r * w + w // 2 + 64] for r in range(h // 2, h // 2 + 64)]
+sys.stdout.buffer.write(yaml + b"\n---image---\n" + b"P5\n64 64\n255\n" + b"".join(rows))
+PY
+  done
+  s=$(seeds fuzz_mapdir)
+  local k=0
+  for f in map.yaml map.pgm costmap.pgm trunks.csv rows.geojson graph.geojson agronav.yaml; do
+    { printf "\\x$(printf %02x $k)"; cat "$m/$f"; } >"$s/$f"
+    k=$((k + 1))
+  done
+
+  # The regression corpus in each target's input form.
+  mkdir -p "$WORK/reg/"{fuzz_pcd,fuzz_ply,fuzz_tree_csv,fuzz_geojson,fuzz_config,fuzz_nav2,fuzz_mapdir}
+  cp "$REG"/cloud/*.pcd "$WORK/reg/fuzz_pcd/"
+  cp "$REG"/cloud/*.ply "$WORK/reg/fuzz_ply/"
+  cp "$REG"/trees/* "$WORK/reg/fuzz_tree_csv/"
+  cp "$REG"/lines/* "$WORK/reg/fuzz_geojson/"
+  cp "$REG"/config/* "$WORK/reg/fuzz_config/"
+  for d in "$REG"/nav2/*/; do
+    img=$(find "$d" -name 'map.p*' | head -1)
+    nav2_input "$d/map.yaml" "$img" >"$WORK/reg/fuzz_nav2/$(basename "$d")"
+  done
+  for d in "$REG"/mapdir/*/; do
+    for f in "$d"*; do
+      k=0
+      for g in map.yaml map.pgm costmap.pgm trunks.csv rows.geojson graph.geojson agronav.yaml; do
+        [ "$(basename "$f")" = "$g" ] && break
+        k=$((k + 1))
+      done
+      { printf "\\x$(printf %02x $k)"; cat "$f"; } >"$WORK/reg/fuzz_mapdir/$(basename "$d")_$(basename "$f")"
+    done
+  done
+  for t in "${TARGETS[@]}"; do
+    if [ -d "$REG/$t" ]; then cp "$REG/$t"/* "$WORK/reg/$t/" 2>/dev/null || true; fi
+  done
+}
+
+nav2_input() {  # YAML, then the image (when there is one) after the separator line
+  cat "$1"
+  if [ -n "${2:-}" ] && [ -f "$2" ]; then printf '\n---image---\n'; cat "$2"; fi
+}
+
+make_inputs
+
+status=0
+printf '%-14s %10s %12s %9s %8s %8s\n' target regressions executions exec/s peak_MB crashes >"$WORK/summary"
+for t in "${TARGETS[@]}"; do
+  mkdir -p "$BUILD/crashes/$t" "$BUILD/corpus/$t"
+  nreg=$(find "$WORK/reg/$t" -type f | wc -l)
+  echo "== $t: $nreg regression inputs"
+  if ! find "$WORK/reg/$t" -type f -print0 | xargs -0 -r "$BUILD/$t" -rss_limit_mb=1024 \
+      -timeout=30 >"$WORK/$t.regressions.log" 2>&1; then
+    echo "!! $t failed on a regression input:"; tail -30 "$WORK/$t.regressions.log"; status=1
+  fi
+  execs=0; speed=0; rss=0
+  if ((SECONDS_EACH > 0)); then
+    echo "== $t: fuzzing for ${SECONDS_EACH}s"
+    "$BUILD/$t" "$BUILD/corpus/$t" "$BUILD/seeds/$t" -max_total_time="$SECONDS_EACH" \
+      -rss_limit_mb=1024 -timeout=10 -max_len=65536 -print_final_stats=1 \
+      -artifact_prefix="$BUILD/crashes/$t/" -jobs="${AGRONAV_FUZZ_JOBS:-1}" \
+      -workers="${AGRONAV_FUZZ_JOBS:-1}" >"$WORK/$t.log" 2>&1 || true
+    for log in "$WORK/$t.log" fuzz-*.log; do [ -f "$log" ] || continue
+      e=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1)
+      r=$(grep -o 'stat::peak_rss_mb: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1)
+      execs=$((execs + ${e:-0})); ((${r:-0} > rss)) && rss=${r:-0}
+    done
+    rm -f fuzz-*.log
+    speed=$((execs / SECONDS_EACH))
+  fi
+  crashes=$(find "$BUILD/crashes/$t" -type f | wc -l)
+  ((crashes == 0)) || { status=1; echo "!! $t: crashers in $BUILD/crashes/$t"; }
+  printf '%-14s %10d %12d %9d %8d %8d\n' "$t" "$nreg" "$execs" "$speed" "$rss" "$crashes" >>"$WORK/summary"
+done
+cat "$WORK/summary"
+exit $status

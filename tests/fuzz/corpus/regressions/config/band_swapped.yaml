@@ -1,0 +1,3 @@
+trunks:
+  band_min_m: 2.0
+  band_max_m: 1.0

@@ -1,0 +1,2 @@
+graph:
+  d_node_m: -1

@@ -1,0 +1,2 @@
+graph:
+  l_max_m: 1e-6

@@ -1,0 +1,2 @@
+grid:
+  margin_m: .inf

@@ -1,0 +1,1 @@
+graph: {l_max_m: [

@@ -1,0 +1,2 @@
+graph:
+  omega_margin_m: 1e6

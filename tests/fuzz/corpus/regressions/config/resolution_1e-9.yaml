@@ -1,0 +1,2 @@
+grid:
+  resolution_m: 1e-9

@@ -1,0 +1,2 @@
+grid:
+  resolution_m: .nan

@@ -1,0 +1,2 @@
+format: agronav-map
+format_version: one
