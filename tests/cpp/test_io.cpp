@@ -148,6 +148,82 @@ TEST(CloudIoErrors, AsciiHeaderClaimingMorePointsThanDataNamesTheFile) {
   EXPECT_NE(msg.find(p), std::string::npos) << msg;
 }
 
+// A PCD of `points` points (x y z float) with the given DATA kind and body.
+std::string pcd_text(std::uint64_t points, const std::string& data, const std::string& body) {
+  const std::string n = std::to_string(points);
+  return "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH " + n +
+         "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " + n + "\nDATA " + data + "\n" + body;
+}
+
+TEST(CloudIoErrors, HeadersClaimingMoreThanTheFileHoldsAreRefusedBeforeReading) {
+  ScratchDir dir;
+  const std::string xyz(12, '\0');
+  const std::string compressed_sizes = std::string("\x10\0\0\0\0\0\0\xc0", 8);  // 16, 3.2 GB
+  const std::pair<std::string, std::string> cases[] = {
+      {pcd_text(1u << 28, "ascii", "1 2 3\n"), "truncated"},
+      {pcd_text(1u << 28, "binary", xyz), "truncated"},
+      {pcd_text(1u << 28, "binary_compressed", compressed_sizes + xyz), "truncated"},
+      {pcd_text(2, "binary", xyz + xyz + "extra"), "malformed"},
+      {pcd_text(1, "ascii", "1 2 x\n"), "not a number"},
+      {pcd_text(1, "ascii", "1 2\n"), "holds 2 values"},
+      {"VERSION 0.7\n", "no 'data' line"},
+      {"", "empty file"},
+  };
+  for (const auto& [text, what] : cases) {
+    const std::string p = dir / "claims.pcd";
+    write_text(p, text);
+    const std::string msg = invalid_argument_message([&] { read_cloud(p); });
+    EXPECT_NE(msg.find(p), std::string::npos) << msg;
+    EXPECT_NE(msg.find(what), std::string::npos) << what << ": " << msg;
+  }
+}
+
+TEST(CloudIoErrors, GarbledFieldsAndAFieldBeyondThePointSize) {
+  ScratchDir dir;
+  const std::string good = pcd_text(1, "binary", std::string(12, '\0'));
+  const std::pair<std::string, std::string> edits[] = {
+      {"TYPE F F F", "TYPE F Q F"}, {"COUNT 1 1 1", "COUNT 1 -x 1"}, {"COUNT 1 1 1", "COUNT 1 0 1"},
+      {"SIZE 4 4 4", "SIZE 4 4 1"}, {"SIZE 4 4 4", "SIZE 4 4"},      {"POINTS 1", "POINTS 1.5"},
+  };
+  for (const auto& [from, to] : edits) {
+    std::string text = good;
+    text.replace(text.find(from), from.size(), to);
+    const std::string p = dir / "garbled.pcd";
+    write_text(p, text);
+    const std::string msg = invalid_argument_message([&] { read_cloud(p); });
+    EXPECT_NE(msg.find(p), std::string::npos) << to << ": " << msg;
+  }
+}
+
+TEST(CloudIoErrors, PlyCountsMustBeIntegersThatFitTheFile) {
+  ScratchDir dir;
+  const std::string head = "ply\nformat binary_little_endian 1.0\nelement vertex ";
+  const std::string props = "\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
+  for (const std::string count : {"5.8e13", "1073741824", "-1"}) {
+    const std::string p = dir / "claims.ply";
+    write_text(p, head + count + props + std::string(12, '\0'));
+    const std::string msg = invalid_argument_message([&] { read_cloud(p); });
+    EXPECT_NE(msg.find(p), std::string::npos) << count << ": " << msg;
+  }
+}
+
+TEST(InputLimits, ACloudOverThePointLimitIsRefusedNamingTheLimit) {
+  ScratchDir dir;
+  const std::string p = dir / "ten.pcd";
+  PointCloud cloud(10, 3);
+  cloud.setOnes();
+  write_cloud_pcd(p, cloud);
+  const InputLimits saved = input_limits();
+  InputLimits small = saved;
+  small.max_points = 9;
+  set_input_limits(small);
+  const std::string msg = invalid_argument_message([&] { read_cloud(p); });
+  set_input_limits(saved);
+  EXPECT_NE(msg.find("InputLimits::max_points"), std::string::npos) << msg;
+  EXPECT_EQ(read_cloud(p).rows(), 10);
+  EXPECT_THROW(set_input_limits(InputLimits{0, 1, 1}), std::invalid_argument);
+}
+
 TEST(CloudIoErrors, NoXyzFieldsAndUnknownExtension) {
   ScratchDir dir;
   const std::string p = dir / "noxyz.pcd";
@@ -341,6 +417,17 @@ TEST_F(MapErrors, TruncatedImage) {
   write_text(dir / "cut.pgm", std::string("P5\n200 100\n255\n") + std::string(10, '\x00'));
   const std::string msg = error_for("image: cut.pgm\nresolution: 0.05\norigin: [0, 0, 0]\n");
   EXPECT_NE(msg.find("cut.pgm"), std::string::npos) << msg;
+}
+
+TEST_F(MapErrors, AnImageHeaderOverTheCellLimitOrTheFileIsRefusedBeforeDecoding) {
+  const std::string yaml = dir / "big.yaml";
+  write_text(yaml, "image: big.pgm\nresolution: 0.05\norigin: [0, 0, 0]\n");
+  write_text(dir / "big.pgm", "P5\n100000 100000\n255\n" + std::string(64, '\0'));
+  std::string msg = invalid_argument_message([&] { read_nav2_map(yaml); });
+  EXPECT_NE(msg.find("InputLimits::max_grid_cells"), std::string::npos) << msg;
+  write_text(dir / "big.pgm", "P5\n400 400\n255\n" + std::string(64, '\0'));
+  msg = invalid_argument_message([&] { read_nav2_map(yaml); });
+  EXPECT_NE(msg.find("truncated"), std::string::npos) << msg;
 }
 
 TEST_F(MapErrors, BadModeOriginAndThresholds) {

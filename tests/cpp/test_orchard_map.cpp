@@ -237,6 +237,29 @@ TEST(MapConfigYaml, UnknownKeysAreNamedWithTheFile) {
   EXPECT_MESSAGE_HAS(invalid_argument_message([&] { load_map_config(path); }), "'grid.colour'");
 }
 
+TEST(MapConfigYaml, ValuesOutsideTheirRangeAreNamed) {
+  const std::pair<const char*, const char*> cases[] = {
+      {"graph:\n  l_max_m: 1e-6\n", "'graph.l_max_m' must lie in [0.01, 1000"},
+      {"graph:\n  omega_margin_m: 1e6\n", "'graph.omega_margin_m'"},
+      {"graph:\n  d_node_m: -1\n", "'graph.d_node_m'"},
+      {"grid:\n  resolution_m: .nan\n", "'grid.resolution_m'"},
+      {"grid:\n  margin_m: .inf\n", "'grid.margin_m'"},
+      {"trunks:\n  band_min_m: 2.0\n", "'trunks.band_min_m' (2.0) must be below"},
+      {"graph:\n  driving_region: [[1e300, 0], [1, 2], [3, 4]]\n", "'graph.driving_region'"},
+  };
+  for (const auto& [text, what] : cases) {
+    const std::string msg = invalid_argument_message([&] { parse_map_config(text, "r.yaml"); });
+    EXPECT_MESSAGE_HAS(msg, "r.yaml");
+    EXPECT_MESSAGE_HAS(msg, what);
+  }
+  MapConfig bad;
+  bad.graph.l_max_m = 1e-6;
+  EXPECT_MESSAGE_HAS(invalid_argument_message([&] {
+                       build_map_from_trees(hand_made_map().trunks, bad);
+                     }),
+                     "'graph.l_max_m'");
+}
+
 TEST(MapConfigYaml, WrongTypesAreNamed) {
   const std::string num =
       invalid_argument_message([] { parse_map_config("grid:\n  resolution_m: fine\n", "a.yaml"); });
@@ -370,6 +393,22 @@ TEST(MapDirectory, AFailingSaveLeavesNothingBehind) {
   EXPECT_MESSAGE_HAS(msg, "not an agronav map directory");
   EXPECT_EQ(entries(dir / "photos"), std::vector<std::string>{"keep.jpg"});
   EXPECT_EQ(entries(dir.path()), (std::vector<std::string>{"file", "orchard", "photos"}));
+}
+
+TEST(MapDirectory, MapYamlMustAgreeWithAgronavYaml) {
+  ScratchDir dir;
+  const std::string out = dir / "orchard";
+  save_map(hand_made_map(), out);
+  std::ifstream in(dir / "orchard/map.yaml");
+  std::string yaml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  in.close();
+  const std::string resolution = "resolution: ";
+  const std::size_t at = yaml.find(resolution) + resolution.size();
+  std::ofstream(dir / "orchard/map.yaml")
+      << yaml.substr(0, at) + "0.5" + yaml.substr(yaml.find('\n', at));
+  const std::string msg = invalid_argument_message([&] { load_map(out); });
+  EXPECT_MESSAGE_HAS(msg, "map.yaml");
+  EXPECT_MESSAGE_HAS(msg, "grid.resolution_m");
 }
 
 TEST(MapDirectory, BadOrMissingFilesAreNamed) {

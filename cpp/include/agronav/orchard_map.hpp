@@ -88,15 +88,20 @@ constexpr int kMapFormatVersion = 1;
 /// costmap.pgm (Nav2 cost values, same geometry), trunks.csv (`x,y,radius,points`),
 /// rows.geojson (write_rows_geojson), graph.geojson (Nav2 Route Server, corridors included) and
 /// agronav.yaml (format version, the files and the cost encoding, every parameter, the build
-/// report). The files go to a temporary sibling
-/// directory which is renamed into place at the end; an existing `dir` is replaced only after the
-/// new one is complete, and only when it is empty or an agronav map directory. On any failure
-/// nothing is left behind. Throws std::invalid_argument for a target that is not replaceable,
-/// std::runtime_error when writing fails.
+/// report). The files go to a temporary sibling directory `.NAME.tmp-*` which is renamed into
+/// place at the end, or swapped with an existing `dir` in one renameat2(RENAME_EXCHANGE): a kill
+/// at any moment leaves the old map or the new one at `dir`. (Where the file system cannot
+/// exchange, the old map is renamed to `.NAME.old-*` just before; the next save_map or load_map
+/// renames it back if a kill fell between.) An existing `dir` is replaced only when it is empty or
+/// an agronav map directory. On any failure nothing is left behind, and every save removes the
+/// temporaries of killed saves (one writer per map directory at a time). Throws
+/// std::invalid_argument for a target that is not replaceable, std::runtime_error when writing
+/// fails.
 void save_map(const OrchardMap& map, const std::string& dir);
 
 /// Reads a map directory written by save_map. Throws std::invalid_argument naming the bad or
-/// missing file.
+/// missing file, also when map.yaml disagrees with agronav.yaml (resolution, a graph off the
+/// grid) or a file is beyond the InputLimits.
 OrchardMap load_map(const std::string& dir);
 
 /// Reads a MapConfig from YAML (or the `config` section of a map directory's agronav.yaml).
