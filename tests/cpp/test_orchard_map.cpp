@@ -605,12 +605,23 @@ TEST(BuildMapSynthetic, DefaultOrchardMatchesTheTruth) {
   EXPECT_EQ(m.report.trunks, m.trunks.size());
   EXPECT_EQ(m.report.nodes, m.graph.nodes.size());
 
-  // The occupancy sees the trunks and leaves the corridor centres free and cheap.
+  // The occupancy sees the trunks and leaves the corridor centres free and cheap: along the
+  // middle 80 % of every true centre line, no lethal cell and at least 90 % of the samples cheap
+  // (a coarse cloud leaves the odd ground-sampling gap unknown; one cell decides nothing).
   for (const auto& c : truth.corridors) {
-    const Eigen::Vector2d mid = 0.5 * (c.centerline.front() + c.centerline.back());
-    const auto cell = m.cost.geometry.world_to_cell(mid.x(), mid.y());
-    ASSERT_TRUE(cell);
-    EXPECT_LT(m.cost.at(cell->x(), cell->y()), 128) << "corridor centre at " << mid.transpose();
+    const Eigen::Vector2d a = c.centerline.front(), b = c.centerline.back();
+    const int samples = std::max(10, static_cast<int>((b - a).norm() / 0.5));
+    int cheap = 0;
+    for (int k = 0; k < samples; ++k) {
+      const Eigen::Vector2d p = a + (0.1 + 0.8 * k / (samples - 1.0)) * (b - a);
+      const auto cell = m.cost.geometry.world_to_cell(p.x(), p.y());
+      ASSERT_TRUE(cell);
+      const std::uint8_t v = m.cost.at(cell->x(), cell->y());
+      EXPECT_NE(v, cost::kLethal) << "corridor centre at " << p.transpose();
+      cheap += v < 128;
+    }
+    EXPECT_GE(cheap, 0.9 * samples) << "corridor from " << a.transpose() << " to "
+                                    << b.transpose();
   }
   std::size_t lethal_trunks = 0;
   for (const auto& tree : truth.trees) {
