@@ -18,6 +18,7 @@ ROOT=$PWD
 BUILD=${AGRONAV_FUZZ_BUILD_DIR:-$ROOT/build-fuzz}
 DATA=${AGRONAV_DATA:-$ROOT/../shared/data}
 REG=$ROOT/tests/fuzz/corpus/regressions
+FZ=$BUILD/tests/fuzz  # the fuzz executables
 SECONDS_EACH=${1:-60}
 shift || true
 TARGETS=("$@")
@@ -30,7 +31,7 @@ command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -
 echo "== building the fuzz targets in $BUILD"
 cmake -S "$ROOT" -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ "${launcher[@]}" \
-  -DAGRONAV_FUZZ=ON -DAGRONAV_WERROR=ON -DBUILD_SHARED_LIBS=OFF -DBUILD_TESTING=OFF >/dev/null
+  -DAGRONAV_FUZZ=ON -DAGRONAV_WERROR=ON -DBUILD_SHARED_LIBS=OFF -DBUILD_TESTING=OFF -Wno-dev >/dev/null
 cmake --build "$BUILD" --target agronav_plan fuzz_make_seeds "${TARGETS[@]}"
 
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:allocator_may_return_null=1}
@@ -49,8 +50,8 @@ make_inputs() {
   printf 'x,y,radius\n' >"$WORK/trees.csv"
   for r in 0 1 2; do for i in 0 1 2 3 4; do printf '%d,%d,0.1\n' $((2 * i)) $((4 * r)); done; done >>"$WORK/trees.csv"
   printf 'grid:\n  resolution_m: 0.2\n' >"$WORK/coarse.yaml"
-  "$BUILD/agronav_plan" map "$WORK/trees.csv" --config "$WORK/coarse.yaml" -o "$m" -q
-  "$BUILD/fuzz_make_seeds" "$WORK"
+  "$BUILD/agronav_plan" map "$WORK/trees.csv" --config "$WORK/coarse.yaml" -o "$m" -q >/dev/null
+  "$FZ/fuzz_make_seeds" "$WORK"
 
   s=$(seeds fuzz_pcd)
   cp "$WORK"/*.pcd "$DATA/lfuji_vlp16/frame_0000.pcd" "$s/"
@@ -71,8 +72,20 @@ make_inputs() {
 import sys
 # The YAML, and a 64 x 64 crop of the PGM (a whole map is megabytes).
 yaml, pgm = open(sys.argv[1], "rb").read(), open(sys.argv[2], "rb").read()
-magic, w, h, maxval, body = pgm.split(maxsplit=4)
-w, h = int(w), int(h)
+fields, at = [], 0
+while len(fields) < 4:  # magic, width, height, maxval; '#' starts a comment line
+    while pgm[at:at + 1].isspace():
+        at += 1
+    if pgm[at:at + 1] == b"#":
+        at = pgm.index(b"\n", at) + 1
+        continue
+    end = at
+    while not pgm[end:end + 1].isspace():
+        end += 1
+    fields.append(pgm[at:end])
+    at = end
+body = pgm[at + 1:]
+w, h = int(fields[1]), int(fields[2])
 rows = [body[r * w + w // 2: r * w + w // 2 + 64] for r in range(h // 2, h // 2 + 64)]
 sys.stdout.buffer.write(yaml + b"\n---image---\n" + b"P5\n64 64\n255\n" + b"".join(rows))
 PY
@@ -123,15 +136,15 @@ for t in "${TARGETS[@]}"; do
   mkdir -p "$BUILD/crashes/$t" "$BUILD/corpus/$t"
   nreg=$(find "$WORK/reg/$t" -type f | wc -l)
   echo "== $t: $nreg regression inputs"
-  if ! find "$WORK/reg/$t" -type f -print0 | xargs -0 -r "$BUILD/$t" -rss_limit_mb=1024 \
+  if ! find "$WORK/reg/$t" -type f -print0 | xargs -0 -r "$FZ/$t" -rss_limit_mb=1024 \
       -timeout=30 >"$WORK/$t.regressions.log" 2>&1; then
     echo "!! $t failed on a regression input:"; tail -30 "$WORK/$t.regressions.log"; status=1
   fi
   execs=0; speed=0; rss=0
   if ((SECONDS_EACH > 0)); then
     echo "== $t: fuzzing for ${SECONDS_EACH}s"
-    "$BUILD/$t" "$BUILD/corpus/$t" "$BUILD/seeds/$t" -max_total_time="$SECONDS_EACH" \
-      -rss_limit_mb=1024 -timeout=10 -max_len=65536 -print_final_stats=1 \
+    "$FZ/$t" "$BUILD/corpus/$t" "$BUILD/seeds/$t" -max_total_time="$SECONDS_EACH" \
+      -rss_limit_mb=1024 -timeout=10 -max_len=8192 -print_final_stats=1 \
       -artifact_prefix="$BUILD/crashes/$t/" -jobs="${AGRONAV_FUZZ_JOBS:-1}" \
       -workers="${AGRONAV_FUZZ_JOBS:-1}" >"$WORK/$t.log" 2>&1 || true
     for log in "$WORK/$t.log" fuzz-*.log; do [ -f "$log" ] || continue

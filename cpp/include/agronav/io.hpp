@@ -41,8 +41,10 @@ struct CloudInfo {
 
 /// Reads x, y, z of a PCD (ascii, binary, binary_compressed) or PLY file; other fields are ignored.
 /// Points with a NaN or infinite coordinate are dropped; `dropped`, when given, receives their
-/// number. Throws std::invalid_argument naming the file when it is missing, truncated, has no
-/// x/y/z fields, or holds fewer points than its header claims.
+/// number. The header is checked before PCL reads the body (fields, sizes, types, counts,
+/// WIDTH × HEIGHT = POINTS, and a body that holds what the header claims), so that nothing larger
+/// than the file is allocated. Throws std::invalid_argument naming the file when it is missing,
+/// malformed, truncated, has no float x/y/z fields, or claims more than InputLimits::max_points.
 PointCloud read_cloud(const std::string& path, std::size_t* dropped = nullptr);
 
 /// Like read_cloud, but returns the file's description.
