@@ -90,9 +90,9 @@ HeaderLines read_header_lines(const std::string& path, std::ifstream& in, const 
     const auto t = tokens_of(line);
     if (t.empty() || t[0][0] == '#') continue;
     h.lines.push_back(t);
-    if (lower(t[0]) == last) return h;
+    if (t[0] == last) return h;
   }
-  fail(path, "the header has no '" + last + "' line (truncated or not a cloud file)");
+  fail(path, "the header has no " + last + " line (truncated or not a cloud file)");
 }
 
 void check_point_count(const std::string& path, std::uint64_t points) {
@@ -141,52 +141,67 @@ void check_pcd_fields(const std::string& path, PcdHeader* h) {
   if (h->point_step > (1u << 20)) fail(path, "a point of more than 1 MiB (SIZE x COUNT)");
 }
 
+// One header line. Keys are exact and upper case, as PCL writes them (PCL's own reader matches
+// prefixes, so that it reads every header accepted here the same way); FIELDS comes before the
+// lines that give one value per field.
 void read_pcd_key(const std::string& path, const std::vector<std::string>& t, PcdHeader* h) {
   constexpr std::uint64_t kU32 = std::numeric_limits<std::uint32_t>::max();
-  const std::string key = lower(t[0]);
+  const std::string& key = t[0];
   const std::vector<std::string> args(t.begin() + 1, t.end());
-  if (key == "version" || key == "viewpoint") return;
-  if (key == "fields" || key == "columns") {
-    h->fields = args;
-  } else if (key == "size" || key == "count") {
-    auto& v = key == "size" ? h->sizes : h->counts;
-    for (const auto& a : args) v.push_back(header_uint(path, t[0], a, 1u << 20));
-  } else if (key == "type") {
+  if ((key == "SIZE" || key == "TYPE" || key == "COUNT") && h->fields.empty()) {
+    fail(path, key + " before FIELDS");
+  }
+  if (key == "VERSION") {
+    if (args.size() != 1) fail(path, "VERSION must hold one value");
+  } else if (key == "VIEWPOINT") {
+    if (args.size() != 7) fail(path, "VIEWPOINT must hold 7 numbers (tx ty tz qw qx qy qz)");
     for (const auto& a : args) {
-      if (a.size() != 1) fail(path, "TYPE '" + a + "' is not one of F, I, U");
-      h->types.push_back(static_cast<char>(std::toupper(static_cast<unsigned char>(a[0]))));
+      char* end = nullptr;
+      std::strtod(a.c_str(), &end);
+      if (end != a.c_str() + a.size()) fail(path, "VIEWPOINT value '" + a + "' is not a number");
     }
-  } else if (key == "width" || key == "height" || key == "points") {
-    if (args.size() != 1) fail(path, t[0] + " must hold one integer");
-    const std::uint64_t v = header_uint(path, t[0], args[0], kU32);
-    (key == "width" ? h->width : key == "height" ? h->height : h->points) = v;
-  } else if (key == "data") {
+  } else if (key == "FIELDS" || key == "COLUMNS") {
+    h->fields = args;
+  } else if (key == "SIZE" || key == "COUNT") {
+    auto& v = key == "SIZE" ? h->sizes : h->counts;
+    for (const auto& a : args) v.push_back(header_uint(path, key, a, 1u << 20));
+  } else if (key == "TYPE") {
+    for (const auto& a : args) {
+      if (a != "F" && a != "I" && a != "U") fail(path, "TYPE '" + a + "' is not one of F, I, U");
+      h->types.push_back(a[0]);
+    }
+  } else if (key == "WIDTH" || key == "HEIGHT" || key == "POINTS") {
+    if (args.size() != 1) fail(path, key + " must hold one integer");
+    const std::uint64_t v = header_uint(path, key, args[0], kU32);
+    (key == "WIDTH" ? h->width : key == "HEIGHT" ? h->height : h->points) = v;
+  } else if (key == "DATA") {
     if (args.size() != 1) fail(path, "DATA must be ascii, binary or binary_compressed");
-    h->data = lower(args[0]);
+    h->data = args[0];
   } else {
-    fail(path, "unknown PCD header line '" + t[0] + "'");
+    fail(path, "unknown PCD header line '" + key + "'");
   }
 }
 
 PcdHeader read_pcd_header(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) fail(path, "cannot be opened");
-  const HeaderLines lines = read_header_lines(path, in, "data");
+  const HeaderLines lines = read_header_lines(path, in, "DATA");
   PcdHeader h;
-  bool has_width = false, has_height = false, has_points = false;
+  std::vector<std::string> seen;
   for (const auto& t : lines.lines) {
-    const std::string key = lower(t[0]);
-    has_width |= key == "width";
-    has_height |= key == "height";
-    has_points |= key == "points";
+    if (std::find(seen.begin(), seen.end(), t[0]) != seen.end()) {
+      fail(path, "the header line " + t[0] + " appears twice");
+    }
+    seen.push_back(t[0]);
     read_pcd_key(path, t, &h);
   }
   h.body_offset = lines.body_offset;
   check_pcd_fields(path, &h);
-  if (!has_width && !has_points) fail(path, "the header has neither WIDTH nor POINTS");
-  if (!has_height) h.height = 1;
-  if (!has_width) h.width = h.points;
-  if (!has_points) h.points = h.width * h.height;
+  for (const char* key : {"WIDTH", "HEIGHT", "POINTS"}) {
+    if (std::find(seen.begin(), seen.end(), key) == seen.end()) {
+      fail(path, std::string("the header has no ") + key);
+    }
+  }
   if (h.width * h.height != h.points) {
     fail(path, "WIDTH x HEIGHT (" + std::to_string(h.width) + " x " + std::to_string(h.height) +
                    ") differs from POINTS " + std::to_string(h.points));

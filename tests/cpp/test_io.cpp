@@ -166,7 +166,7 @@ TEST(CloudIoErrors, HeadersClaimingMoreThanTheFileHoldsAreRefusedBeforeReading) 
       {pcd_text(2, "binary", xyz + xyz + "extra"), "malformed"},
       {pcd_text(1, "ascii", "1 2 x\n"), "not a number"},
       {pcd_text(1, "ascii", "1 2\n"), "holds 2 values"},
-      {"VERSION 0.7\n", "no 'data' line"},
+      {"VERSION 0.7\n", "no DATA line"},
       {"", "empty file"},
   };
   for (const auto& [text, what] : cases) {

@@ -247,10 +247,11 @@ TEST(MapConfigYaml, ValuesOutsideTheirRangeAreNamed) {
       {"trunks:\n  band_min_m: 2.0\n", "'trunks.band_min_m' (2.0) must be below"},
       {"graph:\n  driving_region: [[1e300, 0], [1, 2], [3, 4]]\n", "'graph.driving_region'"},
   };
-  for (const auto& [text, what] : cases) {
+  for (const auto& c : cases) {
+    const std::string text = c.first;  // captured below: not a structured binding
     const std::string msg = invalid_argument_message([&] { parse_map_config(text, "r.yaml"); });
     EXPECT_MESSAGE_HAS(msg, "r.yaml");
-    EXPECT_MESSAGE_HAS(msg, what);
+    EXPECT_MESSAGE_HAS(msg, c.second);
   }
   MapConfig bad;
   bad.graph.l_max_m = 1e-6;
