@@ -131,6 +131,7 @@ nav2_input() {  # YAML, then the image (when there is one) after the separator l
 make_inputs
 
 status=0
+touch "$WORK/start"  # crashers of this run only are counted
 printf '%-14s %10s %12s %9s %8s %8s\n' target regressions executions exec/s peak_MB crashes >"$WORK/summary"
 for t in "${TARGETS[@]}"; do
   mkdir -p "$BUILD/crashes/$t" "$BUILD/corpus/$t"
@@ -155,7 +156,7 @@ for t in "${TARGETS[@]}"; do
     rm -f fuzz-*.log
     speed=$((execs / SECONDS_EACH))
   fi
-  crashes=$(find "$BUILD/crashes/$t" -type f | wc -l)
+  crashes=$(find "$BUILD/crashes/$t" -type f -newer "$WORK/start" | wc -l)
   ((crashes == 0)) || { status=1; echo "!! $t: crashers in $BUILD/crashes/$t"; }
   printf '%-14s %10d %12d %9d %8d %8d\n' "$t" "$nreg" "$execs" "$speed" "$rss" "$crashes" >>"$WORK/summary"
 done
