@@ -706,7 +706,8 @@ SyntheticOrchard simulate_orchard(const OrchardSpec& spec) {
   for (std::size_t i = 0; i < tufts; ++i) {
     Eigen::Vector2d c;
     do {
-      c = {rng.uniform(lo.x(), hi.x()), rng.uniform(lo.y(), hi.y())};
+      const double cx = rng.uniform(lo.x(), hi.x());
+      c = {cx, rng.uniform(lo.y(), hi.y())};
     } while (!on_ground(c));
     const double rad = rng.uniform(0.1, 0.3);
     const double tall = rng.uniform(0.1, 0.5);

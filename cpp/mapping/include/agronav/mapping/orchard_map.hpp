@@ -113,21 +113,31 @@ constexpr int kMapFormatVersion = 1;
 /// occupancy), costmap.pgm (Nav2 cost values, same geometry), trunks.csv (`x,y,radius,points`),
 /// rows.geojson (write_rows_geojson), graph.geojson (Nav2 Route Server, corridors included) and
 /// agronav.yaml (format version, the files and the cost encoding, every parameter, the build
-/// report). The files go to a temporary sibling
-/// directory which is renamed into place at the end; an existing `dir` is replaced only after the
-/// new one is complete, and only when it is empty or an agronav map directory. On any failure
-/// nothing is left behind. Throws std::invalid_argument for a target that is not replaceable,
-/// std::runtime_error when writing fails.
+/// report). The files go to a temporary sibling directory `.NAME.tmp-*` which is renamed into
+/// place at the end, or swapped with an existing `dir` in one renameat2(RENAME_EXCHANGE): a kill
+/// at any moment leaves the old map or the new one at `dir`. (Where the file system cannot
+/// exchange, the old map is renamed to `.NAME.old-*` just before; the next save_map or load_map
+/// renames it back if a kill fell between.) An existing `dir` is replaced only when it is empty or
+/// an agronav map directory. On any failure nothing is left behind, and every save removes the
+/// temporaries of killed saves (one writer per map directory at a time). Throws
+/// std::invalid_argument for a target that is not replaceable, std::runtime_error when writing
+/// fails.
 void save_map(const OrchardMap& map, const std::string& dir);
 
 /// Reads a map directory written by save_map. Throws std::invalid_argument naming the bad or
-/// missing file.
+/// missing file, also when map.yaml disagrees with agronav.yaml (resolution, a graph off the
+/// grid) or a file is beyond the InputLimits.
 OrchardMap load_map(const std::string& dir);
 
 /// Reads a MapConfig from YAML (or the `config` section of a map directory's agronav.yaml).
 /// Unknown keys are errors naming the key and the file; values of the wrong type are named too.
 /// Missing keys keep the defaults of the C++ structs.
 MapConfig load_map_config(const std::string& yaml_path);
+/// Throws std::invalid_argument naming `source` and the key when a value lies outside its range
+/// (every number has one: e.g. graph.l_max_m in [0.01, 1000] m, grid.resolution_m in
+/// [0.005, 100] m) or two values are out of order (band_min_m below band_max_m, ...). Called by
+/// load_map_config, parse_map_config and every build_map*.
+void validate_map_config(const MapConfig& config, const std::string& source = "<MapConfig>");
 /// Parses MapConfig YAML text; `source` names it in errors.
 MapConfig parse_map_config(const std::string& yaml_text, const std::string& source = "<string>");
 /// Every parameter with its value, as YAML that load_map_config reads back to the same config.
