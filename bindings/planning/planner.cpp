@@ -128,7 +128,9 @@ void bind_planner(py::module_& m) {
       .def_readonly("fallback_legs", &PlanResult::fallback_legs)
       .def_readonly("unknown_legs", &PlanResult::unknown_legs)
       .def_readonly("repair_iterations", &PlanResult::repair_iterations)
-      .def_readonly("local_fallbacks", &PlanResult::local_fallbacks);
+      .def_readonly("local_fallbacks", &PlanResult::local_fallbacks)
+      .def_readonly("cusps", &PlanResult::cusps)
+      .def_readonly("warnings", &PlanResult::warnings);
 
   py::class_<Planner, std::shared_ptr<Planner>>(m, "Planner",
                                                 "The row-centered planner over an OrchardMap")
@@ -149,7 +151,25 @@ void bind_planner(py::module_& m) {
             return p.plan(s, g, v);
           },
           py::arg("start"), py::arg("goal"), py::arg("via") = py::none())
+      .def(
+          "plan_through",
+          [](const Planner& p, const py::object& start, const py::object& goal,
+             const py::list& via) {
+            const Pose2D s = pose_from(start, "start");
+            const Pose2D g = pose_from(goal, "goal");
+            std::vector<Pose2D> v;
+            for (std::size_t i = 0; i < via.size(); ++i) {
+              const std::string name = "via[" + std::to_string(i) + "]";
+              const py::object item = via[i];
+              v.push_back(pose_from(item, name.c_str()));
+            }
+            py::gil_scoped_release release;
+            return p.plan_through(s, g, v);
+          },
+          py::arg("start"), py::arg("goal"), py::arg("via"),
+          "through via poses (x, y, yaw): each yaw fixes the direction of travel there")
       .def_property_readonly("config", &Planner::config)
+      .def_property_readonly("notes", &Planner::notes)
       .def_property_readonly("usable_edges", &Planner::usable_edges)
       .def_property_readonly("blocked_edges", &Planner::blocked_edges);
 

@@ -14,6 +14,7 @@
 #include "agronav/mapping/inputs.hpp"
 #include "agronav/core/io.hpp"
 #include "agronav/mapping/orchard_map.hpp"
+#include "agronav/planning/planner.hpp"
 #include "commands.hpp"
 
 namespace agronav::cli {
@@ -225,8 +226,16 @@ void add_map_commands(CLI::App& app) {
   auto* dump = app.add_subcommand("dump-config",
                                   "Print every map parameter as YAML (the defaults, "
                                   "or the values of --config)");
+  auto planner = std::make_shared<bool>(false);
   dump->add_option("--config", *config, "a config YAML to read and print in full");
-  dump->callback([config] {
+  dump->add_flag("--planner", *planner,
+                 "the planner's settings (PlannerConfig) instead of the map's");
+  dump->callback([config, planner] {
+    if (*planner) {
+      const PlannerConfig c = config->empty() ? PlannerConfig{} : load_planner_config(*config);
+      std::cout << dump_planner_config(c);
+      return;
+    }
     const MapConfig c = config->empty() ? MapConfig{} : load_map_config(*config);
     std::cout << dump_map_config(c);
   });

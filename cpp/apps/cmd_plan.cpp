@@ -7,6 +7,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -99,7 +100,11 @@ void print_json(const PlanResult& r, PlanMethod method) {
       "\"smoothing\": %.4f, \"grid_search\": %.4f, \"total\": %.4f},\n",
       r.times.snap_ms, r.times.graph_search_ms, r.times.entry_exit_ms, r.times.smoothing_ms,
       r.times.grid_search_ms, r.times.total_ms);
-  std::printf(" \"fallback_legs\": [");
+  std::printf(" \"cusps\": %d, \"warnings\": [", r.cusps);
+  for (std::size_t i = 0; i < r.warnings.size(); ++i) {
+    std::printf("%s\"%s\"", i ? ", " : "", json_escape(r.warnings[i]).c_str());
+  }
+  std::printf("],\n \"fallback_legs\": [");
   for (std::size_t i = 0; i < r.fallback_legs.size(); ++i) {
     std::printf("%s%d", i ? ", " : "", r.fallback_legs[i]);
   }
@@ -128,12 +133,41 @@ void write_path_csv(const std::vector<Pose2D>& poses, const std::string& path) {
   if (!out) throw std::runtime_error("failed writing path CSV '" + path + "'");
 }
 
+namespace {
+
+struct PlanArgs {
+  std::string map_dir, start, goal, out, planner = "agronav";
+  std::vector<std::string> via;
+  bool json = false;
+  std::string planner_config;
+  std::optional<double> robot_radius, min_turning_radius;
+  bool allow_unknown = false;
+};
+
+/// --planner-config, then the single settings over it; a bad value exits 2 naming the option.
+PlannerConfig planner_config(const PlanArgs& a) {
+  PlannerConfig c;
+  try {
+    if (!a.planner_config.empty()) c = load_planner_config(a.planner_config);
+  } catch (const std::invalid_argument& e) {
+    bad_argument("--planner-config", e.what());
+  }
+  if (a.robot_radius) c.robot_radius_m = *a.robot_radius;
+  if (a.min_turning_radius) c.min_turning_radius_m = *a.min_turning_radius;
+  if (a.allow_unknown) c.obstacles.allow_unknown = true;
+  try {
+    validate(c);
+  } catch (const std::invalid_argument& e) {
+    bad_argument(a.robot_radius || a.min_turning_radius ? "--robot-radius/--min-turning-radius"
+                                                        : "--planner-config",
+                 e.what());
+  }
+  return c;
+}
+
+}  // namespace
+
 void add_plan_commands(CLI::App& app) {
-  struct PlanArgs {
-    std::string map_dir, start, goal, out, planner = "agronav";
-    std::vector<std::string> via;
-    bool json = false;
-  };
   auto a = std::make_shared<PlanArgs>();
   auto* plan = app.add_subcommand("plan", "Plan a row-centered route on a map directory");
   plan->add_option("MAPDIR", a->map_dir, "map directory written by `agronav_plan map`")->required();
@@ -143,6 +177,13 @@ void add_plan_commands(CLI::App& app) {
   plan->add_option("-o,--output", a->out, "write the path as CSV (x,y,yaw,s)");
   plan->add_flag("--json", a->json, "print the result as JSON");
   plan->add_option("--planner", a->planner, "agronav | astar | thetastar | ransac");
+  plan->add_option("--planner-config", a->planner_config,
+                   "planner settings as YAML (see dump-config --planner)");
+  plan->add_option("--robot-radius", a->robot_radius,
+                   "robot radius: cells this near an obstacle are inscribed [m]");
+  plan->add_option("--min-turning-radius", a->min_turning_radius,
+                   "tightest turn the robot drives, 0 turns in place [m]");
+  plan->add_flag("--allow-unknown", a->allow_unknown, "unknown (unseen) cells are passable");
   plan->callback([a] {
     const Pose2D start = parse_pose(a->start, "--start");
     const Pose2D goal = parse_pose(a->goal, "--goal");
@@ -157,8 +198,9 @@ void add_plan_commands(CLI::App& app) {
     } catch (const std::invalid_argument& e) {
       bad_argument("--planner", e.what());
     }
+    const PlannerConfig config = planner_config(*a);
     auto map = std::make_shared<const OrchardMap>(load_map(a->map_dir));
-    const Planner planner(map);
+    const Planner planner(map, config);
     const PlanResult r = plan_with(planner, method, start, goal, via);
     if (a->json) {
       print_json(r, method);
@@ -171,6 +213,7 @@ void add_plan_commands(CLI::App& app) {
           r.times.total_ms, r.times.snap_ms, r.times.graph_search_ms, r.times.entry_exit_ms,
           r.times.smoothing_ms, r.times.grid_search_ms);
       std::printf("message:  %s\n", r.message.c_str());
+      if (r.cusps > 0) std::printf("cusps:    %d\n", r.cusps);
     }
     if (!r.ok()) {
       if (!a->json) std::printf("%s: %s\n", to_string(r.status), r.message.c_str());

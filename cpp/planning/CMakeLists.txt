@@ -3,5 +3,6 @@
 agronav_add_stage(planning
   SOURCES src/grid_search.cpp src/smoothing.cpp src/plan_result.cpp src/grid_leg.cpp
           src/route_graph.cpp src/edge_index.cpp src/route_search.cpp src/planner.cpp src/planner_config.cpp
+          src/planning_cost.cpp src/through_route.cpp
   STAGES core mapping
-  DEPS yaml-cpp)
+  DEPS yaml-cpp OpenCV)

@@ -31,6 +31,7 @@ agronav_add_test(test_render mapping/test_render.cpp)
 agronav_add_test(test_grid_search planning/test_grid_search.cpp)
 agronav_add_test(test_planner planning/test_planner.cpp)
 agronav_add_test(test_planner_parts planning/test_planner_parts.cpp)
+agronav_add_test(test_planner_queries planning/test_planner_queries.cpp)
 # eval
 agronav_add_test(test_synthetic eval/test_synthetic.cpp)
 agronav_add_test(test_metrics eval/test_metrics.cpp)

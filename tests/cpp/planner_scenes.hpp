@@ -158,12 +158,23 @@ struct Scene {
   SceneTruth truth;
 };
 
-inline Scene make_scene(const std::vector<BlockScene>& blocks, unsigned seed = 1) {
+/// margin_m: free map around the trees and the graph [m].
+inline Scene make_scene(const std::vector<BlockScene>& blocks, unsigned seed = 1,
+                        double margin_m = 8.0) {
   Scene s;
   s.map = std::make_shared<OrchardMap>();
   std::mt19937 rng(seed);
   for (const auto& b : blocks) add_block(b, rng, &s.truth, &s.map->graph);
-  rasterize(s.truth, 8.0, 1.0, s.map.get());
+  rasterize(s.truth, margin_m, 1.0, s.map.get());
+  return s;
+}
+
+/// The same with the true tree-row lines as the map's rows (a built map always has them; the
+/// planner draws them in as walls).
+inline Scene make_scene_with_rows(const std::vector<BlockScene>& blocks, unsigned seed = 1,
+                                  double margin_m = 8.0) {
+  Scene s = make_scene(blocks, seed, margin_m);
+  for (const auto& [a, b] : s.truth.rows) s.map->rows.push_back({{a, b}, {}});
   return s;
 }
 
@@ -193,7 +204,7 @@ inline Route serpentine(const BlockScene& b, int corridor_offset, int first, int
   const Eigen::Vector2d g =
       block_point(b, last_forward ? len + 3.5 : -3.5, (first + count - 0.5) * b.row_spacing + 0.5);
   r.start = {s.x(), s.y(), b.heading};
-  r.goal = {g.x(), g.y(), b.heading + M_PI};
+  r.goal = {g.x(), g.y(), last_forward ? b.heading : b.heading + M_PI};  // along the travel
   return r;
 }
 

@@ -91,6 +91,37 @@ std::optional<PlanResult> check_query(const CostMap& cost, const ObstacleModel& 
   return std::nullopt;
 }
 
+std::vector<Eigen::Vector2d> find_cusps(const std::vector<Pose2D>& poses) {
+  constexpr double kWindow_m = 0.5;
+  const double kReverse = 0.75 * M_PI, kKink = 0.5 * M_PI;
+  auto at = [&](std::size_t i) { return Eigen::Vector2d(poses[i].x, poses[i].y); };
+  auto step_dir = [&](std::size_t k) { return std::atan2(poses[k + 1].y - poses[k].y,
+                                                         poses[k + 1].x - poses[k].x); };
+  std::vector<Eigen::Vector2d> out;
+  std::size_t k = 0;
+  while (k + 2 < poses.size()) {
+    // Steps k and m (m after k, within the window): a turn beyond kReverse, or beyond kKink
+    // from one step to the next, is a reversal at the start of step m.
+    std::size_t hit = 0;
+    for (std::size_t m = k + 1; m + 1 < poses.size(); ++m) {
+      if ((at(m) - at(k + 1)).norm() > kWindow_m) break;
+      const double turn = std::abs(std::remainder(step_dir(m) - step_dir(k), 2.0 * M_PI));
+      if (turn > kReverse || (m == k + 1 && turn > kKink)) {
+        hit = m;
+        break;
+      }
+    }
+    if (hit == 0) {
+      ++k;
+      continue;
+    }
+    out.push_back(at(hit));
+    k = hit;  // one reversal: go on once the path has left its window
+    while (k + 2 < poses.size() && (at(k) - out.back()).norm() <= kWindow_m) ++k;
+  }
+  return out;
+}
+
 void finish_ok(const std::string& planner, PlanResult* r) {
   r->length_m = 0.0;
   for (std::size_t i = 1; i < r->poses.size(); ++i) {
@@ -114,6 +145,7 @@ void finish_ok(const std::string& planner, PlanResult* r) {
   } else if (r->repair_iterations > 0) {
     msg << "; smoothing refined " << r->repair_iterations << " time(s) near obstacles";
   }
+  for (const std::string& w : r->warnings) msg << "; warning: " << w;
   r->message = msg.str();
 }
 

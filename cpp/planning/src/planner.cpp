@@ -5,16 +5,22 @@
 // the route search, the grid legs and the smoother; plan() strings them together.
 #include "agronav/planning/planner.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
+#include <sstream>
 #include <utility>
 
 #include "agronav/core/util.hpp"
 #include "agronav/planning/edge_index.hpp"
 #include "agronav/planning/grid_leg.hpp"
 #include "agronav/planning/route_graph.hpp"
+#include "agronav/planning/planning_cost.hpp"
 #include "agronav/planning/route_search.hpp"
+#include "agronav/planning/through_route.hpp"
 
 namespace agronav {
 
@@ -32,6 +38,10 @@ void validate(const PlannerConfig& c) {
   non_negative(c.max_snap_distance_m, "max_snap_distance_m");
   non_negative(c.entry_window_margin_m, "entry_window_margin_m");
   non_negative(c.fallback_window_margin_m, "fallback_window_margin_m");
+  non_negative(c.robot_radius_m, "robot_radius_m");
+  non_negative(c.min_turning_radius_m, "min_turning_radius_m");
+  non_negative(c.goal_tolerance_m, "goal_tolerance_m");
+  non_negative(c.heading_lead_m, "heading_lead_m");
   positive(c.smoothing.resample_step_m, "smoothing.resample_step_m");
   positive(c.smoothing.control_spacing_m, "smoothing.control_spacing_m");
   non_negative(c.smoothing.simplify_tolerance_m, "smoothing.simplify_tolerance_m");
@@ -65,31 +75,92 @@ const CostMap& checked_cost(const std::shared_ptr<const OrchardMap>& map,
   return cost;
 }
 
+/// The map's cost map with the tree-row walls and the robot's inscribed radius drawn in; the
+/// corridors narrower than the robot go to *notes.
+CostMap make_planning_cost(const std::shared_ptr<const OrchardMap>& map,
+                           const PlannerConfig& config, std::vector<std::string>* notes) {
+  CostMap cost = checked_cost(map, config);
+  if (config.rows_are_walls) draw_row_walls(map->rows, &cost);
+  if (config.robot_radius_m > 0.0) {
+    const std::vector<float> dist = lethal_distance_m(cost);
+    inflate_inscribed(dist, config.robot_radius_m, &cost);
+    for (const NarrowCorridor& n : narrow_corridors(map->graph, cost, dist, config.robot_radius_m)) {
+      notes->push_back(n.describe(map->graph, config.robot_radius_m));
+    }
+  }
+  return cost;
+}
+
 void append(Polyline2D* route, const Polyline2D& piece) {
   for (const auto& p : piece) {
     if (route->empty() || (p - route->back()).norm() > 1e-9) route->push_back(p);
   }
 }
 
-/// One query's working state: the points in order (start, via…, goal), each one's snap
-/// candidates, the snap each was routed through, and each leg's piece.
+Eigen::Vector2d heading(double yaw) { return {std::cos(yaw), std::sin(yaw)}; }
+
+/// The query after the endpoint rules: points on obstacle cells moved within goal_tolerance_m,
+/// points on unknown cells accepted (and noted).
+struct Ends {
+  Pose2D start, goal;
+  std::vector<Eigen::Vector2d> via;
+  std::vector<double> via_yaw;  ///< NaN: a via point without a heading
+  bool unknown = false;         ///< some point stands on an unknown cell
+};
+
+/// One query's working state: the points in order (lead-in point, via…, lead-out point), each
+/// one's snap candidates, the snap each was routed through, and each leg's piece.
 struct Query {
   std::vector<Eigen::Vector2d> points;
+  std::vector<double> yaws;  ///< heading at each point, NaN when none
   std::vector<std::vector<Snap>> cands;
   std::vector<Snap> chosen;
   std::vector<char> has_chosen;
   std::vector<Polyline2D> pieces;
   bool need_entry = false, need_exit = false;
+  bool unknown = false;  ///< entry and exit may cross unknown cells
 
   std::size_t last() const { return points.size() - 1; }
   bool on_graph(std::size_t i) const { return !cands[i].empty(); }
 };
+
+/// Smallest turning radius along the poses (Δs / Δyaw over 0.3 m), and where.
+std::pair<double, Eigen::Vector2d> tightest_turn(const std::vector<Pose2D>& poses) {
+  double best = std::numeric_limits<double>::infinity();
+  Eigen::Vector2d where = Eigen::Vector2d::Zero();
+  std::size_t j = 0;
+  double s = 0.0;  // arc length from pose i to pose j
+  for (std::size_t i = 0; i + 1 < poses.size(); ++i) {
+    if (j < i) j = i, s = 0.0;
+    while (j + 1 < poses.size() && s < 0.3) {
+      s += std::hypot(poses[j + 1].x - poses[j].x, poses[j + 1].y - poses[j].y);
+      ++j;
+    }
+    if (s < 0.3) break;
+    const double turn = std::abs(std::remainder(poses[j].yaw_rad - poses[i].yaw_rad, 2 * M_PI));
+    if (turn > 1e-9 && s / turn < best) {
+      best = s / turn;
+      where = {poses[i].x, poses[i].y};
+    }
+    s -= std::hypot(poses[i + 1].x - poses[i].x, poses[i + 1].y - poses[i].y);
+  }
+  return {best, where};
+}
+
+std::string format_m(double v) {
+  std::ostringstream os;
+  os.precision(3);
+  os << v;
+  return os.str();
+}
 
 }  // namespace
 
 struct Planner::Impl {
   std::shared_ptr<const OrchardMap> map;
   PlannerConfig config;
+  std::vector<std::string> notes;
+  CostMap plan_cost;  ///< the map's cost map, rows as walls, the robot's inscribed radius
   GridLegPlanner grid;
   RouteGraph route_graph;
   EdgeIndex edges;
@@ -100,24 +171,28 @@ struct Planner::Impl {
   Impl(std::shared_ptr<const OrchardMap> m, const PlannerConfig& c)
       : map(std::move(m)),
         config(c),
-        grid(checked_cost(map, config), config.obstacles, config.theta_star,
-             config.fallback_allow_unknown),
+        plan_cost(make_planning_cost(map, config, &notes)),
+        grid(plan_cost, config.obstacles, config.theta_star, config.fallback_allow_unknown),
         route_graph(map->graph, grid),
         edges(route_graph),
         cost_geometry(map->cost.geometry),
         cost_cells(map->cost.data.size()) {}
 
-  PlanResult plan(const Pose2D& start, const Pose2D& goal,
-                  const std::vector<Eigen::Vector2d>& via) const;
+  PlanResult plan(Ends ends) const;
+  void resolve_ends(Ends* e, PlanResult* r) const;
+  bool resolve_point(const char* name, Eigen::Vector2d* p, bool* unknown, PlanResult* r) const;
+  Eigen::Vector2d lead_point(const Pose2D& p, double sign, const char* name, PlanResult* r) const;
   void snap_points(Query* q, PlanResult* r) const;
+  bool through_legs(Query* q, PlanResult* r) const;
   bool graph_leg(Query* q, std::size_t a, PlanResult* r) const;
   bool fallback_leg(Query* q, std::size_t a, PlanResult* r) const;
   bool entry_and_exit(const Query& q, Polyline2D* route, PlanResult* r) const;
-  bool smooth(const Polyline2D& route, PlanResult* r) const;
+  bool smooth(const Polyline2D& route, const Ends& e, bool unknown, PlanResult* r) const;
+  void report_path(PlanResult* r) const;
+  int component_of(const Snap& s) const { return route_graph.component(map->graph.edges[s.edge].a); }
 };
 
-PlanResult Planner::Impl::plan(const Pose2D& start, const Pose2D& goal,
-                               const std::vector<Eigen::Vector2d>& via) const {
+PlanResult Planner::Impl::plan(Ends ends) const {
   const auto t_total = Clock::now();
   // The map is shared (Python can reach its members): a cost map resized or moved since
   // construction would be read out of bounds and no longer matches the precomputed graph.
@@ -130,21 +205,106 @@ PlanResult Planner::Impl::plan(const Pose2D& start, const Pose2D& goal,
     r.times.total_ms = ms_since(t_total);
     return r;
   };
-  if (auto refused = check_query(map->cost, config.obstacles, start, goal, via)) {
+  const ObstacleModel blocks_nothing{cost::kUnknown, true};  // finite and inside the map?
+  if (auto refused = check_query(plan_cost, blocks_nothing, ends.start, ends.goal, ends.via)) {
+    r = std::move(*refused);
+    return done(false);
+  }
+  resolve_ends(&ends, &r);
+  ObstacleModel accept_unknown = config.obstacles;
+  accept_unknown.allow_unknown = true;  // resolve_ends accepted unknown end cells
+  if (auto refused = check_query(plan_cost, accept_unknown, ends.start, ends.goal, ends.via)) {
+    refused->warnings = r.warnings;
     r = std::move(*refused);
     return done(false);
   }
   Query q;
-  q.points.push_back({start.x, start.y});
-  q.points.insert(q.points.end(), via.begin(), via.end());
-  q.points.push_back({goal.x, goal.y});
+  q.unknown = ends.unknown;
+  q.points.push_back(lead_point(ends.start, 1.0, "start", &r));
+  q.points.insert(q.points.end(), ends.via.begin(), ends.via.end());
+  q.points.push_back(lead_point(ends.goal, -1.0, "goal", &r));
+  q.yaws.push_back(ends.start.yaw_rad);
+  q.yaws.insert(q.yaws.end(), ends.via_yaw.begin(), ends.via_yaw.end());
+  q.yaws.push_back(ends.goal.yaw_rad);
   snap_points(&q, &r);
-  for (std::size_t a = 0; a < q.last(); ++a) {
-    if (!graph_leg(&q, a, &r) && !fallback_leg(&q, a, &r)) return done(false);
+  if (!through_legs(&q, &r)) {
+    for (std::size_t a = 0; a < q.last(); ++a) {
+      if (!graph_leg(&q, a, &r) && !fallback_leg(&q, a, &r)) return done(false);
+    }
   }
   Polyline2D route;
   if (!entry_and_exit(q, &route, &r)) return done(false);
-  return done(smooth(route, &r));
+  if (!smooth(route, ends, q.unknown || !r.unknown_legs.empty(), &r)) return done(false);
+  report_path(&r);
+  return done(true);
+}
+
+/// The endpoint rules for the start, the goal and every via point.
+void Planner::Impl::resolve_ends(Ends* e, PlanResult* r) const {
+  Eigen::Vector2d s(e->start.x, e->start.y), g(e->goal.x, e->goal.y);
+  if (resolve_point("start", &s, &e->unknown, r)) e->start.x = s.x(), e->start.y = s.y();
+  if (resolve_point("goal", &g, &e->unknown, r)) e->goal.x = g.x(), e->goal.y = g.y();
+  for (std::size_t i = 0; i < e->via.size(); ++i) {
+    const std::string name = "via[" + std::to_string(i) + "]";
+    resolve_point(name.c_str(), &e->via[i], &e->unknown, r);
+  }
+}
+
+/// A point on an unknown cell: accepted, with a warning. On an obstacle cell: moved to the
+/// nearest free cell within goal_tolerance_m (a warning; true), else left for check_query to
+/// refuse.
+bool Planner::Impl::resolve_point(const char* name, Eigen::Vector2d* p, bool* unknown,
+                                  PlanResult* r) const {
+  const GridGeometry& geo = plan_cost.geometry;
+  const auto cell = geo.world_to_cell(p->x(), p->y());
+  const std::uint8_t v = plan_cost.at(cell->x(), cell->y());
+  if (v == cost::kUnknown) {
+    if (!config.obstacles.allow_unknown) {
+      r->warnings.push_back(std::string(name) + " " + format_point(*p) +
+                            " is on an unknown (unseen) cell: accepted");
+      *unknown = true;
+    }
+    return false;
+  }
+  if (!config.obstacles.blocks(v) || !(config.goal_tolerance_m > 0.0)) return false;
+  const int reach = static_cast<int>(std::ceil(config.goal_tolerance_m / geo.resolution_m));
+  double best = config.goal_tolerance_m;
+  std::optional<Eigen::Vector2d> found;
+  for (int dy = -reach; dy <= reach; ++dy) {
+    for (int dx = -reach; dx <= reach; ++dx) {
+      const int c = cell->x() + dx, w = cell->y() + dy;
+      if (!geo.in_bounds(c, w) || config.obstacles.blocks(plan_cost.at(c, w)) ||
+          plan_cost.at(c, w) == cost::kUnknown) {
+        continue;
+      }
+      const Eigen::Vector2d q = geo.cell_center(c, w);
+      if ((q - *p).norm() <= best) best = (q - *p).norm(), found = q;
+    }
+  }
+  if (!found) return false;
+  r->warnings.push_back(std::string(name) + " " + format_point(*p) +
+                        " is on an obstacle cell: moved " + format_m(best) + " m to " +
+                        format_point(*found) + " (goal_tolerance_m)");
+  *p = *found;
+  return true;
+}
+
+/// The point heading_lead_m ahead of the start along its yaw (sign +1), or behind the goal
+/// (sign −1), when the straight piece to it is free; the pose's own point (and a warning)
+/// otherwise.
+Eigen::Vector2d Planner::Impl::lead_point(const Pose2D& p, double sign, const char* name,
+                                          PlanResult* r) const {
+  const Eigen::Vector2d at(p.x, p.y);
+  if (!(config.heading_lead_m > 0.0)) return at;
+  const Eigen::Vector2d lead = at + sign * config.heading_lead_m * heading(p.yaw_rad);
+  ObstacleModel model = config.obstacles;
+  const auto c = plan_cost.geometry.world_to_cell(at.x(), at.y());
+  model.allow_unknown = model.allow_unknown || plan_cost.at(c->x(), c->y()) == cost::kUnknown;
+  if (segment_is_free(plan_cost, at, lead, model)) return lead;
+  r->warnings.push_back(std::string("the ") + name + "'s yaw points into an obstacle within " +
+                        format_m(config.heading_lead_m) + " m: the path " +
+                        (sign > 0 ? "does not leave along it" : "does not arrive along it"));
+  return at;
 }
 
 /// Snap candidates of every point: the nearest edge point and its near-ties.
@@ -163,6 +323,29 @@ void Planner::Impl::snap_points(Query* q, PlanResult* r) const {
   q->need_exit = q->on_graph(q->last());
 }
 
+/// Every leg at once by the through route, when every point is on one component of the graph:
+/// the direction of travel at each point is chosen so that the route never reverses inside a
+/// corridor (the start's, the goal's and a via pose's heading fix it where they lie along one).
+bool Planner::Impl::through_legs(Query* q, PlanResult* r) const {
+  std::vector<Snap> snaps;
+  std::vector<ChainDirection> dirs;
+  for (std::size_t i = 0; i < q->points.size(); ++i) {
+    if (!q->on_graph(i)) return false;
+    const Snap& s = q->cands[i].front();
+    if (component_of(s) != component_of(q->cands[0].front())) return false;
+    snaps.push_back(s);
+    const bool near = s.distance < 1.0 && std::isfinite(q->yaws[i]);
+    dirs.push_back(near ? direction_of_heading(route_graph, s, q->yaws[i]) : 0);
+  }
+  const auto t0 = Clock::now();
+  const bool found = through_route(route_graph, snaps, dirs, &q->pieces[0]);
+  r->times.graph_search_ms += ms_since(t0);
+  if (!found) return false;
+  q->chosen = snaps;
+  q->has_chosen.assign(snaps.size(), 1);
+  return true;
+}
+
 /// Leg a → a + 1 by Dijkstra on the graph, when both ends are on one component.
 bool Planner::Impl::graph_leg(Query* q, std::size_t a, PlanResult* r) const {
   const std::size_t b = a + 1;
@@ -171,14 +354,18 @@ bool Planner::Impl::graph_leg(Query* q, std::size_t a, PlanResult* r) const {
   std::vector<Snap> to;
   for (const Snap& c : q->cands[b]) {
     for (const Snap& f : from) {
-      if (route_graph.component(map->graph.edges[f.edge].a) ==
-          route_graph.component(map->graph.edges[c.edge].a)) {
+      if (component_of(f) == component_of(c)) {
         to.push_back(c);
         break;
       }
     }
   }
-  if (to.empty()) return false;
+  if (to.empty()) {
+    r->warnings.push_back("leg " + std::to_string(a) + ": its ends lie on different components of "
+                          "the graph (" + std::to_string(component_of(from.front())) + " and " +
+                          std::to_string(component_of(q->cands[b].front())) + ")");
+    return false;
+  }
   const auto t0 = Clock::now();
   std::size_t ti = 0;
   const bool served = shortest_route(route_graph, from, to, &q->pieces[a], &ti);
@@ -195,9 +382,9 @@ bool Planner::Impl::graph_leg(Query* q, std::size_t a, PlanResult* r) const {
   return true;
 }
 
-/// Leg a → a + 1 on the cost map, from the point the previous leg reached (or the start itself)
-/// to b's snap point (or b itself when it is off the graph, or the goal). False (and the failed
-/// result) when there is none.
+/// Leg a → a + 1 on the planning cost map, from the point the previous leg reached (or the
+/// lead-in point itself) to b's snap point (or b itself when it is off the graph, or the
+/// lead-out point). False (and the failed result naming the leg) when there is none.
 bool Planner::Impl::fallback_leg(Query* q, std::size_t a, PlanResult* r) const {
   const std::size_t b = a + 1;
   if (a == 0) q->need_entry = false;
@@ -216,7 +403,9 @@ bool Planner::Impl::fallback_leg(Query* q, std::size_t a, PlanResult* r) const {
   const int leg_id = static_cast<int>(a);
   if (!leg) {
     r->status = PlanStatus::kNoValidPath;
-    r->message = "no path for leg " + std::to_string(leg_id) + " on the graph or the cost map";
+    r->message = "no path for leg " + std::to_string(leg_id) + " from " + format_point(pa) +
+                 " to " + format_point(pb) + " on the graph or the cost map" +
+                 (config.rows_are_walls ? " without crossing a tree row" : "");
     return false;
   }
   q->pieces[a] = leg->line;
@@ -225,27 +414,28 @@ bool Planner::Impl::fallback_leg(Query* q, std::size_t a, PlanResult* r) const {
   return true;
 }
 
-/// Entry (start → its snap point) and exit (the goal's snap point → goal) by Theta*, joined with
-/// the legs into *route.
+/// Entry (lead-in point → its snap point) and exit (the lead-out point's snap point → the
+/// lead-out point) by Theta*, joined with the legs into *route.
 bool Planner::Impl::entry_and_exit(const Query& q, Polyline2D* route, PlanResult* r) const {
   const auto t0 = Clock::now();
   const Eigen::Vector2d ps = q.points.front(), pg = q.points.back();
   const double margin = config.entry_window_margin_m;
-  auto refuse = [&](const char* what) {
+  const std::string walls = config.rows_are_walls ? " without crossing a tree row" : "";
+  auto refuse = [&](const std::string& what) {
     r->times.entry_exit_ms = ms_since(t0);
     r->status = PlanStatus::kNoValidPath;
-    r->message = what;
+    r->message = what + walls;
     return false;
   };
   Polyline2D entry{ps}, exit_piece{pg};
   if (q.need_entry) {
-    const auto leg = grid.plan(ps, q.chosen[0].point, margin, false, false);
-    if (!leg) return refuse("no path from the start to the graph");
+    const auto leg = grid.plan(ps, q.chosen[0].point, margin, false, q.unknown);
+    if (!leg) return refuse("no path for the entry from the start to the graph");
     entry = leg->line;
   }
   if (q.need_exit) {
-    const auto leg = grid.plan(q.chosen[q.last()].point, pg, margin, false, false);
-    if (!leg) return refuse("no path from the graph to the goal");
+    const auto leg = grid.plan(q.chosen[q.last()].point, pg, margin, false, q.unknown);
+    if (!leg) return refuse("no path for the exit from the graph to the goal");
     exit_piece = leg->line;
   }
   r->times.entry_exit_ms = ms_since(t0);
@@ -255,18 +445,26 @@ bool Planner::Impl::entry_and_exit(const Query& q, Polyline2D* route, PlanResult
   return true;
 }
 
-/// Smoothing, resampling and the safety check; legs that crossed unknown cells may be smoothed
-/// over them too.
-bool Planner::Impl::smooth(const Polyline2D& route, PlanResult* r) const {
+/// Smoothing, resampling and the safety check of the route from the start through the lead-in
+/// point … the lead-out point to the goal; legs that crossed unknown cells may be smoothed over
+/// them too.
+bool Planner::Impl::smooth(const Polyline2D& route, const Ends& e, bool unknown,
+                           PlanResult* r) const {
   const auto t0 = Clock::now();
   SmoothingReport rep;
   ObstacleModel model = config.obstacles;
-  model.allow_unknown = model.allow_unknown || !r->unknown_legs.empty();
-  r->poses = smooth_path(route, map->cost, config.smoothing, model, &rep);
+  model.allow_unknown = model.allow_unknown || unknown;
+  // The straight pieces from the start to the lead-in point and from the lead-out point to the
+  // goal are part of the route: B-spline controls on them keep the path's ends along the yaws.
+  Polyline2D full{Eigen::Vector2d(e.start.x, e.start.y)};
+  append(&full, route);
+  append(&full, {Eigen::Vector2d(e.goal.x, e.goal.y)});
+  r->poses = full.size() > 1 ? smooth_path(full, plan_cost, config.smoothing, model, &rep)
+                             : resample_polyline(full, config.smoothing.resample_step_m);
   r->times.smoothing_ms = ms_since(t0);
   r->repair_iterations = rep.repair_iterations;
   r->local_fallbacks = rep.local_fallbacks;
-  r->route = route;
+  r->route = std::move(full);
   if (!rep.safe) {
     r->poses.clear();
     r->status = PlanStatus::kNoValidPath;
@@ -278,6 +476,26 @@ bool Planner::Impl::smooth(const Polyline2D& route, PlanResult* r) const {
   return true;
 }
 
+/// Cusps, turns tighter than min_turning_radius_m and narrow corridors, as warnings.
+void Planner::Impl::report_path(PlanResult* r) const {
+  const std::vector<Eigen::Vector2d> cusps = find_cusps(r->poses);
+  r->cusps = static_cast<int>(cusps.size());
+  for (const auto& c : cusps) {
+    r->warnings.push_back("the path reverses its direction of travel (or turns in place by more "
+                          "than 90 degrees) at " + format_point(c) +
+                          " (no route without a reversal was found)");
+  }
+  if (config.min_turning_radius_m > 0.0) {
+    const auto [radius, where] = tightest_turn(r->poses);
+    if (radius < config.min_turning_radius_m) {
+      r->warnings.push_back("the path turns tighter than min_turning_radius_m (" +
+                            format_m(config.min_turning_radius_m) + " m): radius " +
+                            format_m(radius) + " m at " + format_point(where));
+    }
+  }
+  for (const std::string& n : notes) r->warnings.push_back(n);
+}
+
 Planner::Planner(std::shared_ptr<const OrchardMap> map, PlannerConfig config)
     : impl_(std::make_unique<Impl>(std::move(map), config)) {}
 Planner::~Planner() = default;
@@ -286,11 +504,24 @@ Planner& Planner::operator=(Planner&&) noexcept = default;
 
 PlanResult Planner::plan(const Pose2D& start, const Pose2D& goal,
                          const std::vector<Eigen::Vector2d>& via) const {
-  return impl_->plan(start, goal, via);
+  Ends e{start, goal, via, std::vector<double>(via.size(), std::nan("")), false};
+  return impl_->plan(std::move(e));
+}
+
+PlanResult Planner::plan_through(const Pose2D& start, const Pose2D& goal,
+                                 const std::vector<Pose2D>& via) const {
+  Ends e{start, goal, {}, {}, false};
+  for (const Pose2D& p : via) {
+    e.via.emplace_back(p.x, p.y);
+    e.via_yaw.push_back(p.yaw_rad);
+  }
+  return impl_->plan(std::move(e));
 }
 
 const OrchardMap& Planner::map() const { return *impl_->map; }
 const PlannerConfig& Planner::config() const { return impl_->config; }
+const CostMap& Planner::planning_cost() const { return impl_->plan_cost; }
+const std::vector<std::string>& Planner::notes() const { return impl_->notes; }
 std::size_t Planner::usable_edges() const { return impl_->route_graph.usable_edges(); }
 std::size_t Planner::blocked_edges() const {
   return impl_->map->graph.edges.size() - impl_->route_graph.usable_edges();

@@ -57,6 +57,9 @@ class PlanResult:
         fallback_legs: legs (0 = start to the first via point) planned on the cost map because
             the graph could not serve them.
         unknown_legs: those of them that had to cross unknown (unmapped) cells.
+        cusps: reversals of the direction of travel (each one also a warning).
+        warnings: what the robot should know about a path found anyway (points on unknown
+            cells, points moved off obstacles, reversals, tight turns, narrow corridors).
     """
 
     __slots__ = ("_r", "poses", "route")
@@ -104,6 +107,15 @@ class PlanResult:
     @property
     def local_fallbacks(self) -> int:
         return int(self._r.local_fallbacks)
+
+    @property
+    def cusps(self) -> int:
+        """Reversals of the direction of travel along the path."""
+        return int(self._r.cusps)
+
+    @property
+    def warnings(self) -> list[str]:
+        return list(self._r.warnings)
 
     def __repr__(self) -> str:
         if not self.ok:
@@ -154,7 +166,8 @@ class Planner:
         Args:
             start: ``(x, y, yaw)`` [m, m, rad] (or ``(x, y)``).
             goal: ``(x, y, yaw)`` (or ``(x, y)``).
-            via: ``(N, 2)`` points [m] that choose the rows, visited in order; may be empty.
+            via: ``(N, 2)`` points [m] that choose the rows, visited in order, or ``(N, 3)``
+                poses whose yaw also fixes the direction of travel there; may be empty.
             method: ``"agronav"`` (graph + Theta* + B-spline), or a baseline on the cost map:
                 ``"astar"``, ``"thetastar"`` (the same via points, no smoothing), ``"ransac"``.
 
@@ -165,6 +178,8 @@ class Planner:
         s = np.asarray(start, dtype=np.float64)
         g = np.asarray(goal, dtype=np.float64)
         if method == "agronav":
+            if via_arr is not None and via_arr.ndim == 2 and via_arr.shape[1] == 3:
+                return PlanResult(self._p.plan_through(s, g, [tuple(v) for v in via_arr]))
             return PlanResult(self._p.plan(s, g, via_arr))
         # The baselines live in the evaluation library, on this planner's map and settings.
         return PlanResult(_core.plan_with(self._p, method, s, g, via_arr))

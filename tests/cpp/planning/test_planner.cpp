@@ -148,13 +148,16 @@ TEST_F(StatusTest, EachStatusFromItsSituation) {
   EXPECT_EQ(r.status, PlanStatus::kNoValidPath);
   EXPECT_FALSE(r.message.empty());
   EXPECT_TRUE(r.poses.empty());
-  // Unknown cells count as occupied unless allow_unknown.
+  // A start on an unknown (unseen) cell is accepted, with a warning that says so.
   const Eigen::Vector2d p(-6.0, 10.0);
   const auto cell = scene_.map->cost.geometry.world_to_cell(p.x(), p.y());
   auto map2 = std::make_shared<OrchardMap>(*scene_.map);
   map2->cost.at(cell->x(), cell->y()) = cost::kUnknown;
   const Planner strict(map2);
-  EXPECT_EQ(strict.plan({p.x(), p.y(), 0.0}, route_.goal).status, PlanStatus::kStartOccupied);
+  r = strict.plan({p.x(), p.y(), 0.0}, route_.goal);
+  EXPECT_EQ(r.status, PlanStatus::kOk) << r.message;
+  ASSERT_FALSE(r.warnings.empty());
+  EXPECT_NE(r.warnings.front().find("unknown"), std::string::npos) << r.warnings.front();
 }
 
 TEST_F(StatusTest, BadInputThrowsNamingTheInput) {

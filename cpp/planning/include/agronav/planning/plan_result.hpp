@@ -45,6 +45,8 @@ struct PlanResult {
   std::vector<Eigen::Vector2d> route;  ///< the joined waypoints before smoothing [m]
   int repair_iterations = 0;           ///< smoothing refinements the safety check needed
   int local_fallbacks = 0;             ///< stretches where the unsmoothed route was kept
+  int cusps = 0;  ///< reversals of the direction of travel (count_cusps); each one is a warning
+  std::vector<std::string> warnings;  ///< what the robot should know about a path found anyway
 
   bool ok() const { return status == PlanStatus::kOk; }
 };
@@ -59,8 +61,13 @@ std::optional<PlanResult> check_query(const CostMap& cost, const ObstacleModel& 
 
 /// Marks a result whose poses are set as found: its length from the poses, status kOk, and a
 /// message "<planner>: N poses, L m" followed by what the result's counters say (fallback and
-/// unknown legs, smoothing repairs).
+/// unknown legs, smoothing repairs) and the warnings.
 void finish_ok(const std::string& planner, PlanResult* result);
+
+/// Places where the direction of travel reverses: it turns by more than 135° within 0.5 m of
+/// path, or by more than 90° from one step to the next (a turn in place); a U-turn in a 4 m
+/// headland takes about 6 m and is none. One place per reversal.
+std::vector<Eigen::Vector2d> find_cusps(const std::vector<Pose2D>& poses);
 
 /// "(x, y)" as messages print a point.
 std::string format_point(const Eigen::Vector2d& p);

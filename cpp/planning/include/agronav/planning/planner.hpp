@@ -22,6 +22,16 @@ struct PlannerConfig {
   double fallback_window_margin_m = 10.0;  ///< margin of the first window of a grid leg [m]
   bool fallback_allow_unknown = true;  ///< grid legs the graph cannot serve (and the baselines)
                                        ///< may cross unknown cells when known ones give no path
+  double robot_radius_m = 0.0;  ///< cells nearer than this to a lethal cell are inscribed (253) [m]
+  double min_turning_radius_m = 0.0;  ///< tightest turn the robot drives; 0: turns in place [m]
+  double goal_tolerance_m = 0.0;  ///< a start, goal or via point on an obstacle cell moves to the
+                                  ///< nearest free cell within this; 0 refuses it [m]
+  double heading_lead_m = 1.5;  ///< the route leaves the start and reaches the goal straight along
+                                ///< their yaw over this length; the smoothed path is straight over
+                                ///< the first and last 0.9 m when this is ≥ 1.5 ×
+                                ///< smoothing.control_spacing_m [m]
+  bool rows_are_walls = true;   ///< no leg passes between two trees of a row (the row lines are
+                                ///< drawn into the planner's cost map as lethal)
   ObstacleModel obstacles;             ///< which cost-map cells are obstacles
   SmoothingConfig smoothing;           ///< B-spline smoothing; resample_step_m spaces the poses
   ThetaStarConfig theta_star;          ///< entry, exit, fallback legs and bridges
@@ -40,6 +50,19 @@ struct ConfigFields<PlannerConfig> {
       field("fallback_allow_unknown", &PlannerConfig::fallback_allow_unknown,
             "grid legs the graph cannot serve (and the baselines) may cross unknown cells when "
             "known ones give no path"),
+      field("robot_radius_m", &PlannerConfig::robot_radius_m,
+            "cells nearer than this to a lethal cell are inscribed (253) [m]"),
+      field("min_turning_radius_m", &PlannerConfig::min_turning_radius_m,
+            "tightest turn the robot drives; 0: turns in place [m]"),
+      field("goal_tolerance_m", &PlannerConfig::goal_tolerance_m,
+            "a start, goal or via point on an obstacle cell moves to the nearest free cell "
+            "within this; 0 refuses it [m]"),
+      field("heading_lead_m", &PlannerConfig::heading_lead_m,
+            "the route leaves the start and reaches the goal straight along their yaw over this "
+            "length; >= 1.5 x smoothing.control_spacing_m keeps the first and last 0.9 m "
+            "straight [m]"),
+      field("rows_are_walls", &PlannerConfig::rows_are_walls,
+            "no leg passes between two trees of a row (row lines are walls)"),
       field("obstacles", &PlannerConfig::obstacles, "which cost-map cells are obstacles"),
       field("smoothing", &PlannerConfig::smoothing, "B-spline smoothing and pose spacing"),
       field("theta_star", &PlannerConfig::theta_star,
@@ -71,14 +94,28 @@ class Planner {
   Planner(Planner&&) noexcept;
   Planner& operator=(Planner&&) noexcept;
 
-  /// A path from start to goal through the via points in order: snap to the graph, Dijkstra
-  /// leg by leg, Theta* entry/exit and grid fallback legs, B-spline smoothing with the safety
-  /// check, poses every smoothing.resample_step_m with yaw from the tangent, the first at the
-  /// start and the last at the goal. The result's status says why there is no path; non-finite
+  /// A path from start to goal through the via points in order: snap to the graph, the route
+  /// through them that never reverses inside a corridor (else Dijkstra leg by leg, the cusps
+  /// counted and warned about), Theta* entry/exit and grid fallback legs on the planning cost map
+  /// (rows are walls), B-spline smoothing with the safety check, poses every
+  /// smoothing.resample_step_m with yaw from the tangent; the first heading_lead_m straight along
+  /// the start's yaw and the last along the goal's, the first pose at the start and the last at
+  /// the goal. A point on an unknown cell is accepted with a warning; one on an obstacle cell is
+  /// moved within goal_tolerance_m (a warning) or refused. The result's status says why there is no path; non-finite
   /// input throws std::invalid_argument. Throws std::logic_error when the map's cost map was
   /// resized or moved after construction. The paper's baselines are in agronav::eval.
   PlanResult plan(const Pose2D& start, const Pose2D& goal,
                   const std::vector<Eigen::Vector2d>& via = {}) const;
+  /// The same through via poses: each one's yaw also fixes the direction of travel along the
+  /// corridor it lies in.
+  PlanResult plan_through(const Pose2D& start, const Pose2D& goal,
+                          const std::vector<Pose2D>& via) const;
+
+  /// The cost map the planner plans on: the map's, with the robot's inscribed radius (253) and,
+  /// with rows_are_walls, the tree-row lines (254) drawn in.
+  const CostMap& planning_cost() const;
+  /// What the constructor found that limits the routes: corridors narrower than the robot.
+  const std::vector<std::string>& notes() const;
 
   const OrchardMap& map() const;
   const PlannerConfig& config() const;

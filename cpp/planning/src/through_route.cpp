@@ -1,0 +1,165 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "agronav/planning/through_route.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <queue>
+#include <utility>
+
+namespace agronav {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// A point on its chain.
+struct OnChain {
+  int chain = -1;
+  double s = 0.0;  ///< position along the chain [m]
+};
+
+/// Dijkstra over the chain graph from node x, never along the banned chains; stops once every
+/// target is settled.
+struct JunctionPaths {
+  std::vector<double> dist;
+  std::vector<int> prev_arc;
+
+  JunctionPaths(const RouteGraph& g, int x, int ban_a, int ban_b, const std::vector<int>& targets) {
+    const int n = static_cast<int>(g.graph().nodes.size());
+    dist.assign(n, kInf);
+    prev_arc.assign(n, -1);
+    using Item = std::pair<double, int>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
+    dist[x] = 0.0;
+    open.push({0.0, x});
+    std::size_t left = targets.size();
+    std::vector<char> settled(n, 0);
+    while (!open.empty() && left > 0) {
+      const auto [d, u] = open.top();
+      open.pop();
+      if (settled[u]) continue;
+      settled[u] = 1;
+      left -= static_cast<std::size_t>(std::count(targets.begin(), targets.end(), u));
+      for (int k = g.offset(u); k < g.offset(u + 1); ++k) {
+        const int c = g.chain_of_arc(k);
+        if (c == ban_a || c == ban_b) continue;
+        const int v = g.head(k);
+        if (d + g.weight(k) < dist[v]) {
+          dist[v] = d + g.weight(k);
+          prev_arc[v] = k;
+          open.push({dist[v], v});
+        }
+      }
+    }
+  }
+
+  /// Appends the chains from x to y (each arc's chain walked from its tail to its head).
+  void append(const RouteGraph& g, int y, Polyline2D* out) const {
+    std::vector<int> arcs;
+    for (int v = y; prev_arc[v] >= 0; v = g.tail(prev_arc[v])) arcs.push_back(prev_arc[v]);
+    for (auto it = arcs.rbegin(); it != arcs.rend(); ++it) {
+      const RouteGraph::Chain& c = g.chains()[g.chain_of_arc(*it)];
+      const bool forward = c.u == g.tail(*it);
+      g.append_chain(g.chain_of_arc(*it), forward ? 0.0 : c.length, forward ? c.length : 0.0,
+                     out);
+    }
+  }
+};
+
+/// One transition's cost and how to draw it.
+struct Step {
+  double cost = kInf;
+  bool direct = false;  ///< along the one chain, without leaving it
+  int from_dir = 0, to_dir = 0;
+};
+
+double chain_end_s(const RouteGraph::Chain& c, int dir) { return dir > 0 ? c.length : 0.0; }
+
+}  // namespace
+
+ChainDirection direction_of_heading(const RouteGraph& graph, const Snap& s, double yaw_rad) {
+  const auto& e = graph.graph().edges[static_cast<std::size_t>(s.edge)];
+  const double s0 = graph.chain_position(s.edge, 0.0), s1 = graph.chain_position(s.edge, 1.0);
+  Eigen::Vector2d tangent = graph.graph().nodes[e.b] - graph.graph().nodes[e.a];
+  if (s1 < s0) tangent = -tangent;  // along the chain
+  if (!(tangent.norm() > 0.0)) return 0;
+  const double c = tangent.normalized().dot(Eigen::Vector2d(std::cos(yaw_rad), std::sin(yaw_rad)));
+  return c > 0.5 ? 1 : (c < -0.5 ? -1 : 0);
+}
+
+bool through_route(const RouteGraph& graph, const std::vector<Snap>& points,
+                   const std::vector<ChainDirection>& dirs, Polyline2D* out) {
+  const std::size_t n = points.size();
+  if (n < 2) return false;
+  std::vector<OnChain> at(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    at[i].chain = graph.chain_of(points[i].edge);
+    at[i].s = graph.chain_position(points[i].edge, points[i].t);
+  }
+  const auto& chains = graph.chains();
+  auto allowed = [&](std::size_t i, int d) { return dirs.empty() || dirs[i] == 0 || dirs[i] == d; };
+  // best[i][0 | 1]: shortest through route to point i arriving in direction +1 | −1.
+  std::vector<std::array<double, 2>> best(n, {kInf, kInf});
+  std::vector<std::array<Step, 2>> how(n);
+  for (int di = 0; di < 2; ++di) best[0][di] = allowed(0, di == 0 ? 1 : -1) ? 0.0 : kInf;
+  for (std::size_t i = 0; i + 1 < n; ++i) {
+    const RouteGraph::Chain& ci = chains[at[i].chain];
+    const RouteGraph::Chain& cj = chains[at[i + 1].chain];
+    for (int di = 0; di < 2; ++di) {
+      if (best[i][di] == kInf) continue;
+      const int d = di == 0 ? 1 : -1;
+      const int x = d > 0 ? ci.v : ci.u;
+      const double a = d > 0 ? ci.length - at[i].s : at[i].s;
+      const JunctionPaths paths(graph, x, at[i].chain, at[i + 1].chain, {cj.u, cj.v});
+      for (int dj = 0; dj < 2; ++dj) {
+        const int e = dj == 0 ? 1 : -1;
+        if (!allowed(i + 1, e)) continue;
+        Step st;
+        st.from_dir = d;
+        st.to_dir = e;
+        const int y = e > 0 ? cj.u : cj.v;
+        const double b = e > 0 ? at[i + 1].s : cj.length - at[i + 1].s;
+        st.cost = best[i][di] + a + paths.dist[y] + b;
+        const double ahead = (at[i + 1].s - at[i].s) * d;
+        if (at[i].chain == at[i + 1].chain && d == e && ahead >= 0.0 &&
+            best[i][di] + ahead <= st.cost) {
+          st.cost = best[i][di] + ahead;
+          st.direct = true;
+        }
+        if (st.cost < best[i + 1][dj]) {
+          best[i + 1][dj] = st.cost;
+          how[i + 1][dj] = st;
+        }
+      }
+    }
+  }
+  int dj = best[n - 1][0] <= best[n - 1][1] ? 0 : 1;
+  if (best[n - 1][dj] == kInf) return false;
+  // Back-track the chosen directions, then draw the route forwards.
+  std::vector<Step> steps(n);
+  for (std::size_t i = n - 1; i > 0; --i) {
+    steps[i] = how[i][dj];
+    dj = steps[i].from_dir > 0 ? 0 : 1;
+  }
+  out->assign(1, points[0].point);
+  for (std::size_t i = 1; i < n; ++i) {
+    const Step& st = steps[i];
+    const OnChain p = at[i - 1], q = at[i];
+    if (st.direct) {
+      graph.append_chain(p.chain, p.s, q.s, out);
+      continue;
+    }
+    const RouteGraph::Chain& ci = chains[p.chain];
+    const RouteGraph::Chain& cj = chains[q.chain];
+    graph.append_chain(p.chain, p.s, chain_end_s(ci, st.from_dir), out);
+    const int x = st.from_dir > 0 ? ci.v : ci.u, y = st.to_dir > 0 ? cj.u : cj.v;
+    JunctionPaths(graph, x, p.chain, q.chain, {y}).append(graph, y, out);
+    graph.append_chain(q.chain, chain_end_s(cj, -st.to_dir), q.s, out);
+  }
+  return true;
+}
+
+}  // namespace agronav

@@ -1,0 +1,56 @@
+# SPDX-License-Identifier: Apache-2.0
+"""The small version of benchmarks/query_properties.py: random orchards, random queries."""
+
+from __future__ import annotations
+
+import importlib.util
+from pathlib import Path
+
+import numpy as np
+
+import agronav
+
+_spec = importlib.util.spec_from_file_location(
+    "query_properties", Path(__file__).parents[3] / "benchmarks" / "query_properties.py"
+)
+qp = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(qp)
+
+
+def test_random_orchards_and_queries():
+    c = qp.sweep(orchards=20, queries=10, seed=3)
+    assert c.queries >= 150
+    assert c.ok >= c.queries // 4, c.statuses
+    assert c.silent == 0
+    assert c.crossings == 0
+    assert c.lethal == 0
+    assert c.unreported_cusps == 0
+
+
+def test_the_checks_can_fail():
+    # A path straight across two rows and back on itself: the checks see both.
+    lines = [(np.array([0.0, 0.0]), np.array([10.0, 0.0])), (np.array([0.0, 4.0]), np.array([10.0, 4.0]))]
+    path = np.array([[5.0, y, 0.0] for y in np.arange(-1.0, 5.0, 0.05)] +
+                    [[5.0, y, 0.0] for y in np.arange(5.0, 2.0, -0.05)])
+    assert qp.crossings(path, lines) == 3
+    assert qp.reversals(path) == 1
+
+
+def test_planner_config_keywords_and_result_fields():
+    x, y = np.meshgrid(np.arange(12) * 2.5, np.arange(4) * 4.0)
+    trees = np.column_stack([x.ravel(), y.ravel(), np.full(x.size, 0.1)])
+    m = agronav.build_map_from_trees(trees)
+    c = agronav.PlannerConfig(robot_radius_m=0.4, min_turning_radius_m=0.0, goal_tolerance_m=0.3)
+    assert c.robot_radius_m == 0.4
+    p = agronav.Planner(m, c)
+    r = p.plan((-4.0, 2.0, 0.0), (-4.0, 6.0, np.pi), via=[(20.0, 2.0), (5.0, 6.0)])
+    assert r.ok, r.message
+    assert r.cusps == 0, r.warnings
+    assert isinstance(r.warnings, list)
+    # A via pose fixes the direction: corridor y = 6 driven in +x means a reversal-free loop.
+    rp = p.plan((-4.0, 2.0, 0.0), (-4.0, 6.0, np.pi), via=[(20.0, 2.0, 0.0), (5.0, 6.0, 0.0)])
+    assert rp.ok, rp.message
+    near = np.hypot(rp.poses[:, 0] - 5.0, rp.poses[:, 1] - 6.0) < 0.15
+    yaw_err = np.abs(np.remainder(rp.poses[near, 2] + np.pi, 2 * np.pi) - np.pi)
+    assert near.any() and (yaw_err < 0.2).any()
+    assert "robot_radius_m: 0.4" in agronav.dump_planner_config(c)
