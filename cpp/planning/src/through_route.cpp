@@ -22,19 +22,32 @@ struct OnChain {
 };
 
 /// Dijkstra over the chain graph from node x, never along the banned chains; stops once every
-/// target is settled.
+/// target is settled. With `cycle`, x is not settled at the start: dist[x] is then the shortest
+/// loop from x back to x (leaving and returning along other chains).
 struct JunctionPaths {
+  int source = -1;
   std::vector<double> dist;
   std::vector<int> prev_arc;
 
-  JunctionPaths(const RouteGraph& g, int x, int ban_a, int ban_b, const std::vector<int>& targets) {
+  JunctionPaths(const RouteGraph& g, int x, int ban_a, int ban_b, const std::vector<int>& targets,
+                bool cycle = false)
+      : source(x) {
     const int n = static_cast<int>(g.graph().nodes.size());
     dist.assign(n, kInf);
     prev_arc.assign(n, -1);
     using Item = std::pair<double, int>;
     std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
-    dist[x] = 0.0;
-    open.push({0.0, x});
+    if (!cycle) {
+      dist[x] = 0.0;
+      open.push({0.0, x});
+    }
+    for (int k = g.offset(x); cycle && k < g.offset(x + 1); ++k) {
+      const int c = g.chain_of_arc(k), v = g.head(k);
+      if (c == ban_a || c == ban_b || !(g.weight(k) < dist[v])) continue;
+      dist[v] = g.weight(k);
+      prev_arc[v] = k;
+      open.push({dist[v], v});
+    }
     std::size_t left = targets.size();
     std::vector<char> settled(n, 0);
     while (!open.empty() && left > 0) {
@@ -59,7 +72,11 @@ struct JunctionPaths {
   /// Appends the chains from x to y (each arc's chain walked from its tail to its head).
   void append(const RouteGraph& g, int y, Polyline2D* out) const {
     std::vector<int> arcs;
-    for (int v = y; prev_arc[v] >= 0; v = g.tail(prev_arc[v])) arcs.push_back(prev_arc[v]);
+    for (int v = y; prev_arc[v] >= 0;) {
+      arcs.push_back(prev_arc[v]);
+      v = g.tail(prev_arc[v]);
+      if (v == source) break;
+    }
     for (auto it = arcs.rbegin(); it != arcs.rend(); ++it) {
       const RouteGraph::Chain& c = g.chains()[g.chain_of_arc(*it)];
       const bool forward = c.u == g.tail(*it);
@@ -73,6 +90,7 @@ struct JunctionPaths {
 struct Step {
   double cost = kInf;
   bool direct = false;  ///< along the one chain, without leaving it
+  bool loop = false;    ///< out of a chain end and back into it there, round other chains
   int from_dir = 0, to_dir = 0;
 };
 
@@ -114,6 +132,7 @@ bool through_route(const RouteGraph& graph, const std::vector<Snap>& points,
       const int x = d > 0 ? ci.v : ci.u;
       const double a = d > 0 ? ci.length - at[i].s : at[i].s;
       const JunctionPaths paths(graph, x, at[i].chain, at[i + 1].chain, {cj.u, cj.v});
+      const bool same = at[i].chain == at[i + 1].chain;
       for (int dj = 0; dj < 2; ++dj) {
         const int e = dj == 0 ? 1 : -1;
         if (!allowed(i + 1, e)) continue;
@@ -122,7 +141,13 @@ bool through_route(const RouteGraph& graph, const std::vector<Snap>& points,
         st.to_dir = e;
         const int y = e > 0 ? cj.u : cj.v;
         const double b = e > 0 ? at[i + 1].s : cj.length - at[i + 1].s;
-        st.cost = best[i][di] + a + paths.dist[y] + b;
+        // Leaving a chain at x and entering it again at x needs a loop through other chains
+        // (a U-turn at its end would be a reversal).
+        const bool loop = x == y && same;
+        const double mid =
+            loop ? JunctionPaths(graph, x, at[i].chain, -1, {x}, true).dist[x] : paths.dist[y];
+        st.cost = best[i][di] + a + mid + b;
+        st.loop = loop;
         const double ahead = (at[i + 1].s - at[i].s) * d;
         if (at[i].chain == at[i + 1].chain && d == e && ahead >= 0.0 &&
             best[i][di] + ahead <= st.cost) {
@@ -156,7 +181,7 @@ bool through_route(const RouteGraph& graph, const std::vector<Snap>& points,
     const RouteGraph::Chain& cj = chains[q.chain];
     graph.append_chain(p.chain, p.s, chain_end_s(ci, st.from_dir), out);
     const int x = st.from_dir > 0 ? ci.v : ci.u, y = st.to_dir > 0 ? cj.u : cj.v;
-    JunctionPaths(graph, x, p.chain, q.chain, {y}).append(graph, y, out);
+    JunctionPaths(graph, x, p.chain, st.loop ? -1 : q.chain, {y}, st.loop).append(graph, y, out);
     graph.append_chain(q.chain, chain_end_s(cj, -st.to_dir), q.s, out);
   }
   return true;

@@ -31,7 +31,9 @@ void expect_uniform_spacing(const PlanResult& r, double step) {
     const double d = std::hypot(r.poses[i].x - r.poses[i - 1].x, r.poses[i].y - r.poses[i - 1].y);
     EXPECT_LE(d, step + 1e-6) << "pose " << i;
     if (i + 1 < r.poses.size()) {
-      EXPECT_GE(d, step * 0.9) << "pose " << i;
+      // Poses are spaced by arc length: in the tight S that brings the path onto a goal pose
+      // beside the corridor's axis along the goal's yaw, a chord is a little shorter.
+      EXPECT_GE(d, step * 0.85) << "pose " << i;
     }
   }
 }

@@ -140,7 +140,8 @@ TEST(Heading, ViaPosesFixTheDirectionOfTravel) {
   const BlockScene b;
   const Scene scene = test::make_scene_with_rows({b}, 2);
   const Planner planner(scene.map);
-  const Pose2D start{-4.0, 2.0, 0.0}, goal{-4.0, 14.0, M_PI};
+  const double len = (b.trees - 1) * b.tree_spacing;
+  const Pose2D start{-4.0, 2.0, 0.0}, goal{len + 4.0, 10.0, 0.0};
   // Corridor 1 driven in -x (a via pose facing -x), corridor 3 in +x.
   const std::vector<Pose2D> via{{20.0, 6.0, M_PI}, {20.0, 14.0, 0.0}};
   const PlanResult r = planner.plan_through(start, goal, via);

@@ -115,7 +115,7 @@ def test_bad_input_raises_value_error(planner, orchard_map):
     with pytest.raises(ValueError, match="start"):
         planner.plan((np.nan, 0, 0), (1, 1, 0))
     with pytest.raises(ValueError, match="via"):
-        planner.plan((0, 0, 0), (1, 1, 0), via=np.zeros((2, 3)))
+        planner.plan((0, 0, 0), (1, 1, 0), via=np.zeros((2, 4)))  # (N, 3) are via poses
     cfg = agronav.PlannerConfig()
     cfg.smoothing.control_spacing_m = -1.0
     with pytest.raises(ValueError, match="smoothing.control_spacing_m"):

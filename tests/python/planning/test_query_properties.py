@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 import importlib.util
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -14,6 +15,7 @@ _spec = importlib.util.spec_from_file_location(
     "query_properties", Path(__file__).parents[3] / "benchmarks" / "query_properties.py"
 )
 qp = importlib.util.module_from_spec(_spec)
+sys.modules[_spec.name] = qp  # dataclasses look their module up
 _spec.loader.exec_module(qp)
 
 
@@ -54,3 +56,32 @@ def test_planner_config_keywords_and_result_fields():
     yaw_err = np.abs(np.remainder(rp.poses[near, 2] + np.pi, 2 * np.pi) - np.pi)
     assert near.any() and (yaw_err < 0.2).any()
     assert "robot_radius_m: 0.4" in agronav.dump_planner_config(c)
+
+
+def test_cli_planner_settings(tmp_path: Path):
+    import json
+    import subprocess
+
+    exe = Path(__file__).resolve().parents[3] / "build" / "agronav_plan"
+    if not exe.is_file():
+        import pytest
+
+        pytest.skip("agronav_plan is not built in ./build")
+    x, y = np.meshgrid(np.arange(12) * 2.5, np.arange(4) * 4.0)
+    trees = np.column_stack([x.ravel(), y.ravel(), np.full(x.size, 0.1)])
+    agronav.build_map_from_trees(trees).save(str(tmp_path / "m"))
+    dumped = subprocess.run([exe, "dump-config", "--planner"], capture_output=True, text=True,
+                            check=True).stdout
+    assert "robot_radius_m: 0" in dumped and "min_turning_radius_m" in dumped
+    (tmp_path / "p.yaml").write_text("robot_radius_m: 3.0\n")
+    base = [exe, "plan", tmp_path / "m", "--start", "-4,2,0", "--goal", "-4,6,3.14159",
+            "--via", "20,2", "--json"]
+    doc = json.loads(subprocess.run([*base, "--robot-radius", "0.4"], capture_output=True,
+                                    text=True, check=True).stdout)
+    assert doc["status"] == "OK" and doc["cusps"] == 0
+    # A 3 m robot does not fit between 4 m rows: the file's setting reaches the planner.
+    r = subprocess.run([*base, "--planner-config", tmp_path / "p.yaml"], capture_output=True,
+                       text=True)
+    assert r.returncode == 1, r.stdout
+    r = subprocess.run([*base, "--robot-radius", "-1"], capture_output=True, text=True)
+    assert r.returncode == 2 and "robot_radius_m" in r.stderr
