@@ -95,8 +95,11 @@ std::vector<Eigen::Vector2d> find_cusps(const std::vector<Pose2D>& poses) {
   constexpr double kWindow_m = 0.5;
   const double kReverse = 0.75 * M_PI, kKink = 0.5 * M_PI;
   auto at = [&](std::size_t i) { return Eigen::Vector2d(poses[i].x, poses[i].y); };
-  auto step_dir = [&](std::size_t k) { return std::atan2(poses[k + 1].y - poses[k].y,
-                                                         poses[k + 1].x - poses[k].x); };
+  std::vector<double> dirs(poses.size() > 1 ? poses.size() - 1 : 0);
+  for (std::size_t k = 0; k < dirs.size(); ++k) {
+    dirs[k] = std::atan2(poses[k + 1].y - poses[k].y, poses[k + 1].x - poses[k].x);
+  }
+  auto step_dir = [&](std::size_t k) { return dirs[k]; };
   std::vector<Eigen::Vector2d> out;
   std::size_t k = 0;
   while (k + 2 < poses.size()) {
@@ -104,8 +107,9 @@ std::vector<Eigen::Vector2d> find_cusps(const std::vector<Pose2D>& poses) {
     // from one step to the next, is a reversal at the start of step m.
     std::size_t hit = 0;
     for (std::size_t m = k + 1; m + 1 < poses.size(); ++m) {
-      if ((at(m) - at(k + 1)).norm() > kWindow_m) break;
-      const double turn = std::abs(std::remainder(step_dir(m) - step_dir(k), 2.0 * M_PI));
+      if ((at(m) - at(k + 1)).squaredNorm() > kWindow_m * kWindow_m) break;
+      double turn = std::abs(step_dir(m) - step_dir(k));
+      if (turn > M_PI) turn = 2.0 * M_PI - turn;
       if (turn > kReverse || (m == k + 1 && turn > kKink)) {
         hit = m;
         break;

@@ -97,6 +97,9 @@ void append(Polyline2D* route, const Polyline2D& piece) {
   }
 }
 
+/// Start and goal join the graph by an entry or exit leg up to this × max_snap_distance_m away.
+constexpr double kEntrySnapFactor = 4.0;
+
 Eigen::Vector2d heading(double yaw) { return {std::cos(yaw), std::sin(yaw)}; }
 
 /// The query after the endpoint rules: points on obstacle cells moved within goal_tolerance_m,
@@ -314,6 +317,13 @@ void Planner::Impl::snap_points(Query* q, PlanResult* r) const {
   q->cands.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     q->cands[i] = edges.snap(q->points[i], config.max_snap_distance_m);
+  }
+  // A start or goal farther off joins the graph by a local entry or exit grid leg (round the
+  // row ends when a row lies between) rather than by one grid leg across the whole orchard.
+  for (const std::size_t i : {std::size_t{0}, n - 1}) {
+    if (q->cands[i].empty()) {
+      q->cands[i] = edges.snap(q->points[i], kEntrySnapFactor * config.max_snap_distance_m);
+    }
   }
   r->times.snap_ms = ms_since(t0);
   q->chosen.resize(n);
