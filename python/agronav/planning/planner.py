@@ -154,6 +154,11 @@ class Planner:
     def blocked_edges(self) -> int:
         return int(self._p.blocked_edges)
 
+    @property
+    def notes(self) -> list[str]:
+        """What the constructor found that limits the routes (corridors narrower than the robot)."""
+        return list(self._p.notes)
+
     def plan(
         self,
         start: PoseLike,
