@@ -1867,6 +1867,22 @@ class PlannerConfig:
     def fallback_window_margin_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def goal_tolerance_m(self) -> float:
+        """
+        a start, goal or via point on an obstacle cell moves to the nearest free cell within this; 0 refuses it [m]
+        """
+    @goal_tolerance_m.setter
+    def goal_tolerance_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def heading_lead_m(self) -> float:
+        """
+        the route leaves the start and reaches the goal straight along their yaw over this length; >= 1.5 x smoothing.control_spacing_m keeps the first and last 0.9 m straight [m]
+        """
+    @heading_lead_m.setter
+    def heading_lead_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def max_snap_distance_m(self) -> float:
         """
         farther from every usable edge, a point is off-graph [m]
@@ -1875,12 +1891,36 @@ class PlannerConfig:
     def max_snap_distance_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def min_turning_radius_m(self) -> float:
+        """
+        tightest turn the robot drives; 0: turns in place [m]
+        """
+    @min_turning_radius_m.setter
+    def min_turning_radius_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def obstacles(self) -> ObstacleModel:
         """
         which cost-map cells are obstacles
         """
     @obstacles.setter
     def obstacles(self, arg0: ObstacleModel) -> None:
+        ...
+    @property
+    def robot_radius_m(self) -> float:
+        """
+        cells nearer than this to a lethal cell are inscribed (253) [m]
+        """
+    @robot_radius_m.setter
+    def robot_radius_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def rows_are_walls(self) -> bool:
+        """
+        no leg passes between two trees of a row (row lines are walls)
+        """
+    @rows_are_walls.setter
+    def rows_are_walls(self, arg0: bool) -> None:
         ...
     @property
     def smoothing(self) -> SmoothingConfig:
@@ -1922,6 +1962,9 @@ class StageTimes:
         ...
 class PlanResult:
     @property
+    def cusps(self) -> int:
+        ...
+    @property
     def fallback_legs(self) -> list[int]:
         ...
     @property
@@ -1958,6 +2001,9 @@ class PlanResult:
     @property
     def unknown_legs(self) -> list[int]:
         ...
+    @property
+    def warnings(self) -> list[str]:
+        ...
 class Planner:
     """
     The row-centered planner over an OrchardMap
@@ -1966,11 +2012,18 @@ class Planner:
         ...
     def plan(self, start: typing.Any, goal: typing.Any, via: typing.Any = None) -> PlanResult:
         ...
+    def plan_through(self, start: typing.Any, goal: typing.Any, via: list) -> PlanResult:
+        """
+        through via poses (x, y, yaw): each yaw fixes the direction of travel there
+        """
     @property
     def blocked_edges(self) -> int:
         ...
     @property
     def config(self) -> PlannerConfig:
+        ...
+    @property
+    def notes(self) -> list[str]:
         ...
     @property
     def usable_edges(self) -> int:

@@ -31,7 +31,9 @@ void expect_uniform_spacing(const PlanResult& r, double step) {
     const double d = std::hypot(r.poses[i].x - r.poses[i - 1].x, r.poses[i].y - r.poses[i - 1].y);
     EXPECT_LE(d, step + 1e-6) << "pose " << i;
     if (i + 1 < r.poses.size()) {
-      EXPECT_GE(d, step * 0.9) << "pose " << i;
+      // Poses are spaced by arc length: in the tight S that brings the path onto a goal pose
+      // beside the corridor's axis along the goal's yaw, a chord is a little shorter.
+      EXPECT_GE(d, step * 0.85) << "pose " << i;
     }
   }
 }
@@ -148,13 +150,16 @@ TEST_F(StatusTest, EachStatusFromItsSituation) {
   EXPECT_EQ(r.status, PlanStatus::kNoValidPath);
   EXPECT_FALSE(r.message.empty());
   EXPECT_TRUE(r.poses.empty());
-  // Unknown cells count as occupied unless allow_unknown.
+  // A start on an unknown (unseen) cell is accepted, with a warning that says so.
   const Eigen::Vector2d p(-6.0, 10.0);
   const auto cell = scene_.map->cost.geometry.world_to_cell(p.x(), p.y());
   auto map2 = std::make_shared<OrchardMap>(*scene_.map);
   map2->cost.at(cell->x(), cell->y()) = cost::kUnknown;
   const Planner strict(map2);
-  EXPECT_EQ(strict.plan({p.x(), p.y(), 0.0}, route_.goal).status, PlanStatus::kStartOccupied);
+  r = strict.plan({p.x(), p.y(), 0.0}, route_.goal);
+  EXPECT_EQ(r.status, PlanStatus::kOk) << r.message;
+  ASSERT_FALSE(r.warnings.empty());
+  EXPECT_NE(r.warnings.front().find("unknown"), std::string::npos) << r.warnings.front();
 }
 
 TEST_F(StatusTest, BadInputThrowsNamingTheInput) {
