@@ -126,8 +126,9 @@ def sweep(orchards: int, queries: int, seed: int) -> Counts:
         lo = np.array([geo.origin_x_m, geo.origin_y_m])
         size = np.array([geo.width, geo.height]) * geo.resolution_m
 
-        def pose():
-            return (*(lo + rng.random(2) * size), rng.uniform(-np.pi, np.pi))
+        def pose(lo: np.ndarray = lo, size: np.ndarray = size) -> tuple[float, float, float]:
+            x, y = lo + rng.random(2) * size
+            return (float(x), float(y), float(rng.uniform(-np.pi, np.pi)))
 
         for _ in range(queries):
             via = [pose()[:2] for _ in range(int(rng.integers(0, 3)))]

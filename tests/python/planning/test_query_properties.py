@@ -31,7 +31,10 @@ def test_random_orchards_and_queries():
 
 def test_the_checks_can_fail():
     # A path straight across two rows and back on itself: the checks see both.
-    lines = [(np.array([0.0, 0.0]), np.array([10.0, 0.0])), (np.array([0.0, 4.0]), np.array([10.0, 4.0]))]
+    lines = [
+        (np.array([0.0, 0.0]), np.array([10.0, 0.0])),
+        (np.array([0.0, 4.0]), np.array([10.0, 4.0])),
+    ]
     path = np.array([[5.0, y, 0.0] for y in np.arange(-1.0, 5.0, 0.05)] +
                     [[5.0, y, 0.0] for y in np.arange(5.0, 2.0, -0.05)])
     assert qp.crossings(path, lines) == 3
