@@ -102,8 +102,9 @@ TEST(QueryAllocations, PlannerScratchAndAllocationsStayConstantOver1000Queries) 
     total += during;
   }
   EXPECT_EQ(smoothing_scratch_bytes(), scratch);
-  // What a query still allocates is its result and the small per-leg lists, not the poses' work.
-  EXPECT_LT(total / static_cast<long long>(routes.size()), 200);
+  // What a query still allocates is its result, the small per-leg lists and the through-route
+  // search over the corridors' directions (about 250 small blocks a query), not the poses' work.
+  EXPECT_LT(total / static_cast<long long>(routes.size()), 400);
 }
 
 }  // namespace
