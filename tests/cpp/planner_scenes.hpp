@@ -271,4 +271,11 @@ inline RowMetrics row_metrics(const SceneTruth& truth, const std::vector<int>& c
   return m;
 }
 
+/// The path starts within 1 cm of the start and ends within 1 cm of the goal.
+inline void expect_endpoints(const PlanResult& r, const Pose2D& start, const Pose2D& goal) {
+  ASSERT_GE(r.poses.size(), 2u);
+  EXPECT_LT(std::hypot(r.poses.front().x - start.x, r.poses.front().y - start.y), 0.01);
+  EXPECT_LT(std::hypot(r.poses.back().x - goal.x, r.poses.back().y - goal.y), 0.01);
+}
+
 }  // namespace agronav::test

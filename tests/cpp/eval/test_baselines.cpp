@@ -16,12 +16,7 @@ namespace {
 using test::BlockScene;
 using test::Route;
 using test::Scene;
-
-void expect_endpoints(const PlanResult& r, const Pose2D& start, const Pose2D& goal) {
-  ASSERT_GE(r.poses.size(), 2u);
-  EXPECT_LT(std::hypot(r.poses.front().x - start.x, r.poses.front().y - start.y), 0.01);
-  EXPECT_LT(std::hypot(r.poses.back().x - goal.x, r.poses.back().y - goal.y), 0.01);
-}
+using test::expect_endpoints;
 
 constexpr PlanMethod kGridMethods[] = {PlanMethod::kAStar, PlanMethod::kThetaStar};
 
