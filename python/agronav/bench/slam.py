@@ -130,7 +130,9 @@ STATS_ROWS = [
 ]
 
 
-def run_one(preset: str, ground: float | None, seed: int, with_stats: bool = False):
+def run_one(
+    preset: str, ground: float | None, seed: int, with_stats: bool = False
+) -> tuple[agronav.OrchardSpec, Run, agronav.CloudStats | None]:
     spec = agronav.orchard_preset(preset)
     spec.seed = seed
     if ground is not None:

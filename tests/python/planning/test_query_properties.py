@@ -14,6 +14,7 @@ import agronav
 _spec = importlib.util.spec_from_file_location(
     "query_properties", Path(__file__).parents[3] / "benchmarks" / "query_properties.py"
 )
+assert _spec is not None and _spec.loader is not None
 qp = importlib.util.module_from_spec(_spec)
 sys.modules[_spec.name] = qp  # dataclasses look their module up
 _spec.loader.exec_module(qp)
@@ -77,7 +78,7 @@ def test_cli_planner_settings(tmp_path: Path):
                             check=True).stdout
     assert "robot_radius_m: 0" in dumped and "min_turning_radius_m" in dumped
     (tmp_path / "p.yaml").write_text("robot_radius_m: 3.0\n")
-    base = [exe, "plan", tmp_path / "m", "--start", "-4,2,0", "--goal", "-4,6,3.14159",
+    base: list[str | Path] = [exe, "plan", tmp_path / "m", "--start", "-4,2,0", "--goal", "-4,6,3.14159",
             "--via", "20,2", "--json"]
     doc = json.loads(subprocess.run([*base, "--robot-radius", "0.4"], capture_output=True,
                                     text=True, check=True).stdout)
