@@ -78,8 +78,8 @@ def test_cli_planner_settings(tmp_path: Path):
                             check=True).stdout
     assert "robot_radius_m: 0" in dumped and "min_turning_radius_m" in dumped
     (tmp_path / "p.yaml").write_text("robot_radius_m: 3.0\n")
-    base: list[str | Path] = [exe, "plan", tmp_path / "m", "--start", "-4,2,0", "--goal", "-4,6,3.14159",
-            "--via", "20,2", "--json"]
+    base: list[str | Path] = [exe, "plan", tmp_path / "m", "--start", "-4,2,0",
+                              "--goal", "-4,6,3.14159", "--via", "20,2", "--json"]
     doc = json.loads(subprocess.run([*base, "--robot-radius", "0.4"], capture_output=True,
                                     text=True, check=True).stdout)
     assert doc["status"] == "OK" and doc["cusps"] == 0
