@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "agronav/eval/metrics.hpp"
+#include "agronav/core/geometry.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -10,9 +11,6 @@
 namespace agronav {
 namespace {
 
-double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-  return a.x() * b.y() - a.y() * b.x();
-}
 
 void require_finite(const Polyline2D& line, const char* name) {
   for (std::size_t i = 0; i < line.size(); ++i) {

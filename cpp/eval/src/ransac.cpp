@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // RANSAC trunk-row midline baseline (a reproduction of Jiang & Ahamed, Sensors 2023).
 #include "agronav/eval/ransac.hpp"
+#include "agronav/core/geometry.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -21,9 +22,6 @@ namespace {
 using detail::Clock;
 using detail::ms_since;
 
-double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-  return a.x() * b.y() - a.y() * b.x();
-}
 
 void check_config(const RansacConfig& c) {
   auto positive = [](double v, const char* name) {

@@ -15,11 +15,11 @@
 #include <vector>
 
 #include "agronav/eval/synthetic.hpp"
+#include "agronav/core/geometry.hpp"
 
 namespace agronav {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 /// Portable random numbers on top of std::mt19937_64 (whose sequence the standard fixes).
 class Random {

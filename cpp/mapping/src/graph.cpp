@@ -2,6 +2,7 @@
 // The topological graph of an orchard (the paper's Algorithm 1, Sec. III-C): corridors between
 // adjacent tree rows, nodes along their centerlines, headland connectors, bisection to L_max.
 #include "agronav/mapping/graph.hpp"
+#include "agronav/core/geometry.hpp"
 
 #include <algorithm>
 #include <array>
@@ -20,13 +21,8 @@
 namespace agronav {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-Eigen::Vector2d perp(const Eigen::Vector2d& u) { return {-u.y(), u.x()}; }
-double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-  return a.x() * b.y() - a.y() * b.x();
-}
 
 /// A polyline with arc-length parametrisation, extended straight beyond both ends.
 class Path {

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // Other inputs: tree positions (CSV), surveyed tree lines (GeoJSON), poles in a Nav2 map.
 #include "agronav/mapping/inputs.hpp"
+#include "agronav/core/geometry.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -24,7 +25,6 @@ namespace agronav {
 namespace {
 
 using json = nlohmann::json;
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kEarthRadiusM = 6378137.0;  // WGS84 semi-major axis
 constexpr double kMaxCoordinate = 1e9;  // [m]; beyond, lengths and areas overflow downstream
 

@@ -2,6 +2,7 @@
 // Row fitting: trunks grouped into rows along their local row direction, each row fitted by PCA
 // segments (one for a straight row, a polyline for a curved one).
 #include "agronav/mapping/rows.hpp"
+#include "agronav/core/geometry.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -18,7 +19,6 @@
 namespace agronav {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 /// A uniform grid of point indices for radius queries.
 class SpatialHash {
@@ -60,10 +60,6 @@ class SpatialHash {
   std::unordered_map<long long, std::vector<int>> buckets_;
 };
 
-Eigen::Vector2d perp(const Eigen::Vector2d& u) { return {-u.y(), u.x()}; }
-double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-  return a.x() * b.y() - a.y() * b.x();
-}
 
 /// The dominant orientation of the vectors between the trunks near `i` (1/d² weights), as a unit
 /// vector with an arbitrary sign.

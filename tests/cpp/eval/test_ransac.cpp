@@ -8,13 +8,13 @@
 #include <random>
 #include <stdexcept>
 
+#include "agronav/core/geometry.hpp"
 #include "agronav/eval/metrics.hpp"
 #include "agronav/eval/ransac.hpp"
 
 namespace agronav {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 /// Rows along `heading` through `origin`, `rows` rows `spacing` apart, trees every `tree` metres.
 std::vector<Eigen::Vector2d> row_trunks(int rows, int trees, double spacing, double tree,

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "agronav/core/geometry.hpp"
 #include "agronav/mapping/graph.hpp"
 #include "agronav/mapping/inputs.hpp"
 #include "agronav/core/io.hpp"
@@ -32,7 +33,6 @@ using test::BlockLayout;
 using test::Disturbance;
 using test::Layout;
 
-constexpr double kPi = 3.14159265358979323846;
 
 /// Along-row coordinate of a point in a block [m]: 0 at the first tree, (trees−1)·spacing at the
 /// last; negative or larger beyond the row ends (arc length on the first row's arc for curves).

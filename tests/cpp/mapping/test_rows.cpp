@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "agronav/core/geometry.hpp"
 #include "agronav/mapping/rows.hpp"
 #include "layouts.hpp"
 
@@ -22,7 +23,6 @@ using test::BlockLayout;
 using test::Disturbance;
 using test::Layout;
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
 
 struct RowScene {

@@ -14,6 +14,7 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "agronav/core/geometry.hpp"
 #include "agronav/core/io.hpp"
 #include "agronav/eval/synthetic.hpp"
 #include "agronav/mapping/trunks.hpp"
@@ -22,7 +23,6 @@
 namespace agronav {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 struct Score {
   double recall = 0.0, precision = 0.0, rmse_m = 0.0, radius_mae_m = 0.0;

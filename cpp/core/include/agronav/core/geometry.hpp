@@ -11,6 +11,17 @@
 
 namespace agronav {
 
+/// π, for the stages' angles (std::numbers::pi is C++20).
+inline constexpr double kPi = 3.14159265358979323846;
+
+/// The z component of the cross product of two planar vectors (positive: b is left of a).
+inline double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  return a.x() * b.y() - a.y() * b.x();
+}
+
+/// a turned by +90°.
+inline Eigen::Vector2d perp(const Eigen::Vector2d& a) { return {-a.y(), a.x()}; }
+
 /// Sum of the segment lengths of a polyline [m].
 double polyline_length(const Polyline2D& line);
 
