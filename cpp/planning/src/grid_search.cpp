@@ -11,6 +11,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "agronav/core/util.hpp"
+
 namespace agronav {
 namespace {
 
@@ -34,7 +36,7 @@ struct Scratch {
   std::vector<std::int32_t> parent;
   std::vector<std::uint32_t> seen;    // == generation: g and parent valid
   std::vector<std::uint32_t> closed;  // == generation: expanded
-  std::vector<HeapItem> heap;
+  detail::MinHeap<HeapItem> heap;
   std::uint32_t generation = 0;
 
   void begin(std::size_t n) {
@@ -51,16 +53,8 @@ struct Scratch {
     }
     heap.clear();
   }
-  void push(double f, std::int32_t i) {
-    heap.push_back({f, i});
-    std::push_heap(heap.begin(), heap.end(), std::greater<HeapItem>());
-  }
-  HeapItem pop() {
-    std::pop_heap(heap.begin(), heap.end(), std::greater<HeapItem>());
-    const HeapItem top = heap.back();
-    heap.pop_back();
-    return top;
-  }
+  void push(double f, std::int32_t i) { heap.push({f, i}); }
+  HeapItem pop() { return heap.pop(); }
 };
 
 Scratch& scratch() {

@@ -7,6 +7,8 @@
 #include <limits>
 #include <utility>
 
+#include "agronav/core/util.hpp"
+
 namespace agronav {
 namespace {
 
@@ -21,7 +23,7 @@ struct Scratch {
   std::vector<double> dist;
   std::vector<int> prev;  ///< ≥ 0: the CSR arc we came by; −1 − i: straight from source snap i
   std::vector<int> touched;
-  std::vector<HeapItem> heap;
+  detail::MinHeap<HeapItem> heap;
 
   void ensure(std::size_t n) {
     if (dist.size() < n) {
@@ -42,16 +44,10 @@ struct Scratch {
       if (!std::isfinite(dist[v])) touched.push_back(v);
       dist[v] = d;
       prev[v] = p;
-      heap.push_back({d, v});
-      std::push_heap(heap.begin(), heap.end(), std::greater<HeapItem>());
+      heap.push({d, v});
     }
   }
-  HeapItem pop() {
-    std::pop_heap(heap.begin(), heap.end(), std::greater<HeapItem>());
-    const HeapItem top = heap.back();
-    heap.pop_back();
-    return top;
-  }
+  HeapItem pop() { return heap.pop(); }
 };
 
 Scratch& scratch() {

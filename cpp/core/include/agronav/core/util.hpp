@@ -2,16 +2,41 @@
 // Private helpers shared by the library's sources (not installed).
 #pragma once
 
+#include <algorithm>
 #include <charconv>
 #include <chrono>
 #include <exception>
 #include <new>
 #include <stdexcept>
+#include <functional>
 #include <string>
+#include <vector>
 
 namespace agronav::detail {
 
 using Clock = std::chrono::steady_clock;
+
+/// A binary min-heap (by Item's operator>) over a vector that keeps its capacity between
+/// searches: the open lists of the grid and route searches.
+template <typename Item>
+class MinHeap {
+ public:
+  bool empty() const { return items_.empty(); }
+  void clear() { items_.clear(); }
+  void push(const Item& item) {
+    items_.push_back(item);
+    std::push_heap(items_.begin(), items_.end(), std::greater<Item>());
+  }
+  Item pop() {
+    std::pop_heap(items_.begin(), items_.end(), std::greater<Item>());
+    const Item top = items_.back();
+    items_.pop_back();
+    return top;
+  }
+
+ private:
+  std::vector<Item> items_;
+};
 
 /// Wall time since `t0` [ms].
 inline double ms_since(Clock::time_point t0) {
