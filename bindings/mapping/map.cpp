@@ -110,6 +110,10 @@ void bind_map(py::module_& m) {
       .def_readonly("edges", &BuildReport::edges)
       .def_readonly("components", &BuildReport::components)
       .def_readonly("component_sizes", &BuildReport::component_sizes)
+      .def_readonly("connectors", &BuildReport::connectors,
+                    "connectors joining the graph's parts through the cost map")
+      .def_readonly("connector_length_m", &BuildReport::connector_length_m)
+      .def_readonly("connector_unknown_m", &BuildReport::connector_unknown_m)
       .def_readonly("trunk_rejections", &BuildReport::trunk_rejections,
                     "(filter, clusters rejected) per trunk filter")
       .def_readonly("cropped_points", &BuildReport::cropped_points,

@@ -65,6 +65,14 @@ std::vector<Trunk> trunks_from(const py::object& obj) {
   return out;
 }
 
+/// One flag of every edge as an (E,) bool array.
+py::array_t<bool> edge_flags(const TopoGraph& g, bool TopoGraph::Edge::*flag) {
+  py::array_t<bool> a(static_cast<py::ssize_t>(g.edges.size()));
+  auto r = a.mutable_unchecked<1>();
+  for (std::size_t k = 0; k < g.edges.size(); ++k) r(static_cast<py::ssize_t>(k)) = g.edges[k].*flag;
+  return a;
+}
+
 py::array_t<double> trunks_to_array(const std::vector<Trunk>& t) {
   RowMat a(static_cast<Eigen::Index>(t.size()), 4);
   for (std::size_t k = 0; k < t.size(); ++k) {
@@ -115,6 +123,9 @@ void bind_rows_graph(py::module_& m) {
       .def_readwrite("tau_row_m", &GraphConfig::tau_row_m,
                      "lateral-edge threshold; 0 derives it from the spacing [m]")
       .def_readwrite("l_max_m", &GraphConfig::l_max_m, "longest edge after bisection [m]")
+      .def_readwrite("connector_max_m", &GraphConfig::connector_max_m,
+                     "parts of the graph whose nearest headland nodes lie within this are "
+                     "joined through the cost map; 0: never [m]")
       .def_property(
           "driving_region",
           [](const GraphConfig& c) { return move_to_numpy(polyline_to_array(c.driving_region)); },
@@ -184,15 +195,12 @@ void bind_rows_graph(py::module_& m) {
           },
           "(E,) edge lengths [m]")
       .def_property_readonly(
-          "edge_lateral",
-          [](const TopoGraph& g) {
-            py::array_t<bool> a(static_cast<py::ssize_t>(g.edges.size()));
-            auto r = a.mutable_unchecked<1>();
-            for (std::size_t k = 0; k < g.edges.size(); ++k)
-              r(static_cast<py::ssize_t>(k)) = g.edges[k].lateral;
-            return a;
-          },
+          "edge_lateral", [](const TopoGraph& g) { return edge_flags(g, &TopoGraph::Edge::lateral); },
           "(E,) True for headland (cross-row) edges")
+      .def_property_readonly(
+          "edge_connector",
+          [](const TopoGraph& g) { return edge_flags(g, &TopoGraph::Edge::connector); },
+          "(E,) True for pieces of connectors between the graph's parts")
       .def_property_readonly(
           "node_corridor",
           [](const TopoGraph& g) {

@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "agronav/mapping/orchard_map.hpp"
-#include "agronav/planning/grid_search.hpp"
+#include "agronav/core/grid_search.hpp"
 #include "agronav/planning/planner.hpp"
 #include "common.hpp"
 #include "config.hpp"

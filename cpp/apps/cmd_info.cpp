@@ -124,6 +124,10 @@ void print_orchard_info(const std::string& dir) {
     for (std::size_t i = 0; i < comps.size(); ++i) std::printf("%s %zu", i ? "," : "", comps[i].size());
     std::printf(")");
   }
+  if (r.connectors > 0) {
+    std::printf("; %zu connector%s joining its parts, %.1f m", r.connectors,
+                r.connectors == 1 ? "" : "s", r.connector_length_m);
+  }
   std::printf("\n");
   std::printf("orchard:    %.2f %% unknown inside\n", 100.0 * r.unknown_inside);
   std::printf("warnings:   %zu\n", r.warnings.size());

@@ -145,6 +145,11 @@ void print_summary(const OrchardMap& m, const MapArgs& a, const std::string& kin
     }
     std::printf(")");
   }
+  if (r.connectors > 0) {
+    std::printf("; %zu connector%s joining its parts, %.1f m (%.1f m over unseen ground)",
+                r.connectors, r.connectors == 1 ? "" : "s", r.connector_length_m,
+                r.connector_unknown_m);
+  }
   std::printf("\n");
   std::printf(
       "grid:       %d x %d cells at %g m: %.1f %% occupied, %.1f %% free, %.1f %% unknown\n",

@@ -1134,6 +1134,14 @@ class GraphConfig:
     def __repr__(self) -> str:
         ...
     @property
+    def connector_max_m(self) -> float:
+        """
+        parts of the graph whose nearest headland nodes lie within this are joined through the cost map; 0: never [m]
+        """
+    @connector_max_m.setter
+    def connector_max_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def d_node_m(self) -> float:
         """
         node spacing along a corridor [m]
@@ -1281,6 +1289,11 @@ class TopoGraph:
     @property
     def corridors(self) -> list[Corridor]:
         ...
+    @property
+    def edge_connector(self) -> numpy.typing.NDArray[numpy.bool]:
+        """
+        (E,) True for pieces of connectors between the graph's parts
+        """
     @property
     def edge_lateral(self) -> numpy.typing.NDArray[numpy.bool]:
         """
@@ -1566,6 +1579,17 @@ class BuildReport:
     @property
     def components(self) -> int:
         ...
+    @property
+    def connector_length_m(self) -> float:
+        ...
+    @property
+    def connector_unknown_m(self) -> float:
+        ...
+    @property
+    def connectors(self) -> int:
+        """
+        connectors joining the graph's parts through the cost map
+        """
     @property
     def corridors(self) -> int:
         ...

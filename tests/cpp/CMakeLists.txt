@@ -29,7 +29,7 @@ agronav_add_test(test_costmap mapping/test_costmap.cpp)
 agronav_add_test(test_orchard_map mapping/test_orchard_map.cpp)
 agronav_add_test(test_render mapping/test_render.cpp)
 # planning
-agronav_add_test(test_grid_search planning/test_grid_search.cpp)
+agronav_add_test(test_grid_search core/test_grid_search.cpp)
 agronav_add_test(test_planner planning/test_planner.cpp)
 agronav_add_test(test_planner_parts planning/test_planner_parts.cpp)
 agronav_add_test(test_query_allocations planning/test_query_allocations.cpp)

@@ -10,7 +10,7 @@
 #include <random>
 #include <vector>
 
-#include "agronav/planning/grid_search.hpp"
+#include "agronav/core/grid_search.hpp"
 #include "agronav/mapping/orchard_map.hpp"
 #include "agronav/planning/planner.hpp"
 

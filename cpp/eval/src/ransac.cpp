@@ -13,7 +13,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "agronav/planning/grid_search.hpp"
+#include "agronav/core/grid_search.hpp"
 #include "agronav/core/util.hpp"
 
 namespace agronav {

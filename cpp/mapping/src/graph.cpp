@@ -414,6 +414,7 @@ class GraphBuilder {
   const int nr_;
   const double cos_max_;
   const double reach_sep_;  // rows this far apart may face each other across a lane [m]
+  std::set<std::pair<int, int>> corridor_rows_;  // the row pairs that are corridors (min, max)
   std::vector<RowInfo> info_;
   std::map<std::pair<int, int>, Relation> relations_;  // computed once per ordered pair
 };
@@ -669,6 +670,8 @@ double GraphBuilder::adjacency_spacing(const Corridor& A, const Corridor& B) {
   }
   for (int ra : {A.row_a, A.row_b}) {
     for (int rb : {B.row_a, B.row_b}) {
+      // Rows that face each other across a corridor (the one between these two) are no lane.
+      if (corridor_rows_.count({std::min(ra, rb), std::max(ra, rb)})) continue;
       const Relation rel = related(ra, rb);
       if (!rel.ok || rel.separation > reach_sep_) continue;
       if (blocked(info_, ra, rb, rel, cos_max_)) continue;
@@ -702,6 +705,11 @@ void GraphBuilder::lateral_edges(const std::vector<CorridorBuild>& cbs, TopoGrap
     }
     return true;
   };
+  corridor_rows_.clear();
+  for (const CorridorBuild& c : cbs) {
+    corridor_rows_.insert({std::min(c.corridor.row_a, c.corridor.row_b),
+                           std::max(c.corridor.row_a, c.corridor.row_b)});
+  }
   std::set<std::pair<int, int>> lateral;
   for (std::size_t c1 = 0; c1 < nc; ++c1) {
     for (std::size_t c2 = c1 + 1; c2 < nc; ++c2) {

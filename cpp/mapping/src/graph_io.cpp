@@ -94,6 +94,7 @@ void write_route_graph_geojson(const std::string& path, const TopoGraph& graph) 
       ojson props{{"id", id++},           {"startid", s},
                   {"endid", t},           {"cost", e.length_m},
                   {"overridable", false}, {"metadata", {{"lateral", e.lateral}}}};
+      if (e.connector) props["metadata"]["connector"] = true;
       ojson coords = ojson::array({ojson::array({xy(graph.nodes[s]), xy(graph.nodes[t])})});
       features.push_back({{"type", "Feature"},
                           {"properties", props},
@@ -137,7 +138,7 @@ TopoGraph read_route_graph(const std::string& path) {
   struct EdgeIn {
     long long id, start, end;
     double cost;
-    bool has_cost, lateral;
+    bool has_cost, lateral, connector;
   };
   std::vector<NodeIn> nodes_in;
   std::vector<EdgeIn> edges_in;
@@ -170,7 +171,8 @@ TopoGraph read_route_graph(const std::string& path) {
         edges_in.push_back({id, pr["startid"].get<long long>(), pr["endid"].get<long long>(),
                             pr.contains("cost") ? pr["cost"].get<double>() : 0.0,
                             pr.contains("cost"),
-                            meta.contains("lateral") && meta["lateral"].get<bool>()});
+                            meta.contains("lateral") && meta["lateral"].get<bool>(),
+                            meta.contains("connector") && meta["connector"].get<bool>()});
       }
     }
   } catch (const json::exception& e) {
@@ -225,7 +227,7 @@ TopoGraph read_route_graph(const std::string& path) {
     const auto key = std::minmax(a->second, b->second);
     if (!seen.insert({key.first, key.second}).second) continue;  // the reverse direction
     const double len = e.has_cost ? e.cost : (g.nodes[b->second] - g.nodes[a->second]).norm();
-    g.edges.push_back({a->second, b->second, len, e.lateral});
+    g.edges.push_back({a->second, b->second, len, e.lateral, e.connector});
   }
   // Corridors: the agronav member, and the node order from the node metadata.
   int n_corr = 0;

@@ -31,9 +31,9 @@ static_assert(sizeof(TrunkDetectorConfig) == 280,
               "TrunkDetectorConfig changed: add the member to fields_of()");
 static_assert(sizeof(RowFitConfig) == 48, "RowFitConfig changed: add the member to fields_of()");
 static_assert(sizeof(GridConfig) == 112, "GridConfig changed: add the member to fields_of()");
-static_assert(sizeof(GraphConfig) == 88, "GraphConfig changed: add the member to fields_of()");
+static_assert(sizeof(GraphConfig) == 96, "GraphConfig changed: add the member to fields_of()");
 static_assert(sizeof(PoleConfig) == 56, "PoleConfig changed: add the member to fields_of()");
-static_assert(sizeof(MapConfig) == 584, "MapConfig changed: add the member to fields_of()");
+static_assert(sizeof(MapConfig) == 592, "MapConfig changed: add the member to fields_of()");
 #endif
 
 enum class Kind { kDouble, kInt, kPolygon };
@@ -129,6 +129,7 @@ std::vector<KeyField> fields_of(MapConfig& c) {
       d("graph", "tau_row_m", 0, 1000, gr.tau_row_m),
       d("graph", "l_max_m", 0.01, 1000, gr.l_max_m),
       d("graph", "max_spacing_ratio", 1, 10, gr.max_spacing_ratio),
+      d("graph", "connector_max_m", 0, 100000, gr.connector_max_m),
       KeyField{"graph", "driving_region", Kind::kPolygon, &gr.driving_region},
       d("poles", "min_radius_m", 0, 100, c.poles.min_radius_m),
       d("poles", "max_radius_m", 0.001, 100, c.poles.max_radius_m),

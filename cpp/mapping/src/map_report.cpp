@@ -108,6 +108,11 @@ std::vector<std::string> map_warnings(const OrchardMap& m, const WarningConfig& 
                   " components (nodes: " + sizes +
                   "): no route joins corridors of different components");
   }
+  if (r.connector_unknown_m > 0.0) {
+    out.push_back(fmt("%.1f", r.connector_unknown_m) + " m of the " +
+                  std::to_string(r.connectors) +
+                  " connectors between the graph's parts cross ground the survey did not see");
+  }
   for (const auto& [filter, n] : r.trunk_rejections) {
     if (r.trunk_clusters > 0 && 2 * n > r.trunk_clusters) {
       out.push_back("trunk filter '" + filter + "' rejected " + std::to_string(n) + " of " +

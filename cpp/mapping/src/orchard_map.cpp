@@ -26,6 +26,7 @@
 #include <type_traits>
 #include <utility>
 
+#include "agronav/mapping/connectors.hpp"
 #include "agronav/mapping/ground.hpp"
 #include "agronav/core/io.hpp"
 #include "agronav/core/version.hpp"
@@ -103,6 +104,21 @@ void fill_counts(OrchardMap* m) {
   orchard.insert(orchard.end(), m->graph.nodes.begin(), m->graph.nodes.end());
   r.unknown_inside = unknown_fraction_inside(m->occupancy, orchard);
   r.warnings = map_warnings(*m);
+}
+
+// The last steps of every build: connectors between the graph's parts through the cost map, the
+// counts and warnings of the report.
+void finish(OrchardMap* m, StageRunner* s) {
+  const ConnectorReport c = s->run("connectors", "connectors", [&] {
+    return connect_components(m->rows, m->cost, m->config.graph, &m->graph);
+  });
+  BuildReport& r = m->report;
+  r.connectors = static_cast<std::size_t>(c.connectors);
+  r.connector_length_m = c.length_m;
+  r.connector_unknown_m = c.unknown_m;
+  fill_counts(m);
+  r.warnings.insert(r.warnings.end(), c.notes.begin(), c.notes.end());
+  s->done();
 }
 
 // The region the grid of a cloud covers: the trunks' extent grown by crop_margin_m, within the
@@ -224,7 +240,7 @@ OrchardMap build_from_finite(const PointCloud& cloud, std::size_t input_points, 
   m.report.input_kind = "cloud";
   m.report.input_points = input_points;
   m.report.dropped_points = dropped;
-  StageRunner s(&m.report, progress, 7);
+  StageRunner s(&m.report, progress, 8);
   s.run("filter", "filter", [] {});
   m.report.stage_ms.back().second = filter_ms;
   if (cloud.rows() == 0) {
@@ -261,8 +277,7 @@ OrchardMap build_from_finite(const PointCloud& cloud, std::size_t input_points, 
   });
   m.cost =
       s.run("cost", "cost map", [&] { return build_costmap(m.occupancy, config.grid.d_max_m); });
-  fill_counts(&m);
-  s.done();
+  finish(&m, &s);
   return m;
 }
 
@@ -468,6 +483,9 @@ std::string agronav_yaml(const OrchardMap& m) {
     << "  edges: " << r.edges << "\n"
     << "  components: " << r.components << "\n"
     << "  component_sizes: " << list_yaml(r.component_sizes) << "\n"
+    << "  connectors: " << r.connectors << "\n"
+    << "  connector_length_m: " << format_double(r.connector_length_m) << "\n"
+    << "  connector_unknown_m: " << format_double(r.connector_unknown_m) << "\n"
     << report_quality_yaml(r)
     << "  total_ms: " << format_double(r.total_ms) << "\n"
     << "  stage_ms:\n";
@@ -511,6 +529,9 @@ void parse_agronav_yaml(const std::string& path, OrchardMap* m) {
       if (r["component_sizes"]) {
         rep.component_sizes = r["component_sizes"].as<std::vector<std::size_t>>();
       }
+      rep.connectors = r["connectors"].as<std::size_t>(0);
+      rep.connector_length_m = r["connector_length_m"].as<double>(0.0);
+      rep.connector_unknown_m = r["connector_unknown_m"].as<double>(0.0);
       parse_report_quality(r, &rep);
       rep.total_ms = r["total_ms"].as<double>(0.0);
       if (r["stage_ms"]) {
@@ -661,13 +682,12 @@ OrchardMap build_map_from_trees(const std::vector<Trunk>& trees, const MapConfig
   m.config = config;
   m.report.input_kind = "trees";
   m.report.input_points = trees.size();
-  StageRunner s(&m.report, {}, 4);
+  StageRunner s(&m.report, {}, 5);
   if (trees.empty()) throw std::invalid_argument("trees: the tree list is empty");
   m.trunks = trees;
   rows_and_graph(&m, &s);
   rasterized_grids(&m, &s);
-  fill_counts(&m);
-  s.done();
+  finish(&m, &s);
   return m;
 }
 
@@ -677,7 +697,7 @@ OrchardMap build_map_from_rows(const std::vector<TreeRow>& rows, const MapConfig
   m.config = config;
   m.report.input_kind = "lines";
   m.report.input_points = rows.size();
-  StageRunner s(&m.report, {}, 3);
+  StageRunner s(&m.report, {}, 4);
   if (rows.empty()) throw std::invalid_argument("tree lines: the list of tree lines is empty");
   for (std::size_t i = 0; i < rows.size(); ++i) {
     if (rows[i].line.size() < 2) {
@@ -689,8 +709,7 @@ OrchardMap build_map_from_rows(const std::vector<TreeRow>& rows, const MapConfig
   for (TreeRow& r : m.rows) r.trunk_ids.clear();  // no trunks exist in this map
   m.graph = s.run("graph", "graph", [&] { return build_graph(m.rows, m.config.graph); });
   rasterized_grids(&m, &s);
-  fill_counts(&m);
-  s.done();
+  finish(&m, &s);
   return m;
 }
 
@@ -703,7 +722,7 @@ OrchardMap build_map_from_occupancy(const OccupancyGrid& occupancy, const MapCon
   validate_map_config(m.config, "the occupancy grid's resolution");
   m.report.input_kind = "nav2";
   m.report.input_points = occupancy.data.size();
-  StageRunner s(&m.report, {}, 4);
+  StageRunner s(&m.report, {}, 5);
   if (occupancy.geometry.size() == 0 || occupancy.data.size() != occupancy.geometry.size()) {
     throw std::invalid_argument("occupancy map: the grid is empty or inconsistent");
   }
@@ -713,8 +732,7 @@ OrchardMap build_map_from_occupancy(const OccupancyGrid& occupancy, const MapCon
   m.occupancy = occupancy;
   m.cost =
       s.run("cost", "cost map", [&] { return build_costmap(m.occupancy, config.grid.d_max_m); });
-  fill_counts(&m);
-  s.done();
+  finish(&m, &s);
   return m;
 }
 
@@ -822,6 +840,9 @@ std::string report_to_json(const BuildReport& r) {
                                     {"edges", r.edges},
                                     {"components", r.components},
                                     {"component_sizes", r.component_sizes},
+                                    {"connectors", r.connectors},
+                                    {"connector_length_m", r.connector_length_m},
+                                    {"connector_unknown_m", r.connector_unknown_m},
                                     {"trunk_rejections", rejections},
                                     {"cropped_points", r.cropped_points},
                                     {"cloud_extent_m", r.cloud_extent_m},

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <cstdlib>
 
-#include "agronav/planning/grid_search.hpp"
+#include "agronav/core/grid_search.hpp"
 
 namespace agronav {
 

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <optional>
 #include <stdexcept>
@@ -19,7 +20,7 @@
 #include "agronav/planning/edge_index.hpp"
 #include "agronav/planning/grid_leg.hpp"
 #include "agronav/planning/route_graph.hpp"
-#include "agronav/planning/planning_cost.hpp"
+#include "agronav/mapping/cost_layers.hpp"
 #include "agronav/planning/route_search.hpp"
 #include "agronav/planning/through_route.hpp"
 
@@ -193,6 +194,7 @@ struct Planner::Impl {
   bool through_legs(Query* q, PlanResult* r) const;
   bool graph_leg(Query* q, std::size_t a, PlanResult* r) const;
   bool fallback_leg(Query* q, std::size_t a, PlanResult* r) const;
+  bool graph_legs_over_unknown(const Query& q, PlanResult* r) const;
   bool entry_and_exit(const Query& q, Polyline2D* route, PlanResult* r) const;
   bool smooth(const Polyline2D& route, const Ends& e, bool unknown, PlanResult* r) const;
   void report_path(PlanResult* r) const;
@@ -239,9 +241,12 @@ PlanResult Planner::Impl::plan(Ends ends) const {
       if (!graph_leg(&q, a, &r) && !fallback_leg(&q, a, &r)) return done(false);
     }
   }
+  const bool over_unknown = graph_legs_over_unknown(q, &r);
   Polyline2D route;
   if (!entry_and_exit(q, &route, &r)) return done(false);
-  if (!smooth(route, ends, q.unknown || !r.unknown_legs.empty(), &r)) return done(false);
+  if (!smooth(route, ends, q.unknown || over_unknown || !r.unknown_legs.empty(), &r)) {
+    return done(false);
+  }
   report_path(&r);
   return done(true);
 }
@@ -393,6 +398,27 @@ bool Planner::Impl::graph_leg(Query* q, std::size_t a, PlanResult* r) const {
   }
   q->chosen[b] = to[ti];
   q->has_chosen[b] = 1;
+  return true;
+}
+
+/// Whether the graph legs follow a connector over unknown cells (RouteGraph::crosses_unknown);
+/// if so, a warning gives how far.
+bool Planner::Impl::graph_legs_over_unknown(const Query& q, PlanResult* r) const {
+  if (!route_graph.crosses_unknown()) return false;
+  double unknown_m = 0.0;
+  for (std::size_t a = 0; a < q.pieces.size(); ++a) {
+    const int leg = static_cast<int>(a);
+    if (std::find(r->fallback_legs.begin(), r->fallback_legs.end(), leg) !=
+        r->fallback_legs.end()) {
+      continue;  // grid legs report unknown cells themselves
+    }
+    unknown_m += unknown_length_m(plan_cost, q.pieces[a]);
+  }
+  if (unknown_m <= 0.0) return false;
+  char metres[32];
+  std::snprintf(metres, sizeof metres, "%.1f", unknown_m);
+  r->warnings.push_back(std::string("the route follows a connector between parts of the graph over ") +
+                        metres + " m of ground the survey did not see");
   return true;
 }
 

@@ -45,7 +45,17 @@ std::vector<RouteGraph::Arc> RouteGraph::usable_arcs(const GridLegPlanner& grid)
     const auto& ed = graph_.edges[e];
     const Eigen::Vector2d& a = graph_.nodes[ed.a];
     const Eigen::Vector2d& b = graph_.nodes[ed.b];
-    if (!segment_is_free(grid.cost(), a, b, grid.obstacles())) continue;
+    if (!segment_is_free(grid.cost(), a, b, grid.obstacles())) {
+      // A connector across unseen ground is the map's only link between two parts: it is
+      // routed over when legs may cross unknown cells, and the route says so.
+      ObstacleModel over_unknown = grid.obstacles();
+      over_unknown.allow_unknown = true;
+      if (!(ed.connector && grid.retries_unknown() &&
+            segment_is_free(grid.cost(), a, b, over_unknown))) {
+        continue;
+      }
+      crosses_unknown_ = true;
+    }
     edge_ok_[e] = 1;
     ++n_usable_;
     arcs.push_back({ed.a, ed.b, (a - b).norm(), static_cast<int>(e)});  // weight = length

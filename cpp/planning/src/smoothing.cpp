@@ -13,7 +13,7 @@
 #include <utility>
 
 #include "agronav/planning/clearance.hpp"
-#include "agronav/planning/grid_search.hpp"
+#include "agronav/core/grid_search.hpp"
 
 namespace agronav {
 namespace {

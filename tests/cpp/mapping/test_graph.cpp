@@ -10,6 +10,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <numeric>
+#include <random>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -261,6 +262,32 @@ TEST(BuildGraph, EveryCorridorHasAHeadlandNodeBeyondEachRowEnd) {
   }
   EXPECT_EQ(g.components().size(), 1u);
   for (const auto& e : g.edges) EXPECT_LE(e.length_m, c.l_max_m + 1e-12);
+}
+
+// Each headland of a block is one lane: its lateral links join neighbouring corridors only, so
+// the corridor nodes carry 2 lateral links per inner corridor end and 1 per outer one, whatever
+// the block's size, spacing and heading (random blocks of straight rows).
+TEST(BuildGraph, HeadlandLinksJoinNeighbouringCorridorsOnly) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> spacing(2.5, 6.0), heading(0.0, kPi), length(15.0, 80.0);
+  std::uniform_int_distribution<int> n_rows(3, 9);
+  for (int trial = 0; trial < 60; ++trial) {
+    const int n = n_rows(rng);
+    const double sp = spacing(rng), th = heading(rng), len = length(rng);
+    const Eigen::Vector2d u(std::cos(th), std::sin(th)), v = perp(u);
+    std::vector<TreeRow> rows;
+    for (int r = 0; r < n; ++r) rows.push_back({{r * sp * v, r * sp * v + len * u}, {}});
+    const TopoGraph g = build_graph(rows);
+    ASSERT_EQ(g.corridors.size(), static_cast<std::size_t>(n - 1)) << "trial " << trial;
+    int links = 0;
+    for (const auto& e : g.edges) {
+      if (!e.lateral) continue;
+      links += (g.node_corridor[e.a] >= 0) + (g.node_corridor[e.b] >= 0);
+    }
+    // n − 2 lateral links per headland, each with two corridor ends.
+    EXPECT_EQ(links, 4 * (n - 2)) << "trial " << trial << ": " << n << " rows " << sp << " m apart";
+    EXPECT_EQ(g.components().size(), 1u);
+  }
 }
 
 TEST(BuildGraph, DrivingRegionBoundsTheNodes) {

@@ -489,7 +489,8 @@ TEST(BuildMap, NonFinitePointsAreDroppedAndCounted) {
   std::vector<std::string> stages;
   for (const auto& s : m.report.stage_ms) stages.push_back(s.first);
   EXPECT_EQ(stages, (std::vector<std::string>{"filter", "ground", "trunks", "rows", "graph",
-                                              "occupancy", "cost"}));
+                                              "occupancy", "cost", "connectors"}));
+  EXPECT_EQ(m.report.connectors, 0u);  // one block: nothing to join
   // The trunks are occupied, the corridors between them are not.
   for (const auto& c : centres) {
     // The cylinder's point at 45°, well inside its 5 cm cell.
@@ -559,20 +560,41 @@ TEST(BuildMapFrom, TreeLinesGiveAGraph) {
   EXPECT_THROW(build_map_from_rows({}), std::invalid_argument);
 }
 
-TEST(BuildMapFrom, ADisconnectedGraphIsReportedNotHidden) {
+std::vector<TreeRow> two_blocks_apart(double gap_m) {
   std::vector<TreeRow> rows;
-  for (const double x0 : {0.0, 200.0}) {  // two blocks 170 m apart
+  for (const double x0 : {0.0, 30.0 + gap_m}) {
     for (int r = 0; r < 3; ++r) {
       TreeRow row;
       row.line = {{x0, r * 4.0}, {x0 + 30.0, r * 4.0}};
       rows.push_back(row);
     }
   }
-  const OrchardMap m = build_map_from_rows(rows);
+  return rows;
+}
+
+TEST(BuildMapFrom, BlocksApartAreJoinedByAConnector) {
+  const OrchardMap m = build_map_from_rows(two_blocks_apart(170.0));
+  EXPECT_EQ(m.graph.corridors.size(), 4u);
+  EXPECT_EQ(m.report.components, 1u);
+  EXPECT_EQ(m.report.connectors, 1u);
+  // The nearest headland nodes lie 170 m less twice the 2 m omega margin apart, in line.
+  EXPECT_NEAR(m.report.connector_length_m, 166.0, 0.5);
+  EXPECT_TRUE(m.report.warnings.empty()) << m.report.warnings.front();
+}
+
+TEST(BuildMapFrom, ADisconnectedGraphIsReportedNotHidden) {
+  MapConfig config;
+  config.graph.connector_max_m = 100.0;  // the blocks lie 166 m apart
+  const OrchardMap m = build_map_from_rows(two_blocks_apart(170.0), config);
   EXPECT_EQ(m.graph.corridors.size(), 4u);
   EXPECT_EQ(m.report.components, 2u);
+  EXPECT_EQ(m.report.connectors, 0u);
   ASSERT_EQ(m.report.component_sizes.size(), 2u);
   EXPECT_EQ(m.report.component_sizes[0] + m.report.component_sizes[1], m.graph.nodes.size());
+  std::string all;
+  for (const auto& w : m.report.warnings) all += w + "\n";
+  EXPECT_NE(all.find("2 components"), std::string::npos) << all;
+  EXPECT_NE(all.find("graph.connector_max_m = 100"), std::string::npos) << all;
 }
 
 }  // namespace

@@ -532,43 +532,52 @@ INSTANTIATE_TEST_SUITE_P(
                       synth::Case{"curved_150m", synth::small_block("curved", 5, 30)}),
     [](const ::testing::TestParamInfo<synth::Case>& p) { return std::string(p.param.name); });
 
-TEST(SyntheticTwoBlocks, CrossBlockLegIsPlannedOnTheGridAndFlagged) {
-  const OrchardSpec spec = synth::small_block("two_blocks", 4, 12);
-  const SyntheticOrchard orchard = simulate_orchard(spec);
-  const auto map = std::make_shared<const OrchardMap>(build_map(orchard.cloud));
-  const Planner planner(map);
-  const OrchardTruth& t = orchard.truth;
-  const std::vector<int> a = synth::block_corridors(t, 0), b = synth::block_corridors(t, 1);
-  ASSERT_GE(a.size(), 2u);
-  ASSERT_GE(b.size(), 2u);
-  // Two corridors of block A, then two of block B.
-  const std::vector<int> ra(a.begin(), a.begin() + 2), rb(b.begin(), b.begin() + 2);
-  std::vector<Eigen::Vector2d> via;
-  synth::add_serpentine(t, ra, &via);
-  std::vector<Eigen::Vector2d> via_b;
-  synth::add_serpentine(t, rb, &via_b);
-  via.insert(via.end(), via_b.begin(), via_b.end());
-  const Eigen::Vector2d s = synth::beyond(t.corridors[ra[0]].centerline, false, 3.5, 0.3);
-  const Eigen::Vector2d g = synth::beyond(t.corridors[rb[1]].centerline, false, 3.5, -0.3);
-  const Pose2D start{s.x(), s.y(), 0.0}, goal{g.x(), g.y(), 0.0};
-  const PlanResult r = planner.plan(start, goal, via);
-  ASSERT_TRUE(r.ok()) << to_string(r.status) << ": " << r.message;
-  EXPECT_EQ(r.fallback_legs, std::vector<int>{4}) << r.message;  // via[3] (A) → via[4] (B)
-  EXPECT_NE(r.message.find("legs planned on the cost map"), std::string::npos);
-  expect_endpoints(r, start, goal);
-  // The blocks lie apart with unmapped ground between them: the cross-block leg may cross
-  // unknown cells (and says so), never a lethal one.
-  for (const int l : r.unknown_legs) EXPECT_EQ(l, 4);
-  if (!r.unknown_legs.empty()) {
-    EXPECT_NE(r.message.find("unknown"), std::string::npos);
-  }
-  EXPECT_TRUE(poses_are_free(r.poses, map->cost, {cost::kInscribed, !r.unknown_legs.empty()}));
-  // The error bound in the corridors the graph served: from 20 % to 80 % of each (the cross-block
-  // leg leaves block A at 20 % of its second corridor, the 80 % via point, and enters B likewise).
-  for (const int c : {ra[0], rb[1]}) {
-    const synth::Metrics m = synth::measure(t, {c}, r.poses);
-    EXPECT_LE(m.mean, 0.05) << "corridor " << c;
-    EXPECT_LE(m.max, 0.20) << "corridor " << c;
+// Two blocks apart, the second turned by 60°: the map joins them by a connector, so a route
+// through corridors of both is a graph route, and no leg crosses a tree row.
+TEST(SyntheticTwoBlocks, CrossBlockRouteIsAGraphRoute) {
+  for (const unsigned seed : {3u, 4u, 5u}) {
+    OrchardSpec spec = synth::small_block("two_blocks", 4, 12);
+    spec.seed = seed;
+    const SyntheticOrchard orchard = simulate_orchard(spec);
+    const auto map = std::make_shared<const OrchardMap>(build_map(orchard.cloud));
+    ASSERT_EQ(map->report.components, 1u) << "seed " << seed;
+    EXPECT_EQ(map->report.connectors, 1u) << "seed " << seed;
+    const Planner planner(map);
+    const OrchardTruth& t = orchard.truth;
+    const std::vector<int> a = synth::block_corridors(t, 0), b = synth::block_corridors(t, 1);
+    ASSERT_GE(a.size(), 2u);
+    ASSERT_GE(b.size(), 2u);
+    // Two corridors of block A, then two of block B.
+    const std::vector<int> ra(a.begin(), a.begin() + 2), rb(b.begin(), b.begin() + 2);
+    std::vector<Eigen::Vector2d> via;
+    synth::add_serpentine(t, ra, &via);
+    std::vector<Eigen::Vector2d> via_b;
+    synth::add_serpentine(t, rb, &via_b);
+    via.insert(via.end(), via_b.begin(), via_b.end());
+    const Eigen::Vector2d s = synth::beyond(t.corridors[ra[0]].centerline, false, 3.5, 0.3);
+    const Polyline2D& last = t.corridors[rb[1]].centerline;
+    const Eigen::Vector2d g = synth::beyond(last, false, 3.5, -0.3);
+    const Eigen::Vector2d out = last.front() - last[1];  // the goal faces out of the corridor
+    const Pose2D start{s.x(), s.y(), 0.0}, goal{g.x(), g.y(), std::atan2(out.y(), out.x())};
+    const PlanResult r = planner.plan(start, goal, via);
+    ASSERT_TRUE(r.ok()) << to_string(r.status) << ": " << r.message;
+    EXPECT_TRUE(r.fallback_legs.empty()) << r.message;
+    EXPECT_TRUE(r.unknown_legs.empty()) << r.message;
+    EXPECT_EQ(r.cusps, 0) << r.message;
+    expect_endpoints(r, start, goal);
+    // The simulated blocks lie apart with unsurveyed ground between them: the connector may
+    // cross unknown cells (the route then says so), never a lethal or inscribed one.
+    bool over_unknown = false;
+    for (const auto& w : r.warnings) over_unknown |= w.find("did not see") != std::string::npos;
+    EXPECT_TRUE(poses_are_free(r.poses, map->cost, {cost::kInscribed, over_unknown}));
+    std::vector<int> all = ra;
+    all.insert(all.end(), rb.begin(), rb.end());
+    EXPECT_EQ(synth::measure(t, all, r.poses).crossings, 0) << "seed " << seed;
+    for (const int c : all) {
+      const synth::Metrics m = synth::measure(t, {c}, r.poses);
+      EXPECT_LE(m.mean, 0.05) << "seed " << seed << ", corridor " << c;
+      EXPECT_LE(m.max, 0.20) << "seed " << seed << ", corridor " << c;
+    }
   }
 }
 

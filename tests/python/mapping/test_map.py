@@ -87,7 +87,7 @@ def test_build_map_on_a_hand_made_orchard(tmp_path: Path):
     assert dist.max() < 0.05
     assert len(m.rows) == 3 and m.report.corridors == 2 and m.report.components == 1
     assert list(m.report.stage_ms) == ["filter", "ground", "trunks", "rows", "graph",
-                                       "occupancy", "cost"]
+                                       "occupancy", "cost", "connectors"]
     assert "OrchardMap" in repr(m) and "trunks" in repr(m.report)
 
     out = tmp_path / "orchard"

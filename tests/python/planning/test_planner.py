@@ -179,8 +179,9 @@ def test_grid_planners_on_a_cost_map():
         agronav.theta_star(cost, (5, 5), (99, 5))
 
 
-def test_cross_block_leg_falls_back_to_the_grid_and_is_flagged():
-    # Two 4 x 10 blocks, the second 20 m east of the first and turned by 30 degrees.
+def test_cross_block_route_follows_the_connector_the_map_built():
+    # Two 4 x 10 blocks, the second 20 m east of the first and turned by 30 degrees: the map joins
+    # them by a connector, so the route between them is a graph route.
     x, y = np.meshgrid(np.arange(10) * TREE_SP, np.arange(4) * ROW_SP)
     a = np.column_stack([x.ravel(), y.ravel()])
     th = np.radians(30.0)
@@ -188,6 +189,9 @@ def test_cross_block_leg_falls_back_to_the_grid_and_is_flagged():
     b = a @ rot.T + np.array([45.0, 0.0])
     trees = np.vstack([a, b])
     m = agronav.build_map_from_trees(np.column_stack([trees, np.full(len(trees), 0.1)]))
+    assert m.report.components == 1
+    assert m.report.connectors == 1
+    assert np.asarray(m.graph.edge_connector).sum() > 0
     p = agronav.Planner(m)
     u = rot[:, 0]
     n = rot[:, 1]
@@ -200,8 +204,8 @@ def test_cross_block_leg_falls_back_to_the_grid_and_is_flagged():
     ]
     r = p.plan((-1.5, corridor_y(0), 0.0), (*via[-1], 0.0), via=via)
     assert r.ok, r.message
-    assert r.fallback_legs == [2]
-    assert "cost map" in r.message
+    assert r.fallback_legs == []
+    assert r.cusps == 0
     assert np.hypot(*(r.poses[-1, :2] - np.array(via[-1]))) < 0.01
 
 

@@ -37,6 +37,9 @@ struct GraphConfig {
   double omega_margin_m = 2.0;    ///< growth of a row pair's bounding box into Ω [m]
   double tau_row_m = 0.0;         ///< lateral-edge threshold; 0 derives it from the spacing [m]
   double l_max_m = 0.2;           ///< longest edge after bisection [m]
+  double connector_max_m = 200.0;  ///< parts of the graph whose nearest headland nodes lie
+                                   ///< within this are joined by a connector through the cost
+                                   ///< map (connect_components); 0: never [m]
   Polyline2D driving_region;      ///< optional polygon Ω for every corridor (closed implicitly);
                                   ///< empty: each corridor's Ω is the row pair's bounding box in
                                   ///< the corridor's own frame, grown by omega_margin_m
@@ -62,10 +65,13 @@ struct TopoGraph {
     int a = -1;
     int b = -1;
     double length_m = 0.0;
-    bool lateral = false;  ///< a cross-row (headland) edge, or a piece of one
+    bool lateral = false;    ///< a cross-row (headland) edge, or a piece of one
+    bool connector = false;  ///< a piece of a connector between parts (connect_components);
+                             ///< also lateral
 
     bool operator==(const Edge& o) const {
-      return a == o.a && b == o.b && length_m == o.length_m && lateral == o.lateral;
+      return a == o.a && b == o.b && length_m == o.length_m && lateral == o.lateral &&
+             connector == o.connector;
     }
   };
   std::vector<Eigen::Vector2d> nodes;  ///< node positions [m]
@@ -114,7 +120,8 @@ TopoGraph build_graph(const std::vector<TreeRow>& rows, const GraphConfig& confi
 /// Writes the graph in the Nav2 Route Server GeoJSON format: a FeatureCollection named "graph"
 /// with the `crs` member Nav2's saver writes; nodes are Point features (properties id, frame
 /// "map", metadata {corridor, order}); each undirected edge is two directed MultiLineString
-/// features (id, startid, endid, cost = length [m], overridable false, metadata {lateral}, and the
+/// features (id, startid, endid, cost = length [m], overridable false, metadata {lateral, connector
+/// (written only when true)}, and the
 /// segment's coordinates). Node ids are 0..N−1, edge ids follow, in one id space. A top-level
 /// "agronav" member (ignored by Nav2) keeps the corridors (rows, spacing, centerline).
 /// Throws std::runtime_error when the file cannot be written.

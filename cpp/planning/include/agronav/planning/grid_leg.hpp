@@ -10,7 +10,7 @@
 
 #include "agronav/core/grid.hpp"
 #include "agronav/core/types.hpp"
-#include "agronav/planning/grid_search.hpp"
+#include "agronav/core/grid_search.hpp"
 
 namespace agronav {
 
@@ -43,6 +43,8 @@ class GridLegPlanner {
   const CostMap& cost() const { return cost_; }
   const ObstacleModel& obstacles() const { return obstacles_; }
   const ThetaStarConfig& theta_star_config() const { return theta_star_; }
+  /// Legs that may use unknown cells are searched again over them (see the constructor).
+  bool retries_unknown() const { return retry_unknown_; }
 
  private:
   const CostMap& cost_;

@@ -8,7 +8,7 @@
 #include "agronav/core/grid.hpp"
 #include "agronav/core/types.hpp"
 #include "agronav/mapping/orchard_map.hpp"
-#include "agronav/planning/grid_search.hpp"
+#include "agronav/core/grid_search.hpp"
 #include "agronav/planning/plan_result.hpp"
 #include "agronav/planning/smoothing.hpp"
 

@@ -34,6 +34,9 @@ class RouteGraph {
   /// Whether graph edge e is routed over (it touches no blocked cell).
   bool usable(int e) const { return edge_ok_[e] != 0; }
   std::size_t usable_edges() const { return n_usable_; }
+  /// Some connector edge is routed over unknown cells: the map joined its parts across ground
+  /// the survey did not see, and the grid planner lets legs cross it (retries_unknown).
+  bool crosses_unknown() const { return crosses_unknown_; }
   /// Connected component of a graph node (bridges included).
   int component(int node) const { return component_[node]; }
 
@@ -77,6 +80,7 @@ class RouteGraph {
   const TopoGraph& graph_;
   std::vector<char> edge_ok_;
   std::size_t n_usable_ = 0;
+  bool crosses_unknown_ = false;
   std::vector<int> component_;
   std::vector<Bridge> bridges_;
   std::vector<Chain> chains_;

@@ -2,7 +2,7 @@
 // Grid A* (NavFn cost model) and Lazy Theta* (nav2_theta_star_planner semantics) on flat arrays
 // with a binary heap. Scratch buffers are per thread and reused across calls; a generation stamp
 // marks which entries belong to the current search, so nothing is cleared between queries.
-#include "agronav/planning/grid_search.hpp"
+#include "agronav/core/grid_search.hpp"
 
 #include <algorithm>
 #include <array>

@@ -8,7 +8,7 @@
 #include <random>
 #include <stdexcept>
 
-#include "agronav/planning/grid_search.hpp"
+#include "agronav/core/grid_search.hpp"
 
 namespace agronav {
 namespace {

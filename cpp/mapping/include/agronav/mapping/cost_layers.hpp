@@ -26,6 +26,9 @@ std::vector<float> lethal_distance_m(const CostMap& cost);
 /// robot's inscribed radius. robot_radius_m = 0 changes nothing.
 void inflate_inscribed(const std::vector<float>& distance, double robot_radius_m, CostMap* cost);
 
+/// Length of a polyline over unknown (255) cells of the cost map [m], sampled every half cell.
+double unknown_length_m(const CostMap& cost, const Polyline2D& line);
+
 /// A corridor narrower than the robot: at `where` on its centerline the nearest lethal cell is
 /// `clearance_m` away, less than the robot radius.
 struct NarrowCorridor {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "agronav/planning/planning_cost.hpp"
+#include "agronav/mapping/cost_layers.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -89,6 +89,22 @@ std::vector<NarrowCorridor> narrow_corridors(const TopoGraph& graph, const CostM
     if (worst.clearance_m < robot_radius_m) out.push_back(worst);
   }
   return out;
+}
+
+double unknown_length_m(const CostMap& cost, const Polyline2D& line) {
+  const GridGeometry& geo = cost.geometry;
+  const double step = 0.5 * geo.resolution_m;
+  double len = 0.0;
+  for (std::size_t i = 1; i < line.size(); ++i) {
+    const double seg = (line[i] - line[i - 1]).norm();
+    const int n = std::max(1, static_cast<int>(std::ceil(seg / step)));
+    for (int k = 0; k < n; ++k) {
+      const Eigen::Vector2d p = line[i - 1] + (line[i] - line[i - 1]) * ((k + 0.5) / n);
+      const auto c = geo.world_to_cell(p.x(), p.y());
+      if (c && cost.data[geo.index(c->x(), c->y())] == cost::kUnknown) len += seg / n;
+    }
+  }
+  return len;
 }
 
 }  // namespace agronav
