@@ -90,6 +90,9 @@ void bind_planner(py::module_& m) {
         py::arg("source") = "<string>");
   m.def("load_planner_config", &load_planner_config, py::arg("path"));
   m.def("dump_planner_config", &dump_planner_config, py::arg("config") = PlannerConfig{});
+  m.def("inscribed_radius_m", &inscribed_radius_m, py::arg("config"),
+        "the radius the planner inflates by: the footprint's inscribed radius, else "
+        "robot_radius_m [m]");
 
   py::class_<StageTimes>(m, "StageTimes", "Wall time of each stage of one query [ms]")
       .def_readonly("snap_ms", &StageTimes::snap_ms)
@@ -170,6 +173,9 @@ void bind_planner(py::module_& m) {
           "through via poses (x, y, yaw): each yaw fixes the direction of travel there")
       .def_property_readonly("config", &Planner::config)
       .def_property_readonly("notes", &Planner::notes)
+      .def("planning_cost", &Planner::planning_cost,
+           "the cost map the planner plans on (a copy): the map's, with the robot's inscribed "
+           "radius (253) and, with rows_are_walls, the tree-row lines (254) drawn in")
       .def_property_readonly("usable_edges", &Planner::usable_edges)
       .def_property_readonly("blocked_edges", &Planner::blocked_edges);
 

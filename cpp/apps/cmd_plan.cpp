@@ -139,7 +139,7 @@ struct PlanArgs {
   std::string map_dir, start, goal, out, planner = "agronav";
   std::vector<std::string> via;
   bool json = false;
-  std::string planner_config;
+  std::string planner_config, footprint;
   std::optional<double> robot_radius, min_turning_radius;
   bool allow_unknown = false;
 };
@@ -152,14 +152,23 @@ PlannerConfig planner_config(const PlanArgs& a) {
   } catch (const std::invalid_argument& e) {
     bad_argument("--planner-config", e.what());
   }
+  if (!a.footprint.empty()) {
+    try {  // Nav2's footprint string is a YAML flow list
+      c.footprint = parse_planner_config("footprint: " + a.footprint, "--footprint").footprint;
+    } catch (const std::invalid_argument& e) {
+      bad_argument("--footprint", e.what());
+    }
+    c.robot_radius_m = 0.0;  // the footprint's inscribed radius replaces a configured radius
+  }
   if (a.robot_radius) c.robot_radius_m = *a.robot_radius;
   if (a.min_turning_radius) c.min_turning_radius_m = *a.min_turning_radius;
   if (a.allow_unknown) c.obstacles.allow_unknown = true;
   try {
     validate(c);
   } catch (const std::invalid_argument& e) {
-    bad_argument(a.robot_radius || a.min_turning_radius ? "--robot-radius/--min-turning-radius"
-                                                        : "--planner-config",
+    bad_argument(a.robot_radius || a.min_turning_radius || !a.footprint.empty()
+                     ? "--robot-radius/--footprint/--min-turning-radius"
+                     : "--planner-config",
                  e.what());
   }
   return c;
@@ -181,6 +190,9 @@ void add_plan_commands(CLI::App& app) {
                    "planner settings as YAML (see dump-config --planner)");
   plan->add_option("--robot-radius", a->robot_radius,
                    "robot radius: cells this near an obstacle are inscribed [m]");
+  plan->add_option("--footprint", a->footprint,
+                   "robot outline as Nav2's footprint, \"[[x, y], ...]\" in the robot frame; its "
+                   "inscribed radius is the robot radius [m]");
   plan->add_option("--min-turning-radius", a->min_turning_radius,
                    "tightest turn the robot drives, 0 turns in place [m]");
   plan->add_flag("--allow-unknown", a->allow_unknown, "unknown (unseen) cells are passable");

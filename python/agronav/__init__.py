@@ -116,6 +116,7 @@ from .planning import (
     ThetaStarConfig,
     astar,
     dump_planner_config,
+    inscribed_radius_m,
     load_planner_config,
     theta_star,
 )
@@ -197,6 +198,7 @@ __all__ = [
     "evaluate_path_arrays",
     "extract_poles",
     "fit_rows",
+    "inscribed_radius_m",
     "inspect_cloud",
     "linear_cost",
     "load_map",

@@ -7,7 +7,7 @@ import numpy
 import numpy.typing
 import os
 import typing
-__all__: list[str] = ['BuildReport', 'CloudInfo', 'CloudStats', 'CloudStatsConfig', 'Corridor', 'CostMap', 'GraphConfig', 'GridConfig', 'GridGeometry', 'GroundConfig', 'GroundModel', 'MapConfig', 'MapMetadata', 'MapMode', 'MidlineEstimate', 'ObstacleModel', 'OccupancyGrid', 'OrchardBlockSpec', 'OrchardCorridor', 'OrchardMap', 'OrchardRow', 'OrchardSpec', 'OrchardTree', 'OrchardTruth', 'PathMetrics', 'PathMetricsConfig', 'PlanResult', 'PlanStatus', 'Planner', 'PlannerConfig', 'PoleConfig', 'RansacConfig', 'RowFitConfig', 'RowLineFit', 'SmoothingConfig', 'StageTimes', 'Summary', 'ThetaStarConfig', 'TopoGraph', 'TreeRow', 'TrunkDetectorConfig', 'TrunkStats', 'astar', 'build_costmap', 'build_graph', 'build_map', 'build_map_from_occupancy', 'build_map_from_rows', 'build_map_from_trees', 'build_occupancy', 'clearance_profile', 'cloud_stats', 'corridor_coverage', 'count_crossings', 'detect_trunks', 'dump_map_config', 'dump_planner_config', 'estimate_ground', 'estimate_midline', 'evaluate_path_arrays', 'extract_poles', 'fit_rows', 'inspect_cloud', 'linear_cost', 'lio_sam_apple_reference', 'load_map', 'load_map_config', 'load_planner_config', 'lonlat_to_local', 'orchard_ground_height', 'orchard_preset', 'orchard_preset_names', 'parse_map_config', 'parse_planner_config', 'plan_with', 'polyline_length', 'ransac_midline_plan', 'read_cloud', 'read_cost_image', 'read_nav2_map', 'read_route_graph_geojson', 'read_rows_geojson', 'read_tree_csv', 'read_tree_lines_geojson', 'reference_points', 'render_map', 'row_extent', 'save_map', 'simulate_orchard', 'summarize', 'theta_star', 'traversed_corridors_of', 'version', 'write_cloud_pcd', 'write_cost_image', 'write_nav2_map', 'write_png', 'write_route_graph_geojson', 'write_rows_geojson']
+__all__: list[str] = ['BuildReport', 'CloudInfo', 'CloudStats', 'CloudStatsConfig', 'Corridor', 'CostMap', 'GraphConfig', 'GridConfig', 'GridGeometry', 'GroundConfig', 'GroundModel', 'MapConfig', 'MapMetadata', 'MapMode', 'MidlineEstimate', 'ObstacleModel', 'OccupancyGrid', 'OrchardBlockSpec', 'OrchardCorridor', 'OrchardMap', 'OrchardRow', 'OrchardSpec', 'OrchardTree', 'OrchardTruth', 'PathMetrics', 'PathMetricsConfig', 'PlanResult', 'PlanStatus', 'Planner', 'PlannerConfig', 'PoleConfig', 'RansacConfig', 'RowFitConfig', 'RowLineFit', 'SmoothingConfig', 'StageTimes', 'Summary', 'ThetaStarConfig', 'TopoGraph', 'TreeRow', 'TrunkDetectorConfig', 'TrunkStats', 'astar', 'build_costmap', 'build_graph', 'build_map', 'build_map_from_occupancy', 'build_map_from_rows', 'build_map_from_trees', 'build_occupancy', 'clearance_profile', 'cloud_stats', 'corridor_coverage', 'count_crossings', 'detect_trunks', 'dump_map_config', 'dump_planner_config', 'estimate_ground', 'estimate_midline', 'evaluate_path_arrays', 'extract_poles', 'fit_rows', 'inscribed_radius_m', 'inspect_cloud', 'linear_cost', 'lio_sam_apple_reference', 'load_map', 'load_map_config', 'load_planner_config', 'lonlat_to_local', 'orchard_ground_height', 'orchard_preset', 'orchard_preset_names', 'parse_map_config', 'parse_planner_config', 'plan_with', 'polyline_length', 'ransac_midline_plan', 'read_cloud', 'read_cost_image', 'read_nav2_map', 'read_route_graph_geojson', 'read_rows_geojson', 'read_tree_csv', 'read_tree_lines_geojson', 'reference_points', 'render_map', 'row_extent', 'save_map', 'simulate_orchard', 'summarize', 'theta_star', 'traversed_corridors_of', 'version', 'write_cloud_pcd', 'write_cost_image', 'write_nav2_map', 'write_png', 'write_route_graph_geojson', 'write_rows_geojson']
 class ObstacleModel:
     """
     Which cost-map cells are obstacles (Nav2 lethal_from, allow_unknown)
@@ -1891,6 +1891,14 @@ class PlannerConfig:
     def fallback_window_margin_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def footprint(self) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]]:
+        """
+        the robot's outline in its own frame as Nav2's footprint, [[x, y], ...]; its inscribed radius takes robot_radius_m's place [m]
+        """
+    @footprint.setter
+    def footprint(self, arg0: collections.abc.Sequence[typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"]]) -> None:
+        ...
+    @property
     def goal_tolerance_m(self) -> float:
         """
         a start, goal or via point on an obstacle cell moves to the nearest free cell within this; 0 refuses it [m]
@@ -2039,6 +2047,10 @@ class Planner:
     def plan_through(self, start: typing.Any, goal: typing.Any, via: list) -> PlanResult:
         """
         through via poses (x, y, yaw): each yaw fixes the direction of travel there
+        """
+    def planning_cost(self) -> CostMap:
+        """
+        the cost map the planner plans on (a copy): the map's, with the robot's inscribed radius (253) and, with rows_are_walls, the tree-row lines (254) drawn in
         """
     @property
     def blocked_edges(self) -> int:
@@ -2341,6 +2353,10 @@ def extract_poles(grid: OccupancyGrid, config: PoleConfig = ...) -> numpy.typing
     ...
 def fit_rows(trunks: typing.Any, config: RowFitConfig = ...) -> list[TreeRow]:
     ...
+def inscribed_radius_m(config: PlannerConfig) -> float:
+    """
+    the radius the planner inflates by: the footprint's inscribed radius, else robot_radius_m [m]
+    """
 def inspect_cloud(path: str) -> CloudInfo:
     ...
 def linear_cost(d_m: typing.SupportsFloat | typing.SupportsIndex, d_max_m: typing.SupportsFloat | typing.SupportsIndex) -> int:

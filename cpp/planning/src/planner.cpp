@@ -15,6 +15,7 @@
 #include <sstream>
 #include <utility>
 
+#include "agronav/core/geometry.hpp"
 #include "agronav/core/util.hpp"
 #include "agronav/planning/clearance.hpp"
 #include "agronav/planning/edge_index.hpp"
@@ -25,6 +26,26 @@
 #include "agronav/planning/through_route.hpp"
 
 namespace agronav {
+
+double inscribed_radius_m(const PlannerConfig& config) {
+  const Polyline2D& f = config.footprint;
+  if (f.empty()) return config.robot_radius_m;
+  // Inside a simple polygon the origin lies on the same side of every edge (a convex outline, as
+  // Nav2 footprints are); otherwise it is outside, and the radius is 0.
+  double radius = std::numeric_limits<double>::infinity();
+  int side = 0;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    const Eigen::Vector2d a = f[i], b = f[(i + 1) % f.size()];
+    const double len = (b - a).norm();
+    if (!(len > 0.0)) continue;
+    const double c = cross2(b - a, -a) / len;  // signed distance of the origin from edge a→b
+    const int s = c > 0.0 ? 1 : (c < 0.0 ? -1 : 0);
+    if (s == 0 || (side != 0 && s != side)) return 0.0;
+    side = s;
+    radius = std::min(radius, std::abs(c));
+  }
+  return std::isfinite(radius) ? radius : 0.0;
+}
 
 void validate(const PlannerConfig& c) {
   auto positive = [](double v, const char* name) {
@@ -41,6 +62,23 @@ void validate(const PlannerConfig& c) {
   non_negative(c.entry_window_margin_m, "entry_window_margin_m");
   non_negative(c.fallback_window_margin_m, "fallback_window_margin_m");
   non_negative(c.robot_radius_m, "robot_radius_m");
+  if (!c.footprint.empty()) {
+    if (c.robot_radius_m > 0.0) {
+      throw std::invalid_argument(
+          "PlannerConfig: set robot_radius_m or footprint, not both (the footprint's inscribed "
+          "radius is the robot radius)");
+    }
+    if (c.footprint.size() < 3) {
+      throw std::invalid_argument("PlannerConfig.footprint must have at least 3 corners");
+    }
+    for (const auto& p : c.footprint) {
+      if (!p.allFinite()) throw std::invalid_argument("PlannerConfig.footprint: a corner is not finite");
+    }
+    if (!(inscribed_radius_m(c) > 0.0)) {
+      throw std::invalid_argument(
+          "PlannerConfig.footprint must enclose the robot's origin (0, 0) with a non-zero area");
+    }
+  }
   non_negative(c.min_turning_radius_m, "min_turning_radius_m");
   non_negative(c.goal_tolerance_m, "goal_tolerance_m");
   non_negative(c.heading_lead_m, "heading_lead_m");
@@ -83,11 +121,12 @@ CostMap make_planning_cost(const std::shared_ptr<const OrchardMap>& map,
                            const PlannerConfig& config, std::vector<std::string>* notes) {
   CostMap cost = checked_cost(map, config);
   if (config.rows_are_walls) draw_row_walls(map->rows, &cost);
-  if (config.robot_radius_m > 0.0) {
+  const double radius = inscribed_radius_m(config);
+  if (radius > 0.0) {
     const std::vector<float> dist = lethal_distance_m(cost);
-    inflate_inscribed(dist, config.robot_radius_m, &cost);
-    for (const NarrowCorridor& n : narrow_corridors(map->graph, cost, dist, config.robot_radius_m)) {
-      notes->push_back(n.describe(map->graph, config.robot_radius_m));
+    inflate_inscribed(dist, radius, &cost);
+    for (const NarrowCorridor& n : narrow_corridors(map->graph, cost, dist, radius)) {
+      notes->push_back(n.describe(map->graph, radius));
     }
   }
   return cost;

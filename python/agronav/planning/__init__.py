@@ -12,6 +12,7 @@ from .planner import (
     ThetaStarConfig,
     astar,
     dump_planner_config,
+    inscribed_radius_m,
     load_planner_config,
     theta_star,
 )
@@ -27,6 +28,7 @@ __all__ = [
     "ThetaStarConfig",
     "astar",
     "dump_planner_config",
+    "inscribed_radius_m",
     "load_planner_config",
     "theta_star",
 ]

@@ -38,6 +38,7 @@ __all__ = [
     "StageTimes",
     "ThetaStarConfig",
     "dump_planner_config",
+    "inscribed_radius_m",
     "load_planner_config",
     "astar",
     "theta_star",
@@ -161,6 +162,11 @@ class Planner:
         """What the constructor found that limits the routes (corridors narrower than the robot)."""
         return list(self._p.notes)
 
+    def planning_cost(self) -> CostMap:
+        """The cost map the planner plans on (a copy): the map's, with the robot's inscribed
+        radius (253) and, with ``rows_are_walls``, the tree-row lines (254) drawn in."""
+        return self._p.planning_cost()
+
     def plan(
         self,
         start: PoseLike,
@@ -251,6 +257,13 @@ def load_planner_config(path: str) -> PlannerConfig:
     """A :class:`PlannerConfig` from a YAML file (the keys :func:`dump_planner_config` writes;
     absent keys keep their default). Raises ``ValueError`` naming the file and the bad key."""
     return _core.load_planner_config(str(path))
+
+
+def inscribed_radius_m(config: PlannerConfig) -> float:
+    """The radius the planner inflates the cost map by [m]: the inscribed radius of
+    ``config.footprint`` (the distance from the robot's origin to its nearest edge, as Nav2) when
+    it is set, else ``config.robot_radius_m``."""
+    return float(_core.inscribed_radius_m(config))
 
 
 def dump_planner_config(config: PlannerConfig | None = None) -> str:

@@ -255,6 +255,59 @@ TEST(Footprint, DefaultPresetSerpentineWithHalfMetreRadius) {
               r.poses.size(), r.cusps, r.message.c_str());
 }
 
+TEST(Footprint, PolygonInscribedRadiusAsNav2) {
+  PlannerConfig c;
+  c.footprint = {{0.5, 0.3}, {0.5, -0.3}, {-0.5, -0.3}, {-0.5, 0.3}};  // 1.0 × 0.6 m, centred
+  EXPECT_NEAR(inscribed_radius_m(c), 0.3, 1e-12);
+  c.footprint = {{0.8, 0.35}, {-0.2, 0.35}, {-0.2, -0.35}, {0.8, -0.35}};  // the other turn, off
+  EXPECT_NEAR(inscribed_radius_m(c), 0.2, 1e-12);                        // centre: the rear edge
+  std::vector<Eigen::Vector2d> hexagon;
+  for (int k = 0; k < 6; ++k) hexagon.emplace_back(std::cos(k * kPi / 3), std::sin(k * kPi / 3));
+  c.footprint = hexagon;
+  EXPECT_NEAR(inscribed_radius_m(c), std::sqrt(3.0) / 2.0, 1e-12);
+  EXPECT_NO_THROW(validate(c));
+  PlannerConfig both = c;
+  both.robot_radius_m = 0.4;
+  EXPECT_THROW(validate(both), std::invalid_argument);
+  PlannerConfig outside;
+  outside.footprint = {{0.2, 0.1}, {0.8, 0.1}, {0.8, 0.5}};  // the origin is not inside
+  EXPECT_EQ(inscribed_radius_m(outside), 0.0);
+  EXPECT_THROW(validate(outside), std::invalid_argument);
+  PlannerConfig line;
+  line.footprint = {{0.5, 0.0}, {-0.5, 0.0}};
+  EXPECT_THROW(validate(line), std::invalid_argument);
+  // YAML as Nav2 writes it, and back.
+  const PlannerConfig y =
+      parse_planner_config("footprint: [[0.5, 0.3], [0.5, -0.3], [-0.5, -0.3], [-0.5, 0.3]]");
+  ASSERT_EQ(y.footprint.size(), 4u);
+  EXPECT_EQ(y.footprint[1], Eigen::Vector2d(0.5, -0.3));
+  EXPECT_EQ(parse_planner_config(dump_planner_config(y)).footprint, y.footprint);
+  try {
+    parse_planner_config("footprint: [[0.5, 0.3, 1.0]]", "robot.yaml");
+    ADD_FAILURE() << "a three-number corner was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("robot.yaml: footprint: point 0"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(Footprint, APolygonInflatesTheCostMapByItsInscribedRadius) {
+  const BlockScene b;
+  const Scene scene = test::make_scene_with_rows({b}, 1);
+  PlannerConfig round;
+  round.robot_radius_m = 0.35;
+  PlannerConfig box;
+  box.footprint = {{0.6, 0.35}, {-0.4, 0.35}, {-0.4, -0.35}, {0.6, -0.35}};
+  const Planner a(scene.map, round), p(scene.map, box);
+  EXPECT_EQ(a.planning_cost().data, p.planning_cost().data);
+  const test::Route route = test::serpentine(b, 0, 0, 2);
+  const PlanResult ra = a.plan(route.start, route.goal, route.via);
+  const PlanResult rp = p.plan(route.start, route.goal, route.via);
+  ASSERT_TRUE(rp.ok()) << rp.message;
+  ASSERT_EQ(ra.poses.size(), rp.poses.size());
+  EXPECT_TRUE(poses_are_free(rp.poses, p.planning_cost()));
+}
+
 TEST(Endpoints, UnknownCellsAcceptedWithAWarningLethalOnesMovedWithinTolerance) {
   const BlockScene b;
   Scene scene = test::make_scene_with_rows({b}, 2);

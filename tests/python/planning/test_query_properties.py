@@ -89,3 +89,31 @@ def test_cli_planner_settings(tmp_path: Path):
     assert r.returncode == 1, r.stdout
     r = subprocess.run([*base, "--robot-radius", "-1"], capture_output=True, text=True)
     assert r.returncode == 2 and "robot_radius_m" in r.stderr
+    # Nav2's footprint string: its inscribed radius (0.35 m here) is the robot radius; the
+    # footprint replaces the file's 3 m radius.
+    footprint = "[[0.6, 0.35], [-0.4, 0.35], [-0.4, -0.35], [0.6, -0.35]]"
+    doc = json.loads(subprocess.run([*base, "--planner-config", tmp_path / "p.yaml",
+                                     "--footprint", footprint], capture_output=True, text=True,
+                                    check=True).stdout)
+    assert doc["status"] == "OK"
+    r = subprocess.run([*base, "--footprint", "[[1, 1], [2, 1], [2, 2]]"], capture_output=True,
+                       text=True)
+    assert r.returncode == 2 and "--footprint" in r.stderr and "origin" in r.stderr
+
+
+def test_footprint_in_python_is_the_robot_radius_of_its_inscribed_circle():
+    x, y = np.meshgrid(np.arange(12) * 2.5, np.arange(4) * 4.0)
+    trees = np.column_stack([x.ravel(), y.ravel(), np.full(x.size, 0.1)])
+    m = agronav.build_map_from_trees(trees)
+    box = agronav.PlannerConfig(footprint=[[0.6, 0.35], [-0.4, 0.35], [-0.4, -0.35], [0.6, -0.35]])
+    disc = agronav.PlannerConfig(robot_radius_m=0.35)
+    a, b = agronav.Planner(m, box), agronav.Planner(m, disc)
+    assert np.array_equal(a.planning_cost().data, b.planning_cost().data)
+    assert (a.planning_cost().data == 253).any()
+    assert "footprint: [[0.6, 0.35]" in agronav.dump_planner_config(box)
+    import pytest
+
+    with pytest.raises(ValueError, match="footprint"):
+        agronav.PlannerConfig(footprint=[[1, 2, 3]])
+    with pytest.raises(ValueError, match="not both"):
+        agronav.Planner(m, agronav.PlannerConfig(robot_radius_m=0.3, footprint=box.footprint))

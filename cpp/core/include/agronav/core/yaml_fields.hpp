@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "agronav/core/fields.hpp"
+#include "agronav/core/types.hpp"
 #include "agronav/core/util.hpp"
 
 namespace agronav::yaml_fields {
@@ -25,6 +26,13 @@ void emit_value(YAML::Emitter& out, const T& v) {
       emit_value(out, v.*(f.member));
     });
     out << YAML::EndMap;
+  } else if constexpr (std::is_same_v<T, Polyline2D>) {
+    out << YAML::Flow << YAML::BeginSeq;
+    for (const auto& p : v) {
+      out << YAML::Flow << YAML::BeginSeq << detail::format_double(p.x())
+          << detail::format_double(p.y()) << YAML::EndSeq;
+    }
+    out << YAML::EndSeq;
   } else if constexpr (std::is_same_v<T, bool>) {
     out << (v ? "true" : "false");
   } else if constexpr (std::is_same_v<T, std::uint8_t>) {
@@ -59,6 +67,23 @@ void read_value(const YAML::Node& node, T* v, const std::string& source, const s
                                     did_you_mean(key, names));
       }
     }
+  } else if constexpr (std::is_same_v<T, Polyline2D>) {
+    // A list of [x, y] points, as Nav2 writes a footprint.
+    if (!node.IsSequence()) throw std::invalid_argument(where + ": expected a list of [x, y]");
+    Polyline2D line;
+    for (const auto& p : node) {
+      double x = 0.0, y = 0.0;
+      try {
+        if (!p.IsSequence() || p.size() != 2) throw YAML::Exception(YAML::Mark(), "");
+        x = p[0].as<double>();
+        y = p[1].as<double>();
+      } catch (const YAML::Exception&) {
+        throw std::invalid_argument(where + ": point " + std::to_string(line.size()) +
+                                    " is not [x, y] with two numbers");
+      }
+      line.emplace_back(x, y);
+    }
+    *v = std::move(line);
   } else {
     if (!node.IsScalar()) throw std::invalid_argument(where + ": expected a single value");
     try {

@@ -23,6 +23,9 @@ struct PlannerConfig {
   bool fallback_allow_unknown = true;  ///< grid legs the graph cannot serve (and the baselines)
                                        ///< may cross unknown cells when known ones give no path
   double robot_radius_m = 0.0;  ///< cells nearer than this to a lethal cell are inscribed (253) [m]
+  Polyline2D footprint;  ///< the robot's outline in its own frame (x forward), as Nav2's
+                         ///< `footprint`: at least 3 corners around the origin; its inscribed
+                         ///< radius takes robot_radius_m's place (set one of the two) [m]
   double min_turning_radius_m = 0.0;  ///< tightest turn the robot drives; 0: turns in place [m]
   double goal_tolerance_m = 0.0;  ///< a start, goal or via point on an obstacle cell moves to the
                                   ///< nearest free cell within this; 0 refuses it [m]
@@ -52,6 +55,9 @@ struct ConfigFields<PlannerConfig> {
             "known ones give no path"),
       field("robot_radius_m", &PlannerConfig::robot_radius_m,
             "cells nearer than this to a lethal cell are inscribed (253) [m]"),
+      field("footprint", &PlannerConfig::footprint,
+            "the robot's outline in its own frame as Nav2's footprint, [[x, y], ...]; its "
+            "inscribed radius takes robot_radius_m's place [m]"),
       field("min_turning_radius_m", &PlannerConfig::min_turning_radius_m,
             "tightest turn the robot drives; 0: turns in place [m]"),
       field("goal_tolerance_m", &PlannerConfig::goal_tolerance_m,
@@ -80,6 +86,11 @@ std::string dump_planner_config(const PlannerConfig& config = {});
 
 /// Throws std::invalid_argument naming the first bad member.
 void validate(const PlannerConfig& config);
+
+/// The radius the planner inflates the cost map by (253): the footprint's inscribed radius (the
+/// distance from the origin to its nearest edge, as Nav2 computes it) when a footprint is set,
+/// else robot_radius_m.
+double inscribed_radius_m(const PlannerConfig& config);
 
 /// The row-centered planner over a built OrchardMap. Immutable after construction; plan() is
 /// const and safe to call from several threads at once (its scratch buffers are per thread).
