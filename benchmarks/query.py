@@ -6,7 +6,7 @@
    two via points per corridor choose it and its direction, start and goal lie in the headlands.
    Every route is planned by ``method="agronav"``, ``"thetastar"`` and ``"astar"`` through the
    same Planner (same map, cost map, obstacle model and via points), and by pyastar2d on the same
-   cost map (NavFn cell weights, leg by leg) when it is installed. Prints p50/p90/p99, agronav's
+   cost map (NavFn cell weights, leg by leg) when it is installed. Prints p50/p90/p99/max, agronav's
    stage breakdown, the ratios, the map build time per million points and the peak RSS.
    ``lio_sam`` is the SLAM-like feature map; ``lio_sam_sparse_ground`` is that cloud with 90 % of
    its ground points dropped (points within 0.15 m of the lowest point of their 1 m cell), so
@@ -169,12 +169,13 @@ def bench_preset(name: str, args, rng) -> dict:
         rows["pyastar2d"] = [ms for ok, ms in (pa.plan(*r) for r in grid) if ok]
     med = {m: pct(v, 50) for m, v in rows.items()}
     print(f"agronav: {len(a['total_ms'])} ok, {fail} failed, {repairs} needed smoothing repairs")
-    print("| planner | queries | p50 [ms] | p90 [ms] | p99 [ms] | agronav faster by |")
-    print("|---|---|---|---|---|---|")
+    print("| planner | queries | p50 [ms] | p90 [ms] | p99 [ms] | max [ms] | agronav faster by |")
+    print("|---|---|---|---|---|---|---|")
     for m, v in rows.items():
+        worst = max(v) if v else float("nan")
         print(
             f"| {m} | {len(v)} | {med[m]:.3f} | {pct(v, 90):.3f} | {pct(v, 99):.3f} | "
-            f"{med[m] / med['agronav']:.0f} x |"
+            f"{worst:.3f} | {med[m] / med['agronav']:.0f} x |"
         )
     if pyastar2d is None:
         print("(pyastar2d not installed: pip install pyastar2d to add it)")

@@ -81,7 +81,8 @@ void bind_planner(py::module_& m) {
       .value("START_OCCUPIED", PlanStatus::kStartOccupied)
       .value("GOAL_OCCUPIED", PlanStatus::kGoalOccupied)
       .value("INVALID_VIA", PlanStatus::kInvalidVia)
-      .value("NO_VALID_PATH", PlanStatus::kNoValidPath);
+      .value("NO_VALID_PATH", PlanStatus::kNoValidPath)
+      .value("LIMIT_EXCEEDED", PlanStatus::kLimitExceeded);
 
   bind_config<SmoothingConfig>(m, "B-spline smoothing, resampling and the safety check");
   bind_config<ThetaStarConfig>(m, "Theta*'s cost weights (nav2_theta_star_planner)");

@@ -1725,10 +1725,13 @@ class PlanStatus:
       INVALID_VIA
     
       NO_VALID_PATH
+    
+      LIMIT_EXCEEDED
     """
     GOAL_OCCUPIED: typing.ClassVar[PlanStatus]
     GOAL_OUTSIDE_MAP: typing.ClassVar[PlanStatus]
     INVALID_VIA: typing.ClassVar[PlanStatus]
+    LIMIT_EXCEEDED: typing.ClassVar[PlanStatus]
     NO_VALID_PATH: typing.ClassVar[PlanStatus]
     OK: typing.ClassVar[PlanStatus]
     START_OCCUPIED: typing.ClassVar[PlanStatus]
@@ -1915,12 +1918,36 @@ class PlannerConfig:
     def heading_lead_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def max_grid_expansions(self) -> int:
+        """
+        cells the grid legs of one query may expand in all (entry, exit, fallback legs); beyond: LIMIT_EXCEEDED
+        """
+    @max_grid_expansions.setter
+    def max_grid_expansions(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_poses(self) -> int:
+        """
+        a path that would hold more poses is refused (LIMIT_EXCEEDED)
+        """
+    @max_poses.setter
+    def max_poses(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
     def max_snap_distance_m(self) -> float:
         """
         farther from every usable edge, a point is off-graph [m]
         """
     @max_snap_distance_m.setter
     def max_snap_distance_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_via_points(self) -> int:
+        """
+        a query with more via points is refused (LIMIT_EXCEEDED)
+        """
+    @max_via_points.setter
+    def max_via_points(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
     def min_turning_radius_m(self) -> float:

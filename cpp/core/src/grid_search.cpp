@@ -233,7 +233,7 @@ std::optional<CellPath> astar(const CostMap& cost, const Eigen::Vector2i& start,
 
 std::optional<CellPath> astar(const CostMap& cost, const Eigen::Vector2i& start,
                               const Eigen::Vector2i& goal, const ObstacleModel& config,
-                              const CellWindow& window) {
+                              const CellWindow& window, SearchBudget* budget) {
   const Win win = make_win(cost, window, start, goal, "astar");
   const auto table = navfn_table(config);
   const std::uint8_t* data = cost.data.data();
@@ -257,6 +257,7 @@ std::optional<CellPath> astar(const CostMap& cost, const Eigen::Vector2i& start,
     if (s.closed[u] == gen) continue;
     s.closed[u] = gen;
     if (u == ig) return trace(s, win, ig);
+    if (budget && !budget->spend()) return std::nullopt;
     relax_neighbours(s, win, u, passable, step, heuristic);
   }
   return std::nullopt;
@@ -270,7 +271,8 @@ std::optional<CellPath> theta_star(const CostMap& cost, const Eigen::Vector2i& s
 
 std::optional<CellPath> theta_star(const CostMap& cost, const Eigen::Vector2i& start,
                                    const Eigen::Vector2i& goal, const ThetaStarConfig& config,
-                                   const ObstacleModel& obstacles, const CellWindow& window) {
+                                   const ObstacleModel& obstacles, const CellWindow& window,
+                                   SearchBudget* budget) {
   if (!(config.w_euc_cost >= 0.0) || !(config.w_traversal_cost >= 0.0)) {
     throw std::invalid_argument("theta_star: w_euc_cost and w_traversal_cost must be >= 0");
   }
@@ -331,6 +333,7 @@ std::optional<CellPath> theta_star(const CostMap& cost, const Eigen::Vector2i& s
     const std::int32_t u = top.idx;
     if (s.closed[u] == gen) continue;
     s.closed[u] = gen;
+    if (budget && !budget->spend()) return std::nullopt;
     const int uc = win.col(u), ur = win.row(u);
     // Lazy Theta*'s parent shortcut (Nav2's resetParent): try the grandparent.
     const std::int32_t p = s.parent[u];

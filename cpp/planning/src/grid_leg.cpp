@@ -18,7 +18,7 @@ GridLegPlanner::GridLegPlanner(const CostMap& cost, const ObstacleModel& obstacl
 
 std::optional<GridLeg> GridLegPlanner::plan(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
                                             double margin_m, bool use_astar,
-                                            bool may_use_unknown) const {
+                                            bool may_use_unknown, SearchBudget* budget) const {
   const GridGeometry& geo = cost_.geometry;
   const auto ca = geo.world_to_cell(a.x(), a.y());
   const auto cb = geo.world_to_cell(b.x(), b.y());
@@ -44,10 +44,11 @@ std::optional<GridLeg> GridLegPlanner::plan(const Eigen::Vector2d& a, const Eige
         t.margin >= full ? full_window(geo) : window_around(geo, *ca, *cb, t.margin);
     ObstacleModel model = obstacles_;
     model.allow_unknown = model.allow_unknown || t.unknown;
-    const std::optional<CellPath> cells = use_astar
-                                              ? astar(cost_, *ca, *cb, model, w)
-                                              : theta_star(cost_, *ca, *cb, theta_star_, model, w);
+    const std::optional<CellPath> cells =
+        use_astar ? astar(cost_, *ca, *cb, model, w, budget)
+                  : theta_star(cost_, *ca, *cb, theta_star_, model, w, budget);
     if (cells) return GridLeg{to_polyline(a, b, *cells, model), t.unknown};
+    if (budget && budget->exceeded) return std::nullopt;
   }
   return std::nullopt;
 }

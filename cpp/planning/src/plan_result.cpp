@@ -23,6 +23,8 @@ const char* to_string(PlanStatus status) {
       return "INVALID_VIA";
     case PlanStatus::kNoValidPath:
       return "NO_VALID_PATH";
+    case PlanStatus::kLimitExceeded:
+      return "LIMIT_EXCEEDED";
   }
   return "UNKNOWN";
 }

@@ -62,6 +62,11 @@ void validate(const PlannerConfig& c) {
   non_negative(c.entry_window_margin_m, "entry_window_margin_m");
   non_negative(c.fallback_window_margin_m, "fallback_window_margin_m");
   non_negative(c.robot_radius_m, "robot_radius_m");
+  for (const auto& [v, name] : {std::pair{c.max_via_points, "max_via_points"},
+                                std::pair{c.max_poses, "max_poses"},
+                                std::pair{c.max_grid_expansions, "max_grid_expansions"}}) {
+    if (v < 1) throw std::invalid_argument(std::string("PlannerConfig.") + name + " must be >= 1");
+  }
   if (!c.footprint.empty()) {
     if (c.robot_radius_m > 0.0) {
       throw std::invalid_argument(
@@ -163,6 +168,7 @@ struct Query {
   std::vector<Polyline2D> pieces;
   bool need_entry = false, need_exit = false;
   bool unknown = false;  ///< entry and exit may cross unknown cells
+  mutable SearchBudget budget;  ///< the cells its grid legs may still expand (max_grid_expansions)
 
   std::size_t last() const { return points.size() - 1; }
   bool on_graph(std::size_t i) const { return !cands[i].empty(); }
@@ -234,6 +240,7 @@ struct Planner::Impl {
   bool graph_leg(Query* q, std::size_t a, PlanResult* r) const;
   bool fallback_leg(Query* q, std::size_t a, PlanResult* r) const;
   bool graph_legs_over_unknown(const Query& q, PlanResult* r) const;
+  bool budget_spent(const Query& q, const std::string& leg, PlanResult* r) const;
   bool entry_and_exit(const Query& q, Polyline2D* route, PlanResult* r) const;
   bool smooth(const Polyline2D& route, const Ends& e, bool unknown, PlanResult* r) const;
   void report_path(PlanResult* r) const;
@@ -253,6 +260,12 @@ PlanResult Planner::Impl::plan(Ends ends) const {
     r.times.total_ms = ms_since(t_total);
     return r;
   };
+  if (ends.via.size() > static_cast<std::size_t>(config.max_via_points)) {
+    r.status = PlanStatus::kLimitExceeded;
+    r.message = std::to_string(ends.via.size()) + " via points, over PlannerConfig.max_via_points = " +
+                std::to_string(config.max_via_points);
+    return done(false);
+  }
   const ObstacleModel blocks_nothing{cost::kUnknown, true};  // finite and inside the map?
   if (auto refused = check_query(plan_cost, blocks_nothing, ends.start, ends.goal, ends.via)) {
     r = std::move(*refused);
@@ -268,6 +281,7 @@ PlanResult Planner::Impl::plan(Ends ends) const {
   }
   Query q;
   q.unknown = ends.unknown;
+  q.budget.max_expansions = static_cast<std::size_t>(config.max_grid_expansions);
   q.points.push_back(lead_point(ends.start, 1.0, "start", &r));
   q.points.insert(q.points.end(), ends.via.begin(), ends.via.end());
   q.points.push_back(lead_point(ends.goal, -1.0, "goal", &r));
@@ -440,6 +454,15 @@ bool Planner::Impl::graph_leg(Query* q, std::size_t a, PlanResult* r) const {
   return true;
 }
 
+/// The failed result of a query whose grid legs spent max_grid_expansions, naming the leg.
+bool Planner::Impl::budget_spent(const Query& q, const std::string& leg, PlanResult* r) const {
+  r->status = PlanStatus::kLimitExceeded;
+  r->message = "the grid search for " + leg + " stopped after " + std::to_string(q.budget.used - 1) +
+               " cell expansions (PlannerConfig.max_grid_expansions = " +
+               std::to_string(config.max_grid_expansions) + ")";
+  return false;
+}
+
 /// Whether the graph legs follow a connector over unknown cells (RouteGraph::crosses_unknown);
 /// if so, a warning gives how far.
 bool Planner::Impl::graph_legs_over_unknown(const Query& q, PlanResult* r) const {
@@ -477,9 +500,10 @@ bool Planner::Impl::fallback_leg(Query* q, std::size_t a, PlanResult* r) const {
     pb = q->chosen[b].point;
   }
   const auto t0 = Clock::now();
-  const auto leg = grid.plan(pa, pb, config.fallback_window_margin_m, false, true);
+  const auto leg = grid.plan(pa, pb, config.fallback_window_margin_m, false, true, &q->budget);
   r->times.grid_search_ms += ms_since(t0);
   const int leg_id = static_cast<int>(a);
+  if (!leg && q->budget.exceeded) return budget_spent(*q, "leg " + std::to_string(leg_id), r);
   if (!leg) {
     r->status = PlanStatus::kNoValidPath;
     r->message = "no path for leg " + std::to_string(leg_id) + " from " + format_point(pa) +
@@ -508,12 +532,14 @@ bool Planner::Impl::entry_and_exit(const Query& q, Polyline2D* route, PlanResult
   };
   Polyline2D entry{ps}, exit_piece{pg};
   if (q.need_entry) {
-    const auto leg = grid.plan(ps, q.chosen[0].point, margin, false, q.unknown);
+    const auto leg = grid.plan(ps, q.chosen[0].point, margin, false, q.unknown, &q.budget);
+    if (!leg && q.budget.exceeded) return budget_spent(q, "the entry", r);
     if (!leg) return refuse("no path for the entry from the start to the graph");
     entry = leg->line;
   }
   if (q.need_exit) {
-    const auto leg = grid.plan(q.chosen[q.last()].point, pg, margin, false, q.unknown);
+    const auto leg = grid.plan(q.chosen[q.last()].point, pg, margin, false, q.unknown, &q.budget);
+    if (!leg && q.budget.exceeded) return budget_spent(q, "the exit", r);
     if (!leg) return refuse("no path for the exit from the graph to the goal");
     exit_piece = leg->line;
   }
@@ -538,6 +564,17 @@ bool Planner::Impl::smooth(const Polyline2D& route, const Ends& e, bool unknown,
   Polyline2D full{Eigen::Vector2d(e.start.x, e.start.y)};
   append(&full, route);
   append(&full, {Eigen::Vector2d(e.goal.x, e.goal.y)});
+  double length = 0.0;
+  for (std::size_t i = 1; i < full.size(); ++i) length += (full[i] - full[i - 1]).norm();
+  const double poses = length / config.smoothing.resample_step_m;
+  if (!(poses <= static_cast<double>(config.max_poses))) {
+    r->times.smoothing_ms = ms_since(t0);
+    r->status = PlanStatus::kLimitExceeded;
+    r->message = "the route is " + detail::format_double(std::round(length)) + " m long: about " +
+                 detail::format_double(std::round(poses)) +
+                 " poses, over PlannerConfig.max_poses = " + std::to_string(config.max_poses);
+    return false;
+  }
   r->poses = full.size() > 1 ? smooth_path(full, plan_cost, config.smoothing, model, &rep,
                                            smoother_fields.for_model(model))
                              : resample_polyline(full, config.smoothing.resample_step_m);

@@ -50,7 +50,8 @@ class PlanResult:
 
     Attributes:
         status: a :class:`PlanStatus` (``OK``, ``START_OUTSIDE_MAP``, ``GOAL_OUTSIDE_MAP``,
-            ``START_OCCUPIED``, ``GOAL_OCCUPIED``, ``INVALID_VIA``, ``NO_VALID_PATH``).
+            ``START_OCCUPIED``, ``GOAL_OCCUPIED``, ``INVALID_VIA``, ``NO_VALID_PATH``,
+            ``LIMIT_EXCEEDED``).
         message: what happened, in words (names fallback legs and smoothing repairs).
         poses: ``(M, 3)`` float64 array of x [m], y [m], yaw [rad], every ``resample_step_m``;
             ``(0, 3)`` when there is no path.

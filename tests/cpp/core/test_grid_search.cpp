@@ -262,3 +262,32 @@ TEST(SegmentCells, FarOrNonFiniteEndPointsAreRejectedNotWalked) {
 
 }  // namespace
 }  // namespace agronav
+
+namespace agronav {
+namespace {
+
+TEST(SearchBudget, AnExhaustedBudgetStopsTheSearchAndSaysSo) {
+  const CostMap open = make_grid(200, 200);
+  for (const bool use_astar : {false, true}) {
+    SearchBudget small;
+    small.max_expansions = 50;
+    const auto w = full_window(open.geometry);
+    const Eigen::Vector2i a(5, 5), b(190, 150);
+    const auto none = use_astar ? astar(open, a, b, {}, w, &small)
+                                : theta_star(open, a, b, {}, {}, w, &small);
+    EXPECT_FALSE(none);
+    EXPECT_TRUE(small.exceeded);
+    SearchBudget ample;
+    const auto path = use_astar ? astar(open, a, b, {}, w, &ample)
+                                : theta_star(open, a, b, {}, {}, w, &ample);
+    ASSERT_TRUE(path);
+    EXPECT_FALSE(ample.exceeded);
+    EXPECT_GT(ample.used, 50u);
+    // The same path as without a budget.
+    const auto free_run = use_astar ? astar(open, a, b, {}, w) : theta_star(open, a, b, {}, {}, w);
+    EXPECT_EQ(*path, *free_run);
+  }
+}
+
+}  // namespace
+}  // namespace agronav

@@ -398,3 +398,50 @@ TEST(Properties, RandomOrchardsAndQueries) {
 
 }  // namespace
 }  // namespace agronav
+
+namespace agronav {
+namespace {
+
+// Bounded queries: each limit ends in LIMIT_EXCEEDED naming it, where the same query within the
+// limit is planned.
+TEST(Limits, ViaPointsPosesAndGridExpansionsEndInAStatusNamingTheLimit) {
+  const BlockScene b;
+  const Scene scene = test::make_scene_with_rows({b}, 5, 25.0);
+  const test::Route route = test::serpentine(b, 0, 0, 2);
+  ASSERT_EQ(route.via.size(), 4u);
+  PlannerConfig c;
+  c.max_via_points = 3;
+  PlanResult r = Planner(scene.map, c).plan(route.start, route.goal, route.via);
+  EXPECT_EQ(r.status, PlanStatus::kLimitExceeded);
+  EXPECT_NE(r.message.find("4 via points, over PlannerConfig.max_via_points = 3"),
+            std::string::npos)
+      << r.message;
+  c.max_via_points = 4;
+  ASSERT_TRUE(Planner(scene.map, c).plan(route.start, route.goal, route.via).ok());
+
+  PlannerConfig p;
+  p.max_poses = 100;  // 5 m at 0.05 m
+  r = Planner(scene.map, p).plan(route.start, route.goal, route.via);
+  EXPECT_EQ(r.status, PlanStatus::kLimitExceeded);
+  EXPECT_NE(r.message.find("max_poses = 100"), std::string::npos) << r.message;
+  EXPECT_TRUE(r.poses.empty());
+
+  // A start 20 m below the block: the entry is a grid leg around the row ends.
+  const Pose2D far{3.0, -18.0, M_PI / 2}, goal{30.0, 10.0, 0.0};
+  PlannerConfig g;
+  g.max_grid_expansions = 500;
+  r = Planner(scene.map, g).plan(far, goal);
+  EXPECT_EQ(r.status, PlanStatus::kLimitExceeded);
+  EXPECT_NE(r.message.find("the entry stopped after 500 cell expansions"), std::string::npos)
+      << r.message;
+  EXPECT_NE(r.message.find("max_grid_expansions = 500"), std::string::npos) << r.message;
+  const PlanResult ok = Planner(scene.map).plan(far, goal);
+  ASSERT_TRUE(ok.ok()) << ok.message;
+
+  PlannerConfig bad;
+  bad.max_poses = 0;
+  EXPECT_THROW(validate(bad), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace agronav

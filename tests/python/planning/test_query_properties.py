@@ -117,3 +117,18 @@ def test_footprint_in_python_is_the_robot_radius_of_its_inscribed_circle():
         agronav.PlannerConfig(footprint=[[1, 2, 3]])
     with pytest.raises(ValueError, match="not both"):
         agronav.Planner(m, agronav.PlannerConfig(robot_radius_m=0.3, footprint=box.footprint))
+
+
+def test_limits_end_in_limit_exceeded_naming_the_setting():
+    x, y = np.meshgrid(np.arange(12) * 2.5, np.arange(4) * 4.0)
+    trees = np.column_stack([x.ravel(), y.ravel(), np.full(x.size, 0.1)])
+    m = agronav.build_map_from_trees(trees)
+    via = [(5.0, 2.0), (20.0, 2.0)]
+    capped = agronav.Planner(m, agronav.PlannerConfig(max_via_points=1))
+    r = capped.plan((-4.0, 2.0, 0.0), (-4.0, 6.0, np.pi), via=via)
+    assert r.status == agronav.PlanStatus.LIMIT_EXCEEDED and not r.ok
+    assert "max_via_points = 1" in r.message
+    r = agronav.Planner(m, agronav.PlannerConfig(max_poses=50)).plan((-4.0, 2.0, 0.0),
+                                                                     (-4.0, 6.0, np.pi), via=via)
+    assert r.status == agronav.PlanStatus.LIMIT_EXCEEDED and "max_poses = 50" in r.message
+    assert agronav.Planner(m).plan((-4.0, 2.0, 0.0), (-4.0, 6.0, np.pi), via=via).ok

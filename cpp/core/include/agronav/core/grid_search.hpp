@@ -68,6 +68,22 @@ struct CellWindow {
   int row_max = -1;  ///< inclusive
 };
 
+/// A limit on the cells a search may expand, shared by every search it is passed to (a query's
+/// grid legs, say). A search that would expand more stops and returns nothing, with `exceeded`
+/// set, so a caller can tell a spent budget from the absence of a path.
+struct SearchBudget {
+  std::size_t max_expansions = std::numeric_limits<std::size_t>::max();
+  std::size_t used = 0;   ///< cells expanded so far
+  bool exceeded = false;  ///< some search stopped on the limit
+
+  /// Counts one expansion; false once the limit is passed.
+  bool spend() {
+    if (++used <= max_expansions) return true;
+    exceeded = true;
+    return false;
+  }
+};
+
 /// The whole grid as a window.
 CellWindow full_window(const GridGeometry& g);
 /// The bounding box of two cells grown by margin cells, clipped to the grid.
@@ -81,13 +97,14 @@ std::optional<CellPath> astar(const CostMap& cost, const Eigen::Vector2i& start,
                               const Eigen::Vector2i& goal, const ObstacleModel& obstacles = {});
 std::optional<CellPath> astar(const CostMap& cost, const Eigen::Vector2i& start,
                               const Eigen::Vector2i& goal, const ObstacleModel& obstacles,
-                              const CellWindow& window);
+                              const CellWindow& window, SearchBudget* budget = nullptr);
 std::optional<CellPath> theta_star(const CostMap& cost, const Eigen::Vector2i& start,
                                    const Eigen::Vector2i& goal, const ThetaStarConfig& config = {},
                                    const ObstacleModel& obstacles = {});
 std::optional<CellPath> theta_star(const CostMap& cost, const Eigen::Vector2i& start,
                                    const Eigen::Vector2i& goal, const ThetaStarConfig& config,
-                                   const ObstacleModel& obstacles, const CellWindow& window);
+                                   const ObstacleModel& obstacles, const CellWindow& window,
+                                   SearchBudget* budget = nullptr);
 
 /// A*'s cost of one step into a cell of value c under the NavFn model, or a negative value when
 /// the cell is blocked. diagonal: a √2 step.

@@ -31,8 +31,10 @@ class GridLegPlanner {
   /// The leg from a to b: a window of margin_m around them, then 4× that, then the whole grid
   /// (each also with unknown cells passable, when may_use_unknown and the model allows it).
   /// Nothing when a or b lies outside the grid or no path exists.
+  /// The searches spend `budget` (none: unlimited) and stop when it is spent.
   std::optional<GridLeg> plan(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double margin_m,
-                              bool use_astar, bool may_use_unknown) const;
+                              bool use_astar, bool may_use_unknown,
+                              SearchBudget* budget = nullptr) const;
 
   /// A cell path as a polyline from the exact point a to the exact point b. Theta* guarantees
   /// free sight between the cell centres of its vertices; the pieces from a and to b start inside

@@ -21,6 +21,7 @@ enum class PlanStatus {
   kGoalOccupied,
   kInvalidVia,
   kNoValidPath,
+  kLimitExceeded,  ///< the query asks for more than a PlannerConfig limit allows (its message names it)
 };
 const char* to_string(PlanStatus status);
 

@@ -35,6 +35,10 @@ struct PlannerConfig {
                                 ///< smoothing.control_spacing_m [m]
   bool rows_are_walls = true;   ///< no leg passes between two trees of a row (the row lines are
                                 ///< drawn into the planner's cost map as lethal)
+  int max_via_points = 1000;    ///< a query with more via points is refused (LIMIT_EXCEEDED)
+  int max_poses = 2000000;      ///< a path that would hold more poses is refused (LIMIT_EXCEEDED)
+  int max_grid_expansions = 2000000;  ///< cells the grid legs of one query may expand in all
+                                      ///< (entry, exit, fallback legs); beyond: LIMIT_EXCEEDED
   ObstacleModel obstacles;             ///< which cost-map cells are obstacles
   SmoothingConfig smoothing;           ///< B-spline smoothing; resample_step_m spaces the poses
   ThetaStarConfig theta_star;          ///< entry, exit, fallback legs and bridges
@@ -69,6 +73,13 @@ struct ConfigFields<PlannerConfig> {
             "straight [m]"),
       field("rows_are_walls", &PlannerConfig::rows_are_walls,
             "no leg passes between two trees of a row (row lines are walls)"),
+      field("max_via_points", &PlannerConfig::max_via_points,
+            "a query with more via points is refused (LIMIT_EXCEEDED)"),
+      field("max_poses", &PlannerConfig::max_poses,
+            "a path that would hold more poses is refused (LIMIT_EXCEEDED)"),
+      field("max_grid_expansions", &PlannerConfig::max_grid_expansions,
+            "cells the grid legs of one query may expand in all (entry, exit, fallback legs); "
+            "beyond: LIMIT_EXCEEDED"),
       field("obstacles", &PlannerConfig::obstacles, "which cost-map cells are obstacles"),
       field("smoothing", &PlannerConfig::smoothing, "B-spline smoothing and pose spacing"),
       field("theta_star", &PlannerConfig::theta_star,
