@@ -24,6 +24,7 @@
 #include "agronav/mapping/cost_layers.hpp"
 #include "agronav/planning/route_search.hpp"
 #include "agronav/planning/through_route.hpp"
+#include "agronav/planning/turns.hpp"
 
 namespace agronav {
 
@@ -241,6 +242,7 @@ struct Planner::Impl {
   bool fallback_leg(Query* q, std::size_t a, PlanResult* r) const;
   bool graph_legs_over_unknown(const Query& q, PlanResult* r) const;
   bool budget_spent(const Query& q, const std::string& leg, PlanResult* r) const;
+  void round_turns(const ObstacleModel& model, Polyline2D* route, PlanResult* r) const;
   bool entry_and_exit(const Query& q, Polyline2D* route, PlanResult* r) const;
   bool smooth(const Polyline2D& route, const Ends& e, bool unknown, PlanResult* r) const;
   void report_path(PlanResult* r) const;
@@ -564,6 +566,7 @@ bool Planner::Impl::smooth(const Polyline2D& route, const Ends& e, bool unknown,
   Polyline2D full{Eigen::Vector2d(e.start.x, e.start.y)};
   append(&full, route);
   append(&full, {Eigen::Vector2d(e.goal.x, e.goal.y)});
+  if (config.min_turning_radius_m > 0.0) round_turns(model, &full, r);
   double length = 0.0;
   for (std::size_t i = 1; i < full.size(); ++i) length += (full[i] - full[i - 1]).norm();
   const double poses = length / config.smoothing.resample_step_m;
@@ -591,6 +594,23 @@ bool Planner::Impl::smooth(const Polyline2D& route, const Ends& e, bool unknown,
     return false;
   }
   return true;
+}
+
+/// The route's corners rounded to min_turning_radius_m (round_corners, by the radius that keeps
+/// the B-spline no tighter); the corners where no such turn fits, as warnings.
+void Planner::Impl::round_turns(const ObstacleModel& model, Polyline2D* route,
+                                PlanResult* r) const {
+  std::vector<TightCorner> tight;
+  const double rho = rounding_radius(config.min_turning_radius_m, config.smoothing.control_spacing_m);
+  *route = round_corners(*route, rho, config.smoothing.control_spacing_m, 0.05, plan_cost, model,
+                         &tight);
+  for (const TightCorner& t : tight) {
+    r->warnings.push_back(
+        "the turn at " + format_point(t.at) + " cannot take min_turning_radius_m (" +
+        format_m(config.min_turning_radius_m) + " m): " +
+        (t.blocked ? std::string("the arc would pass an obstacle")
+                   : "it has room for a radius of " + format_m(t.max_radius_m) + " m"));
+  }
 }
 
 /// Cusps, turns tighter than min_turning_radius_m and narrow corridors, as warnings.

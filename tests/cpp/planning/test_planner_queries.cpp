@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <random>
 #include <string>
@@ -441,6 +442,60 @@ TEST(Limits, ViaPointsPosesAndGridExpansionsEndInAStatusNamingTheLimit) {
   PlannerConfig bad;
   bad.max_poses = 0;
   EXPECT_THROW(validate(bad), std::invalid_argument);
+}
+
+/// The tightest turn over any 0.3 m of path (Δs / Δyaw) [m].
+double tightest_radius(const std::vector<Pose2D>& poses) {
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0, j = 0; i < poses.size(); ++i) {
+    double s = 0.0;
+    for (j = i; j + 1 < poses.size() && s < 0.3; ++j) {
+      s += std::hypot(poses[j + 1].x - poses[j].x, poses[j + 1].y - poses[j].y);
+    }
+    if (s < 0.3) break;
+    const double turn = std::abs(std::remainder(poses[j].yaw_rad - poses[i].yaw_rad, 2 * M_PI));
+    if (turn > 1e-9) best = std::min(best, s / turn);
+  }
+  return best;
+}
+
+// A robot that cannot turn in place: the headland U-turns between corridors 4 m apart are arcs
+// of its radius up to 2 m, and beyond that the result says which turns cannot take it.
+TEST(Turns, TheRouteTurnsNoTighterThanTheRobotWhereTheHeadlandHasRoom) {
+  for (const double heading : {0.0, 0.6}) {
+    BlockScene b;
+    b.heading = heading;
+    const Scene scene = test::make_scene_with_rows({b}, 3);
+    const test::Route route = test::serpentine(b, 0, 0, 3);
+    const PlanResult pivot = Planner(scene.map).plan(route.start, route.goal, route.via);
+    ASSERT_TRUE(pivot.ok()) << pivot.message;
+    EXPECT_LT(tightest_radius(pivot.poses), 1.2);  // the default turns as tight as the map allows
+    for (const double radius : {1.2, 1.5, 1.8}) {
+      PlannerConfig c;
+      c.min_turning_radius_m = radius;
+      const PlanResult r = Planner(scene.map, c).plan(route.start, route.goal, route.via);
+      ASSERT_TRUE(r.ok()) << r.message;
+      if (radius <= 1.5) {
+        EXPECT_GE(tightest_radius(r.poses), 0.97 * radius) << radius << " m: " << r.message;
+        EXPECT_TRUE(r.warnings.empty()) << radius << " m: " << r.message;
+      } else if (tightest_radius(r.poses) < 0.97 * radius) {
+        // 1.8 m arcs reach the edge of the 2 m headland, where the smoother's safety repairs
+        // may tighten them again: then the result says so.
+        EXPECT_NE(r.message.find("turns tighter than min_turning_radius_m"), std::string::npos);
+      }
+      EXPECT_EQ(r.cusps, 0);
+      EXPECT_EQ(row_crossings(scene.truth, r.poses), 0);
+      EXPECT_TRUE(poses_are_free(r.poses, scene.map->cost));
+    }
+    PlannerConfig wide;
+    wide.min_turning_radius_m = 3.0;  // a U-turn between corridors 4 m apart needs ≤ 2 m
+    const PlanResult r = Planner(scene.map, wide).plan(route.start, route.goal, route.via);
+    ASSERT_TRUE(r.ok()) << r.message;
+    int tight = 0;
+    for (const auto& w : r.warnings) tight += w.find("cannot take min_turning_radius_m") != std::string::npos;
+    EXPECT_GE(tight, 4) << r.message;  // two corners per U-turn, two U-turns
+    EXPECT_NE(r.message.find("room for a radius of 2"), std::string::npos) << r.message;
+  }
 }
 
 }  // namespace
