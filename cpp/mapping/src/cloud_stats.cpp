@@ -16,6 +16,8 @@
 #include <unordered_map>
 #include <vector>
 
+#include "agronav/core/util.hpp"
+
 namespace agronav {
 namespace {
 
@@ -100,7 +102,7 @@ Block block_of_points(const Eigen::Ref<const PointCloud>& cloud, double q) {
 std::int64_t cell_key(double x, double y, double cell) {
   const auto ix = static_cast<std::int64_t>(std::floor(x / cell));
   const auto iy = static_cast<std::int64_t>(std::floor(y / cell));
-  return (ix << 32) ^ (iy & 0xFFFFFFFFLL);
+  return detail::pack_cell(ix, iy);
 }
 
 /// Ground figures of the block: points per m², empty cells, nearest-neighbour spacing.

@@ -298,7 +298,7 @@ class PointGrid {
     const auto y0 = cell_of(c.y() - r), y1 = cell_of(c.y() + r);
     for (std::int64_t y = y0; y <= y1; ++y) {
       for (std::int64_t x = x0; x <= x1; ++x) {
-        const auto it = cells_.find(pack(x, y));
+        const auto it = cells_.find(detail::pack_cell(x, y));
         if (it == cells_.end()) continue;
         for (const int i : it->second) f(i);
       }
@@ -307,8 +307,7 @@ class PointGrid {
 
  private:
   std::int64_t cell_of(double v) const { return static_cast<std::int64_t>(std::floor(v / cell_)); }
-  static std::int64_t pack(std::int64_t x, std::int64_t y) { return (x << 32) ^ (y & 0xFFFFFFFF); }
-  std::int64_t key(double x, double y) const { return pack(cell_of(x), cell_of(y)); }
+  std::int64_t key(double x, double y) const { return detail::pack_cell(cell_of(x), cell_of(y)); }
   double cell_;
   std::unordered_map<std::int64_t, std::vector<int>> cells_;
 };

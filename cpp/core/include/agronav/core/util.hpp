@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <charconv>
 #include <chrono>
+#include <cstdint>
 #include <exception>
 #include <new>
 #include <stdexcept>
@@ -37,6 +38,13 @@ class MinHeap {
  private:
   std::vector<Item> items_;
 };
+
+/// One 64-bit hash key of a cell (ix, iy) of a sparse 2-D grid: ix in the high 32 bits, iy's
+/// low 32 bits in the low ones. Shifted as unsigned, so negative cells are well defined.
+inline std::int64_t pack_cell(std::int64_t ix, std::int64_t iy) {
+  return static_cast<std::int64_t>((static_cast<std::uint64_t>(ix) << 32) ^
+                                   (static_cast<std::uint64_t>(iy) & 0xFFFFFFFFu));
+}
 
 /// Wall time since `t0` [ms].
 inline double ms_since(Clock::time_point t0) {
