@@ -22,8 +22,11 @@ void* operator new(std::size_t n) {
   if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
   throw std::bad_alloc();
 }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+// Not inlined: gcc 12 at -O1 (the sanitizer build) inlines them where `new T` cleans up after a
+// throwing constructor, then warns that memory from operator new goes to free
+// (-Wmismatched-new-delete), not seeing that it is this operator new.
+[[gnu::noinline]] void operator delete(void* p) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace agronav {
 namespace {
