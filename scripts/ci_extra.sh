@@ -35,8 +35,11 @@ export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 
 step_sanitize() {
+  # -O1, as ASan's authors advise, and no CLI (ctest runs only the GoogleTest suites): gcc's -O3
+  # with ASan took most of this step's time.
   cmake -S "$ROOT" -B "$ROOT/build-asan" "${common[@]}" -DCMAKE_BUILD_TYPE=Release \
-    -DAGRONAV_SANITIZE=ON >/dev/null
+    -DCMAKE_CXX_FLAGS_RELEASE="-O1 -DNDEBUG" -DCMAKE_C_FLAGS_RELEASE="-O1 -DNDEBUG" \
+    -DAGRONAV_BUILD_CLI=OFF -DAGRONAV_SANITIZE=ON >/dev/null
   cmake --build "$ROOT/build-asan"
   ctest --test-dir "$ROOT/build-asan" --output-on-failure -j 2
 }
@@ -49,6 +52,10 @@ step_clang() {
 }
 
 step_fuzz() {
+  # The seed map is made with the main build's agronav_plan (scripts/setup.sh) when there is one,
+  # so that the fuzz build compiles only the library and the targets.
+  local plan=${AGRONAV_BUILD_DIR:-$ROOT/build}/agronav_plan
+  if [ -z "${AGRONAV_PLAN:-}" ] && [ -x "$plan" ]; then export AGRONAV_PLAN=$plan; fi
   bash "$ROOT/scripts/fuzz.sh" "${AGRONAV_FUZZ_SECONDS:-30}"
 }
 

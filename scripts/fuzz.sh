@@ -9,9 +9,12 @@
 # seeds made of the shared real data (../shared/data) and of files agronav and PCL write, with
 # -rss_limit_mb=1024. Crashers go to $BUILD/crashes/TARGET/: add each to the regression corpus
 # (tests/fuzz/corpus/regressions/TARGET/). A summary line per target gives the executions, the
-# peak RSS and the crashes found.
+# time, the peak RSS and the crashes found.
 # Environment: AGRONAV_FUZZ_BUILD_DIR (default ./build-fuzz), AGRONAV_DATA (default ../shared/data),
-# AGRONAV_FUZZ_JOBS (parallel fuzz processes, default 1).
+# AGRONAV_FUZZ_JOBS (parallel fuzz processes, default 1), AGRONAV_FUZZ_RUNS (stop a target after
+# this many executions, summed over its processes, if that comes before SECONDS), AGRONAV_PLAN
+# (an agronav_plan to make the seed map with, e.g. build/agronav_plan; by default one is built
+# here with the fuzz targets, which takes about as long again as the targets themselves).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 ROOT=$PWD
@@ -32,7 +35,10 @@ echo "== building the fuzz targets in $BUILD"
 cmake -S "$ROOT" -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ "${launcher[@]}" \
   -DAGRONAV_FUZZ=ON -DAGRONAV_WERROR=ON -DBUILD_SHARED_LIBS=OFF -DBUILD_TESTING=OFF -Wno-dev >/dev/null
-cmake --build "$BUILD" --target agronav_plan fuzz_make_seeds "${TARGETS[@]}"
+PLAN=${AGRONAV_PLAN:-}
+build_targets=(fuzz_make_seeds "${TARGETS[@]}")
+[ -n "$PLAN" ] || { PLAN=$BUILD/agronav_plan; build_targets+=(agronav_plan); }
+cmake --build "$BUILD" --target "${build_targets[@]}"
 
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:allocator_may_return_null=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
@@ -50,7 +56,7 @@ make_inputs() {
   printf 'x,y,radius\n' >"$WORK/trees.csv"
   for r in 0 1 2; do for i in 0 1 2 3 4; do printf '%d,%d,0.1\n' $((2 * i)) $((4 * r)); done; done >>"$WORK/trees.csv"
   printf 'grid:\n  resolution_m: 0.2\n' >"$WORK/coarse.yaml"
-  "$BUILD/agronav_plan" map "$WORK/trees.csv" --config "$WORK/coarse.yaml" -o "$m" -q >/dev/null
+  "$PLAN" map "$WORK/trees.csv" --config "$WORK/coarse.yaml" -o "$m" -q >/dev/null
   "$FZ/fuzz_make_seeds" "$WORK"
 
   s=$(seeds fuzz_pcd)
@@ -64,7 +70,7 @@ make_inputs() {
   head -c 60000 "$DATA/jojo_vineyard/jojo.geojson" >"$s/jojo_head.geojson"
   s=$(seeds fuzz_config)
   cp "$m/agronav.yaml" "$ROOT"/examples/configs/*.yaml "$WORK/coarse.yaml" "$s/"
-  "$BUILD/agronav_plan" dump-config >"$s/defaults.yaml"
+  "$PLAN" dump-config >"$s/defaults.yaml"
   s=$(seeds fuzz_nav2)
   nav2_input "$m/map.yaml" "$m/map.pgm" >"$s/agronav_map"
   for y in "$DATA"/polytunnel_maps/*.yaml; do
@@ -132,7 +138,8 @@ make_inputs
 
 status=0
 touch "$WORK/start"  # crashers of this run only are counted
-printf '%-14s %10s %12s %9s %8s %8s\n' target regressions executions exec/s peak_MB crashes >"$WORK/summary"
+printf '%-14s %10s %12s %8s %9s %8s %8s\n' target regressions executions seconds exec/s peak_MB \
+  crashes >"$WORK/summary"
 for t in "${TARGETS[@]}"; do
   mkdir -p "$BUILD/crashes/$t" "$BUILD/corpus/$t"
   nreg=$(find "$WORK/reg/$t" -type f | wc -l)
@@ -141,24 +148,29 @@ for t in "${TARGETS[@]}"; do
       -timeout=30 >"$WORK/$t.regressions.log" 2>&1; then
     echo "!! $t failed on a regression input:"; tail -30 "$WORK/$t.regressions.log"; status=1
   fi
-  execs=0; speed=0; rss=0
+  execs=0; speed=0; rss=0; took=0
+  jobs=${AGRONAV_FUZZ_JOBS:-1}
+  runs=()
+  [ -z "${AGRONAV_FUZZ_RUNS:-}" ] || runs=(-runs=$(((AGRONAV_FUZZ_RUNS + jobs - 1) / jobs)))
   if ((SECONDS_EACH > 0)); then
-    echo "== $t: fuzzing for ${SECONDS_EACH}s"
-    "$FZ/$t" "$BUILD/corpus/$t" "$BUILD/seeds/$t" -max_total_time="$SECONDS_EACH" \
+    echo "== $t: fuzzing for ${SECONDS_EACH}s${runs:+ or ${AGRONAV_FUZZ_RUNS} executions}"
+    t0=$(date +%s)
+    "$FZ/$t" "$BUILD/corpus/$t" "$BUILD/seeds/$t" -max_total_time="$SECONDS_EACH" "${runs[@]}" \
       -rss_limit_mb=1024 -timeout=10 -max_len=8192 -print_final_stats=1 \
-      -artifact_prefix="$BUILD/crashes/$t/" -jobs="${AGRONAV_FUZZ_JOBS:-1}" \
-      -workers="${AGRONAV_FUZZ_JOBS:-1}" >"$WORK/$t.log" 2>&1 || true
+      -artifact_prefix="$BUILD/crashes/$t/" -jobs="$jobs" -workers="$jobs" >"$WORK/$t.log" 2>&1 || true
+    took=$(($(date +%s) - t0))
     for log in "$WORK/$t.log" fuzz-*.log; do [ -f "$log" ] || continue
       e=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1)
       r=$(grep -o 'stat::peak_rss_mb: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1)
       execs=$((execs + ${e:-0})); ((${r:-0} > rss)) && rss=${r:-0}
     done
     rm -f fuzz-*.log
-    speed=$((execs / SECONDS_EACH))
+    speed=$((execs / (took > 0 ? took : 1)))
   fi
   crashes=$(find "$BUILD/crashes/$t" -type f -newer "$WORK/start" | wc -l)
   ((crashes == 0)) || { status=1; echo "!! $t: crashers in $BUILD/crashes/$t"; }
-  printf '%-14s %10d %12d %9d %8d %8d\n' "$t" "$nreg" "$execs" "$speed" "$rss" "$crashes" >>"$WORK/summary"
+  printf '%-14s %10d %12d %8d %9d %8d %8d\n' "$t" "$nreg" "$execs" "$took" "$speed" "$rss" "$crashes" \
+    >>"$WORK/summary"
 done
 cat "$WORK/summary"
 exit $status
