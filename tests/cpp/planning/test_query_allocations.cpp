@@ -17,14 +17,14 @@ namespace {
 std::atomic<long long> g_allocations{0};
 }  // namespace
 
-void* operator new(std::size_t n) {
+// Not inlined: gcc 12 inlines one of the pair but not the other at -O1 or -O3 (with or without
+// ASan), then warns that memory from malloc or operator new goes to the other
+// (-Wmismatched-new-delete), not seeing that both are these replacements.
+[[gnu::noinline]] void* operator new(std::size_t n) {
   g_allocations.fetch_add(1, std::memory_order_relaxed);
   if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
   throw std::bad_alloc();
 }
-// Not inlined: gcc 12 at -O1 (the sanitizer build) inlines them where `new T` cleans up after a
-// throwing constructor, then warns that memory from operator new goes to free
-// (-Wmismatched-new-delete), not seeing that it is this operator new.
 [[gnu::noinline]] void operator delete(void* p) noexcept { std::free(p); }
 [[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
