@@ -16,6 +16,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <sstream>
 #include <stdexcept>
 
 #include "agronav/core/io.hpp"
@@ -244,12 +245,40 @@ void check_pcd_ascii_body(const std::string& path, const PcdHeader& h) {
   }
 }
 
+// PCL's header reader goes on after the DATA line: it skips empty and comment lines and reads
+// any line that starts with a header key as one more header line (a second FIELDS or DATA), and
+// then reads the body from a state that matches neither header. A binary body whose first lines
+// read so is refused.
+void check_pcd_binary_start(const std::string& path, const PcdHeader& h) {
+  static const char* const kKeys[] = {"FIELDS", "COLUMNS", "SIZE",      "TYPE",   "COUNT",
+                                      "WIDTH",  "HEIGHT",  "VIEWPOINT", "POINTS", "DATA"};
+  std::ifstream in(path, std::ios::binary);
+  in.seekg(static_cast<std::streamoff>(h.body_offset));
+  std::string start(1 << 16, '\0');  // the first 64 KiB: PCL stops at the first other line
+  in.read(start.data(), static_cast<std::streamsize>(start.size()));
+  start.resize(static_cast<std::size_t>(in.gcount()));
+  std::istringstream lines(start);
+  std::string line;
+  while (std::getline(lines, line)) {
+    const auto t = tokens_of(line);
+    if (t.empty() || t[0][0] == '#' || t[0].rfind("VERSION", 0) == 0) continue;
+    for (const char* key : kKeys) {
+      if (t[0].rfind(key, 0) == 0) {
+        fail(path, std::string("malformed: the binary body after DATA starts with a header line (") +
+                       key + ")");
+      }
+    }
+    return;
+  }
+}
+
 // The body must hold what the header claims, so that nothing is allocated beyond the file.
 void check_pcd_body(const std::string& path, const PcdHeader& h, std::uintmax_t file_size) {
   if (h.body_offset > file_size) fail(path, "truncated header");
   const std::uint64_t body = file_size - h.body_offset;
   const std::uint64_t need = h.points * h.point_step;
   if (h.points == 0) return;
+  if (h.data != "ascii") check_pcd_binary_start(path, h);
   if (h.data == "binary") {
     if (body != need) {
       fail(path, std::string(body < need ? "truncated" : "malformed") + ": the header claims " +

@@ -164,6 +164,9 @@ TEST(CloudIoErrors, HeadersClaimingMoreThanTheFileHoldsAreRefusedBeforeReading) 
       {pcd_text(1u << 28, "binary", xyz), "truncated"},
       {pcd_text(1u << 28, "binary_compressed", compressed_sizes + xyz), "truncated"},
       {pcd_text(2, "binary", xyz + xyz + "extra"), "malformed"},
+      // PCL would read these bodies' first lines as more header (a fuzz_pcd crasher).
+      {pcd_text(2, "binary", "COLUMNS a b\n" + xyz), "starts with a header line (COLUMNS)"},
+      {pcd_text(2, "binary", "\n# c\nDATA x\n" + xyz), "starts with a header line (DATA)"},
       {pcd_text(1, "ascii", "1 2 x\n"), "not a number"},
       {pcd_text(1, "ascii", "1 2\n"), "holds 2 values"},
       {"VERSION 0.7\n", "no DATA line"},
