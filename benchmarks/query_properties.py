@@ -8,7 +8,8 @@ random start, goal (random yaws) and zero to two random via points anywhere on t
 over every result:
 
 - results without a status message;
-- row crossings: path segments crossing a true row line (between its end trees);
+- row crossings: path segments crossing a true row line (from its first tree's centre to its
+  last's);
 - paths that touch a lethal (254) cell of the map's cost map;
 - paths with an unreported reversal: more places where consecutive steps point more than 90°
   apart than ``cusps`` says.
@@ -65,7 +66,9 @@ def random_layout(rng: np.random.Generator):
         for t in kept:
             p = origin + u * t * tree_sp + v * r * row_sp + rng.normal(0, noise, 2)
             pts.append([p[0], p[1], rng.uniform(0.08, 0.14)])
-        lines.append((origin + v * r * row_sp, origin + u * (trees - 1) * tree_sp + v * r * row_sp))
+        # From the first tree's centre to the last's, as placed (with the noise): a path round
+        # the end of the row outside its end tree does not cross it.
+        lines.append((np.array(pts[-len(kept)][:2]), np.array(pts[-1][:2])))
     return np.array(pts), lines
 
 

@@ -42,6 +42,15 @@ def test_the_checks_can_fail():
     assert qp.reversals(path) == 1
 
 
+def test_true_rows_end_at_their_end_trees():
+    # The row is its trees: a line past a noisy end tree would count a path round the row's end,
+    # outside that tree, as a crossing.
+    trees, lines = qp.random_layout(np.random.default_rng(5))
+    for a, b in lines:
+        for end in (a, b):
+            assert np.hypot(*(trees[:, :2] - end).T).min() < 1e-12
+
+
 def test_planner_config_keywords_and_result_fields():
     x, y = np.meshgrid(np.arange(12) * 2.5, np.arange(4) * 4.0)
     trees = np.column_stack([x.ravel(), y.ravel(), np.full(x.size, 0.1)])
