@@ -43,13 +43,6 @@ CornerFit fit(const Polyline2D& p, std::size_t i, double radius) {
   return {0.5 * std::min(l1, l2), radius * half_tan, half_tan};
 }
 
-double distance_to_segment(const Eigen::Vector2d& q, const Eigen::Vector2d& a,
-                           const Eigen::Vector2d& b) {
-  const Eigen::Vector2d d = b - a;
-  const double t = d.squaredNorm() > 0.0 ? std::clamp((q - a).dot(d) / d.squaredNorm(), 0.0, 1.0) : 0.0;
-  return (a + t * d - q).norm();
-}
-
 /// Drops corners too tight for the radius where the shortcut past them is free and stays within
 /// kMaxCut of them (a jog of a few decimetres between an entry and a corridor, say): the robot
 /// drives such a jog as a gentle diagonal. The route's first and last corners (the ends of the
