@@ -91,7 +91,8 @@ if(AGRONAV_BUILD_CLI)
     cpp/apps/cmd_map.cpp
     cpp/apps/cmd_plan.cpp
   )
-  target_link_libraries(agronav_plan PRIVATE agronav::agronav agronav::eval CLI11::CLI11)
+  target_link_libraries(agronav_plan
+    PRIVATE agronav::agronav agronav::eval CLI11::CLI11 nlohmann_json::nlohmann_json)
   target_compile_definitions(agronav_plan PRIVATE AGRONAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   set_target_properties(agronav_plan PROPERTIES
     INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")

@@ -3,6 +3,7 @@
 // map; agronav_plan dump-config: every map parameter as YAML.
 #include <cctype>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -10,6 +11,8 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+
+#include <nlohmann/json.hpp>
 
 #include "agronav/mapping/inputs.hpp"
 #include "agronav/core/io.hpp"
@@ -66,23 +69,6 @@ std::optional<GeoOrigin> parse_origin(const std::string& s) {
     throw std::invalid_argument("--geo-origin '" + s + "' must be LON,LAT in degrees");
   }
   return o;
-}
-
-std::string json_escape(const std::string& s) {
-  std::string out;
-  for (const char c : s) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", c);
-      out += buf;
-    } else {
-      out += c;
-    }
-  }
-  return out;
 }
 
 // The quality section: trunk filters, free-space estimate, crop, unknown area, warnings.
@@ -224,9 +210,12 @@ void run_map(const MapArgs& a) {
   m.report.stage_ms.emplace_back("save", seconds_since(t_save) * 1e3);
   const double wall_s = seconds_since(t0);
   if (a.json) {
-    std::printf("{\"map\": \"%s\", \"input\": \"%s\", \"wall_ms\": %.3f, \"report\": %s}\n",
-                json_escape(a.output).c_str(), json_escape(a.input).c_str(), wall_s * 1e3,
-                report_to_json(m.report).c_str());
+    const nlohmann::ordered_json j = {
+        {"map", a.output},
+        {"input", a.input},
+        {"wall_ms", std::round(wall_s * 1e6) / 1e3},
+        {"report", nlohmann::ordered_json::parse(report_to_json(m.report))}};
+    std::printf("%s\n", j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
   } else {
     print_summary(m, a, kind, wall_s);
   }

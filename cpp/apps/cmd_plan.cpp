@@ -13,6 +13,9 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
+#include "agronav/core/csv.hpp"
 #include "agronav/eval/baselines.hpp"
 #include "agronav/mapping/orchard_map.hpp"
 #include "agronav/mapping/render.hpp"
@@ -58,62 +61,53 @@ Pose2D parse_pose(const std::string& text, const std::string& name) {
 }
 
 std::vector<Pose2D> read_path_csv(const std::string& path) {
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   if (!in) bad_argument("--path", "cannot read '" + path + "'");
-  std::string line;
-  std::getline(in, line);
-  if (line.rfind("x,y", 0) != 0) bad_argument("--path", "'" + path + "' has no x,y,... header");
+  std::stringstream text;
+  text << in.rdbuf();
   std::vector<Pose2D> poses;
-  int n = 1;
-  while (std::getline(in, line)) {
-    ++n;
-    if (line.empty()) continue;
-    const auto v = parse_numbers(line, "--path line " + std::to_string(n), 2, 4, "x,y,yaw,s");
-    poses.push_back({v[0], v[1], v.size() > 2 ? v[2] : 0.0});
+  try {
+    const csv::Table table = csv::parse(text.str(), path);
+    if (table.header.size() < 2 || table.column({"x"}) != 0 || table.column({"y"}) != 1) {
+      bad_argument("--path", "'" + path + "' has no x,y,... header");
+    }
+    const int yaw = table.column({"yaw"});
+    for (const csv::Row& row : table.rows) {
+      poses.push_back({csv::number(row, 0, "x", path), csv::number(row, 1, "y", path),
+                       yaw < 0 ? 0.0 : csv::number(row, yaw, "yaw", path)});
+    }
+  } catch (const std::invalid_argument& e) {
+    bad_argument("--path", e.what());
   }
   return poses;
 }
 
-std::string json_escape(const std::string& s) {
-  std::string o;
-  for (const char c : s) {
-    if (c == '"' || c == '\\') {
-      o += '\\';
-      o += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof(buf), "\\u%04x", c);
-      o += buf;
-    } else {
-      o += c;
-    }
-  }
-  return o;
-}
+// Rounded so that the JSON carries the figures a reader needs, not 17 digits of noise.
+double rounded(double v, double scale) { return std::round(v * scale) / scale; }
 
 void print_json(const PlanResult& r, PlanMethod method) {
-  std::printf(
-      "{\"status\": \"%s\", \"message\": \"%s\", \"planner\": \"%s\", \"length_m\": %.4f,\n",
-      to_string(r.status), json_escape(r.message).c_str(), to_string(method), r.length_m);
-  std::printf(
-      " \"times_ms\": {\"snap\": %.4f, \"graph_search\": %.4f, \"entry_exit\": %.4f, "
-      "\"smoothing\": %.4f, \"grid_search\": %.4f, \"total\": %.4f},\n",
-      r.times.snap_ms, r.times.graph_search_ms, r.times.entry_exit_ms, r.times.smoothing_ms,
-      r.times.grid_search_ms, r.times.total_ms);
-  std::printf(" \"cusps\": %d, \"warnings\": [", r.cusps);
-  for (std::size_t i = 0; i < r.warnings.size(); ++i) {
-    std::printf("%s\"%s\"", i ? ", " : "", json_escape(r.warnings[i]).c_str());
+  nlohmann::ordered_json poses = nlohmann::ordered_json::array();
+  for (const Pose2D& p : r.poses) {
+    poses.push_back({rounded(p.x, 1e4), rounded(p.y, 1e4), rounded(p.yaw_rad, 1e5)});
   }
-  std::printf("],\n \"fallback_legs\": [");
-  for (std::size_t i = 0; i < r.fallback_legs.size(); ++i) {
-    std::printf("%s%d", i ? ", " : "", r.fallback_legs[i]);
-  }
-  std::printf("],\n \"poses\": [");
-  for (std::size_t i = 0; i < r.poses.size(); ++i) {
-    std::printf("%s[%.4f, %.4f, %.5f]", i ? ", " : "", r.poses[i].x, r.poses[i].y,
-                r.poses[i].yaw_rad);
-  }
-  std::printf("]}\n");
+  const auto ms = [](double v) { return rounded(v, 1e4); };
+  const nlohmann::ordered_json j = {
+      {"status", to_string(r.status)},
+      {"message", r.message},
+      {"planner", to_string(method)},
+      {"length_m", rounded(r.length_m, 1e4)},
+      {"times_ms",
+       {{"snap", ms(r.times.snap_ms)},
+        {"graph_search", ms(r.times.graph_search_ms)},
+        {"entry_exit", ms(r.times.entry_exit_ms)},
+        {"smoothing", ms(r.times.smoothing_ms)},
+        {"grid_search", ms(r.times.grid_search_ms)},
+        {"total", ms(r.times.total_ms)}}},
+      {"cusps", r.cusps},
+      {"warnings", r.warnings},
+      {"fallback_legs", r.fallback_legs},
+      {"poses", std::move(poses)}};
+  std::printf("%s\n", j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
 }
 
 }  // namespace
@@ -121,14 +115,17 @@ void print_json(const PlanResult& r, PlanMethod method) {
 void write_path_csv(const std::vector<Pose2D>& poses, const std::string& path) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error("cannot write path CSV '" + path + "'");
-  out << "x,y,yaw,s\n";
+  out << csv::line({"x", "y", "yaw", "s"});
+  const auto fixed = [](double v, int digits) {
+    char buf[48];
+    std::snprintf(buf, sizeof(buf), "%.*f", digits, v);
+    return std::string(buf);
+  };
   double s = 0.0;
-  char buf[128];
   for (std::size_t i = 0; i < poses.size(); ++i) {
     if (i > 0) s += std::hypot(poses[i].x - poses[i - 1].x, poses[i].y - poses[i - 1].y);
-    std::snprintf(buf, sizeof(buf), "%.4f,%.4f,%.5f,%.4f\n", poses[i].x, poses[i].y,
-                  poses[i].yaw_rad, s);
-    out << buf;
+    out << csv::line({fixed(poses[i].x, 4), fixed(poses[i].y, 4), fixed(poses[i].yaw_rad, 5),
+                      fixed(s, 4)});
   }
   if (!out) throw std::runtime_error("failed writing path CSV '" + path + "'");
 }

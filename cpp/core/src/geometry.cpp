@@ -57,15 +57,12 @@ Eigen::Vector2d point_at_fraction(const Polyline2D& line, double fraction) {
   return line.front();
 }
 
-std::vector<int> simplify_polyline_indices(const Polyline2D& line, double tolerance_m) {
-  return simplify_polyline_indices_if(
-      line, tolerance_m, [](const Eigen::Vector2d&, const Eigen::Vector2d&) { return true; });
-}
-
-Polyline2D select_points(const Polyline2D& line, const std::vector<int>& indices) {
+Polyline2D simplify_polyline(const Polyline2D& line, double tolerance_m) {
+  SimplifyBuffers buffers;
   Polyline2D out;
-  out.reserve(indices.size());
-  for (const int k : indices) out.push_back(line[static_cast<std::size_t>(k)]);
+  simplify_polyline_into(
+      line, tolerance_m, [](const Eigen::Vector2d&, const Eigen::Vector2d&) { return true; },
+      &buffers, &out);
   return out;
 }
 

@@ -354,16 +354,17 @@ void write_nav2_map(const std::string& yaml_path, const OccupancyGrid& grid,
   const char* mode_name = mode == Mode::kTrinary ? "trinary"
                           : mode == Mode::kScale ? "scale"
                                                  : "raw";
+  YAML::Emitter yaml;
+  yaml << YAML::BeginMap << YAML::Key << "image" << YAML::Value << image_name << YAML::Key
+       << "mode" << YAML::Value << mode_name << YAML::Key << "resolution" << YAML::Value
+       << format_double(grid.geometry.resolution_m) << YAML::Key << "origin" << YAML::Value
+       << YAML::Flow << YAML::BeginSeq << format_double(grid.geometry.origin_x_m)
+       << format_double(grid.geometry.origin_y_m) << format_double(grid.geometry.origin_yaw_rad)
+       << YAML::EndSeq << YAML::Key << "negate" << YAML::Value << 0 << YAML::Key
+       << "occupied_thresh" << YAML::Value << format_double(yaml_occ) << YAML::Key
+       << "free_thresh" << YAML::Value << format_double(yaml_free) << YAML::EndMap;
   std::ofstream out(yaml_path);
-  out << "image: " << image_name << "\n"
-      << "mode: " << mode_name << "\n"
-      << "resolution: " << format_double(grid.geometry.resolution_m) << "\n"
-      << "origin: [" << format_double(grid.geometry.origin_x_m) << ", "
-      << format_double(grid.geometry.origin_y_m) << ", "
-      << format_double(grid.geometry.origin_yaw_rad) << "]\n"
-      << "negate: 0\n"
-      << "occupied_thresh: " << format_double(yaml_occ) << "\n"
-      << "free_thresh: " << format_double(yaml_free) << "\n";
+  out << yaml.c_str() << "\n";
   out.flush();
   if (!out) throw std::runtime_error("cannot write map YAML '" + yaml_path + "'");
 }

@@ -155,13 +155,6 @@ bool inside_polygon(const Eigen::Vector2d& p, const Polyline2D& poly) {
   return in;
 }
 
-/// Douglas–Peucker simplification with tolerance `tol` [m].
-Polyline2D simplify(const Polyline2D& pts, double tol) {
-  Polyline2D out;
-  for (int k : simplify_polyline_indices(pts, tol)) out.push_back(pts[static_cast<std::size_t>(k)]);
-  return out;
-}
-
 double median(std::vector<double> v) {
   const std::size_t m = v.size() / 2;
   std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(m), v.end());
@@ -287,7 +280,7 @@ Polyline2D centerline_of(const RowInfo& a, const RowInfo& b) {
   for (const auto& m : mids) {
     if (pts.empty() || (m.second - pts.back()).norm() > 1e-6) pts.push_back(m.second);
   }
-  return simplify(pts, 0.005);
+  return simplify_polyline(pts, 0.005);
 }
 
 void validate(const std::vector<TreeRow>& rows, const GraphConfig& c) {

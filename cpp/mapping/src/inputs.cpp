@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // Other inputs: tree positions (CSV), surveyed tree lines (GeoJSON), poles in a Nav2 map.
 #include "agronav/mapping/inputs.hpp"
+
 #include "agronav/core/geometry.hpp"
 
 #include <algorithm>
@@ -19,6 +20,7 @@
 #include <utility>
 #include <vector>
 
+#include "agronav/core/csv.hpp"
 #include "agronav/core/util.hpp"
 
 namespace agronav {
@@ -27,34 +29,6 @@ namespace {
 using json = nlohmann::json;
 constexpr double kEarthRadiusM = 6378137.0;  // WGS84 semi-major axis
 constexpr double kMaxCoordinate = 1e9;  // [m]; beyond, lengths and areas overflow downstream
-
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r\n\"");
-  if (b == std::string::npos) return "";
-  const auto e = s.find_last_not_of(" \t\r\n\"");
-  return s.substr(b, e - b + 1);
-}
-
-std::vector<std::string> split_csv(const std::string& line) {
-  std::vector<std::string> out;
-  std::stringstream ss(line);
-  std::string cell;
-  while (std::getline(ss, cell, ',')) out.push_back(trim(cell));
-  if (!line.empty() && line.back() == ',') out.emplace_back();
-  return out;
-}
-
-std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
-  return s;
-}
-
-bool parse_double(const std::string& s, double* v) {
-  if (s.empty()) return false;
-  char* end = nullptr;
-  *v = std::strtod(s.c_str(), &end);
-  return end == s.c_str() + s.size();
-}
 
 std::vector<Trunk> read_trees(const std::string& path);
 std::vector<TreeRow> read_tree_lines(const std::string& path, const TreeLinesOptions& options,
@@ -95,63 +69,36 @@ std::vector<Trunk> read_trees(const std::string& path) {
   if (std::filesystem::is_directory(path, ec)) {
     throw std::invalid_argument(path + ": a directory, not a tree CSV");
   }
-  std::ifstream f(path);
+  std::ifstream f(path, std::ios::binary);
   if (!f) throw std::invalid_argument(path + ": cannot open the tree CSV (missing or unreadable)");
-  std::string line;
-  int line_no = 0;
-  int cx = -1, cy = -1, cr = -1, cp = -1;
-  std::size_t ncols = 0;
-  while (std::getline(f, line)) {
-    ++line_no;
-    if (trim(line).empty() || trim(line)[0] == '#') continue;
-    const auto cols = split_csv(line);
-    for (std::size_t k = 0; k < cols.size(); ++k) {
-      const std::string c = lower(cols[k]);
-      if (c == "x" || c == "x_m") cx = static_cast<int>(k);
-      if (c == "y" || c == "y_m") cy = static_cast<int>(k);
-      if (c == "radius" || c == "radius_m" || c == "r") cr = static_cast<int>(k);
-      if (c == "points") cp = static_cast<int>(k);
-    }
-    ncols = cols.size();
-    break;
-  }
+  std::stringstream text;
+  text << f.rdbuf();
+  const csv::Table table = csv::parse(text.str(), path);
+  const int cx = table.column({"x", "x_m"}), cy = table.column({"y", "y_m"});
+  const int cr = table.column({"radius", "radius_m", "r"}), cp = table.column({"points"});
   if (cx < 0 || cy < 0) {
-    throw std::invalid_argument(path + ":" + std::to_string(std::max(line_no, 1)) +
-                                ": the header must name the columns x and y (got '" + line + "')");
+    throw std::invalid_argument(path + ":" + std::to_string(std::max(table.header_line, 1)) +
+                                ": the header must name the columns x and y (got '" +
+                                table.header_text + "')");
   }
   std::vector<Trunk> trees;
-  while (std::getline(f, line)) {
-    ++line_no;
-    if (trim(line).empty() || trim(line)[0] == '#') continue;
-    const auto cols = split_csv(line);
-    const std::string where = path + ":" + std::to_string(line_no) + ": ";
-    if (cols.size() != ncols) {
-      throw std::invalid_argument(where + "expected " + std::to_string(ncols) + " fields, found " +
-                                  std::to_string(cols.size()));
-    }
-    auto num = [&](int col, const char* name) {
-      double v = 0.0;
-      if (!parse_double(cols[col], &v) || !std::isfinite(v)) {
-        throw std::invalid_argument(where + "column '" + name + "' is not a finite number ('" +
-                                    cols[col] + "')");
-      }
-      return v;
-    };
+  for (const csv::Row& row : table.rows) {
+    const std::string where = path + ":" + std::to_string(row.line) + ": ";
     Trunk t;
-    t.center_m = {num(cx, "x"), num(cy, "y")};
+    t.center_m = {csv::number(row, cx, "x", path), csv::number(row, cy, "y", path)};
     if (t.center_m.cwiseAbs().maxCoeff() > kMaxCoordinate) {
       throw std::invalid_argument(where + "x and y must lie within 1e9 m of the origin");
     }
     if (cr >= 0) {
-      t.radius_m = num(cr, "radius");
+      t.radius_m = csv::number(row, cr, "radius", path);
       if (t.radius_m < 0.0) throw std::invalid_argument(where + "column 'radius' is negative");
     }
     if (cp >= 0) {
-      const double v = num(cp, "points");
+      const double v = csv::number(row, cp, "points", path);
       if (!(v >= 0.0 && v <= std::numeric_limits<int>::max() && v == std::floor(v))) {
         throw std::invalid_argument(where + "column 'points' must be a whole number in [0, " +
                                     std::to_string(std::numeric_limits<int>::max()) + "], got '" +
-                                    cols[cp] + "'");
+                                    row.fields[static_cast<std::size_t>(cp)] + "'");
       }
       t.points = static_cast<int>(v);
     }

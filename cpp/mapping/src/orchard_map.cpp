@@ -26,6 +26,7 @@
 #include <type_traits>
 #include <utility>
 
+#include "agronav/core/csv.hpp"
 #include "agronav/mapping/connectors.hpp"
 #include "agronav/mapping/ground.hpp"
 #include "agronav/core/io.hpp"
@@ -340,93 +341,79 @@ std::string read_text(const fs::path& path) {
   return ss.str();
 }
 
+constexpr const char* kTrunksHeader = "x,y,radius,points";
+
 std::string trunks_csv(const std::vector<Trunk>& trunks) {
-  std::string s = "x,y,radius,points\n";
+  std::string s = csv::line({kTrunksHeader});
   for (const Trunk& t : trunks) {
-    s += format_double(t.center_m.x()) + "," + format_double(t.center_m.y()) + "," +
-         format_double(t.radius_m) + "," + std::to_string(t.points) + "\n";
+    s += csv::line({format_double(t.center_m.x()), format_double(t.center_m.y()),
+                    format_double(t.radius_m), std::to_string(t.points)});
   }
   return s;
 }
 
 std::vector<Trunk> parse_trunks_csv(const std::string& text) {
-  std::istringstream in(text);
-  std::string line;
-  if (!std::getline(in, line)) throw std::invalid_argument("empty file (no header)");
-  if (!line.empty() && line.back() == '\r') line.pop_back();
-  if (line != "x,y,radius,points") {
-    throw std::invalid_argument("header must be 'x,y,radius,points', got '" + line + "'");
+  const csv::Table table = csv::parse(text, "");
+  if (table.header_line == 0) throw std::invalid_argument("empty file (no header)");
+  if (table.header_text != kTrunksHeader) {
+    throw std::invalid_argument(std::string("header must be '") + kTrunksHeader + "', got '" +
+                                table.header_text + "'");
   }
   std::vector<Trunk> out;
-  int line_no = 1;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty()) continue;
-    std::istringstream ls(line);
-    std::string cell[4];
-    int n = 0;
-    while (n < 4 && std::getline(ls, cell[n], ',')) ++n;
-    std::string extra;
-    if (n != 4 || std::getline(ls, extra)) {
-      throw std::invalid_argument("line " + std::to_string(line_no) + ": expected 4 values");
-    }
+  for (const csv::Row& row : table.rows) {
     Trunk t;
-    try {
-      t.center_m = {std::stod(cell[0]), std::stod(cell[1])};
-      t.radius_m = std::stod(cell[2]);
-      t.points = std::stoi(cell[3]);
-    } catch (const std::exception&) {
-      throw std::invalid_argument("line " + std::to_string(line_no) + ": '" + line +
-                                  "' is not x,y,radius,points numbers");
+    t.center_m = {csv::number(row, 0, "x", ""), csv::number(row, 1, "y", "")};
+    t.radius_m = csv::number(row, 2, "radius", "");
+    const double points = csv::number(row, 3, "points", "");
+    if (t.center_m.cwiseAbs().maxCoeff() > 1e9 || t.radius_m < 0.0 || !(points >= 0.0) ||
+        points > std::numeric_limits<int>::max() || points != std::floor(points)) {
+      throw std::invalid_argument("line " + std::to_string(row.line) +
+                                  ": holds a position beyond 1e9 m, a negative radius or a "
+                                  "count that is not a whole number >= 0");
     }
-    if (!t.center_m.allFinite() || t.center_m.cwiseAbs().maxCoeff() > 1e9 ||
-        !std::isfinite(t.radius_m) || t.radius_m < 0.0 || t.points < 0) {
-      throw std::invalid_argument("line " + std::to_string(line_no) + ": '" + line +
-                                  "' holds a non-finite position or a negative radius or count");
-    }
+    t.points = static_cast<int>(points);
     out.push_back(t);
   }
   return out;
 }
 
+// A key and its value in the current map of `out`.
 template <typename T>
-std::string list_yaml(const std::vector<T>& v) {
-  std::string s = "[";
-  for (std::size_t k = 0; k < v.size(); ++k) s += (k ? ", " : "") + std::to_string(v[k]);
-  return s + "]";
+void emit(YAML::Emitter& out, const char* key, const T& value) {
+  out << YAML::Key << key << YAML::Value << value;
 }
 
-std::string quoted(const std::string& text) {
-  std::string q = "\"";
-  for (const char c : text) {
-    if (c == '"' || c == '\\') q += '\\';
-    q += c;
-  }
-  return q + "\"";
+void emit_m(YAML::Emitter& out, const char* key, double value) {
+  emit(out, key, format_double(value));
 }
 
-std::string doubles_yaml(const std::vector<double>& v) {
-  std::string s = "[";
-  for (std::size_t k = 0; k < v.size(); ++k) s += (k ? ", " : "") + format_double(v[k]);
-  return s + "]";
+void emit_doubles(YAML::Emitter& out, const char* key, const std::vector<double>& values) {
+  out << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginSeq;
+  for (const double v : values) out << format_double(v);
+  out << YAML::EndSeq;
 }
 
 // The report's quality section: bounds and crop, free-space estimate, trunk filters, warnings.
-std::string report_quality_yaml(const BuildReport& r) {
-  std::ostringstream o;
-  o << "  trunk_rejections:" << (r.trunk_rejections.empty() ? " {}" : "") << "\n";
-  for (const auto& [filter, n] : r.trunk_rejections) o << "    " << quoted(filter) << ": " << n << "\n";
-  o << "  cropped_points: " << r.cropped_points << "\n"
-    << "  cloud_extent_m: " << doubles_yaml(r.cloud_extent_m) << "\n"
-    << "  grid_extent_m: " << doubles_yaml(r.grid_extent_m) << "\n"
-    << "  ground_spacing_m: " << format_double(r.ground_spacing_m) << "\n"
-    << "  seen_radius_m: " << format_double(r.seen_radius_m) << "\n"
-    << "  holes_filled: " << r.holes_filled << "\n"
-    << "  unknown_inside: " << format_double(r.unknown_inside) << "\n"
-    << "  warnings:" << (r.warnings.empty() ? " []" : "") << "\n";
-  for (const auto& w : r.warnings) o << "    - " << quoted(w) << "\n";
-  return o.str();
+void emit_report_quality(YAML::Emitter& out, const BuildReport& r) {
+  out << YAML::Key << "trunk_rejections" << YAML::Value;
+  if (r.trunk_rejections.empty()) out << YAML::Flow;
+  out << YAML::BeginMap;
+  for (const auto& [filter, n] : r.trunk_rejections) {
+    out << YAML::Key << YAML::DoubleQuoted << filter << YAML::Value << n;
+  }
+  out << YAML::EndMap;
+  emit(out, "cropped_points", r.cropped_points);
+  emit_doubles(out, "cloud_extent_m", r.cloud_extent_m);
+  emit_doubles(out, "grid_extent_m", r.grid_extent_m);
+  emit_m(out, "ground_spacing_m", r.ground_spacing_m);
+  emit_m(out, "seen_radius_m", r.seen_radius_m);
+  emit(out, "holes_filled", r.holes_filled);
+  emit_m(out, "unknown_inside", r.unknown_inside);
+  out << YAML::Key << "warnings" << YAML::Value;
+  if (r.warnings.empty()) out << YAML::Flow;
+  out << YAML::BeginSeq;
+  for (const auto& w : r.warnings) out << YAML::DoubleQuoted << w;
+  out << YAML::EndSeq;
 }
 
 void parse_report_quality(const YAML::Node& r, BuildReport* rep) {
@@ -445,53 +432,64 @@ void parse_report_quality(const YAML::Node& r, BuildReport* rep) {
   if (r["warnings"]) rep->warnings = r["warnings"].as<std::vector<std::string>>();
 }
 
-std::string agronav_yaml(const OrchardMap& m) {
-  std::ostringstream o;
-  o << "# agronav map directory (open map.yaml in Nav2's map_server, graph.geojson in its Route "
-       "Server)\n"
-    << "format: agronav-map\n"
-    << "format_version: " << kMapFormatVersion << "\n"
-    << "agronav_version: " << version() << "\n"
-    << "files:\n"
-    << "  occupancy: " << kOccupancyYaml << "  # Nav2 map_server YAML + map.pgm\n"
-    << "  costmap: " << kCostImage << "\n"
-    << "  trunks: " << kTrunksCsv << "\n"
-    << "  rows: " << kRowsGeojson << "\n"
-    << "  graph: " << kGraphGeojson << "  # Nav2 Route Server GeoJSON\n"
-    << "costmap:\n"
-    << "  image: " << kCostImage << "  # 8-bit, top row first, the geometry of map.yaml\n"
-    << "  values: nav2  # 0 free .. 252 graded, 254 lethal (occupied), 255 unknown\n"
-    << "  formula: 'round(254 * (1 - d / d_max_m)) capped at 252 for 0 < d < d_max_m, 0 beyond'\n"
-    << "  d_max_m: " << format_double(m.config.grid.d_max_m) << "\n"
-    << "config:\n";
-  std::istringstream cfg(dump_map_config(m.config));
-  std::string line;
-  while (std::getline(cfg, line)) {
-    if (!line.empty() && line[0] != '#') o << "  " << line << "\n";
+void emit_report(YAML::Emitter& out, const BuildReport& r) {
+  out << YAML::BeginMap;
+  emit(out, "input_kind", r.input_kind);
+  emit(out, "input_points", r.input_points);
+  emit(out, "dropped_points", r.dropped_points);
+  emit(out, "trunks", r.trunks);
+  emit(out, "trunk_clusters", r.trunk_clusters);
+  emit(out, "trunk_rejected", r.trunk_rejected);
+  emit(out, "rows", r.rows);
+  emit(out, "corridors", r.corridors);
+  emit(out, "nodes", r.nodes);
+  emit(out, "edges", r.edges);
+  emit(out, "components", r.components);
+  out << YAML::Key << "component_sizes" << YAML::Value << YAML::Flow << r.component_sizes;
+  emit(out, "connectors", r.connectors);
+  emit_m(out, "connector_length_m", r.connector_length_m);
+  emit_m(out, "connector_unknown_m", r.connector_unknown_m);
+  emit_report_quality(out, r);
+  emit_m(out, "total_ms", r.total_ms);
+  out << YAML::Key << "stage_ms" << YAML::Value << YAML::BeginSeq;
+  for (const auto& [name, ms] : r.stage_ms) {
+    out << YAML::Flow << YAML::BeginSeq << name << format_double(ms) << YAML::EndSeq;
   }
-  const BuildReport& r = m.report;
-  o << "report:\n"
-    << "  input_kind: " << r.input_kind << "\n"
-    << "  input_points: " << r.input_points << "\n"
-    << "  dropped_points: " << r.dropped_points << "\n"
-    << "  trunks: " << r.trunks << "\n"
-    << "  trunk_clusters: " << r.trunk_clusters << "\n"
-    << "  trunk_rejected: " << r.trunk_rejected << "\n"
-    << "  rows: " << r.rows << "\n"
-    << "  corridors: " << r.corridors << "\n"
-    << "  nodes: " << r.nodes << "\n"
-    << "  edges: " << r.edges << "\n"
-    << "  components: " << r.components << "\n"
-    << "  component_sizes: " << list_yaml(r.component_sizes) << "\n"
-    << "  connectors: " << r.connectors << "\n"
-    << "  connector_length_m: " << format_double(r.connector_length_m) << "\n"
-    << "  connector_unknown_m: " << format_double(r.connector_unknown_m) << "\n"
-    << report_quality_yaml(r)
-    << "  total_ms: " << format_double(r.total_ms) << "\n"
-    << "  stage_ms:\n";
-  for (const auto& [name, ms] : r.stage_ms)
-    o << "    - [" << name << ", " << format_double(ms) << "]\n";
-  return o.str();
+  out << YAML::EndSeq << YAML::EndMap;
+}
+
+std::string agronav_yaml(const OrchardMap& m) {
+  YAML::Emitter out;
+  out << YAML::Comment(
+             "agronav map directory (open map.yaml in Nav2's map_server, graph.geojson in its "
+             "Route Server)")
+      << YAML::Newline << YAML::BeginMap;
+  emit(out, "format", "agronav-map");
+  emit(out, "format_version", kMapFormatVersion);
+  emit(out, "agronav_version", version());
+  out << YAML::Key << "files" << YAML::Value << YAML::BeginMap;
+  emit(out, "occupancy", kOccupancyYaml);
+  out << YAML::Comment("Nav2 map_server YAML + map.pgm");
+  emit(out, "costmap", kCostImage);
+  emit(out, "trunks", kTrunksCsv);
+  emit(out, "rows", kRowsGeojson);
+  emit(out, "graph", kGraphGeojson);
+  out << YAML::Comment("Nav2 Route Server GeoJSON") << YAML::EndMap;
+  out << YAML::Key << "costmap" << YAML::Value << YAML::BeginMap;
+  emit(out, "image", kCostImage);
+  out << YAML::Comment("8-bit, top row first, the geometry of map.yaml");
+  emit(out, "values", "nav2");
+  out << YAML::Comment("0 free .. 252 graded, 254 lethal (occupied), 255 unknown");
+  out << YAML::Key << "formula" << YAML::Value << YAML::SingleQuoted
+      << "round(254 * (1 - d / d_max_m)) capped at 252 for 0 < d < d_max_m, 0 beyond";
+  emit_m(out, "d_max_m", m.config.grid.d_max_m);
+  out << YAML::EndMap;
+  out << YAML::Key << "config" << YAML::Value << YAML::Load(dump_map_config(m.config));
+  out << YAML::Key << "report" << YAML::Value;
+  emit_report(out, m.report);
+  out << YAML::EndMap;
+  if (!out.good()) throw std::logic_error("agronav.yaml: " + out.GetLastError());
+  return std::string(out.c_str()) + "\n";
 }
 
 void parse_agronav_yaml(const std::string& path, OrchardMap* m) {

@@ -226,9 +226,7 @@ Polyline2D fit_chain(const std::vector<Eigen::Vector2d>& pts, double max_err) {
   constexpr double kWindow = 8.0;  // half-width of the local fit [m]
   std::vector<Eigen::Vector2d> curve;
   for (int k = 0; k <= m; ++k) curve.push_back(smooth_point(pts, arc, total * k / m, kWindow));
-  Polyline2D line;
-  for (int k : simplify_polyline_indices(curve, 0.25 * max_err)) line.push_back(curve[k]);
-  return line;
+  return simplify_polyline(curve, 0.25 * max_err);
 }
 
 struct ChainEnd {

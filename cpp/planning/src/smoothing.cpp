@@ -398,66 +398,20 @@ void splice_route(const std::vector<Sample>& pts, const Polyline2D& simp,
   clean->back() = {simp.back(), total};
 }
 
-/// Douglas–Peucker into *out, keeping a point also wherever shortcut_ok refuses the chord that
-/// would drop it; keep and stack are working space.
-template <typename Keep>
-void simplify_into(const Polyline2D& line, double tolerance_m, Keep&& shortcut_ok,
-                   std::vector<char>* keep_buf,
-                   std::vector<std::pair<std::size_t, std::size_t>>* stack, Polyline2D* out) {
-  if (line.size() <= 2) {
-    *out = line;
-    return;
-  }
-  std::vector<char>& keep = *keep_buf;
-  keep.assign(line.size(), 0);
-  keep.front() = keep.back() = 1;
-  stack->assign(1, {0, line.size() - 1});
-  while (!stack->empty()) {
-    const auto [a, b] = stack->back();
-    stack->pop_back();
-    if (b <= a + 1) continue;
-    const Eigen::Vector2d pa = line[a], ab = line[b] - line[a];
-    const double len2 = ab.squaredNorm();
-    double worst = -1.0, worst2 = -1.0;
-    std::size_t wi = a;
-    for (std::size_t i = a + 1; i < b; ++i) {
-      const Eigen::Vector2d ap = line[i] - pa;
-      const double t = len2 > 0.0 ? std::clamp(ap.dot(ab) / len2, 0.0, 1.0) : 0.0;
-      const double d2 = (ap - t * ab).squaredNorm();
-      if (d2 < worst2) continue;  // its distance cannot exceed the worst so far
-      const double d = std::sqrt(d2);
-      if (d > worst) {
-        worst = d;
-        worst2 = d2;
-        wi = i;
-      }
-    }
-    if (worst > tolerance_m || !shortcut_ok(line[a], line[b])) {
-      keep[wi] = 1;
-      stack->push_back({a, wi});
-      stack->push_back({wi, b});
-    }
-  }
-  out->clear();
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    if (keep[i]) out->push_back(line[i]);
-  }
-}
-
 /// Per-thread working buffers of smooth_path, kept across calls.
 struct Scratch {
   Polyline2D route, simp, ctrl;
   std::vector<double> cum, ctrl_s, bad;
   std::vector<int> level, next_level;
   std::vector<Sample> pts, hybrid, clean;
-  std::vector<char> keep;
-  std::vector<std::pair<std::size_t, std::size_t>> stack;
+  SimplifyBuffers simplify;
   Spans spans;
 
   std::size_t bytes() const {
     auto b = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
     return b(route) + b(simp) + b(ctrl) + b(cum) + b(ctrl_s) + b(bad) + b(level) +
-           b(next_level) + b(pts) + b(hybrid) + b(clean) + b(keep) + b(stack) + b(spans);
+           b(next_level) + b(pts) + b(hybrid) + b(clean) + b(simplify.keep) + b(simplify.stack) +
+           b(spans);
   }
 };
 
@@ -482,27 +436,16 @@ void check_config(const SmoothingConfig& cfg) {
 
 }  // namespace
 
-Polyline2D simplify_polyline(const Polyline2D& line, double tolerance_m) {
-  std::vector<char> keep;
-  std::vector<std::pair<std::size_t, std::size_t>> stack;
-  Polyline2D out;
-  simplify_into(
-      line, tolerance_m, [](const Eigen::Vector2d&, const Eigen::Vector2d&) { return true; },
-      &keep, &stack, &out);
-  return out;
-}
-
 Polyline2D simplify_polyline_free(const Polyline2D& line, double tolerance_m, const CostMap& cost,
                                   const ObstacleModel& obstacles) {
-  std::vector<char> keep;
-  std::vector<std::pair<std::size_t, std::size_t>> stack;
+  SimplifyBuffers buffers;
   Polyline2D out;
-  simplify_into(
+  simplify_polyline_into(
       line, tolerance_m,
       [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
         return segment_is_free(cost, a, b, obstacles);
       },
-      &keep, &stack, &out);
+      &buffers, &out);
   return out;
 }
 
@@ -551,13 +494,13 @@ std::vector<Pose2D> smooth_path(const Polyline2D& route_in, const CostMap& cost,
 
   const SegmentCheck check(cost, obstacles, clearance);
   // Douglas–Peucker that never shortcuts over an obstacle cell: the unsmoothed fallback is safe.
-  simplify_into(
+  simplify_polyline_into(
       route, cfg.simplify_tolerance_m,
       [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
         return check.field ? check.field->segment_free(cost, a, b)
                            : segment_is_free(cost, a, b, obstacles);
       },
-      &w.keep, &w.stack, &w.simp);
+      &w.simplify, &w.simp);
   const Polyline2D& simp = w.simp;
   arc_lengths_into(simp, &w.cum);
   const std::vector<double>& cum = w.cum;

@@ -4,6 +4,8 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <cmath>
+#include <cstddef>
 #include <utility>
 #include <vector>
 
@@ -38,51 +40,61 @@ double distance_to_polyline(const Eigen::Vector2d& p, const Polyline2D& line,
 /// empty-length polyline). Throws std::invalid_argument for an empty polyline.
 Eigen::Vector2d point_at_fraction(const Polyline2D& line, double fraction);
 
-/// Douglas–Peucker: the indices (ascending, first and last included) of the points kept so that
-/// no dropped point lies farther than `tolerance_m` from the chord (segment) that replaces it, and
-/// every chord that replaces points passes shortcut_ok(a, b) (e.g. stays off obstacle cells).
+/// Working space of simplify_polyline_into, kept by callers that simplify on every query.
+struct SimplifyBuffers {
+  std::vector<char> keep;
+  std::vector<std::pair<std::size_t, std::size_t>> stack;
+};
+
+/// Douglas–Peucker into *out (first and last point kept): no dropped point lies farther than
+/// `tolerance_m` from the chord that replaces it, and every chord that replaces points passes
+/// shortcut_ok(a, b) (e.g. stays off obstacle cells), so the result is never less safe than the
+/// input when shortcut_ok checks safety.
 template <typename ShortcutOk>
-std::vector<int> simplify_polyline_indices_if(const Polyline2D& line, double tolerance_m,
-                                              ShortcutOk&& shortcut_ok) {
-  const int n = static_cast<int>(line.size());
-  std::vector<char> keep(line.size(), n <= 2 ? 1 : 0);
-  if (n > 2) keep.front() = keep.back() = 1;
-  std::vector<std::pair<int, int>> stack;
-  if (n > 2) stack.push_back({0, n - 1});
+void simplify_polyline_into(const Polyline2D& line, double tolerance_m, ShortcutOk&& shortcut_ok,
+                            SimplifyBuffers* buffers, Polyline2D* out) {
+  if (line.size() <= 2) {
+    *out = line;
+    return;
+  }
+  std::vector<char>& keep = buffers->keep;
+  auto& stack = buffers->stack;
+  keep.assign(line.size(), 0);
+  keep.front() = keep.back() = 1;
+  stack.assign(1, {0, line.size() - 1});
   while (!stack.empty()) {
-    const auto [lo, hi] = stack.back();
+    const auto [a, b] = stack.back();
     stack.pop_back();
-    if (hi <= lo + 1) continue;
-    const Eigen::Vector2d a = line[lo], ab = line[hi] - a;
+    if (b <= a + 1) continue;
+    const Eigen::Vector2d pa = line[a], ab = line[b] - line[a];
     const double len2 = ab.squaredNorm();
-    double worst = -1.0;
-    int at = lo;
-    for (int k = lo + 1; k < hi; ++k) {
-      const Eigen::Vector2d ap = line[k] - a;
+    double worst = -1.0, worst2 = -1.0;
+    std::size_t wi = a;
+    for (std::size_t i = a + 1; i < b; ++i) {
+      const Eigen::Vector2d ap = line[i] - pa;
       const double t = len2 > 0.0 ? std::clamp(ap.dot(ab) / len2, 0.0, 1.0) : 0.0;
-      const double d = (ap - t * ab).norm();
+      const double d2 = (ap - t * ab).squaredNorm();
+      if (d2 < worst2) continue;  // its distance cannot exceed the worst so far
+      const double d = std::sqrt(d2);
       if (d > worst) {
         worst = d;
-        at = k;
+        worst2 = d2;
+        wi = i;
       }
     }
-    if (worst > tolerance_m || !shortcut_ok(line[lo], line[hi])) {
-      keep[at] = 1;
-      stack.push_back({lo, at});
-      stack.push_back({at, hi});
+    if (worst > tolerance_m || !shortcut_ok(line[a], line[b])) {
+      keep[wi] = 1;
+      stack.push_back({a, wi});
+      stack.push_back({wi, b});
     }
   }
-  std::vector<int> out;
-  for (int k = 0; k < n; ++k) {
-    if (keep[k]) out.push_back(k);
+  out->clear();
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    if (keep[i]) out->push_back(line[i]);
   }
-  return out;
 }
 
 /// Douglas–Peucker without a shortcut condition.
-std::vector<int> simplify_polyline_indices(const Polyline2D& line, double tolerance_m);
-
-/// The points of `line` at `indices`.
-Polyline2D select_points(const Polyline2D& line, const std::vector<int>& indices);
+Polyline2D simplify_polyline(const Polyline2D& line, double tolerance_m);
 
 }  // namespace agronav

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "agronav/core/geometry.hpp"  // simplify_polyline
 #include "agronav/core/grid.hpp"
 #include "agronav/core/types.hpp"
 
@@ -43,9 +44,6 @@ struct SmoothingReport {
   int local_fallbacks = 0;    ///< stretches replaced by the unsmoothed route
   bool safe = true;           ///< false: the output still touches an obstacle cell
 };
-
-/// Douglas–Peucker simplification; keeps the first and last point.
-Polyline2D simplify_polyline(const Polyline2D& line, double tolerance_m);
 
 /// Douglas–Peucker that also keeps a point wherever the shortcut that would drop it touches a
 /// blocked cell (segment_is_free under the obstacle model): the result is never less safe than
