@@ -27,7 +27,12 @@ double GroundModel::height_at(double x_m, double y_m) const {
          ty * ((1 - tx) * z(ix, iy1) + tx * z(ix1, iy1));
 }
 
-GroundModel estimate_ground(const Eigen::Ref<const PointCloud>& cloud, const GroundConfig& config) {
+namespace {
+
+constexpr std::uint32_t kNoCell = std::numeric_limits<std::uint32_t>::max();
+constexpr float kNan = std::numeric_limits<float>::quiet_NaN();
+
+void validate(const GroundConfig& config) {
   if (!(config.cell_m > 0.0) || !std::isfinite(config.cell_m)) {
     throw std::invalid_argument("GroundConfig.cell_m must be positive");
   }
@@ -47,93 +52,118 @@ GroundModel estimate_ground(const Eigen::Ref<const PointCloud>& cloud, const Gro
   if (config.smoothing_passes < 0) {
     throw std::invalid_argument("GroundConfig.smoothing_passes must be >= 0");
   }
-  const Eigen::Index n = cloud.rows();
-  if (n == 0) {
-    throw std::invalid_argument("cloud: is empty (no points to estimate the ground from)");
-  }
+}
 
-  // Bounds of the finite points.
+/// The x and y range the grid covers [m].
+struct Bounds {
   float xmin = std::numeric_limits<float>::max(), ymin = xmin;
   float xmax = std::numeric_limits<float>::lowest(), ymax = xmax;
+};
+
+/// Narrows `b` to robust quantiles of the points' x and y, widened by five cells.
+void bound_by_quantiles(const Eigen::Ref<const PointCloud>& cloud, std::size_t finite,
+                        double cell_m, Bounds* b) {
+  std::vector<float> xs, ys;
+  const std::size_t step = std::max<std::size_t>(1, finite / 1000000);
+  for (Eigen::Index i = 0; i < cloud.rows(); i += static_cast<Eigen::Index>(step)) {
+    if (!cloud.row(i).allFinite()) continue;
+    xs.push_back(cloud(i, 0));
+    ys.push_back(cloud(i, 1));
+  }
+  auto quantile = [](std::vector<float>& v, double q) {
+    const auto k = static_cast<std::ptrdiff_t>(q * (v.size() - 1));
+    std::nth_element(v.begin(), v.begin() + k, v.end());
+    return v[static_cast<std::size_t>(k)];
+  };
+  const auto margin = static_cast<float>(5.0 * cell_m);
+  b->xmin = std::max(b->xmin, quantile(xs, 0.0005) - margin);
+  b->xmax = std::min(b->xmax, quantile(xs, 0.9995) + margin);
+  b->ymin = std::max(b->ymin, quantile(ys, 0.0005) - margin);
+  b->ymax = std::min(b->ymax, quantile(ys, 0.9995) + margin);
+}
+
+Bounds grid_bounds(const Eigen::Ref<const PointCloud>& cloud, const GroundConfig& config) {
+  // Bounds of the finite points.
+  Bounds b;
   std::size_t finite = 0;
-  for (Eigen::Index i = 0; i < n; ++i) {
+  for (Eigen::Index i = 0; i < cloud.rows(); ++i) {
     const float x = cloud(i, 0), y = cloud(i, 1), z = cloud(i, 2);
     if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z)) continue;
     ++finite;
-    xmin = std::min(xmin, x);
-    xmax = std::max(xmax, x);
-    ymin = std::min(ymin, y);
-    ymax = std::max(ymax, y);
+    b.xmin = std::min(b.xmin, x);
+    b.xmax = std::max(b.xmax, x);
+    b.ymin = std::min(b.ymin, y);
+    b.ymax = std::max(b.ymax, y);
   }
   if (finite == 0) throw std::invalid_argument("cloud: has no finite points");
 
   // A few stray returns far away must not blow up the grid: when it would be large, bound it by
   // robust quantiles (0.05 % .. 99.95 % of a sample) and leave the points beyond out of it.
-  if ((double(xmax) - xmin) * (double(ymax) - ymin) / (config.cell_m * config.cell_m) > 4.0e6) {
-    std::vector<float> xs, ys;
-    const std::size_t step = std::max<std::size_t>(1, finite / 1000000);
-    for (Eigen::Index i = 0; i < n; i += static_cast<Eigen::Index>(step)) {
-      if (!cloud.row(i).allFinite()) continue;
-      xs.push_back(cloud(i, 0));
-      ys.push_back(cloud(i, 1));
-    }
-    auto quantile = [](std::vector<float>& v, double q) {
-      const auto k = static_cast<std::ptrdiff_t>(q * (v.size() - 1));
-      std::nth_element(v.begin(), v.begin() + k, v.end());
-      return v[static_cast<std::size_t>(k)];
-    };
-    const auto margin = static_cast<float>(5.0 * config.cell_m);
-    xmin = std::max(xmin, quantile(xs, 0.0005) - margin);
-    xmax = std::min(xmax, quantile(xs, 0.9995) + margin);
-    ymin = std::max(ymin, quantile(ys, 0.0005) - margin);
-    ymax = std::min(ymax, quantile(ys, 0.9995) + margin);
+  if ((double(b.xmax) - b.xmin) * (double(b.ymax) - b.ymin) / (config.cell_m * config.cell_m) >
+      4.0e6) {
+    bound_by_quantiles(cloud, finite, config.cell_m, &b);
   }
+  return b;
+}
 
+/// A model of cell_m cells over `b`, its heights not yet set.
+GroundModel empty_model(const Bounds& b, double cell_m) {
   GroundModel g;
-  g.cell_m = config.cell_m;
-  g.origin_x_m = xmin;
-  g.origin_y_m = ymin;
-  const double wx = std::floor((xmax - xmin) / config.cell_m) + 1.0;
-  const double wy = std::floor((ymax - ymin) / config.cell_m) + 1.0;
+  g.cell_m = cell_m;
+  g.origin_x_m = b.xmin;
+  g.origin_y_m = b.ymin;
+  const double wx = std::floor((b.xmax - b.xmin) / cell_m) + 1.0;
+  const double wy = std::floor((b.ymax - b.ymin) / cell_m) + 1.0;
   if (wx * wy > 2.0e8) {
-    throw std::invalid_argument("cloud: spans " + std::to_string(wx * config.cell_m) + " x " +
-                                std::to_string(wy * config.cell_m) +
+    throw std::invalid_argument("cloud: spans " + std::to_string(wx * cell_m) + " x " +
+                                std::to_string(wy * cell_m) +
                                 " m, too large for GroundConfig.cell_m = " +
-                                std::to_string(config.cell_m));
+                                std::to_string(cell_m));
   }
   g.width = static_cast<int>(wx);
   g.height = static_cast<int>(wy);
-  const std::size_t cells = static_cast<std::size_t>(g.width) * g.height;
-  const double inv = 1.0 / config.cell_m;
+  return g;
+}
 
-  // Counting sort of the heights by cell.
+/// The cell of each point, kNoCell for the points outside the grid.
+std::vector<std::uint32_t> cells_of_points(const Eigen::Ref<const PointCloud>& cloud,
+                                           const Bounds& b, const GroundModel& g) {
+  const Eigen::Index n = cloud.rows();
+  const double inv = 1.0 / g.cell_m;
   std::vector<std::uint32_t> cell_of(static_cast<std::size_t>(n));
-  std::vector<std::uint32_t> start(cells + 1, 0);
-  constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
   for (Eigen::Index i = 0; i < n; ++i) {
     const float x = cloud(i, 0), y = cloud(i, 1), z = cloud(i, 2);
-    if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z) || x < xmin || x > xmax ||
-        y < ymin || y > ymax) {
-      cell_of[i] = kNone;  // not finite, or a stray return beyond the grid
+    if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z) || x < b.xmin ||
+        x > b.xmax || y < b.ymin || y > b.ymax) {
+      cell_of[i] = kNoCell;  // not finite, or a stray return beyond the grid
       continue;
     }
-    const int cx = std::min(g.width - 1, static_cast<int>((x - xmin) * inv));
-    const int cy = std::min(g.height - 1, static_cast<int>((y - ymin) * inv));
-    const auto c = static_cast<std::uint32_t>(cy * g.width + cx);
-    cell_of[i] = c;
-    ++start[c + 1];
+    const int cx = std::min(g.width - 1, static_cast<int>((x - b.xmin) * inv));
+    const int cy = std::min(g.height - 1, static_cast<int>((y - b.ymin) * inv));
+    cell_of[i] = static_cast<std::uint32_t>(cy * g.width + cx);
+  }
+  return cell_of;
+}
+
+/// The low percentile of the heights per cell with at least min_points points, NaN elsewhere.
+std::vector<float> low_percentiles(const Eigen::Ref<const PointCloud>& cloud,
+                                   const std::vector<std::uint32_t>& cell_of, std::size_t cells,
+                                   const GroundConfig& config) {
+  // Counting sort of the heights by cell.
+  std::vector<std::uint32_t> start(cells + 1, 0);
+  for (const std::uint32_t c : cell_of) {
+    if (c != kNoCell) ++start[c + 1];
   }
   for (std::size_t c = 0; c < cells; ++c) start[c + 1] += start[c];
   std::vector<float> zs(start[cells]);
   {
     std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
-    for (Eigen::Index i = 0; i < n; ++i) {
-      if (cell_of[i] != kNone) zs[fill[cell_of[i]]++] = cloud(i, 2);
+    for (Eigen::Index i = 0; i < cloud.rows(); ++i) {
+      if (cell_of[i] != kNoCell) zs[fill[cell_of[i]]++] = cloud(i, 2);
     }
   }
 
   // The low percentile per supported cell.
-  const float kNan = std::numeric_limits<float>::quiet_NaN();
   std::vector<float> z(cells, kNan);
   for (std::size_t c = 0; c < cells; ++c) {
     const std::uint32_t b = start[c], e = start[c + 1];
@@ -142,11 +172,13 @@ GroundModel estimate_ground(const Eigen::Ref<const PointCloud>& cloud, const Gro
     std::nth_element(zs.begin() + b, zs.begin() + b + k, zs.begin() + e);
     z[c] = zs[b + k];
   }
-  zs.clear();
-  zs.shrink_to_fit();
+  return z;
+}
 
-  // Reject cells that disagree with the median of their 5 × 5 neighbourhood, or stand alone.
-  const int W = g.width, H = g.height;
+/// `z` without the cells that disagree with the median of their 5 × 5 neighbourhood, or stand
+/// alone (NaN there).
+std::vector<float> reject_outliers(const std::vector<float>& z, int W, int H,
+                                   const GroundConfig& config) {
   std::vector<float> kept(z);
   std::vector<float> nb;
   nb.reserve(25);
@@ -174,31 +206,38 @@ GroundModel estimate_ground(const Eigen::Ref<const PointCloud>& cloud, const Gro
       if (std::abs(zc - *mid) > tol) kept[cy * W + cx] = kNan;
     }
   }
+  return kept;
+}
 
-  // Fill holes outwards from the supported cells, wave by wave.
+/// The one height of a cloud too sparse for any cell to qualify: the lowest cell estimate, or
+/// without any, the low percentile of all its heights.
+float fallback_height(const Eigen::Ref<const PointCloud>& cloud, const std::vector<float>& z,
+                      double percentile) {
+  float lowest = std::numeric_limits<float>::max();
+  for (const float v : z) {
+    if (!std::isnan(v)) lowest = std::min(lowest, v);
+  }
+  if (lowest == std::numeric_limits<float>::max()) {
+    std::vector<float> all;
+    for (Eigen::Index i = 0; i < cloud.rows(); ++i) {
+      if (cloud.row(i).allFinite()) all.push_back(cloud(i, 2));
+    }
+    const auto k = static_cast<std::size_t>(percentile * (all.size() - 1) + 0.5);
+    std::nth_element(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(k), all.end());
+    lowest = all[k];
+  }
+  return lowest;
+}
+
+/// Fills the NaN cells of `z` outwards from the others, wave by wave: each cell of a wave takes
+/// the mean of its neighbours filled before it. Needs at least one cell that is not NaN.
+void fill_holes(int W, int H, std::vector<float>* z_io) {
+  std::vector<float>& kept = *z_io;
   std::vector<std::uint32_t> frontier, next;
-  for (std::size_t c = 0; c < cells; ++c) {
+  for (std::size_t c = 0; c < kept.size(); ++c) {
     if (!std::isnan(kept[c])) frontier.push_back(static_cast<std::uint32_t>(c));
   }
-  if (frontier.empty()) {
-    // Too sparse for any cell to qualify: fall back to one plane at the cloud's low percentile.
-    float lowest = std::numeric_limits<float>::max();
-    for (std::size_t c = 0; c < cells; ++c) {
-      if (!std::isnan(z[c])) lowest = std::min(lowest, z[c]);
-    }
-    if (lowest == std::numeric_limits<float>::max()) {
-      std::vector<float> all;
-      for (Eigen::Index i = 0; i < n; ++i) {
-        if (cloud.row(i).allFinite()) all.push_back(cloud(i, 2));
-      }
-      const auto k = static_cast<std::size_t>(config.percentile * (all.size() - 1) + 0.5);
-      std::nth_element(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(k), all.end());
-      lowest = all[k];
-    }
-    g.z_m.assign(cells, lowest);
-    return g;
-  }
-  std::vector<std::uint8_t> done(cells, 0);
+  std::vector<std::uint8_t> done(kept.size(), 0);
   for (const auto c : frontier) done[c] = 1;
   while (!frontier.empty()) {
     next.clear();
@@ -235,10 +274,13 @@ GroundModel estimate_ground(const Eigen::Ref<const PointCloud>& cloud, const Gro
     for (const auto k : next) done[k] = 1;
     frontier.swap(next);
   }
+}
 
-  // Smoothing.
-  std::vector<float> tmp(cells);
-  for (int pass = 0; pass < config.smoothing_passes; ++pass) {
+/// `passes` 3 × 3 mean filters over the grid.
+void smooth(int W, int H, int passes, std::vector<float>* z_io) {
+  std::vector<float>& kept = *z_io;
+  std::vector<float> tmp(kept.size());
+  for (int pass = 0; pass < passes; ++pass) {
     for (int cy = 0; cy < H; ++cy) {
       for (int cx = 0; cx < W; ++cx) {
         double sum = 0.0;
@@ -256,26 +298,51 @@ GroundModel estimate_ground(const Eigen::Ref<const PointCloud>& cloud, const Gro
     }
     kept.swap(tmp);
   }
-  g.z_m = std::move(kept);
+}
 
-  // Refinement: the low percentile sits below the mean ground (noise, slope within a cell); each
-  // cell moves by the mean residual of the points near the first estimate.
-  if (config.refine_band_m > 0.0) {
-    std::vector<double> sum(cells, 0.0);
-    std::vector<std::uint32_t> cnt(cells, 0);
-    for (Eigen::Index i = 0; i < n; ++i) {
-      if (cell_of[i] == kNone) continue;
-      const double r = cloud(i, 2) - g.height_at(cloud(i, 0), cloud(i, 1));
-      if (std::abs(r) > config.refine_band_m) continue;
-      sum[cell_of[i]] += r;
-      ++cnt[cell_of[i]];
-    }
-    for (std::size_t c = 0; c < cells; ++c) {
-      if (cnt[c] >= static_cast<std::uint32_t>(config.min_points)) {
-        g.z_m[c] += static_cast<float>(sum[c] / cnt[c]);
-      }
+/// Refinement: the low percentile sits below the mean ground (noise, slope within a cell); each
+/// cell moves by the mean residual of the points near the first estimate.
+void refine(const Eigen::Ref<const PointCloud>& cloud, const std::vector<std::uint32_t>& cell_of,
+            const GroundConfig& config, GroundModel* g) {
+  const std::size_t cells = g->z_m.size();
+  std::vector<double> sum(cells, 0.0);
+  std::vector<std::uint32_t> cnt(cells, 0);
+  for (Eigen::Index i = 0; i < cloud.rows(); ++i) {
+    if (cell_of[i] == kNoCell) continue;
+    const double r = cloud(i, 2) - g->height_at(cloud(i, 0), cloud(i, 1));
+    if (std::abs(r) > config.refine_band_m) continue;
+    sum[cell_of[i]] += r;
+    ++cnt[cell_of[i]];
+  }
+  for (std::size_t c = 0; c < cells; ++c) {
+    if (cnt[c] >= static_cast<std::uint32_t>(config.min_points)) {
+      g->z_m[c] += static_cast<float>(sum[c] / cnt[c]);
     }
   }
+}
+
+}  // namespace
+
+GroundModel estimate_ground(const Eigen::Ref<const PointCloud>& cloud, const GroundConfig& config) {
+  validate(config);
+  if (cloud.rows() == 0) {
+    throw std::invalid_argument("cloud: is empty (no points to estimate the ground from)");
+  }
+  const Bounds bounds = grid_bounds(cloud, config);
+  GroundModel g = empty_model(bounds, config.cell_m);
+  const std::size_t cells = static_cast<std::size_t>(g.width) * g.height;
+  const std::vector<std::uint32_t> cell_of = cells_of_points(cloud, bounds, g);
+  const std::vector<float> z = low_percentiles(cloud, cell_of, cells, config);
+  std::vector<float> kept = reject_outliers(z, g.width, g.height, config);
+  if (std::all_of(kept.begin(), kept.end(), [](float v) { return std::isnan(v); })) {
+    // Too sparse for any cell to qualify: fall back to one plane at the cloud's low percentile.
+    g.z_m.assign(cells, fallback_height(cloud, z, config.percentile));
+    return g;
+  }
+  fill_holes(g.width, g.height, &kept);
+  smooth(g.width, g.height, config.smoothing_passes, &kept);
+  g.z_m = std::move(kept);
+  if (config.refine_band_m > 0.0) refine(cloud, cell_of, config, &g);
   return g;
 }
 
