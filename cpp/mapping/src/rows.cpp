@@ -375,17 +375,10 @@ void dissolve_cross_chains(const std::vector<Eigen::Vector2d>& pos, const Spatia
   chains = std::move(out);
 }
 
-}  // namespace
+constexpr char kStage[] = "row fitting: ";
 
-Eigen::Vector2d row_direction(const TreeRow& row) {
-  if (row.line.size() < 2) throw std::invalid_argument("tree row: a row needs at least two points");
-  const Eigen::Vector2d d = row.line.back() - row.line.front();
-  if (d.norm() <= 0.0) throw std::invalid_argument("tree row: the first and last points coincide");
-  return d.normalized();
-}
-
-std::vector<TreeRow> fit_rows(const std::vector<Trunk>& trunks, const RowFitConfig& config) {
-  const std::string stage = "row fitting: ";
+void validate(const std::vector<Trunk>& trunks, const RowFitConfig& config) {
+  const std::string stage = kStage;
   if (!(config.max_gap_m > 0.0)) throw std::invalid_argument(stage + "max_gap_m must be positive");
   if (!(config.max_lateral_m > 0.0))
     throw std::invalid_argument(stage + "max_lateral_m must be positive");
@@ -400,53 +393,54 @@ std::vector<TreeRow> fit_rows(const std::vector<Trunk>& trunks, const RowFitConf
     throw std::invalid_argument(stage + "direction_radius_m must be positive");
   }
   if (trunks.empty()) throw std::invalid_argument(stage + "no tree rows found (no trunks given)");
-
-  const int n_in = static_cast<int>(trunks.size());
-  for (int i = 0; i < n_in; ++i) {
+  for (std::size_t i = 0; i < trunks.size(); ++i) {
     if (!trunks[i].center_m.allFinite()) {
       throw std::invalid_argument(stage + "trunk " + std::to_string(i) +
                                   " has a non-finite position");
     }
   }
-  // Detections closer than min_trunk_distance_m are one trunk (a pole seen as two blobs).
+}
+
+/// The trunks as row fitting sees them: each position stands for the input trunks `members`.
+struct MergedTrunks {
   std::vector<Eigen::Vector2d> pos;
-  std::vector<std::vector<int>> members;
-  {
-    std::vector<Eigen::Vector2d> raw(n_in);
-    for (int i = 0; i < n_in; ++i) raw[i] = trunks[i].center_m;
-    const double md = config.min_trunk_distance_m;
-    const SpatialHash raw_hash(raw, std::max(md, 1e-3));
-    std::vector<char> taken(n_in, 0);
-    for (int i = 0; i < n_in; ++i) {
-      if (taken[i]) continue;
-      std::vector<int> group{i};
-      taken[i] = 1;
-      if (md > 0.0) {
-        for (int j : raw_hash.within(raw[i], md)) {
-          if (!taken[j]) {
-            taken[j] = 1;
-            group.push_back(j);
-          }
+  std::vector<std::vector<int>> members;  // ascending indices into the input
+};
+
+/// Detections closer than min_trunk_distance_m are one trunk (a pole seen as two blobs).
+MergedTrunks merge_close_trunks(const std::vector<Trunk>& trunks, double md) {
+  const int n_in = static_cast<int>(trunks.size());
+  MergedTrunks out;
+  std::vector<Eigen::Vector2d> raw(n_in);
+  for (int i = 0; i < n_in; ++i) raw[i] = trunks[i].center_m;
+  const SpatialHash raw_hash(raw, std::max(md, 1e-3));
+  std::vector<char> taken(n_in, 0);
+  for (int i = 0; i < n_in; ++i) {
+    if (taken[i]) continue;
+    std::vector<int> group{i};
+    taken[i] = 1;
+    if (md > 0.0) {
+      for (int j : raw_hash.within(raw[i], md)) {
+        if (!taken[j]) {
+          taken[j] = 1;
+          group.push_back(j);
         }
       }
-      Eigen::Vector2d c = Eigen::Vector2d::Zero();
-      for (int j : group) c += raw[j];
-      pos.push_back(c / static_cast<double>(group.size()));
-      std::sort(group.begin(), group.end());
-      members.push_back(std::move(group));
     }
+    Eigen::Vector2d c = Eigen::Vector2d::Zero();
+    for (int j : group) c += raw[j];
+    out.pos.push_back(c / static_cast<double>(group.size()));
+    std::sort(group.begin(), group.end());
+    out.members.push_back(std::move(group));
   }
+  return out;
+}
+
+/// The links between trunks that are each other's nearest neighbour along the row.
+std::vector<std::vector<int>> mutual_links(const std::vector<Eigen::Vector2d>& pos,
+                                           const std::vector<Eigen::Vector2d>& dir,
+                                           const SpatialHash& hash, const RowFitConfig& config) {
   const int n = static_cast<int>(pos.size());
-  const double query_r = std::max(config.direction_radius_m, config.max_gap_m);
-  const SpatialHash hash(pos, query_r);
-
-  // 1. Local row direction per trunk.
-  std::vector<Eigen::Vector2d> dir(n);
-  for (int i = 0; i < n; ++i) {
-    dir[i] = local_direction(pos, hash.within(pos[i], config.direction_radius_m),
-                             config.direction_radius_m);
-  }
-
   // 2. Nearest trunk ahead (+dir) and behind (−dir) of each trunk.
   std::vector<int> ahead(n, -1), behind(n, -1);
   for (int i = 0; i < n; ++i) {
@@ -481,7 +475,13 @@ std::vector<TreeRow> fit_rows(const std::vector<Trunk>& trunks, const RowFitConf
     const bool same = dir[i].dot(dir[j]) >= 0.0;
     if ((same ? behind[j] : ahead[j]) == i) add_link(i, j);
   }
-  // 4. Chains (every trunk has at most one link each way, so components are paths).
+  return links;
+}
+
+/// The chains of linked trunks, in order along each (every trunk has at most one link each way,
+/// so components are paths).
+std::vector<std::vector<int>> chains_of(const std::vector<std::vector<int>>& links) {
+  const int n = static_cast<int>(links.size());
   std::vector<char> seen(n, 0);
   std::vector<std::vector<int>> chains;
   auto walk = [&](int start) {
@@ -505,33 +505,31 @@ std::vector<TreeRow> fit_rows(const std::vector<Trunk>& trunks, const RowFitConf
   for (int i = 0; i < n; ++i) {
     if (!seen[i]) walk(i);  // a cycle (degenerate layouts): cut anywhere
   }
+  return chains;
+}
 
-  // 4b. Dissolve chains that run across the rows around them (the end trunks of neighbouring rows
-  // linked to each other where their local direction pointed across the rows).
-  dissolve_cross_chains(pos, hash, config.direction_radius_m, &chains);
-
-  // 5. Join chains whose ends line up across a gap (the safety net for asymmetric links, and
-  // for trunks whose local direction was wrong: sparse rows, row ends).
-  join_chains(pos, dir, config, &chains);
-
-  // 6. Fit the chains with enough trunks.
+/// A row fitted to each chain of at least min_trunks trunks.
+std::vector<TreeRow> fit_long_chains(const std::vector<std::vector<int>>& chains,
+                                     const MergedTrunks& trunks, const RowFitConfig& config) {
   std::vector<TreeRow> rows;
-  for (auto& chain : chains) {
+  for (const auto& chain : chains) {
     if (static_cast<int>(chain.size()) < config.min_trunks) continue;
     std::vector<Eigen::Vector2d> pts;
-    for (int i : chain) pts.push_back(pos[i]);
+    for (int i : chain) pts.push_back(trunks.pos[i]);
     TreeRow row;
     row.line = fit_chain(pts, config.max_segment_error_m);
-    for (int i : chain)
-      row.trunk_ids.insert(row.trunk_ids.end(), members[i].begin(), members[i].end());
+    for (int i : chain) {
+      row.trunk_ids.insert(row.trunk_ids.end(), trunks.members[i].begin(),
+                           trunks.members[i].end());
+    }
     rows.push_back(std::move(row));
   }
-  if (rows.empty()) {
-    throw std::invalid_argument(stage + "no tree rows found among " + std::to_string(n_in) +
-                                " trunks (no line of at least " +
-                                std::to_string(config.min_trunks) + " trunks with gaps up to " +
-                                std::to_string(config.max_gap_m) + " m)");
-  }
+  return rows;
+}
+
+/// Points every row like the longest one and sorts the rows across it.
+void orient_and_order(std::vector<TreeRow>* rows_io) {
+  std::vector<TreeRow>& rows = *rows_io;
   // Deterministic order: across the direction of the longest row.
   std::size_t longest = 0;
   for (std::size_t k = 1; k < rows.size(); ++k) {
@@ -558,6 +556,50 @@ std::vector<TreeRow> fit_rows(const std::vector<Trunk>& trunks, const RowFitConf
   };
   std::stable_sort(rows.begin(), rows.end(),
                    [&](const TreeRow& a, const TreeRow& b) { return key(a) < key(b); });
+}
+
+}  // namespace
+
+Eigen::Vector2d row_direction(const TreeRow& row) {
+  if (row.line.size() < 2) throw std::invalid_argument("tree row: a row needs at least two points");
+  const Eigen::Vector2d d = row.line.back() - row.line.front();
+  if (d.norm() <= 0.0) throw std::invalid_argument("tree row: the first and last points coincide");
+  return d.normalized();
+}
+
+std::vector<TreeRow> fit_rows(const std::vector<Trunk>& trunks, const RowFitConfig& config) {
+  validate(trunks, config);
+  const MergedTrunks merged = merge_close_trunks(trunks, config.min_trunk_distance_m);
+  const std::vector<Eigen::Vector2d>& pos = merged.pos;
+  const SpatialHash hash(pos, std::max(config.direction_radius_m, config.max_gap_m));
+
+  // 1. Local row direction per trunk.
+  std::vector<Eigen::Vector2d> dir(pos.size());
+  for (std::size_t i = 0; i < pos.size(); ++i) {
+    dir[i] = local_direction(pos, hash.within(pos[i], config.direction_radius_m),
+                             config.direction_radius_m);
+  }
+
+  // 2.–4. Chains of trunks linked to their nearest neighbours along the row, both ways.
+  std::vector<std::vector<int>> chains = chains_of(mutual_links(pos, dir, hash, config));
+
+  // 4b. Dissolve chains that run across the rows around them (the end trunks of neighbouring rows
+  // linked to each other where their local direction pointed across the rows).
+  dissolve_cross_chains(pos, hash, config.direction_radius_m, &chains);
+
+  // 5. Join chains whose ends line up across a gap (the safety net for asymmetric links, and
+  // for trunks whose local direction was wrong: sparse rows, row ends).
+  join_chains(pos, dir, config, &chains);
+
+  // 6. Fit the chains with enough trunks.
+  std::vector<TreeRow> rows = fit_long_chains(chains, merged, config);
+  if (rows.empty()) {
+    throw std::invalid_argument(std::string(kStage) + "no tree rows found among " +
+                                std::to_string(trunks.size()) + " trunks (no line of at least " +
+                                std::to_string(config.min_trunks) + " trunks with gaps up to " +
+                                std::to_string(config.max_gap_m) + " m)");
+  }
+  orient_and_order(&rows);
   return rows;
 }
 
