@@ -16,6 +16,7 @@
 #include <cstdint>
 #include <limits>
 #include <numeric>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
@@ -447,8 +448,6 @@ Trunk blob_trunk(const Blob& b, const TrunkDetectorConfig& k) {
   return t;
 }
 
-/// Blobs among the band voxels farther than blob_separation_m from every trunk found so far;
-/// appends the strong ones and the weak ones the row structure confirms.
 /// Points of the canopy layer within canopy_radius_m of each position.
 std::vector<int> canopy_counts(const std::vector<Eigen::Vector2d>& canopy, const PointGrid& grid,
                                const std::vector<Eigen::Vector2d>& at, double radius) {
@@ -463,22 +462,25 @@ std::vector<int> canopy_counts(const std::vector<Eigen::Vector2d>& canopy, const
   return out;
 }
 
-void find_blobs(const std::vector<BandPoint>& vox, const std::vector<Eigen::Vector2d>& canopy,
-                std::vector<Trunk>& trunks, const TrunkDetectorConfig& k, TrunkStats& st) {
-  const double sep = k.blob_separation_m, r = k.blob_radius_m;
-  PointGrid found_grid(sep);
-  for (std::size_t i = 0; i < trunks.size(); ++i) {
-    found_grid.add(trunks[i].center_m, static_cast<int>(i));
-  }
+/// Which voxels lie farther than `sep` from every trunk in `found_grid`.
+std::vector<char> free_voxels(const std::vector<BandPoint>& vox, const std::vector<Trunk>& trunks,
+                              const PointGrid& found_grid, double sep) {
   std::vector<char> free(vox.size(), 1);
-  PointGrid grid(r);
   for (std::size_t i = 0; i < vox.size(); ++i) {
     const Eigen::Vector2d p(vox[i].x, vox[i].y);
     found_grid.near(p, sep, [&](int t) {
       if ((trunks[t].center_m - p).norm() <= sep) free[i] = 0;
     });
-    if (free[i]) grid.add(p, static_cast<int>(i));
   }
+  return free;
+}
+
+/// The free voxels with at least blob_weak_points free voxels within blob_radius_m, as
+/// (−count, index).
+std::vector<std::pair<int, int>> peaks_first(const std::vector<BandPoint>& vox,
+                                             const PointGrid& grid, const std::vector<char>& free,
+                                             const TrunkDetectorConfig& k) {
+  const double r = k.blob_radius_m;
   // Voxels by how many free voxels lie within r of them: the peaks first.
   std::vector<std::pair<int, int>> order;
   for (std::size_t i = 0; i < vox.size(); ++i) {
@@ -491,15 +493,24 @@ void find_blobs(const std::vector<BandPoint>& vox, const std::vector<Eigen::Vect
     if (n >= k.blob_weak_points) order.emplace_back(-n, static_cast<int>(i));
   }
   std::sort(order.begin(), order.end());
+  return order;
+}
+
+/// Measures a blob at each peak not yet claimed by one before it: appends the strong ones to
+/// `trunks` (and `found_grid`) and returns the weak ones.
+std::vector<Blob> take_strong_blobs(const std::vector<BandPoint>& vox, const PointGrid& grid,
+                                    const std::vector<char>& free, PointGrid& found_grid,
+                                    std::vector<Trunk>& trunks, const TrunkDetectorConfig& k,
+                                    TrunkStats& st) {
+  const double sep = k.blob_separation_m, r = k.blob_radius_m;
   std::vector<char> seen(vox.size(), 0);
   std::vector<Blob> weak;
-  const std::size_t first_blob = trunks.size();
   auto claim = [&](const Eigen::Vector2d& c, double radius) {
     grid.near(c, radius, [&](int j) {
       if ((Eigen::Vector2d(vox[j].x, vox[j].y) - c).norm() <= radius) seen[j] = 1;
     });
   };
-  for (const auto& [neg_n, i] : order) {
+  for (const auto& [neg_n, i] : peaks_first(vox, grid, free, k)) {
     if (seen[i]) continue;
     const Blob b = measure_blob(vox, grid, free, {vox[i].x, vox[i].y}, k);
     ++st.blob_candidates;
@@ -527,9 +538,14 @@ void find_blobs(const std::vector<BandPoint>& vox, const std::vector<Eigen::Vect
       weak.push_back(b);
     }
   }
-  st.blob_trunks = trunks.size() - first_blob;
-  // Weak blobs: only where the row structure (the trunks found above) confirms them and, where
-  // the found trees carry a canopy, with a canopy above them (a row's gap has none).
+  return weak;
+}
+
+/// Weak blobs: only where the row structure (the trunks found above) confirms them and, where
+/// the found trees carry a canopy, with a canopy above them (a row's gap has none).
+void confirm_weak_blobs(const std::vector<Blob>& weak, const std::vector<Eigen::Vector2d>& canopy,
+                        const PointGrid& found_grid, std::vector<Trunk>& trunks,
+                        const TrunkDetectorConfig& k, TrunkStats& st) {
   PointGrid canopy_grid(k.canopy_radius_m);
   for (std::size_t i = 0; i < canopy.size(); ++i) canopy_grid.add(canopy[i], static_cast<int>(i));
   std::vector<Eigen::Vector2d> at;
@@ -554,6 +570,183 @@ void find_blobs(const std::vector<BandPoint>& vox, const std::vector<Eigen::Vect
   }
   st.row_trunks = trunks.size() - confirmed_from;
 }
+
+/// Blobs among the band voxels farther than blob_separation_m from every trunk found so far;
+/// appends the strong ones and the weak ones the row structure confirms.
+void find_blobs(const std::vector<BandPoint>& vox, const std::vector<Eigen::Vector2d>& canopy,
+                std::vector<Trunk>& trunks, const TrunkDetectorConfig& k, TrunkStats& st) {
+  PointGrid found_grid(k.blob_separation_m);
+  for (std::size_t i = 0; i < trunks.size(); ++i) {
+    found_grid.add(trunks[i].center_m, static_cast<int>(i));
+  }
+  const std::vector<char> free = free_voxels(vox, trunks, found_grid, k.blob_separation_m);
+  PointGrid grid(k.blob_radius_m);
+  for (std::size_t i = 0; i < vox.size(); ++i) {
+    if (free[i]) grid.add({vox[i].x, vox[i].y}, static_cast<int>(i));
+  }
+  const std::size_t first_blob = trunks.size();
+  const std::vector<Blob> weak = take_strong_blobs(vox, grid, free, found_grid, trunks, k, st);
+  st.blob_trunks = trunks.size() - first_blob;
+  confirm_weak_blobs(weak, canopy, found_grid, trunks, k, st);
+}
+
+/// The band above the local ground as voxels, and the canopy points in the canopy_check_m above
+/// the band.
+struct Band {
+  std::vector<BandPoint> vox;
+  std::vector<Eigen::Vector2d> canopy;
+};
+
+Band band_above_ground(const Eigen::Ref<const PointCloud>& cloud, const GroundModel& ground,
+                       const TrunkDetectorConfig& config, TrunkStats& st) {
+  std::vector<BandPoint> band;
+  Band out;
+  for (Eigen::Index i = 0; i < cloud.rows(); ++i) {
+    const float x = cloud(i, 0), y = cloud(i, 1), z = cloud(i, 2);
+    if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z)) {
+      ++st.dropped_points;
+      continue;
+    }
+    const double h = z - ground.height_at(x, y);
+    if (h > config.band_max_m && h <= config.band_max_m + config.canopy_check_m) {
+      out.canopy.emplace_back(x, y);
+    }
+    if (h < config.band_min_m || h > config.band_max_m) continue;
+    band.push_back({x, y, z, static_cast<float>(h), 1});
+  }
+  st.band_points = band.size();
+  out.vox = voxelize(std::move(band), config.voxel_m);
+  st.voxels = out.vox.size();
+  return out;
+}
+
+/// PCL Euclidean clustering over a kd-tree of the voxel centroids.
+std::vector<pcl::PointIndices> euclidean_clusters(const std::vector<BandPoint>& vox,
+                                                  double tolerance_m) {
+  pcl::PointCloud<pcl::PointXYZ>::Ptr pc(new pcl::PointCloud<pcl::PointXYZ>);
+  pc->points.reserve(vox.size());
+  for (const auto& v : vox) pc->points.emplace_back(v.x, v.y, v.z);
+  pc->width = static_cast<std::uint32_t>(pc->points.size());
+  pc->height = 1;
+  pc->is_dense = true;
+  pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
+  tree->setInputCloud(pc);
+  std::vector<pcl::PointIndices> clusters;
+  pcl::EuclideanClusterExtraction<pcl::PointXYZ> ec;
+  ec.setClusterTolerance(tolerance_m);
+  ec.setMinClusterSize(1);  // every cluster is counted; the filters below reject
+  ec.setMaxClusterSize(std::numeric_limits<int>::max());
+  ec.setSearchMethod(tree);
+  ec.setInputCloud(pc);
+  ec.extract(clusters);
+  return clusters;
+}
+
+/// The footprint of a cluster: its larger horizontal extent, its extent in height above the
+/// ground [m], and its voxels in 2-D.
+struct ClusterShape {
+  double footprint_m = 0.0;
+  double height_m = 0.0;
+  std::vector<Eigen::Vector2d> xy;
+};
+
+ClusterShape shape_of(const std::vector<BandPoint>& vox, const std::vector<int>& idx) {
+  ClusterShape s;
+  float x0 = vox[idx[0]].x, x1 = x0, y0 = vox[idx[0]].y, y1 = y0, h0 = vox[idx[0]].h, h1 = h0;
+  for (const int i : idx) {
+    const BandPoint& v = vox[i];
+    x0 = std::min(x0, v.x);
+    x1 = std::max(x1, v.x);
+    y0 = std::min(y0, v.y);
+    y1 = std::max(y1, v.y);
+    h0 = std::min(h0, v.h);
+    h1 = std::max(h1, v.h);
+    s.xy.emplace_back(v.x, v.y);
+  }
+  s.footprint_m = std::max(x1 - x0, y1 - y0);
+  s.height_m = h1 - h0;
+  return s;
+}
+
+/// The trunk circle through a cluster's voxels, refitted on its inliers.
+Circle cluster_circle(const std::vector<Eigen::Vector2d>& xy, const TrunkDetectorConfig& config) {
+  Circle c =
+      fit_trunk_circle(xy, config.min_radius_m, config.max_radius_m, config.circle_inlier_m);
+  if (!c.ok) return c;
+  // Refit on the inliers (drops branches, suckers and stray returns from the estimate).
+  std::vector<Eigen::Vector2d> in;
+  for (const auto& q : xy) {
+    if (std::abs((q - c.c).norm() - c.r) <= config.circle_inlier_m) in.push_back(q);
+  }
+  if (in.size() >= 3 && in.size() < xy.size()) {
+    const Circle c2 =
+        fit_trunk_circle(in, config.min_radius_m, config.max_radius_m, config.circle_inlier_m);
+    if (c2.ok) c = c2;
+  }
+  return c;
+}
+
+/// The trunk of circle `c`, if the cluster's voxels support it well enough.
+std::optional<Trunk> supported_trunk(const std::vector<BandPoint>& vox,
+                                     const std::vector<int>& idx, const Circle& c,
+                                     const TrunkDetectorConfig& config) {
+  const int n = static_cast<int>(idx.size());
+  int support = 0;
+  double sse = 0.0;
+  int inliers = 0;
+  Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
+  for (const int i : idx) {
+    const Eigen::Vector2d q(vox[i].x, vox[i].y);
+    const double e = std::abs((q - c.c).norm() - c.r);
+    if (e <= config.circle_inlier_m) {
+      ++inliers;
+      sse += e * e;
+      support += vox[i].count;
+      centroid += q;
+    }
+  }
+  const double rmse = inliers > 0 ? std::sqrt(sse / inliers) : 1e9;
+  const double offset = inliers > 0 ? (centroid / inliers - c.c).norm() : 1e9;
+  // A densely sampled arc places the centre even when seen from one side; a sparse one must
+  // go round the trunk.
+  const bool dense_arc = inliers >= 3 * config.min_circle_inliers;
+  const bool round_arc =
+      offset <= config.max_circle_offset * c.r + config.circle_inlier_m &&
+      arc_sectors(vox, idx, c, config.circle_inlier_m) >= config.min_arc_sectors;
+  if (inliers < std::max(config.min_cluster_points, config.min_circle_inliers) ||
+      inliers < config.min_inlier_fraction * n || rmse > config.max_fit_rmse_m ||
+      !(dense_arc || round_arc)) {
+    return std::nullopt;
+  }
+  Trunk tr;
+  tr.center_m = c.c;
+  tr.radius_m = c.r;
+  tr.points = support;
+  return tr;
+}
+
+/// The trunk a cluster is, or none (counted among the rejections in `st`).
+std::optional<Trunk> cluster_trunk(const std::vector<BandPoint>& vox, const std::vector<int>& idx,
+                                   const TrunkDetectorConfig& config, TrunkStats& st) {
+  const int n = static_cast<int>(idx.size());
+  if (n < config.min_cluster_points || n > config.max_cluster_points) {
+    ++st.rejected_size;
+    return std::nullopt;
+  }
+  const ClusterShape shape = shape_of(vox, idx);
+  const double band_height = config.band_max_m - config.band_min_m;
+  if (shape.footprint_m > config.max_footprint_m || shape.footprint_m < config.min_radius_m ||
+      shape.height_m < config.min_vertical_fraction * band_height) {
+    ++st.rejected_shape;
+    return std::nullopt;
+  }
+  const Circle c = cluster_circle(shape.xy, config);
+  std::optional<Trunk> trunk;
+  if (c.ok) trunk = supported_trunk(vox, idx, c, config);
+  if (!trunk) ++st.rejected_fit;
+  return trunk;
+}
+
 }  // namespace
 
 std::vector<Trunk> detect_trunks(const Eigen::Ref<const PointCloud>& cloud,
@@ -586,135 +779,30 @@ std::vector<Trunk> detect_trunks(const Eigen::Ref<const PointCloud>& cloud,
 
   // 1. The band above the local ground (before any kd-tree).
   auto t = Clock::now();
-  std::vector<BandPoint> band;
-  std::vector<Eigen::Vector2d> canopy;  // points in the canopy_check_m above the band
-  for (Eigen::Index i = 0; i < cloud.rows(); ++i) {
-    const float x = cloud(i, 0), y = cloud(i, 1), z = cloud(i, 2);
-    if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z)) {
-      ++st.dropped_points;
-      continue;
-    }
-    const double h = z - ground.height_at(x, y);
-    if (h > config.band_max_m && h <= config.band_max_m + config.canopy_check_m) {
-      canopy.emplace_back(x, y);
-    }
-    if (h < config.band_min_m || h > config.band_max_m) continue;
-    band.push_back({x, y, z, static_cast<float>(h), 1});
-  }
-  st.band_points = band.size();
-  std::vector<BandPoint> vox = voxelize(std::move(band), config.voxel_m);
-  st.voxels = vox.size();
+  const Band band = band_above_ground(cloud, ground, config, st);
   st.band_ms = ms_since(t);
 
   std::vector<Trunk> trunks;
-  if (vox.empty()) {
+  if (band.vox.empty()) {
     if (stats) *stats = st;
     return trunks;
   }
 
   // 2. PCL Euclidean clustering over a kd-tree of the voxel centroids.
   t = Clock::now();
-  pcl::PointCloud<pcl::PointXYZ>::Ptr pc(new pcl::PointCloud<pcl::PointXYZ>);
-  pc->points.reserve(vox.size());
-  for (const auto& v : vox) pc->points.emplace_back(v.x, v.y, v.z);
-  pc->width = static_cast<std::uint32_t>(pc->points.size());
-  pc->height = 1;
-  pc->is_dense = true;
-  pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
-  tree->setInputCloud(pc);
-  std::vector<pcl::PointIndices> clusters;
-  pcl::EuclideanClusterExtraction<pcl::PointXYZ> ec;
-  ec.setClusterTolerance(config.cluster_tolerance_m);
-  ec.setMinClusterSize(1);  // every cluster is counted; the filters below reject
-  ec.setMaxClusterSize(std::numeric_limits<int>::max());
-  ec.setSearchMethod(tree);
-  ec.setInputCloud(pc);
-  ec.extract(clusters);
+  const std::vector<pcl::PointIndices> clusters =
+      euclidean_clusters(band.vox, config.cluster_tolerance_m);
   st.clusters = clusters.size();
   st.cluster_ms = ms_since(t);
 
   // 3. Filters and circle fits.
   t = Clock::now();
-  const double band_height = config.band_max_m - config.band_min_m;
-  std::vector<Eigen::Vector2d> xy;
   for (const auto& cl : clusters) {
-    const auto& idx = cl.indices;
-    const int n = static_cast<int>(idx.size());
-    if (n < config.min_cluster_points || n > config.max_cluster_points) {
-      ++st.rejected_size;
-      continue;
-    }
-    float x0 = vox[idx[0]].x, x1 = x0, y0 = vox[idx[0]].y, y1 = y0, h0 = vox[idx[0]].h, h1 = h0;
-    xy.clear();
-    for (const int i : idx) {
-      const BandPoint& v = vox[i];
-      x0 = std::min(x0, v.x);
-      x1 = std::max(x1, v.x);
-      y0 = std::min(y0, v.y);
-      y1 = std::max(y1, v.y);
-      h0 = std::min(h0, v.h);
-      h1 = std::max(h1, v.h);
-      xy.emplace_back(v.x, v.y);
-    }
-    const double footprint = std::max(x1 - x0, y1 - y0);
-    if (footprint > config.max_footprint_m || footprint < config.min_radius_m ||
-        (h1 - h0) < config.min_vertical_fraction * band_height) {
-      ++st.rejected_shape;
-      continue;
-    }
-    Circle c =
-        fit_trunk_circle(xy, config.min_radius_m, config.max_radius_m, config.circle_inlier_m);
-    if (!c.ok) {
-      ++st.rejected_fit;
-      continue;
-    }
-    // Refit on the inliers (drops branches, suckers and stray returns from the estimate).
-    std::vector<Eigen::Vector2d> in;
-    for (const auto& q : xy) {
-      if (std::abs((q - c.c).norm() - c.r) <= config.circle_inlier_m) in.push_back(q);
-    }
-    if (in.size() >= 3 && in.size() < xy.size()) {
-      const Circle c2 =
-          fit_trunk_circle(in, config.min_radius_m, config.max_radius_m, config.circle_inlier_m);
-      if (c2.ok) c = c2;
-    }
-    int support = 0;
-    double sse = 0.0;
-    int inliers = 0;
-    Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
-    for (const int i : idx) {
-      const Eigen::Vector2d q(vox[i].x, vox[i].y);
-      const double e = std::abs((q - c.c).norm() - c.r);
-      if (e <= config.circle_inlier_m) {
-        ++inliers;
-        sse += e * e;
-        support += vox[i].count;
-        centroid += q;
-      }
-    }
-    const double rmse = inliers > 0 ? std::sqrt(sse / inliers) : 1e9;
-    const double offset = inliers > 0 ? (centroid / inliers - c.c).norm() : 1e9;
-    // A densely sampled arc places the centre even when seen from one side; a sparse one must
-    // go round the trunk.
-    const bool dense_arc = inliers >= 3 * config.min_circle_inliers;
-    const bool round_arc =
-        offset <= config.max_circle_offset * c.r + config.circle_inlier_m &&
-        arc_sectors(vox, idx, c, config.circle_inlier_m) >= config.min_arc_sectors;
-    if (inliers < std::max(config.min_cluster_points, config.min_circle_inliers) ||
-        inliers < config.min_inlier_fraction * n || rmse > config.max_fit_rmse_m ||
-        !(dense_arc || round_arc)) {
-      ++st.rejected_fit;
-      continue;
-    }
-    Trunk tr;
-    tr.center_m = c.c;
-    tr.radius_m = c.r;
-    tr.points = support;
-    trunks.push_back(tr);
+    if (auto trunk = cluster_trunk(band.vox, cl.indices, config, st)) trunks.push_back(*trunk);
   }
   st.rejected = st.rejected_size + st.rejected_shape + st.rejected_fit;
   st.circle_trunks = trunks.size();
-  find_blobs(vox, canopy, trunks, config, st);
+  find_blobs(band.vox, band.canopy, trunks, config, st);
   st.fit_ms = ms_since(t);
   // A stable order: by x, then y.
   std::sort(trunks.begin(), trunks.end(), [](const Trunk& a, const Trunk& b) {
