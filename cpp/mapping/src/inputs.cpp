@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -161,9 +162,7 @@ std::vector<Trunk> read_trees(const std::string& path) {
   return trees;
 }
 
-std::vector<TreeRow> read_tree_lines(const std::string& path, const TreeLinesOptions& options,
-                                     std::vector<std::string>* labels,
-                                     std::optional<GeoOrigin>* origin_used) {
+json read_geojson(const std::string& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) {
     throw std::invalid_argument(path + ": a directory, not a tree-line GeoJSON");
@@ -172,136 +171,171 @@ std::vector<TreeRow> read_tree_lines(const std::string& path, const TreeLinesOpt
   if (!f)
     throw std::invalid_argument(path +
                                 ": cannot open the tree-line GeoJSON (missing or unreadable)");
-  json doc;
   try {
-    doc = json::parse(f);
+    return json::parse(f);
   } catch (const json::exception& e) {
     throw std::invalid_argument(path + ": not valid JSON (" + e.what() + ")");
   }
-  std::vector<Polyline2D> raw;
-  std::vector<std::string> raw_labels;
-  try {
-    std::vector<json> features;
-    if (doc.is_object() && doc.value("type", "") == "FeatureCollection" &&
-        doc.contains("features")) {
-      for (const auto& ft : doc["features"]) features.push_back(ft);
-    } else if (doc.is_object() && doc.value("type", "") == "Feature") {
-      features.push_back(doc);
-    } else if (doc.is_object() && doc.contains("coordinates")) {
-      features.push_back(
-          json{{"type", "Feature"}, {"properties", json::object()}, {"geometry", doc}});
-    } else {
-      throw std::invalid_argument(path + ": not a GeoJSON FeatureCollection, Feature or geometry");
+}
+
+/// The features of a FeatureCollection, a Feature, or a bare geometry as one feature.
+std::vector<json> features_of(const json& doc, const std::string& path) {
+  std::vector<json> features;
+  if (doc.is_object() && doc.value("type", "") == "FeatureCollection" &&
+      doc.contains("features")) {
+    for (const auto& ft : doc["features"]) features.push_back(ft);
+  } else if (doc.is_object() && doc.value("type", "") == "Feature") {
+    features.push_back(doc);
+  } else if (doc.is_object() && doc.contains("coordinates")) {
+    features.push_back(
+        json{{"type", "Feature"}, {"properties", json::object()}, {"geometry", doc}});
+  } else {
+    throw std::invalid_argument(path + ": not a GeoJSON FeatureCollection, Feature or geometry");
+  }
+  return features;
+}
+
+/// The tree lines of a file as read, in its coordinates, each with its label.
+struct RawLines {
+  std::vector<Polyline2D> lines;
+  std::vector<std::string> labels;
+};
+
+/// One part of a (Multi)LineString without repeated points; `where` names the feature.
+Polyline2D line_of(const json& part, const std::string& where) {
+  Polyline2D line;
+  for (const auto& c : part) {
+    if (!c.is_array() || c.size() < 2 || !c[0].is_number() || !c[1].is_number()) {
+      throw std::invalid_argument(where + ": a coordinate must be an array of two numbers");
     }
+    const Eigen::Vector2d p(c[0].get<double>(), c[1].get<double>());
+    if (!p.allFinite() || p.cwiseAbs().maxCoeff() > kMaxCoordinate) {
+      throw std::invalid_argument(where + ": a coordinate is not finite or beyond 1e9 m");
+    }
+    if (line.empty() || (p - line.back()).norm() > 0.0) line.push_back(p);
+  }
+  return line;
+}
+
+/// Appends the tree lines of feature number k to `raw`.
+void add_feature_lines(const json& ft, std::size_t k, const std::string& path,
+                       const TreeLinesOptions& options, RawLines* raw) {
+  if (!ft.contains("geometry") || !ft["geometry"].is_object()) return;
+  const json props =
+      ft.contains("properties") && ft["properties"].is_object() ? ft["properties"] : json::object();
+  if (!options.required_property.empty() && !props.contains(options.required_property)) return;
+  const std::string type = ft["geometry"].value("type", "");
+  std::vector<json> parts;
+  if (type == "LineString") {
+    parts.push_back(ft["geometry"].at("coordinates"));
+  } else if (type == "MultiLineString") {
+    for (const auto& p : ft["geometry"].at("coordinates")) parts.push_back(p);
+  } else {
+    return;  // points, polygons: not tree lines
+  }
+  std::string label;
+  if (!options.label_property.empty() && props.contains(options.label_property)) {
+    const json& v = props[options.label_property];
+    label = v.is_string() ? v.get<std::string>() : v.dump();
+  }
+  for (const auto& part : parts) {
+    Polyline2D line = line_of(part, path + ": feature " + std::to_string(k));
+    if (line.size() < 2) continue;  // a degenerate line carries no direction
+    raw->lines.push_back(std::move(line));
+    raw->labels.push_back(label);
+  }
+}
+
+RawLines tree_lines_of(const json& doc, const std::string& path,
+                       const TreeLinesOptions& options) {
+  RawLines raw;
+  try {
+    const std::vector<json> features = features_of(doc, path);
     for (std::size_t k = 0; k < features.size(); ++k) {
-      const json& ft = features[k];
-      if (!ft.contains("geometry") || !ft["geometry"].is_object()) continue;
-      const json props = ft.contains("properties") && ft["properties"].is_object()
-                             ? ft["properties"]
-                             : json::object();
-      if (!options.required_property.empty() && !props.contains(options.required_property))
-        continue;
-      const std::string type = ft["geometry"].value("type", "");
-      std::vector<json> parts;
-      if (type == "LineString") {
-        parts.push_back(ft["geometry"].at("coordinates"));
-      } else if (type == "MultiLineString") {
-        for (const auto& p : ft["geometry"].at("coordinates")) parts.push_back(p);
-      } else {
-        continue;  // points, polygons: not tree lines
-      }
-      std::string label;
-      if (!options.label_property.empty() && props.contains(options.label_property)) {
-        const json& v = props[options.label_property];
-        label = v.is_string() ? v.get<std::string>() : v.dump();
-      }
-      for (const auto& part : parts) {
-        Polyline2D line;
-        for (const auto& c : part) {
-          if (!c.is_array() || c.size() < 2 || !c[0].is_number() || !c[1].is_number()) {
-            throw std::invalid_argument(path + ": feature " + std::to_string(k) +
-                                        ": a coordinate must be an array of two numbers");
-          }
-          const Eigen::Vector2d p(c[0].get<double>(), c[1].get<double>());
-          if (!p.allFinite() || p.cwiseAbs().maxCoeff() > kMaxCoordinate) {
-            throw std::invalid_argument(path + ": feature " + std::to_string(k) +
-                                        ": a coordinate is not finite or beyond 1e9 m");
-          }
-          if (line.empty() || (p - line.back()).norm() > 0.0) line.push_back(p);
-        }
-        if (line.size() < 2) continue;  // a degenerate line carries no direction
-        raw.push_back(std::move(line));
-        raw_labels.push_back(label);
-      }
+      add_feature_lines(features[k], k, path, options, &raw);
     }
   } catch (const json::exception& e) {
     throw std::invalid_argument(path + ": malformed GeoJSON (" + e.what() + ")");
   }
-  if (raw.empty()) {
+  if (raw.lines.empty()) {
     throw std::invalid_argument(path + ": no tree lines (LineString features" +
                                 (options.required_property.empty()
                                      ? std::string()
                                      : " with property '" + options.required_property + "'") +
                                 ") in the file");
   }
-  bool geographic = options.coordinates == GeoJsonCoordinates::kWgs84;
-  if (options.coordinates == GeoJsonCoordinates::kAuto) {
-    if (doc.contains("crs") && doc["crs"].is_object()) {
-      const std::string name =
-          doc["crs"].contains("properties") ? doc["crs"]["properties"].value("name", "") : "";
-      geographic =
-          name.find("CRS84") != std::string::npos || name.find("4326") != std::string::npos;
-    } else {
-      Eigen::Vector2d lo = raw.front().front(), hi = lo;
-      for (const auto& l : raw) {
-        for (const auto& p : l) {
-          lo = lo.cwiseMin(p);
-          hi = hi.cwiseMax(p);
-        }
-      }
-      geographic = lo.x() >= -180.0 && hi.x() <= 180.0 && lo.y() >= -90.0 && hi.y() <= 90.0 &&
-                   (hi - lo).maxCoeff() < 1.0;
+  return raw;
+}
+
+/// Whether the lines are WGS84 longitudes and latitudes: as the options say, else as the file's
+/// crs names, else when they all lie within one degree.
+bool is_geographic(const json& doc, const std::vector<Polyline2D>& raw,
+                   GeoJsonCoordinates coordinates) {
+  if (coordinates != GeoJsonCoordinates::kAuto) return coordinates == GeoJsonCoordinates::kWgs84;
+  if (doc.contains("crs") && doc["crs"].is_object()) {
+    const std::string name =
+        doc["crs"].contains("properties") ? doc["crs"]["properties"].value("name", "") : "";
+    return name.find("CRS84") != std::string::npos || name.find("4326") != std::string::npos;
+  }
+  Eigen::Vector2d lo = raw.front().front(), hi = lo;
+  for (const auto& l : raw) {
+    for (const auto& p : l) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
     }
   }
-  if (geographic) {
-    GeoOrigin o0;
-    if (options.origin) {
-      o0 = *options.origin;
-    } else {
-      double sx = 0.0, sy = 0.0;
-      std::size_t n = 0;
-      for (const auto& l : raw) {
-        for (const auto& p : l) {
-          sx += p.x();
-          sy += p.y();
-          ++n;
-        }
-      }
-      o0 = {sx / n, sy / n};
+  return lo.x() >= -180.0 && hi.x() <= 180.0 && lo.y() >= -90.0 && hi.y() <= 90.0 &&
+         (hi - lo).maxCoeff() < 1.0;
+}
+
+/// The mean of the lines' points as an origin.
+GeoOrigin mean_lonlat(const std::vector<Polyline2D>& raw) {
+  double sx = 0.0, sy = 0.0;
+  std::size_t n = 0;
+  for (const auto& l : raw) {
+    for (const auto& p : l) {
+      sx += p.x();
+      sy += p.y();
+      ++n;
     }
-    for (auto& l : raw) {
-      for (auto& p : l) {
-        if (std::abs(p.y()) > 90.0 || std::abs(p.x()) > 180.0) {
-          throw std::invalid_argument(path + ": coordinate (" + std::to_string(p.x()) + ", " +
-                                      std::to_string(p.y()) +
-                                      ") is not a WGS84 longitude/latitude");
-        }
-        p = lonlat_to_local(p.x(), p.y(), o0);
+  }
+  return {sx / n, sy / n};
+}
+
+/// Turns the lines from longitude/latitude into local metres about `origin`.
+void to_local_metres(const std::string& path, const GeoOrigin& origin,
+                     std::vector<Polyline2D>* raw) {
+  for (auto& l : *raw) {
+    for (auto& p : l) {
+      if (std::abs(p.y()) > 90.0 || std::abs(p.x()) > 180.0) {
+        throw std::invalid_argument(path + ": coordinate (" + std::to_string(p.x()) + ", " +
+                                    std::to_string(p.y()) +
+                                    ") is not a WGS84 longitude/latitude");
       }
+      p = lonlat_to_local(p.x(), p.y(), origin);
     }
+  }
+}
+
+std::vector<TreeRow> read_tree_lines(const std::string& path, const TreeLinesOptions& options,
+                                     std::vector<std::string>* labels,
+                                     std::optional<GeoOrigin>* origin_used) {
+  const json doc = read_geojson(path);
+  RawLines raw = tree_lines_of(doc, path, options);
+  if (is_geographic(doc, raw.lines, options.coordinates)) {
+    const GeoOrigin o0 = options.origin ? *options.origin : mean_lonlat(raw.lines);
+    to_local_metres(path, o0, &raw.lines);
     if (origin_used) *origin_used = o0;
   } else if (origin_used) {
     *origin_used = std::nullopt;
   }
   std::vector<TreeRow> rows;
-  for (auto& l : raw) rows.push_back({std::move(l), {}});
-  if (labels) *labels = std::move(raw_labels);
+  for (auto& l : raw.lines) rows.push_back({std::move(l), {}});
+  if (labels) *labels = std::move(raw.labels);
   return rows;
 }
 
-}  // namespace
-
-std::vector<Trunk> extract_poles(const OccupancyGrid& grid, const PoleConfig& config) {
+void check_pole_input(const OccupancyGrid& grid, const PoleConfig& config) {
   const auto& g = grid.geometry;
   if (g.width <= 0 || g.height <= 0 || grid.data.size() != g.size()) {
     throw std::invalid_argument(
@@ -316,70 +350,120 @@ std::vector<Trunk> extract_poles(const OccupancyGrid& grid, const PoleConfig& co
     throw std::invalid_argument(
         "extract_poles: merge_m and isolation_m must be >= 0, max_elongation >= 1");
   }
-  const double res = g.resolution_m;
-  cv::Mat occ(g.height, g.width, CV_8U, cv::Scalar(0));
-  cv::Mat unknown(g.height, g.width, CV_8U, cv::Scalar(0));
+}
+
+/// The occupied blobs of a grid: which cells are occupied and unknown, and the connected
+/// components of the occupied cells after merging those within merge_m.
+struct PoleScan {
+  cv::Mat occ, unknown;  // 1 where occupied, where unknown
+  cv::Mat labels, stats;
+  int components = 0;  // label 0 is the background
+  int merge_px = 0;
+};
+
+PoleScan scan_poles(const OccupancyGrid& grid, const PoleConfig& config) {
+  const auto& g = grid.geometry;
+  PoleScan s;
+  s.occ = cv::Mat(g.height, g.width, CV_8U, cv::Scalar(0));
+  s.unknown = cv::Mat(g.height, g.width, CV_8U, cv::Scalar(0));
   for (int r = 0; r < g.height; ++r) {
     for (int c = 0; c < g.width; ++c) {
       const std::int8_t v = grid.at(c, r);
-      if (v >= config.occupied_min) occ.at<std::uint8_t>(r, c) = 1;
-      if (v < 0) unknown.at<std::uint8_t>(r, c) = 1;
+      if (v >= config.occupied_min) s.occ.at<std::uint8_t>(r, c) = 1;
+      if (v < 0) s.unknown.at<std::uint8_t>(r, c) = 1;
     }
   }
-  cv::Mat merged = occ.clone();
-  const int merge_px = static_cast<int>(std::floor(0.5 * config.merge_m / res));
-  if (merge_px > 0) {
-    const cv::Mat k =
-        cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * merge_px + 1, 2 * merge_px + 1));
-    cv::dilate(occ, merged, k);
+  cv::Mat merged = s.occ.clone();
+  s.merge_px = static_cast<int>(std::floor(0.5 * config.merge_m / g.resolution_m));
+  if (s.merge_px > 0) {
+    const cv::Mat k = cv::getStructuringElement(
+        cv::MORPH_ELLIPSE, cv::Size(2 * s.merge_px + 1, 2 * s.merge_px + 1));
+    cv::dilate(s.occ, merged, k);
   }
-  cv::Mat labels, stats, centroids;
-  const int n = cv::connectedComponentsWithStats(merged, labels, stats, centroids, 8, CV_32S);
+  cv::Mat centroids;
+  s.components = cv::connectedComponentsWithStats(merged, s.labels, s.stats, centroids, 8, CV_32S);
+  return s;
+}
+
+/// A component's own occupied cells: their count, the sums of their columns and rows, and their
+/// bounding box [cells].
+struct CellBlob {
+  double sx = 0.0, sy = 0.0;
+  int area = 0, bx0 = 0, bx1 = 0, by0 = 0, by1 = 0;
+};
+
+CellBlob own_cells(const PoleScan& s, int l) {
+  const int x0 = s.stats.at<int>(l, cv::CC_STAT_LEFT), y0 = s.stats.at<int>(l, cv::CC_STAT_TOP);
+  const int w = s.stats.at<int>(l, cv::CC_STAT_WIDTH), h = s.stats.at<int>(l, cv::CC_STAT_HEIGHT);
+  CellBlob b;
+  b.bx0 = x0 + w;
+  b.bx1 = x0 - 1;
+  b.by0 = y0 + h;
+  b.by1 = y0 - 1;
+  for (int r = y0; r < y0 + h; ++r) {
+    for (int c = x0; c < x0 + w; ++c) {
+      if (s.labels.at<int>(r, c) != l || !s.occ.at<std::uint8_t>(r, c)) continue;
+      b.sx += c;
+      b.sy += r;
+      ++b.area;
+      b.bx0 = std::min(b.bx0, c);
+      b.bx1 = std::max(b.bx1, c);
+      b.by0 = std::min(b.by0, r);
+      b.by1 = std::max(b.by1, r);
+    }
+  }
+  return b;
+}
+
+/// Surroundings: no other occupied cell within iso_px of the blob, little unknown.
+bool isolated(const PoleScan& s, int l, const CellBlob& b, int iso_px,
+              double max_unknown_fraction) {
+  int others = 0, ring = 0, ring_unknown = 0;
+  for (int r = std::max(0, b.by0 - iso_px); r <= std::min(s.occ.rows - 1, b.by1 + iso_px); ++r) {
+    for (int c = std::max(0, b.bx0 - iso_px); c <= std::min(s.occ.cols - 1, b.bx1 + iso_px); ++c) {
+      if (s.labels.at<int>(r, c) == l) continue;
+      ++ring;
+      if (s.occ.at<std::uint8_t>(r, c)) ++others;
+      if (s.unknown.at<std::uint8_t>(r, c)) ++ring_unknown;
+    }
+  }
+  if (others > 0) return false;
+  return !(ring > 0 && ring_unknown > max_unknown_fraction * ring);
+}
+
+/// The pole that component l is, if it is small, round and isolated.
+std::optional<Trunk> pole_of(const PoleScan& s, int l, const OccupancyGrid& grid,
+                             const PoleConfig& config) {
+  const auto& g = grid.geometry;
+  const double res = g.resolution_m;
   const int iso_px = static_cast<int>(std::ceil(config.isolation_m / res));
-  const int max_px = static_cast<int>(std::ceil(2.0 * config.max_radius_m / res)) + 2 * merge_px;
+  const int max_px = static_cast<int>(std::ceil(2.0 * config.max_radius_m / res)) + 2 * s.merge_px;
+  const int w = s.stats.at<int>(l, cv::CC_STAT_WIDTH), h = s.stats.at<int>(l, cv::CC_STAT_HEIGHT);
+  if (w > max_px || h > max_px) return std::nullopt;  // walls, hedges, buildings
+  const CellBlob b = own_cells(s, l);
+  if (b.area == 0) return std::nullopt;
+  const int bw = b.bx1 - b.bx0 + 1, bh = b.by1 - b.by0 + 1;
+  const double half_extent = 0.5 * std::max(bw, bh) * res;
+  const double radius = std::max(0.5 * res, std::sqrt(b.area / kPi) * res);
+  if (half_extent > config.max_radius_m || radius < config.min_radius_m) return std::nullopt;
+  if (std::max(bw, bh) > config.max_elongation * std::min(bw, bh) + 1) return std::nullopt;
+  if (!isolated(s, l, b, iso_px, config.max_unknown_fraction)) return std::nullopt;
+  Trunk t;
+  t.center_m = {g.origin_x_m + (b.sx / b.area + 0.5) * res,
+                g.origin_y_m + (b.sy / b.area + 0.5) * res};
+  t.radius_m = radius;
+  t.points = b.area;
+  return t;
+}
+
+}  // namespace
+
+std::vector<Trunk> extract_poles(const OccupancyGrid& grid, const PoleConfig& config) {
+  check_pole_input(grid, config);
+  const PoleScan scan = scan_poles(grid, config);
   std::vector<Trunk> poles;
-  for (int l = 1; l < n; ++l) {
-    const int x0 = stats.at<int>(l, cv::CC_STAT_LEFT), y0 = stats.at<int>(l, cv::CC_STAT_TOP);
-    const int w = stats.at<int>(l, cv::CC_STAT_WIDTH), h = stats.at<int>(l, cv::CC_STAT_HEIGHT);
-    if (w > max_px || h > max_px) continue;  // walls, hedges, buildings
-    // The blob's own occupied cells.
-    double sx = 0.0, sy = 0.0;
-    int area = 0, bx0 = x0 + w, bx1 = x0 - 1, by0 = y0 + h, by1 = y0 - 1;
-    for (int r = y0; r < y0 + h; ++r) {
-      for (int c = x0; c < x0 + w; ++c) {
-        if (labels.at<int>(r, c) != l || !occ.at<std::uint8_t>(r, c)) continue;
-        sx += c;
-        sy += r;
-        ++area;
-        bx0 = std::min(bx0, c);
-        bx1 = std::max(bx1, c);
-        by0 = std::min(by0, r);
-        by1 = std::max(by1, r);
-      }
-    }
-    if (area == 0) continue;
-    const int bw = bx1 - bx0 + 1, bh = by1 - by0 + 1;
-    const double half_extent = 0.5 * std::max(bw, bh) * res;
-    const double radius = std::max(0.5 * res, std::sqrt(area / kPi) * res);
-    if (half_extent > config.max_radius_m || radius < config.min_radius_m) continue;
-    if (std::max(bw, bh) > config.max_elongation * std::min(bw, bh) + 1) continue;
-    // Surroundings: no other occupied cell within isolation_m, little unknown.
-    int others = 0, ring = 0, ring_unknown = 0;
-    for (int r = std::max(0, by0 - iso_px); r <= std::min(g.height - 1, by1 + iso_px); ++r) {
-      for (int c = std::max(0, bx0 - iso_px); c <= std::min(g.width - 1, bx1 + iso_px); ++c) {
-        if (labels.at<int>(r, c) == l) continue;
-        ++ring;
-        if (occ.at<std::uint8_t>(r, c)) ++others;
-        if (unknown.at<std::uint8_t>(r, c)) ++ring_unknown;
-      }
-    }
-    if (others > 0) continue;
-    if (ring > 0 && ring_unknown > config.max_unknown_fraction * ring) continue;
-    Trunk t;
-    t.center_m = {g.origin_x_m + (sx / area + 0.5) * res, g.origin_y_m + (sy / area + 0.5) * res};
-    t.radius_m = radius;
-    t.points = area;
-    poles.push_back(t);
+  for (int l = 1; l < scan.components; ++l) {
+    if (auto pole = pole_of(scan, l, grid, config)) poles.push_back(*pole);
   }
   return poles;
 }
