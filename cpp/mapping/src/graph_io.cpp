@@ -126,58 +126,79 @@ std::vector<TreeRow> read_rows_geojson(const std::string& path) {
 
 namespace {
 
-TopoGraph read_route_graph(const std::string& path) {
-  const json doc = read_json(path, "route graph");
-  const json& features = features_of(doc, path);
-  struct NodeIn {
-    long long id;
-    Eigen::Vector2d p;
-    int corridor;
-    int order;
-  };
-  struct EdgeIn {
-    long long id, start, end;
-    double cost;
-    bool has_cost, lateral, connector;
-  };
-  std::vector<NodeIn> nodes_in;
-  std::vector<EdgeIn> edges_in;
+/// A node and an edge as a route graph file gives them.
+struct NodeIn {
+  long long id;
+  Eigen::Vector2d p;
+  int corridor;
+  int order;
+};
+struct EdgeIn {
+  long long id, start, end;
+  double cost;
+  bool has_cost, lateral, connector;
+};
+
+struct GraphIn {
+  std::vector<NodeIn> nodes;
+  std::vector<EdgeIn> edges;
+};
+
+/// Appends feature `f` to `in` when it is a node (Point) or an edge (MultiLineString,
+/// LineString); `where` names it.
+void add_graph_feature(const json& f, const std::string& where, GraphIn* in) {
+  if (!f.contains("geometry") || !f["geometry"].is_object() || !f["geometry"].contains("type"))
+    return;
+  const std::string type = f["geometry"]["type"].get<std::string>();
+  if (type != "Point" && type != "MultiLineString" && type != "LineString") return;
+  if (!f.contains("properties") || !f["properties"].is_object() ||
+      !f["properties"].contains("id")) {
+    throw std::invalid_argument(where + ": no properties.id");
+  }
+  const json& pr = f["properties"];
+  const long long id = pr["id"].get<long long>();
+  const json meta =
+      pr.contains("metadata") && pr["metadata"].is_object() ? pr["metadata"] : json::object();
+  if (type == "Point") {
+    if (!f["geometry"].contains("coordinates"))
+      throw std::invalid_argument(where + ": a node without coordinates");
+    in->nodes.push_back({id, to_point(f["geometry"]["coordinates"], where),
+                         meta.contains("corridor") ? meta["corridor"].get<int>() : -1,
+                         meta.contains("order") ? meta["order"].get<int>() : -1});
+  } else {
+    if (!pr.contains("startid") || !pr.contains("endid")) {
+      throw std::invalid_argument(where + ": an edge without startid/endid");
+    }
+    in->edges.push_back({id, pr["startid"].get<long long>(), pr["endid"].get<long long>(),
+                         pr.contains("cost") ? pr["cost"].get<double>() : 0.0,
+                         pr.contains("cost"),
+                         meta.contains("lateral") && meta["lateral"].get<bool>(),
+                         meta.contains("connector") && meta["connector"].get<bool>()});
+  }
+}
+
+GraphIn graph_features(const json& features, const std::string& path) {
+  GraphIn in;
   try {
     for (std::size_t k = 0; k < features.size(); ++k) {
-      const json& f = features[k];
-      const std::string where = path + ": feature " + std::to_string(k);
-      if (!f.contains("geometry") || !f["geometry"].is_object() || !f["geometry"].contains("type"))
-        continue;
-      const std::string type = f["geometry"]["type"].get<std::string>();
-      if (type != "Point" && type != "MultiLineString" && type != "LineString") continue;
-      if (!f.contains("properties") || !f["properties"].is_object() ||
-          !f["properties"].contains("id")) {
-        throw std::invalid_argument(where + ": no properties.id");
-      }
-      const json& pr = f["properties"];
-      const long long id = pr["id"].get<long long>();
-      const json meta =
-          pr.contains("metadata") && pr["metadata"].is_object() ? pr["metadata"] : json::object();
-      if (type == "Point") {
-        if (!f["geometry"].contains("coordinates"))
-          throw std::invalid_argument(where + ": a node without coordinates");
-        nodes_in.push_back({id, to_point(f["geometry"]["coordinates"], where),
-                            meta.contains("corridor") ? meta["corridor"].get<int>() : -1,
-                            meta.contains("order") ? meta["order"].get<int>() : -1});
-      } else {
-        if (!pr.contains("startid") || !pr.contains("endid")) {
-          throw std::invalid_argument(where + ": an edge without startid/endid");
-        }
-        edges_in.push_back({id, pr["startid"].get<long long>(), pr["endid"].get<long long>(),
-                            pr.contains("cost") ? pr["cost"].get<double>() : 0.0,
-                            pr.contains("cost"),
-                            meta.contains("lateral") && meta["lateral"].get<bool>(),
-                            meta.contains("connector") && meta["connector"].get<bool>()});
-      }
+      add_graph_feature(features[k], path + ": feature " + std::to_string(k), &in);
     }
   } catch (const json::exception& e) {
     throw std::invalid_argument(path + ": malformed route graph (" + e.what() + ")");
   }
+  return in;
+}
+
+/// How many corridors the agronav member lists.
+std::size_t listed_corridors(const json& doc) {
+  return doc.contains("agronav") && doc["agronav"].is_object() &&
+                 doc["agronav"].contains("corridors") && doc["agronav"]["corridors"].is_array()
+             ? doc["agronav"]["corridors"].size()
+             : 0;
+}
+
+void check_nodes(const std::vector<NodeIn>& nodes_in, std::size_t n_listed,
+                 const std::string& path) {
   if (nodes_in.empty())
     throw std::invalid_argument(path + ": the route graph has no nodes (Point features)");
   if (nodes_in.size() > input_limits().max_graph_nodes) {
@@ -187,11 +208,6 @@ TopoGraph read_route_graph(const std::string& path) {
                                 " (InputLimits::max_graph_nodes)");
   }
   // A corridor index names one of the corridors: at most one per node or per listed corridor.
-  const std::size_t n_listed =
-      doc.contains("agronav") && doc["agronav"].is_object() &&
-              doc["agronav"].contains("corridors") && doc["agronav"]["corridors"].is_array()
-          ? doc["agronav"]["corridors"].size()
-          : 0;
   const auto max_corridor = static_cast<long long>(nodes_in.size() + n_listed);
   for (const auto& nd : nodes_in) {
     if (nd.corridor < -1 || nd.corridor >= max_corridor) {
@@ -199,14 +215,15 @@ TopoGraph read_route_graph(const std::string& path) {
                                   std::to_string(nd.corridor) + ", which cannot exist");
     }
   }
-  std::sort(nodes_in.begin(), nodes_in.end(),
-            [](const auto& a, const auto& b) { return a.id < b.id; });
-  std::sort(edges_in.begin(), edges_in.end(),
-            [](const auto& a, const auto& b) { return a.id < b.id; });
+}
+
+/// The nodes and edges (one per pair of directions) of a graph whose nodes and edges are sorted
+/// by id.
+TopoGraph nodes_and_edges(const GraphIn& in, const std::string& path) {
   std::map<long long, int> index;
   std::set<long long> used_ids;
   TopoGraph g;
-  for (const auto& nd : nodes_in) {
+  for (const auto& nd : in.nodes) {
     if (!used_ids.insert(nd.id).second) {
       throw std::invalid_argument(path + ": duplicate id " + std::to_string(nd.id));
     }
@@ -215,7 +232,7 @@ TopoGraph read_route_graph(const std::string& path) {
     g.node_corridor.push_back(nd.corridor);
   }
   std::set<std::pair<int, int>> seen;
-  for (const auto& e : edges_in) {
+  for (const auto& e : in.edges) {
     if (!used_ids.insert(e.id).second)
       throw std::invalid_argument(path + ": duplicate id " + std::to_string(e.id));
     const auto a = index.find(e.start), b = index.find(e.end);
@@ -229,16 +246,21 @@ TopoGraph read_route_graph(const std::string& path) {
     const double len = e.has_cost ? e.cost : (g.nodes[b->second] - g.nodes[a->second]).norm();
     g.edges.push_back({a->second, b->second, len, e.lateral, e.connector});
   }
-  // Corridors: the agronav member, and the node order from the node metadata.
+  return g;
+}
+
+/// Corridors: the agronav member, and the node order from the node metadata.
+void add_corridors(const json& doc, std::size_t n_listed, const std::vector<NodeIn>& nodes_in,
+                   const std::string& path, TopoGraph* g) {
   int n_corr = 0;
-  for (int c : g.node_corridor) n_corr = std::max(n_corr, c + 1);
+  for (int c : g->node_corridor) n_corr = std::max(n_corr, c + 1);
   try {
     if (n_listed > 0) {
       const json& cs = doc["agronav"]["corridors"];
       n_corr = std::max(n_corr, static_cast<int>(cs.size()));
-      g.corridors.resize(n_corr);
+      g->corridors.resize(n_corr);
       for (std::size_t k = 0; k < cs.size(); ++k) {
-        Corridor& c = g.corridors[k];
+        Corridor& c = g->corridors[k];
         c.row_a = cs[k].value("row_a", -1);
         c.row_b = cs[k].value("row_b", -1);
         c.spacing_m = cs[k].value("spacing_m", 0.0);
@@ -251,16 +273,29 @@ TopoGraph read_route_graph(const std::string& path) {
   } catch (const json::exception& e) {
     throw std::invalid_argument(path + ": malformed agronav corridors (" + e.what() + ")");
   }
-  g.corridors.resize(n_corr);
+  g->corridors.resize(n_corr);
   std::vector<std::vector<std::pair<int, int>>> members(n_corr);
-  for (int i = 0; i < static_cast<int>(g.nodes.size()); ++i) {
-    const int c = g.node_corridor[i];
+  for (int i = 0; i < static_cast<int>(g->nodes.size()); ++i) {
+    const int c = g->node_corridor[i];
     if (c >= 0) members[c].push_back({nodes_in[i].order, i});
   }
   for (int c = 0; c < n_corr; ++c) {
     std::sort(members[c].begin(), members[c].end());
-    for (const auto& m : members[c]) g.corridors[c].nodes.push_back(m.second);
+    for (const auto& m : members[c]) g->corridors[c].nodes.push_back(m.second);
   }
+}
+
+TopoGraph read_route_graph(const std::string& path) {
+  const json doc = read_json(path, "route graph");
+  GraphIn in = graph_features(features_of(doc, path), path);
+  const std::size_t n_listed = listed_corridors(doc);
+  check_nodes(in.nodes, n_listed, path);
+  std::sort(in.nodes.begin(), in.nodes.end(),
+            [](const auto& a, const auto& b) { return a.id < b.id; });
+  std::sort(in.edges.begin(), in.edges.end(),
+            [](const auto& a, const auto& b) { return a.id < b.id; });
+  TopoGraph g = nodes_and_edges(in, path);
+  add_corridors(doc, n_listed, in.nodes, path, &g);
   return g;
 }
 
