@@ -162,14 +162,18 @@ MapMode map_mode_from_string(const std::string& s) {
 
 namespace {
 
-OccupancyGrid read_nav2(const std::string& yaml_or_dir, MapMetadata* metadata) {
+/// The map YAML a path names: the file itself, or map.yaml in a directory.
+fs::path map_yaml_path(const std::string& yaml_or_dir) {
   std::error_code ec;
   fs::path yaml_path(yaml_or_dir);
   if (fs::is_directory(yaml_path, ec)) yaml_path /= "map.yaml";
   const std::string path = yaml_path.string();
   if (!fs::exists(yaml_path, ec)) fail(path, "no such file");
   if (!fs::is_regular_file(yaml_path, ec)) fail(path, "not a regular file");
+  return yaml_path;
+}
 
+YAML::Node load_map_yaml(const std::string& path) {
   YAML::Node doc;
   try {
     doc = YAML::LoadFile(path);
@@ -180,7 +184,33 @@ OccupancyGrid read_nav2(const std::string& yaml_or_dir, MapMetadata* metadata) {
   for (const char* key : {"image", "resolution", "origin"}) {
     if (!doc[key]) fail(path, std::string("missing required key '") + key + "'");
   }
+  return doc;
+}
 
+void read_origin(const YAML::Node& doc, const std::string& path, MapMetadata* m) {
+  const YAML::Node origin = doc["origin"];
+  if (!origin.IsSequence() || origin.size() != 3) fail(path, "origin must be a list [x, y, yaw]");
+  try {
+    m->origin_x_m = origin[0].as<double>();
+    m->origin_y_m = origin[1].as<double>();
+    m->origin_yaw_rad = origin[2].as<double>();
+  } catch (const YAML::Exception&) {
+    fail(path, "origin must hold three numbers [x, y, yaw]");
+  }
+  if (!std::isfinite(m->origin_x_m) || !std::isfinite(m->origin_y_m) ||
+      !std::isfinite(m->origin_yaw_rad)) {
+    fail(path, "origin holds a value that is not finite");
+  }
+  if (std::abs(m->origin_x_m) > 1e9 || std::abs(m->origin_y_m) > 1e9) {
+    fail(path, "origin lies farther than 1e9 m from the map frame's zero");
+  }
+  if (std::abs(m->origin_yaw_rad) > 1e-9) {
+    fail(path, "origin yaw must be 0 (rotated map_server maps are not supported)");
+  }
+}
+
+/// The map_server keys of a map YAML, checked.
+MapMetadata metadata_of(const YAML::Node& doc, const std::string& path) {
   MapMetadata m;
   m.image = scalar<std::string>(doc, "image", path);
   m.resolution_m = scalar<double>(doc, "resolution", path);
@@ -188,25 +218,7 @@ OccupancyGrid read_nav2(const std::string& yaml_or_dir, MapMetadata* metadata) {
     fail(path, "resolution must be a positive number of metres per pixel, at most 1000, got " +
                    doc["resolution"].Scalar());
   }
-  const YAML::Node origin = doc["origin"];
-  if (!origin.IsSequence() || origin.size() != 3) fail(path, "origin must be a list [x, y, yaw]");
-  try {
-    m.origin_x_m = origin[0].as<double>();
-    m.origin_y_m = origin[1].as<double>();
-    m.origin_yaw_rad = origin[2].as<double>();
-  } catch (const YAML::Exception&) {
-    fail(path, "origin must hold three numbers [x, y, yaw]");
-  }
-  if (!std::isfinite(m.origin_x_m) || !std::isfinite(m.origin_y_m) ||
-      !std::isfinite(m.origin_yaw_rad)) {
-    fail(path, "origin holds a value that is not finite");
-  }
-  if (std::abs(m.origin_x_m) > 1e9 || std::abs(m.origin_y_m) > 1e9) {
-    fail(path, "origin lies farther than 1e9 m from the map frame's zero");
-  }
-  if (std::abs(m.origin_yaw_rad) > 1e-9) {
-    fail(path, "origin yaw must be 0 (rotated map_server maps are not supported)");
-  }
+  read_origin(doc, path, &m);
   if (doc["negate"]) {
     const std::string v = doc["negate"].Scalar();
     if (v == "0" || v == "false" || v == "False") {
@@ -229,8 +241,15 @@ OccupancyGrid read_nav2(const std::string& yaml_or_dir, MapMetadata* metadata) {
       fail(path, e.what());
     }
   }
+  return m;
+}
 
-  fs::path image_path(m.image);
+/// The decoded image of a map YAML (`image` relative to the YAML's folder), checked before and
+/// after decoding.
+cv::Mat read_map_image(const fs::path& yaml_path, const std::string& image_key,
+                       const std::string& path) {
+  std::error_code ec;
+  fs::path image_path(image_key);
   if (image_path.is_relative()) image_path = yaml_path.parent_path() / image_path;
   const std::string image = image_path.string();
   if (!fs::exists(image_path, ec)) {
@@ -245,6 +264,10 @@ OccupancyGrid read_nav2(const std::string& yaml_or_dir, MapMetadata* metadata) {
   if (img.depth() != CV_8U && img.depth() != CV_16U) {
     fail(path, "its image '" + image + "' is neither 8-bit nor 16-bit");
   }
+  return img;
+}
+
+OccupancyGrid grid_of(const cv::Mat& img, const MapMetadata& m) {
   OccupancyGrid grid;
   grid.geometry.width = img.cols;
   grid.geometry.height = img.rows;
@@ -260,6 +283,14 @@ OccupancyGrid read_nav2(const std::string& yaml_or_dir, MapMetadata* metadata) {
       grid.at(c, img.rows - 1 - r) = pixel_to_occupancy(gray, alpha, m);  // image row 0 is the top
     }
   }
+  return grid;
+}
+
+OccupancyGrid read_nav2(const std::string& yaml_or_dir, MapMetadata* metadata) {
+  const fs::path yaml_path = map_yaml_path(yaml_or_dir);
+  const std::string path = yaml_path.string();
+  const MapMetadata m = metadata_of(load_map_yaml(path), path);
+  OccupancyGrid grid = grid_of(read_map_image(yaml_path, m.image, path), m);
   if (metadata) *metadata = m;
   return grid;
 }
