@@ -19,6 +19,7 @@ endfunction()
 # core
 agronav_add_test(test_io core/test_io.cpp)
 agronav_add_test(test_geometry core/test_geometry.cpp)
+agronav_add_test(test_csv core/test_csv.cpp)
 # mapping
 agronav_add_test(test_trunks mapping/test_trunks.cpp)
 agronav_add_test(test_cloud_stats mapping/test_cloud_stats.cpp)
