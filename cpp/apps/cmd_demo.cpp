@@ -2,7 +2,6 @@
 // `agronav_plan demo`: the whole job on the default synthetic orchard: simulate, build the map,
 // plan a serpentine route through three corridors, write everything, report the row error.
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -13,6 +12,7 @@
 #include <vector>
 
 #include "agronav/core/geometry.hpp"
+#include "agronav/core/util.hpp"
 #include "agronav/eval/metrics.hpp"
 #include "agronav/mapping/orchard_map.hpp"
 #include "agronav/mapping/render.hpp"
@@ -22,18 +22,12 @@
 
 namespace agronav::cli {
 
+using detail::Clock;
+using detail::ms_since;
+
 void write_path_csv(const std::vector<Pose2D>& poses, const std::string& path);
 
-namespace {
-
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
-
-double ms_since(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
-
-}  // namespace
 
 void add_demo_command(CLI::App& app) {
   auto* cmd = app.add_subcommand(

@@ -2,7 +2,6 @@
 // agronav_plan map: build the map directory from a cloud, tree positions, tree lines or a Nav2
 // map; agronav_plan dump-config: every map parameter as YAML.
 #include <cctype>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -16,15 +15,18 @@
 
 #include "agronav/mapping/inputs.hpp"
 #include "agronav/core/io.hpp"
+#include "agronav/core/util.hpp"
 #include "agronav/mapping/orchard_map.hpp"
 #include "agronav/planning/planner.hpp"
 #include "commands.hpp"
 
 namespace agronav::cli {
+
+using detail::Clock;
+using detail::ms_since;
 namespace {
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
 
 struct MapArgs {
   std::string input;
@@ -36,10 +38,6 @@ struct MapArgs {
   bool json = false;
   bool quiet = false;
 };
-
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 std::string lower_ext(const fs::path& p) {
   std::string e = p.extension().string();
@@ -163,7 +161,7 @@ void run_map(const MapArgs& a) {
   bool shown = false;
   auto progress = [&](const std::string& stage, double fraction) {
     if (a.quiet || stage == "done") return;
-    const double t = seconds_since(t0);
+    const double t = ms_since(t0) / 1e3;
     if (t < 1.0 && !shown) return;
     shown = true;
     std::fprintf(stderr, "agronav_plan map: [%6.1f s] %3.0f %% %s ...\n", t, 100.0 * fraction,
@@ -175,7 +173,7 @@ void run_map(const MapArgs& a) {
   if (kind == "cloud") {
     std::size_t dropped = 0;
     const PointCloud cloud = read_cloud(a.input, &dropped);
-    const double read_ms = seconds_since(t_read) * 1e3;
+    const double read_ms = ms_since(t_read);
     progress("read", 0.0);
     m = build_map(cloud, config, progress);
     m.report.input_points += dropped;
@@ -184,7 +182,7 @@ void run_map(const MapArgs& a) {
   } else {
     if (kind == "trees") {
       const auto trees = read_tree_csv(a.input);
-      const double read_ms = seconds_since(t_read) * 1e3;
+      const double read_ms = ms_since(t_read);
       m = build_map_from_trees(trees, config);
       m.report.stage_ms.insert(m.report.stage_ms.begin(), {"read", read_ms});
     } else if (kind == "lines") {
@@ -192,12 +190,12 @@ void run_map(const MapArgs& a) {
       line_options.origin = origin;
       line_options.required_property = a.line_property;
       const auto rows = read_tree_lines_geojson(a.input, line_options);
-      const double read_ms = seconds_since(t_read) * 1e3;
+      const double read_ms = ms_since(t_read);
       m = build_map_from_rows(rows, config);
       m.report.stage_ms.insert(m.report.stage_ms.begin(), {"read", read_ms});
     } else if (kind == "nav2") {
       const OccupancyGrid grid = read_nav2_map(a.input);
-      const double read_ms = seconds_since(t_read) * 1e3;
+      const double read_ms = ms_since(t_read);
       m = build_map_from_occupancy(grid, config);
       m.report.stage_ms.insert(m.report.stage_ms.begin(), {"read", read_ms});
     } else {
@@ -207,8 +205,8 @@ void run_map(const MapArgs& a) {
   progress("save", 1.0);
   const auto t_save = Clock::now();
   save_map(m, a.output);
-  m.report.stage_ms.emplace_back("save", seconds_since(t_save) * 1e3);
-  const double wall_s = seconds_since(t0);
+  m.report.stage_ms.emplace_back("save", ms_since(t_save));
+  const double wall_s = ms_since(t0) / 1e3;
   if (a.json) {
     const nlohmann::ordered_json j = {
         {"map", a.output},

@@ -1,6 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
 // agronav_plan simulate: a synthetic orchard as cloud.pcd (binary) and truth.json.
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -8,11 +7,16 @@
 #include <stdexcept>
 #include <string>
 
+#include "agronav/core/geometry.hpp"
 #include "agronav/core/io.hpp"
+#include "agronav/core/util.hpp"
 #include "agronav/eval/synthetic.hpp"
 #include "commands.hpp"
 
 namespace agronav::cli {
+
+using detail::Clock;
+using detail::ms_since;
 namespace {
 
 struct SimulateArgs {
@@ -58,13 +62,12 @@ void run_simulate(const SimulateArgs& a) {
   for (auto& b : spec.blocks) {
     if (a.rows > 0) b.rows = a.rows;
     if (a.trees_per_row > 0) b.trees_per_row = a.trees_per_row;
-    if (a.heading_deg > -1000.0) b.heading_rad = a.heading_deg * 3.14159265358979323846 / 180.0;
+    if (a.heading_deg > -1000.0) b.heading_rad = a.heading_deg * kPi / 180.0;
     if (a.curve_radius_m >= 0.0) b.curve_radius_m = a.curve_radius_m;
   }
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = Clock::now();
   const SyntheticOrchard o = simulate_orchard(spec);
-  const double ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  const double ms = ms_since(t0);
 
   namespace fs = std::filesystem;
   std::error_code ec;
