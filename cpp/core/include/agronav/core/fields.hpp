@@ -1,10 +1,11 @@
 // SPDX-License-Identifier: Apache-2.0
 // Field tables of config structs: each config names its members once (name, member pointer, what
-// it means with its unit), and that one table drives YAML reading and writing, the Python
-// attributes, keyword construction and repr. A struct member holding another config is a nested
-// section.
+// it means with its unit, and for a number the range it must lie in), and that one table drives
+// YAML reading and writing, range validation, the Python attributes, keyword construction and
+// repr. A struct member holding another config is a nested section.
 #pragma once
 
+#include <limits>
 #include <string>
 #include <tuple>
 #include <type_traits>
@@ -13,18 +14,32 @@
 
 namespace agronav {
 
+/// The closed interval a number must lie in; unbounded unless given.
+struct Range {
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+  /// False for NaN.
+  constexpr bool contains(double v) const { return v >= lo && v <= hi; }
+};
+
 /// One member of config C.
 template <typename C, typename T>
 struct Field {
+  using type = T;
   const char* name;
   T C::*member;
   const char* doc;
+  Range range;  ///< the values that mean something (numbers); the config's reader checks it
 };
 
 template <typename C, typename T>
-constexpr Field<C, T> field(const char* name, T C::*member, const char* doc) {
-  return {name, member, doc};
+constexpr Field<C, T> field(const char* name, T C::*member, const char* doc, Range range = {}) {
+  return {name, member, doc, range};
 }
+
+/// The member type of field `f`: `field_type<decltype(f)>`.
+template <typename F>
+using field_type = typename std::decay_t<F>::type;
 
 /// Specialised for each config struct C with `static constexpr const char* name` and
 /// `static constexpr auto fields = std::make_tuple(field(...), ...)`, in dump order.
