@@ -27,6 +27,7 @@ agronav_add_test(test_graph mapping/test_graph.cpp)
 agronav_add_test(test_inputs mapping/test_inputs.cpp)
 agronav_add_test(test_costmap mapping/test_costmap.cpp)
 agronav_add_test(test_orchard_map mapping/test_orchard_map.cpp)
+agronav_add_test(test_map_config mapping/test_map_config.cpp)
 agronav_add_test(test_render mapping/test_render.cpp)
 # planning
 agronav_add_test(test_grid_search core/test_grid_search.cpp)

@@ -7,6 +7,7 @@
 #include "agronav/core/grid.hpp"
 #include "agronav/mapping/ground.hpp"
 #include "agronav/mapping/trunks.hpp"
+#include "agronav/core/fields.hpp"
 #include "agronav/core/types.hpp"
 
 namespace agronav {
@@ -39,6 +40,44 @@ struct GridConfig {
                                     ///< occupied cells, are gaps in the survey: free (0: none) [m²]
   double trunk_radius_m = 0.1;      ///< disc drawn for a tree given without a radius [m]
   double line_half_width_m = 0.15;  ///< half width of a surveyed tree line drawn as occupied [m]
+};
+
+template <>
+struct ConfigFields<GridConfig> {
+  using C = GridConfig;
+  static constexpr const char* name = "GridConfig";
+  static constexpr auto fields = std::make_tuple(
+      field("resolution_m", &C::resolution_m, "cell size [m]", {0.005, 100}),
+      field("obstacle_min_m", &C::obstacle_min_m,
+            "lower edge of the obstacle band above local ground [m]", {-100, 100}),
+      field("obstacle_max_m", &C::obstacle_max_m,
+            "upper edge of the obstacle band above local ground: the robot's height with "
+            "clearance; canopy above it is no obstacle [m]",
+            {-100, 100}),
+      field("max_ground_depth_m", &C::max_ground_depth_m,
+            "points deeper below the local ground are noise [m]", {0, 100}),
+      field("margin_m", &C::margin_m, "border around the data's extent [m]", {0, 1000}),
+      field("d_max_m", &C::d_max_m, "cost reaches 0 at this distance [m]", {0.001, 100}),
+      field("min_obstacle_points", &C::min_obstacle_points,
+            "band points in a cell that make it occupied", {1, 255}),
+      field("min_blob_points", &C::min_blob_points,
+            "occupied blobs with fewer band points in all are cleared as stray returns", {1, 1e9}),
+      field("seen_dilation_m", &C::seen_dilation_m,
+            "least radius by which the seen mask grows over ground-sampling gaps [m]", {0, 100}),
+      field("trunk_radius_m", &C::trunk_radius_m,
+            "disc drawn for a tree given without a radius [m]", {0.001, 100}),
+      field("line_half_width_m", &C::line_half_width_m,
+            "half width of a surveyed tree line drawn as occupied [m]", {0.001, 100}),
+      field("crop_margin_m", &C::crop_margin_m,
+            "build_map: the grid covers the trunks' extent grown by this; farther points are "
+            "cropped and counted (0: no crop) [m]",
+            {0, 1000}),
+      field("seen_spacing_factor", &C::seen_spacing_factor,
+            "the seen mask grows by at least this many measured ground spacings", {0, 1000}),
+      field("max_seen_radius_m", &C::max_seen_radius_m, "largest growth of the seen mask [m]",
+            {0, 1000}),
+      field("max_hole_m2", &C::max_hole_m2,
+            "enclosed unseen patches up to this area are free [m^2]", {0, 1000}));
 };
 
 /// The occupancy value at or above which a cell counts as an obstacle for the cost map (as

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "agronav/mapping/rows.hpp"
+#include "agronav/core/fields.hpp"
 #include "agronav/core/types.hpp"
 
 namespace agronav {
@@ -43,6 +44,35 @@ struct GraphConfig {
   Polyline2D driving_region;      ///< optional polygon Ω for every corridor (closed implicitly);
                                   ///< empty: each corridor's Ω is the row pair's bounding box in
                                   ///< the corridor's own frame, grown by omega_margin_m
+};
+
+template <>
+struct ConfigFields<GraphConfig> {
+  using C = GraphConfig;
+  static constexpr const char* name = "GraphConfig";
+  static constexpr auto fields = std::make_tuple(
+      field("max_angle_deg", &C::max_angle_deg, "rows pair into a corridor below this angle [deg]",
+            {0.001, 90}),
+      field("min_separation_m", &C::min_separation_m, "narrowest lane that is a corridor [m]",
+            {0, 1000}),
+      field("max_separation_m", &C::max_separation_m, "widest lane that is a corridor [m]",
+            {0.001, 1000}),
+      field("d_node_m", &C::d_node_m, "node spacing along a corridor [m]", {0.05, 1000}),
+      field("omega_margin_m", &C::omega_margin_m, "growth of a row pair's box into Omega [m]",
+            {0, 100}),
+      field("tau_row_m", &C::tau_row_m, "lateral-edge threshold; 0 derives it from the spacing [m]",
+            {0, 1000}),
+      field("l_max_m", &C::l_max_m, "longest edge after bisection [m]", {0.01, 1000}),
+      field("max_spacing_ratio", &C::max_spacing_ratio,
+            "a pair farther apart than this times the nearer spacing of its rows is a lane "
+            "between blocks, not a corridor [ratio]",
+            {1, 10}),
+      field("connector_max_m", &C::connector_max_m,
+            "parts of the graph whose nearest headland nodes lie within this are joined through "
+            "the cost map; 0: never [m]",
+            {0, 100000}),
+      field("driving_region", &C::driving_region,
+            "(K, 2) polygon Omega for every corridor [m]; empty: each row pair's box"));
 };
 
 /// A corridor: the driving lane between two adjacent tree rows.

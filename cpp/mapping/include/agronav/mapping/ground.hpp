@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include "agronav/core/fields.hpp"
 #include "agronav/core/types.hpp"
 
 namespace agronav {
@@ -19,6 +20,31 @@ struct GroundConfig {
   int smoothing_passes = 1;    ///< 3 × 3 mean filter passes over the grid
   double refine_band_m = 0.12;  ///< last, each cell moves by the mean residual of its points
                                 ///< within this distance of the estimate (0: no refinement) [m]
+};
+
+// The allowed ranges: beyond them a value means nothing physical, or asks for unbounded work.
+template <>
+struct ConfigFields<GroundConfig> {
+  using C = GroundConfig;
+  static constexpr const char* name = "GroundConfig";
+  static constexpr auto fields = std::make_tuple(
+      field("cell_m", &C::cell_m, "size of the ground grid's cells [m]", {0.05, 100}),
+      field("max_slope", &C::max_slope, "steepest ground the estimate follows [rise / run]",
+            {0, 100}),
+      field("percentile", &C::percentile, "the cell's ground is this low quantile of its z values",
+            {0, 1}),
+      field("min_points", &C::min_points,
+            "cells with fewer points hold no estimate (filled from around)", {1, 1e6}),
+      field("outlier_margin_m", &C::outlier_margin_m,
+            "a cell farther than this (plus max_slope x distance) from the median of its 5 x 5 "
+            "neighbours is rejected [m]",
+            {0, 1000}),
+      field("smoothing_passes", &C::smoothing_passes, "3 x 3 mean filter passes over the grid",
+            {0, 1000}),
+      field("refine_band_m", &C::refine_band_m,
+            "last, each cell moves by the mean residual of its points within this distance of "
+            "the estimate (0: no refinement) [m]",
+            {0, 100}));
 };
 
 /// The terrain under the orchard as a grid of local ground heights, so that "height above the

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "agronav/core/fields.hpp"
 #include "agronav/core/grid.hpp"
 #include "agronav/mapping/rows.hpp"
 #include "agronav/mapping/trunks.hpp"
@@ -70,6 +71,25 @@ struct PoleConfig {
   double max_unknown_fraction = 0.25;  ///< at most this fraction of the cells around a pole may be
                                        ///< unknown (blobs on the edge of the mapped area are noise)
   double max_elongation = 3.0;         ///< longest over shortest side of a blob's box, at most
+};
+
+template <>
+struct ConfigFields<PoleConfig> {
+  using C = PoleConfig;
+  static constexpr const char* name = "PoleConfig";
+  static constexpr auto fields = std::make_tuple(
+      field("min_radius_m", &C::min_radius_m, "smaller blobs are noise [m]", {0, 100}),
+      field("max_radius_m", &C::max_radius_m, "larger blobs are walls, not poles [m]",
+            {0.001, 100}),
+      field("occupied_min", &C::occupied_min,
+            "occupancy value (0..100) from which a cell is occupied", {1, 100}),
+      field("merge_m", &C::merge_m, "occupied cells closer than this form one blob [m]", {0, 100}),
+      field("isolation_m", &C::isolation_m, "a pole has no other occupied cell this close [m]",
+            {0, 100}),
+      field("max_unknown_fraction", &C::max_unknown_fraction,
+            "at most this fraction of the cells around a pole may be unknown", {0, 1}),
+      field("max_elongation", &C::max_elongation,
+            "longest over shortest side of a blob's box, at most", {1, 1000}));
 };
 
 /// Trunks and poles as the small occupied blobs of an occupancy grid: connected components of the

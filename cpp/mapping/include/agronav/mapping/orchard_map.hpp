@@ -4,9 +4,11 @@
 #include <cstddef>
 #include <functional>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
+#include "agronav/core/fields.hpp"
 #include "agronav/mapping/costmap.hpp"
 #include "agronav/mapping/graph.hpp"
 #include "agronav/core/grid.hpp"
@@ -26,6 +28,39 @@ struct MapConfig {
   GraphConfig graph;           ///< the topological graph
   PoleConfig poles;            ///< trunks and poles found in a Nav2 occupancy map
 };
+
+template <>
+struct ConfigFields<MapConfig> {
+  using C = MapConfig;
+  static constexpr const char* name = "MapConfig";
+  static constexpr auto fields = std::make_tuple(
+      field("trunks", &C::trunks, "trunk detection (and trunks.ground)"),
+      field("rows", &C::rows, "row fitting"), field("grid", &C::grid, "occupancy and cost"),
+      field("graph", &C::graph, "the topological graph"),
+      field("poles", &C::poles, "poles in a Nav2 occupancy map"));
+};
+
+/// Calls f(name, section) for each section of MapConfig's YAML, in dump order: the config of
+/// each MapConfig member under the member's name, with a config nested in it (trunks.ground)
+/// as a section of its own just before it. `section` is a config with a field table; only its
+/// fields that are not configs belong to the section.
+template <typename Config, typename F>
+void for_each_map_section(const char* name, Config& config, F&& f) {
+  using C = std::remove_const_t<Config>;
+  for_each_field<C>([&](const auto& fd) {
+    if constexpr (has_fields_v<field_type<decltype(fd)>>) {
+      for_each_map_section(fd.name, config.*(fd.member), f);
+    }
+  });
+  if constexpr (!std::is_same_v<C, MapConfig>) f(name, config);
+}
+
+/// The same over a whole MapConfig (const or not).
+template <typename Config, typename F>
+void for_each_map_section(Config& config, F&& f) {
+  static_assert(std::is_same_v<std::remove_const_t<Config>, MapConfig>);
+  for_each_map_section("", config, f);
+}
 
 /// Figures of one map build.
 struct BuildReport {

@@ -6,6 +6,7 @@
 
 #include "agronav/core/geometry.hpp"
 #include "agronav/mapping/trunks.hpp"
+#include "agronav/core/fields.hpp"
 #include "agronav/core/types.hpp"
 
 namespace agronav {
@@ -28,6 +29,24 @@ struct RowFitConfig {
   double direction_radius_m = 10.0;   ///< neighbourhood that votes on the local row direction [m]
   double min_trunk_distance_m = 0.3;  ///< detections closer than this are one trunk (a pole seen as
                                       ///< two blobs); all of them go into trunk_ids [m]
+};
+
+template <>
+struct ConfigFields<RowFitConfig> {
+  using C = RowFitConfig;
+  static constexpr const char* name = "RowFitConfig";
+  static constexpr auto fields = std::make_tuple(
+      field("max_gap_m", &C::max_gap_m, "largest along-row gap between two trunks of one row [m]",
+            {0.001, 10000}),
+      field("max_lateral_m", &C::max_lateral_m, "largest distance of a trunk from its row line [m]",
+            {0.001, 100}),
+      field("min_trunks", &C::min_trunks, "fewer trunks do not make a row", {2, 1e6}),
+      field("max_segment_error_m", &C::max_segment_error_m,
+            "a row splits into a polyline when it bends farther than this [m]", {0.0001, 100}),
+      field("direction_radius_m", &C::direction_radius_m,
+            "neighbourhood that votes on the local row direction [m]", {0.001, 10000}),
+      field("min_trunk_distance_m", &C::min_trunk_distance_m,
+            "detections closer than this are one trunk [m]", {0, 100}));
 };
 
 /// Groups trunks into rows and fits each by PCA (endpoints from the extreme projections).

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "agronav/mapping/ground.hpp"
+#include "agronav/core/fields.hpp"
 #include "agronav/core/types.hpp"
 
 namespace agronav {
@@ -75,6 +76,88 @@ struct TrunkDetectorConfig {
   double canopy_radius_m = 0.5;    ///< within this of its centre [m]
   double min_canopy_fraction = 0.3;  ///< at least this fraction of the median count above the
                                      ///< trunks found (no test where they carry none)
+};
+
+template <>
+struct ConfigFields<TrunkDetectorConfig> {
+  using C = TrunkDetectorConfig;
+  static constexpr const char* name = "TrunkDetectorConfig";
+  static constexpr auto fields = std::make_tuple(
+      field("ground", &C::ground, "the local-ground estimate"),
+      field("band_min_m", &C::band_min_m, "lower edge of the trunk band above local ground [m]",
+            {-100, 100}),
+      field("band_max_m", &C::band_max_m, "upper edge of the trunk band above local ground [m]",
+            {-100, 100}),
+      field("voxel_m", &C::voxel_m, "voxel size of the downsampling before clustering [m]",
+            {0.001, 10}),
+      field("cluster_tolerance_m", &C::cluster_tolerance_m, "Euclidean clustering distance [m]",
+            {0.001, 10}),
+      field("min_cluster_points", &C::min_cluster_points, "smaller clusters (in voxels) are noise",
+            {1, 1e9}),
+      field("max_cluster_points", &C::max_cluster_points,
+            "larger clusters (in voxels) are walls or hedges", {1, 2147483647}),
+      field("min_radius_m", &C::min_radius_m, "trunks thinner than this are rejected [m]",
+            {0, 10}),
+      field("max_radius_m", &C::max_radius_m,
+            "trunks wider than this (canopy, bushes) are rejected [m]", {0, 10}),
+      field("max_footprint_m", &C::max_footprint_m,
+            "clusters whose horizontal extent exceeds this are rejected before the circle fit "
+            "[m]",
+            {0.001, 100}),
+      field("min_vertical_fraction", &C::min_vertical_fraction,
+            "a cluster must span this fraction of the band height", {0, 1}),
+      field("circle_inlier_m", &C::circle_inlier_m,
+            "points farther than this from the fitted circle are outliers of the fit [m]",
+            {0, 10}),
+      field("min_inlier_fraction", &C::min_inlier_fraction,
+            "fewer circle inliers than this fraction: not a trunk", {0, 1}),
+      field("max_fit_rmse_m", &C::max_fit_rmse_m,
+            "RMS distance of the inliers from the circle above this: not a trunk [m]", {0, 10}),
+      field("min_circle_inliers", &C::min_circle_inliers,
+            "a circle needs this many inlier voxels (sparser trunks are left to the blob search)",
+            {0, 1e6}),
+      field("min_arc_sectors", &C::min_arc_sectors,
+            "below 3 x min_circle_inliers inliers, they must cover this many of the 8 45-degree "
+            "sectors around the centre",
+            {0, 1e6}),
+      field("max_circle_offset", &C::max_circle_offset,
+            "the circle's centre lies within this fraction of its radius (plus circle_inlier_m) "
+            "of its inliers' centroid",
+            {0, 100}),
+      field("blob_radius_m", &C::blob_radius_m, "a blob's points lie within this of its centre [m]",
+            {0, 1000}),
+      field("blob_background_m", &C::blob_background_m,
+            "the background is counted in the ring from 1.5 x blob_radius_m out to this [m]",
+            {0, 1000}),
+      field("blob_separation_m", &C::blob_separation_m,
+            "two trunks are at least this far apart [m]", {0, 1000}),
+      field("blob_min_points", &C::blob_min_points, "a blob on its own needs this many voxels and",
+            {0, 1e6}),
+      field("blob_sigma", &C::blob_sigma,
+            "this many standard deviations above the background count", {0, 100}),
+      field("blob_weak_points", &C::blob_weak_points, "weaker blobs (this many voxels and",
+            {0, 1e6}),
+      field("blob_weak_sigma", &C::blob_weak_sigma,
+            "this many sigmas) count only where the row structure confirms them", {0, 100}),
+      field("blob_min_roundness", &C::blob_min_roundness,
+            "the smaller over the larger eigenvalue of the spread of the voxels around a blob is "
+            "at least this (rejects walls, fences, hedges)",
+            {0, 100}),
+      field("blob_min_levels", &C::blob_min_levels,
+            "the blob's voxels occupy this many of the band's 0.1 m height levels", {0, 1e6}),
+      field("row_offset_m", &C::row_offset_m,
+            "row structure: a weak blob lies this close to the line through two trunks of its "
+            "row [m]",
+            {0, 1000}),
+      field("row_spacing_tolerance", &C::row_spacing_tolerance,
+            "and within this fraction of the local tree spacing of a whole number of spacings "
+            "from both",
+            {0, 100}),
+      field("canopy_check_m", &C::canopy_check_m,
+            "a weak blob also needs canopy: points up to this far above the band [m]", {0, 1000}),
+      field("canopy_radius_m", &C::canopy_radius_m, "within this of its centre [m]", {0, 1000}),
+      field("min_canopy_fraction", &C::min_canopy_fraction,
+            "at least this fraction of the median count above the trunks found", {0, 1}));
 };
 
 /// Counts from one detection run, for reports and tests.
