@@ -17,7 +17,9 @@ namespace agronav::py_bindings {
 template <typename C>
 void set_fields(C* config, const py::dict& values, const std::string& where);
 
-/// Sets one field of *config by name from a Python value (a dict for a nested section).
+/// Sets one field of *config by name from a Python value (a dict for a nested section). The value
+/// goes through the bound attribute, so that one rebound with its own conversion (a polygon as a
+/// (K, 2) array) converts the same way here.
 template <typename C>
 void set_field(C* config, const std::string& key, const py::handle& value,
                const std::string& where) {
@@ -25,16 +27,16 @@ void set_field(C* config, const std::string& key, const py::handle& value,
   for_each_field<C>([&](const auto& f) {
     if (key != f.name) return;
     known = true;
-    using T = std::remove_reference_t<decltype(config->*(f.member))>;
-    if constexpr (has_fields_v<T>) {
+    if constexpr (has_fields_v<field_type<decltype(f)>>) {
       if (py::isinstance<py::dict>(value)) {
         set_fields(&(config->*(f.member)), value.cast<py::dict>(), where + "." + key);
         return;
       }
     }
     try {
-      config->*(f.member) = value.cast<T>();
-    } catch (const py::cast_error&) {
+      py::cast(config, py::return_value_policy::reference).attr(f.name) = value;
+    } catch (const py::error_already_set& e) {
+      if (!e.matches(PyExc_TypeError)) throw;
       throw std::invalid_argument(where + "." + key + ": cannot take " +
                                   std::string(py::str(py::repr(value))));
     }
@@ -54,26 +56,33 @@ void set_fields(C* config, const py::dict& values, const std::string& where) {
   }
 }
 
-/// "Name(a=1.0, b=True, nested=Other(...))".
+/// "Name(a=1.0, b=True, nested=Other(...))" from the bound attributes of `self`, in table order.
 template <typename C>
-std::string config_repr(const C& c) {
+std::string config_repr(const py::object& self) {
   std::string out = std::string(ConfigFields<C>::name) + "(";
   bool first = true;
   for_each_field<C>([&](const auto& f) {
-    out += (first ? "" : ", ") + std::string(f.name) + "=";
-    using T = std::remove_cv_t<std::remove_reference_t<decltype(c.*(f.member))>>;
-    if constexpr (has_fields_v<T>) {
-      out += config_repr(c.*(f.member));
-    } else {
-      out += std::string(py::str(py::repr(py::cast(c.*(f.member)))));
-    }
+    out += (first ? "" : ", ") + std::string(f.name) + "=" +
+           std::string(py::str(py::repr(self.attr(f.name))));
     first = false;
   });
   return out + ")";
 }
 
+/// The doc of field `name` of C, for an attribute bound again by hand.
+template <typename C>
+const char* field_doc(const std::string& name) {
+  const char* doc = nullptr;
+  for_each_field<C>([&](const auto& f) {
+    if (name == f.name) doc = f.doc;
+  });
+  if (doc == nullptr) throw std::logic_error(name + " is no field of " + ConfigFields<C>::name);
+  return doc;
+}
+
 /// Binds config C under its table's name: C(**settings), one read-write attribute per field,
-/// __repr__ and value equality of the fields.
+/// __repr__ and copies. An attribute that needs its own conversion (a polygon as a (K, 2) array)
+/// may be bound again on the returned class: keywords and repr go through it.
 template <typename C>
 py::class_<C> bind_config(py::module_& m, const char* doc) {
   py::class_<C> cls(m, ConfigFields<C>::name, doc);
@@ -85,7 +94,7 @@ py::class_<C> bind_config(py::module_& m, const char* doc) {
           "Defaults from C++; keyword arguments override fields by name (a nested section "
           "takes its config object or a dict).");
   for_each_field<C>([&](const auto& f) { cls.def_readwrite(f.name, f.member, f.doc); });
-  cls.def("__repr__", &config_repr<C>);
+  cls.def("__repr__", [](const py::object& self) { return config_repr<C>(self); });
   cls.def("__copy__", [](const C& c) { return C(c); });
   cls.def("__deepcopy__", [](const C& c, const py::dict&) { return C(c); }, py::arg("memo"));
   return cls;

@@ -52,50 +52,12 @@ std::shared_ptr<OrchardMap> shared(OrchardMap&& m) {
 }  // namespace
 
 void bind_map(py::module_& m) {
-  py::class_<GridConfig> grid_config(m, "GridConfig",
-                             "Settings of the occupancy grid and the linear cost map");
-  grid_config.def_readwrite("resolution_m", &GridConfig::resolution_m, "cell size [m]")
-      .def_readwrite("obstacle_min_m", &GridConfig::obstacle_min_m,
-                     "lower edge of the obstacle band above local ground [m]")
-      .def_readwrite("obstacle_max_m", &GridConfig::obstacle_max_m,
-                     "upper edge of the obstacle band above local ground: the robot's height "
-                     "with clearance; canopy above it is no obstacle [m]")
-      .def_readwrite("max_ground_depth_m", &GridConfig::max_ground_depth_m,
-                     "points deeper below the local ground are noise [m]")
-      .def_readwrite("margin_m", &GridConfig::margin_m, "border around the data's extent [m]")
-      .def_readwrite("crop_margin_m", &GridConfig::crop_margin_m,
-                     "build_map: the grid covers the trunks' extent grown by this; farther points "
-                     "are cropped and counted (0: no crop) [m]")
-      .def_readwrite("d_max_m", &GridConfig::d_max_m, "cost reaches 0 at this distance [m]")
-      .def_readwrite("min_obstacle_points", &GridConfig::min_obstacle_points,
-                     "band points in a cell that make it occupied")
-      .def_readwrite("min_blob_points", &GridConfig::min_blob_points,
-                     "occupied blobs with fewer band points in all are cleared as stray returns")
-      .def_readwrite("seen_dilation_m", &GridConfig::seen_dilation_m,
-                     "least radius by which the seen mask grows over ground-sampling gaps [m]")
-      .def_readwrite("seen_spacing_factor", &GridConfig::seen_spacing_factor,
-                     "the seen mask grows by at least this many measured ground spacings")
-      .def_readwrite("max_seen_radius_m", &GridConfig::max_seen_radius_m,
-                     "largest growth of the seen mask [m]")
-      .def_readwrite("max_hole_m2", &GridConfig::max_hole_m2,
-                     "enclosed unseen patches up to this area are free [m^2]")
-      .def_readwrite("trunk_radius_m", &GridConfig::trunk_radius_m,
-                     "disc drawn for a tree given without a radius [m]")
-      .def_readwrite("line_half_width_m", &GridConfig::line_half_width_m,
-                     "half width of a surveyed tree line drawn as occupied [m]");
-  def_attribute_config(grid_config);
-
-  py::class_<MapConfig> map_config(
-      m, "MapConfig", "Every parameter of the offline stage; defaults come from the C++ structs");
-  map_config.def_readwrite("trunks", &MapConfig::trunks, "trunk detection (and trunks.ground)")
-      .def_readwrite("rows", &MapConfig::rows, "row fitting")
-      .def_readwrite("grid", &MapConfig::grid, "occupancy and cost")
-      .def_readwrite("graph", &MapConfig::graph, "the topological graph")
-      .def_readwrite("poles", &MapConfig::poles, "poles in a Nav2 occupancy map")
+  bind_config<GridConfig>(m, "Settings of the occupancy grid and the linear cost map");
+  bind_config<MapConfig>(m,
+                         "Every parameter of the offline stage; defaults come from the C++ structs")
       .def("to_yaml", &dump_map_config, "Every parameter as YAML")
       .def_static("from_yaml", &parse_map_config, py::arg("text"), py::arg("source") = "<string>",
                   "Parse config YAML text (unknown keys and wrong types raise ValueError)");
-  def_attribute_config(map_config);
 
   py::class_<BuildReport>(m, "BuildReport", "Figures of one map build")
       .def_readonly("input_kind", &BuildReport::input_kind)

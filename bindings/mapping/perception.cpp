@@ -192,16 +192,7 @@ void bind_perception(py::module_& m) {
       py::arg("spec"), "(cloud (N, 3) float32 [m], OrchardTruth)");
 
   // ---- ground --------------------------------------------------------------------------------
-  py::class_<GroundConfig> ground_config(m, "GroundConfig",
-                                         "Settings of the local-ground estimate.");
-  ground_config.def_readwrite("cell_m", &GroundConfig::cell_m)
-      .def_readwrite("max_slope", &GroundConfig::max_slope)
-      .def_readwrite("percentile", &GroundConfig::percentile)
-      .def_readwrite("min_points", &GroundConfig::min_points)
-      .def_readwrite("outlier_margin_m", &GroundConfig::outlier_margin_m)
-      .def_readwrite("smoothing_passes", &GroundConfig::smoothing_passes)
-      .def_readwrite("refine_band_m", &GroundConfig::refine_band_m);
-  def_attribute_config(ground_config);
+  bind_config<GroundConfig>(m, "Settings of the local-ground estimate.");
 
   py::class_<GroundModel>(m, "GroundModel", "Grid of local ground heights.")
       .def_readonly("origin_x_m", &GroundModel::origin_x_m)
@@ -233,41 +224,7 @@ void bind_perception(py::module_& m) {
       py::arg("cloud"), py::arg("config") = GroundConfig{});
 
   // ---- trunks --------------------------------------------------------------------------------
-  py::class_<TrunkDetectorConfig> tc(m, "TrunkDetectorConfig", "Settings of trunk detection.");
-  tc.def_readwrite("ground", &TrunkDetectorConfig::ground)
-      .def_readwrite("min_cluster_points", &TrunkDetectorConfig::min_cluster_points)
-      .def_readwrite("max_cluster_points", &TrunkDetectorConfig::max_cluster_points);
-#define AGRONAV_FIELD(f) tc.def_readwrite(#f, &TrunkDetectorConfig::f)
-  AGRONAV_FIELD(band_min_m);
-  AGRONAV_FIELD(band_max_m);
-  AGRONAV_FIELD(voxel_m);
-  AGRONAV_FIELD(cluster_tolerance_m);
-  AGRONAV_FIELD(min_radius_m);
-  AGRONAV_FIELD(max_radius_m);
-  AGRONAV_FIELD(max_footprint_m);
-  AGRONAV_FIELD(min_vertical_fraction);
-  AGRONAV_FIELD(circle_inlier_m);
-  AGRONAV_FIELD(min_inlier_fraction);
-  AGRONAV_FIELD(max_fit_rmse_m);
-  AGRONAV_FIELD(min_circle_inliers);
-  AGRONAV_FIELD(min_arc_sectors);
-  AGRONAV_FIELD(max_circle_offset);
-  AGRONAV_FIELD(blob_radius_m);
-  AGRONAV_FIELD(blob_background_m);
-  AGRONAV_FIELD(blob_separation_m);
-  AGRONAV_FIELD(blob_min_points);
-  AGRONAV_FIELD(blob_sigma);
-  AGRONAV_FIELD(blob_weak_points);
-  AGRONAV_FIELD(blob_weak_sigma);
-  AGRONAV_FIELD(blob_min_roundness);
-  AGRONAV_FIELD(blob_min_levels);
-  AGRONAV_FIELD(row_offset_m);
-  AGRONAV_FIELD(row_spacing_tolerance);
-  AGRONAV_FIELD(canopy_check_m);
-  AGRONAV_FIELD(canopy_radius_m);
-  AGRONAV_FIELD(min_canopy_fraction);
-#undef AGRONAV_FIELD
-  def_attribute_config(tc);
+  bind_config<TrunkDetectorConfig>(m, "Settings of trunk detection.");
 
   py::class_<TrunkStats>(m, "TrunkStats", "Counts and times of one detection run.")
       .def_readonly("input_points", &TrunkStats::input_points)

@@ -91,49 +91,18 @@ std::string fmt(double v) {
 }  // namespace
 
 void bind_rows_graph(py::module_& m) {
-  py::class_<RowFitConfig> row_config(m, "RowFitConfig",
-                                      "Settings of row fitting (defaults from C++).");
-  row_config.def_readwrite("max_gap_m", &RowFitConfig::max_gap_m,
-                     "largest along-row gap between two trunks of one row [m]")
-      .def_readwrite("max_lateral_m", &RowFitConfig::max_lateral_m,
-                     "largest distance of a trunk from its row line [m]")
-      .def_readwrite("min_trunks", &RowFitConfig::min_trunks, "fewer trunks do not make a row")
-      .def_readwrite("max_segment_error_m", &RowFitConfig::max_segment_error_m,
-                     "a row splits into a polyline when it bends farther than this [m]")
-      .def_readwrite("direction_radius_m", &RowFitConfig::direction_radius_m,
-                     "neighbourhood that votes on the local row direction [m]")
-      .def_readwrite("min_trunk_distance_m", &RowFitConfig::min_trunk_distance_m,
-                     "detections closer than this are one trunk [m]");
-  def_attribute_config(row_config);
+  bind_config<RowFitConfig>(m, "Settings of row fitting (defaults from C++).");
 
-  py::class_<GraphConfig> graph_config(m, "GraphConfig",
-                                "Settings of the topological graph (defaults from C++).");
-  graph_config.def_readwrite("max_angle_deg", &GraphConfig::max_angle_deg,
-                     "rows pair into a corridor below this angle [deg]")
-      .def_readwrite("min_separation_m", &GraphConfig::min_separation_m,
-                     "narrowest lane that is a corridor [m]")
-      .def_readwrite("max_separation_m", &GraphConfig::max_separation_m,
-                     "widest lane that is a corridor [m]")
-      .def_readwrite("max_spacing_ratio", &GraphConfig::max_spacing_ratio,
-                     "a pair farther apart than this times the nearer spacing of its rows is a "
-                     "lane between blocks, not a corridor [ratio]")
-      .def_readwrite("d_node_m", &GraphConfig::d_node_m, "node spacing along a corridor [m]")
-      .def_readwrite("omega_margin_m", &GraphConfig::omega_margin_m,
-                     "growth of a row pair's box into Omega [m]")
-      .def_readwrite("tau_row_m", &GraphConfig::tau_row_m,
-                     "lateral-edge threshold; 0 derives it from the spacing [m]")
-      .def_readwrite("l_max_m", &GraphConfig::l_max_m, "longest edge after bisection [m]")
-      .def_readwrite("connector_max_m", &GraphConfig::connector_max_m,
-                     "parts of the graph whose nearest headland nodes lie within this are "
-                     "joined through the cost map; 0: never [m]")
+
+  // The polygon as a (K, 2) array, as every polyline of the Python API.
+  bind_config<GraphConfig>(m, "Settings of the topological graph (defaults from C++).")
       .def_property(
           "driving_region",
           [](const GraphConfig& c) { return move_to_numpy(polyline_to_array(c.driving_region)); },
           [](GraphConfig& c, const py::object& o) {
             c.driving_region = array_to_polyline(o, "driving_region");
           },
-          "(K, 2) polygon Omega for every corridor [m]; empty: each row pair's box");
-  def_attribute_config(graph_config);
+          field_doc<GraphConfig>("driving_region"));
 
   py::class_<TreeRow>(m, "TreeRow", "A tree-row line: a polyline of PCA segments.")
       .def(py::init([](const py::object& line, std::vector<int> trunk_ids) {
@@ -287,16 +256,8 @@ void bind_rows_graph(py::module_& m) {
       },
       py::arg("lon_deg"), py::arg("lat_deg"), py::arg("origin_lon_deg"), py::arg("origin_lat_deg"));
 
-  py::class_<PoleConfig> pole_config(
-      m, "PoleConfig", "Settings for finding poles in an occupancy grid (defaults from C++).");
-  pole_config.def_readwrite("min_radius_m", &PoleConfig::min_radius_m)
-      .def_readwrite("max_radius_m", &PoleConfig::max_radius_m)
-      .def_readwrite("occupied_min", &PoleConfig::occupied_min)
-      .def_readwrite("merge_m", &PoleConfig::merge_m)
-      .def_readwrite("isolation_m", &PoleConfig::isolation_m)
-      .def_readwrite("max_unknown_fraction", &PoleConfig::max_unknown_fraction)
-      .def_readwrite("max_elongation", &PoleConfig::max_elongation);
-  def_attribute_config(pole_config);
+  bind_config<PoleConfig>(m,
+                          "Settings for finding poles in an occupancy grid (defaults from C++).");
   m.def(
       "extract_poles",
       [](const OccupancyGrid& grid, const PoleConfig& config) {

@@ -596,51 +596,69 @@ class GroundConfig:
     """
     Settings of the local-ground estimate.
     """
+    def __copy__(self) -> GroundConfig:
+        ...
+    def __deepcopy__(self, memo: dict) -> GroundConfig:
+        ...
     def __init__(self, **kwargs: typing.Any) -> None:
         """
-        Defaults from C++; keyword arguments override attributes by name (a nested config takes its config object or a dict).
+        Defaults from C++; keyword arguments override fields by name (a nested section takes its config object or a dict).
         """
     def __repr__(self) -> str:
         ...
     @property
     def cell_m(self) -> float:
-        ...
+        """
+        size of the ground grid's cells [m]
+        """
     @cell_m.setter
     def cell_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def max_slope(self) -> float:
-        ...
+        """
+        steepest ground the estimate follows [rise / run]
+        """
     @max_slope.setter
     def max_slope(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def min_points(self) -> int:
-        ...
+        """
+        cells with fewer points hold no estimate (filled from around)
+        """
     @min_points.setter
     def min_points(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
     def outlier_margin_m(self) -> float:
-        ...
+        """
+        a cell farther than this (plus max_slope x distance) from the median of its 5 x 5 neighbours is rejected [m]
+        """
     @outlier_margin_m.setter
     def outlier_margin_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def percentile(self) -> float:
-        ...
+        """
+        the cell's ground is this low quantile of its z values
+        """
     @percentile.setter
     def percentile(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def refine_band_m(self) -> float:
-        ...
+        """
+        last, each cell moves by the mean residual of its points within this distance of the estimate (0: no refinement) [m]
+        """
     @refine_band_m.setter
     def refine_band_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def smoothing_passes(self) -> int:
-        ...
+        """
+        3 x 3 mean filter passes over the grid
+        """
     @smoothing_passes.setter
     def smoothing_passes(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
@@ -676,190 +694,261 @@ class TrunkDetectorConfig:
     """
     Settings of trunk detection.
     """
-    ground: GroundConfig
+    def __copy__(self) -> TrunkDetectorConfig:
+        ...
+    def __deepcopy__(self, memo: dict) -> TrunkDetectorConfig:
+        ...
     def __init__(self, **kwargs: typing.Any) -> None:
         """
-        Defaults from C++; keyword arguments override attributes by name (a nested config takes its config object or a dict).
+        Defaults from C++; keyword arguments override fields by name (a nested section takes its config object or a dict).
         """
     def __repr__(self) -> str:
         ...
     @property
     def band_max_m(self) -> float:
-        ...
+        """
+        upper edge of the trunk band above local ground [m]
+        """
     @band_max_m.setter
     def band_max_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def band_min_m(self) -> float:
-        ...
+        """
+        lower edge of the trunk band above local ground [m]
+        """
     @band_min_m.setter
     def band_min_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def blob_background_m(self) -> float:
-        ...
+        """
+        the background is counted in the ring from 1.5 x blob_radius_m out to this [m]
+        """
     @blob_background_m.setter
     def blob_background_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def blob_min_levels(self) -> int:
-        ...
+        """
+        the blob's voxels occupy this many of the band's 0.1 m height levels
+        """
     @blob_min_levels.setter
     def blob_min_levels(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
     def blob_min_points(self) -> int:
-        ...
+        """
+        a blob on its own needs this many voxels and
+        """
     @blob_min_points.setter
     def blob_min_points(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
     def blob_min_roundness(self) -> float:
-        ...
+        """
+        the smaller over the larger eigenvalue of the spread of the voxels around a blob is at least this (rejects walls, fences, hedges)
+        """
     @blob_min_roundness.setter
     def blob_min_roundness(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def blob_radius_m(self) -> float:
-        ...
+        """
+        a blob's points lie within this of its centre [m]
+        """
     @blob_radius_m.setter
     def blob_radius_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def blob_separation_m(self) -> float:
-        ...
+        """
+        two trunks are at least this far apart [m]
+        """
     @blob_separation_m.setter
     def blob_separation_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def blob_sigma(self) -> float:
-        ...
+        """
+        this many standard deviations above the background count
+        """
     @blob_sigma.setter
     def blob_sigma(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def blob_weak_points(self) -> int:
-        ...
+        """
+        weaker blobs (this many voxels and
+        """
     @blob_weak_points.setter
     def blob_weak_points(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
     def blob_weak_sigma(self) -> float:
-        ...
+        """
+        this many sigmas) count only where the row structure confirms them
+        """
     @blob_weak_sigma.setter
     def blob_weak_sigma(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def canopy_check_m(self) -> float:
-        ...
+        """
+        a weak blob also needs canopy: points up to this far above the band [m]
+        """
     @canopy_check_m.setter
     def canopy_check_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def canopy_radius_m(self) -> float:
-        ...
+        """
+        within this of its centre [m]
+        """
     @canopy_radius_m.setter
     def canopy_radius_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def circle_inlier_m(self) -> float:
-        ...
+        """
+        points farther than this from the fitted circle are outliers of the fit [m]
+        """
     @circle_inlier_m.setter
     def circle_inlier_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def cluster_tolerance_m(self) -> float:
-        ...
+        """
+        Euclidean clustering distance [m]
+        """
     @cluster_tolerance_m.setter
     def cluster_tolerance_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
-    def max_circle_offset(self) -> float:
+    def ground(self) -> GroundConfig:
+        """
+        the local-ground estimate
+        """
+    @ground.setter
+    def ground(self, arg0: GroundConfig) -> None:
         ...
+    @property
+    def max_circle_offset(self) -> float:
+        """
+        the circle's centre lies within this fraction of its radius (plus circle_inlier_m) of its inliers' centroid
+        """
     @max_circle_offset.setter
     def max_circle_offset(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def max_cluster_points(self) -> int:
-        ...
+        """
+        larger clusters (in voxels) are walls or hedges
+        """
     @max_cluster_points.setter
     def max_cluster_points(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
     def max_fit_rmse_m(self) -> float:
-        ...
+        """
+        RMS distance of the inliers from the circle above this: not a trunk [m]
+        """
     @max_fit_rmse_m.setter
     def max_fit_rmse_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def max_footprint_m(self) -> float:
-        ...
+        """
+        clusters whose horizontal extent exceeds this are rejected before the circle fit [m]
+        """
     @max_footprint_m.setter
     def max_footprint_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def max_radius_m(self) -> float:
-        ...
+        """
+        trunks wider than this (canopy, bushes) are rejected [m]
+        """
     @max_radius_m.setter
     def max_radius_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def min_arc_sectors(self) -> int:
-        ...
+        """
+        below 3 x min_circle_inliers inliers, they must cover this many of the 8 45-degree sectors around the centre
+        """
     @min_arc_sectors.setter
     def min_arc_sectors(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
     def min_canopy_fraction(self) -> float:
-        ...
+        """
+        at least this fraction of the median count above the trunks found
+        """
     @min_canopy_fraction.setter
     def min_canopy_fraction(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def min_circle_inliers(self) -> int:
-        ...
+        """
+        a circle needs this many inlier voxels (sparser trunks are left to the blob search)
+        """
     @min_circle_inliers.setter
     def min_circle_inliers(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
     def min_cluster_points(self) -> int:
-        ...
+        """
+        smaller clusters (in voxels) are noise
+        """
     @min_cluster_points.setter
     def min_cluster_points(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
     def min_inlier_fraction(self) -> float:
-        ...
+        """
+        fewer circle inliers than this fraction: not a trunk
+        """
     @min_inlier_fraction.setter
     def min_inlier_fraction(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def min_radius_m(self) -> float:
-        ...
+        """
+        trunks thinner than this are rejected [m]
+        """
     @min_radius_m.setter
     def min_radius_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def min_vertical_fraction(self) -> float:
-        ...
+        """
+        a cluster must span this fraction of the band height
+        """
     @min_vertical_fraction.setter
     def min_vertical_fraction(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def row_offset_m(self) -> float:
-        ...
+        """
+        row structure: a weak blob lies this close to the line through two trunks of its row [m]
+        """
     @row_offset_m.setter
     def row_offset_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def row_spacing_tolerance(self) -> float:
-        ...
+        """
+        and within this fraction of the local tree spacing of a whole number of spacings from both
+        """
     @row_spacing_tolerance.setter
     def row_spacing_tolerance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def voxel_m(self) -> float:
-        ...
+        """
+        voxel size of the downsampling before clustering [m]
+        """
     @voxel_m.setter
     def voxel_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
@@ -1069,9 +1158,13 @@ class RowFitConfig:
     """
     Settings of row fitting (defaults from C++).
     """
+    def __copy__(self) -> RowFitConfig:
+        ...
+    def __deepcopy__(self, memo: dict) -> RowFitConfig:
+        ...
     def __init__(self, **kwargs: typing.Any) -> None:
         """
-        Defaults from C++; keyword arguments override attributes by name (a nested config takes its config object or a dict).
+        Defaults from C++; keyword arguments override fields by name (a nested section takes its config object or a dict).
         """
     def __repr__(self) -> str:
         ...
@@ -1127,9 +1220,13 @@ class GraphConfig:
     """
     Settings of the topological graph (defaults from C++).
     """
+    def __copy__(self) -> GraphConfig:
+        ...
+    def __deepcopy__(self, memo: dict) -> GraphConfig:
+        ...
     def __init__(self, **kwargs: typing.Any) -> None:
         """
-        Defaults from C++; keyword arguments override attributes by name (a nested config takes its config object or a dict).
+        Defaults from C++; keyword arguments override fields by name (a nested section takes its config object or a dict).
         """
     def __repr__(self) -> str:
         ...
@@ -1323,51 +1420,69 @@ class PoleConfig:
     """
     Settings for finding poles in an occupancy grid (defaults from C++).
     """
+    def __copy__(self) -> PoleConfig:
+        ...
+    def __deepcopy__(self, memo: dict) -> PoleConfig:
+        ...
     def __init__(self, **kwargs: typing.Any) -> None:
         """
-        Defaults from C++; keyword arguments override attributes by name (a nested config takes its config object or a dict).
+        Defaults from C++; keyword arguments override fields by name (a nested section takes its config object or a dict).
         """
     def __repr__(self) -> str:
         ...
     @property
     def isolation_m(self) -> float:
-        ...
+        """
+        a pole has no other occupied cell this close [m]
+        """
     @isolation_m.setter
     def isolation_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def max_elongation(self) -> float:
-        ...
+        """
+        longest over shortest side of a blob's box, at most
+        """
     @max_elongation.setter
     def max_elongation(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def max_radius_m(self) -> float:
-        ...
+        """
+        larger blobs are walls, not poles [m]
+        """
     @max_radius_m.setter
     def max_radius_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def max_unknown_fraction(self) -> float:
-        ...
+        """
+        at most this fraction of the cells around a pole may be unknown
+        """
     @max_unknown_fraction.setter
     def max_unknown_fraction(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def merge_m(self) -> float:
-        ...
+        """
+        occupied cells closer than this form one blob [m]
+        """
     @merge_m.setter
     def merge_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def min_radius_m(self) -> float:
-        ...
+        """
+        smaller blobs are noise [m]
+        """
     @min_radius_m.setter
     def min_radius_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def occupied_min(self) -> int:
-        ...
+        """
+        occupancy value (0..100) from which a cell is occupied
+        """
     @occupied_min.setter
     def occupied_min(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
@@ -1375,9 +1490,13 @@ class GridConfig:
     """
     Settings of the occupancy grid and the linear cost map
     """
+    def __copy__(self) -> GridConfig:
+        ...
+    def __deepcopy__(self, memo: dict) -> GridConfig:
+        ...
     def __init__(self, **kwargs: typing.Any) -> None:
         """
-        Defaults from C++; keyword arguments override attributes by name (a nested config takes its config object or a dict).
+        Defaults from C++; keyword arguments override fields by name (a nested section takes its config object or a dict).
         """
     def __repr__(self) -> str:
         ...
@@ -1510,9 +1629,13 @@ class MapConfig:
         """
         Parse config YAML text (unknown keys and wrong types raise ValueError)
         """
+    def __copy__(self) -> MapConfig:
+        ...
+    def __deepcopy__(self, memo: dict) -> MapConfig:
+        ...
     def __init__(self, **kwargs: typing.Any) -> None:
         """
-        Defaults from C++; keyword arguments override attributes by name (a nested config takes its config object or a dict).
+        Defaults from C++; keyword arguments override fields by name (a nested section takes its config object or a dict).
         """
     def __repr__(self) -> str:
         ...

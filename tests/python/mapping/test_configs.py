@@ -131,3 +131,85 @@ def test_orchard_spec_keywords_drive_the_simulation() -> None:
     assert len(truth.rows) == 3 and len(truth.trees) == 18
     assert truth.trees[:, 0].min() == pytest.approx(5.0, abs=0.5)
     assert repr(rebuild(repr(spec))) == repr(spec)
+
+
+# Each section of the map config YAML, the class of its config and where it sits in MapConfig.
+SECTIONS: dict[str, tuple[type[Any], tuple[str, ...]]] = {
+    "ground": (agronav.GroundConfig, ("trunks", "ground")),
+    "trunks": (agronav.TrunkDetectorConfig, ("trunks",)),
+    "rows": (agronav.RowFitConfig, ("rows",)),
+    "grid": (agronav.GridConfig, ("grid",)),
+    "graph": (agronav.GraphConfig, ("graph",)),
+    "poles": (agronav.PoleConfig, ("poles",)),
+}
+
+
+def yaml_keys(text: str) -> dict[str, list[str]]:
+    """The keys of each section of dump_config's YAML, in order."""
+    keys: dict[str, list[str]] = {}
+    section = ""
+    for line in text.splitlines():
+        if not line or line.startswith("#"):
+            continue
+        if not line.startswith(" "):
+            section = line.rstrip(":")
+            keys[section] = []
+        else:
+            keys[section].append(line.strip().split(":")[0])
+    return keys
+
+
+def test_python_attributes_are_the_yaml_keys_in_the_same_order() -> None:
+    # One table per config names both: the same names, in the same order, the same docs.
+    keys = yaml_keys(agronav.dump_config())
+    assert list(keys) == list(SECTIONS)
+    for section, (cls, _) in SECTIONS.items():
+        nested = [n for n in attributes(cls) if n in SECTIONS]
+        assert [n for n in attributes(cls) if n not in nested] == keys[section], section
+        for name in attributes(cls):
+            assert len(getattr(cls, name).__doc__ or "") > 10, f"{cls.__name__}.{name}"
+    assert attributes(agronav.MapConfig) == ["trunks", "rows", "grid", "graph", "poles"]
+
+
+def nudged(value: Any) -> Any:
+    """A value near `value` (inside every range of the map configs) that differs from it."""
+    if isinstance(value, bool):
+        return not value
+    if isinstance(value, int):
+        return value + 1
+    if isinstance(value, float):
+        return 1.0 / 3.0 if value == 0 else value * 8 / 7
+    return None
+
+
+@pytest.mark.parametrize("section", list(SECTIONS))
+def test_keyword_construction_of_each_key_survives_the_yaml(section: str) -> None:
+    cls, where = SECTIONS[section]
+    default = cls()
+    keys = yaml_keys(agronav.dump_config())[section]
+    for name in keys:
+        value = nudged(getattr(default, name))
+        if value is None:  # the polygon
+            value = [[0.5, 1.0 / 3.0], [-7.25, 2.0], [3.0, -0.125]]
+        setting: Any = cls(**{name: value})
+        for part in reversed(where[1:]):  # trunks.ground as a dict around its config
+            setting = {part: setting}
+        c = agronav.MapConfig(**{where[0]: setting})
+        target: Any = c
+        for part in where:
+            target = getattr(target, part)
+        assert repr(getattr(target, name)) == repr(getattr(cls(**{name: value}), name))
+        back = agronav.MapConfig.from_yaml(c.to_yaml(), source=f"{section}.{name}")
+        assert repr(back) == repr(c), f"{section}.{name}"
+        assert repr(rebuild(repr(back))) == repr(c), f"{section}.{name}"
+        assert f"  {name}: " in c.to_yaml()
+        changed_lines = set(c.to_yaml().splitlines()) - set(agronav.dump_config().splitlines())
+        assert len(changed_lines) == 1 and name in changed_lines.pop(), f"{section}.{name}"
+
+
+def test_a_nested_config_by_keyword_is_printed_and_dumped() -> None:
+    c = agronav.MapConfig(grid=agronav.GridConfig(resolution_m=0.1))
+    assert c.grid.resolution_m == 0.1
+    assert "grid=GridConfig(resolution_m=0.1, " in repr(c)
+    assert "  resolution_m: 0.1\n" in c.to_yaml()
+    assert repr(rebuild(repr(c))) == repr(c)
