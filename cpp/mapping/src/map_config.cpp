@@ -18,6 +18,7 @@
 #include "agronav/mapping/orchard_map.hpp"
 #include "agronav/core/fields.hpp"
 #include "agronav/core/util.hpp"
+#include "agronav/core/yaml_fields.hpp"
 
 namespace agronav {
 namespace {
@@ -243,30 +244,19 @@ MapConfig load_map_config(const std::string& yaml_path) {
 }
 
 std::string dump_map_config(const MapConfig& config) {
-  std::ostringstream out;
-  out << "# agronav map configuration: every parameter, units in the key names\n";
+  YAML::Emitter out;
+  out << YAML::Comment("agronav map configuration: every parameter, units in the key names")
+      << YAML::BeginMap;
   for_each_map_section(config, [&](const char* section, const auto& c) {
-    out << section << ":\n";
+    out << YAML::Key << section << YAML::Value << YAML::BeginMap;
     for_each_key<decltype(c)>([&](const auto& f) {
-      out << "  " << f.name << ": ";
-      const auto& v = c.*(f.member);
-      using T = field_type<decltype(f)>;
-      if constexpr (std::is_same_v<T, Polyline2D>) {
-        out << "[";
-        for (std::size_t k = 0; k < v.size(); ++k) {
-          out << (k ? ", " : "") << "[" << format_double(v[k].x()) << ", "
-              << format_double(v[k].y()) << "]";
-        }
-        out << "]";
-      } else if constexpr (std::is_same_v<T, double>) {
-        out << format_double(v);
-      } else {
-        out << v;
-      }
-      out << "\n";
+      out << YAML::Key << f.name << YAML::Value;
+      yaml_fields::emit_value(out, c.*(f.member));
     });
+    out << YAML::EndMap;
   });
-  return out.str();
+  out << YAML::EndMap;
+  return std::string(out.c_str()) + "\n";
 }
 
 }  // namespace agronav
