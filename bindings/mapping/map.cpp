@@ -72,6 +72,8 @@ void bind_map(py::module_& m) {
       .def_readonly("edges", &BuildReport::edges)
       .def_readonly("components", &BuildReport::components)
       .def_readonly("component_sizes", &BuildReport::component_sizes)
+      .def_readonly("side_lanes", &BuildReport::side_lanes,
+                    "lanes along the outer side of each block's outer rows (add_side_lanes)")
       .def_readonly("connectors", &BuildReport::connectors,
                     "connectors joining the graph's parts through the cost map")
       .def_readonly("connector_length_m", &BuildReport::connector_length_m)

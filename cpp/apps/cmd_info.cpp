@@ -116,7 +116,8 @@ void print_orchard_info(const std::string& dir) {
   std::printf("built from: %s (%zu in)\n", r.input_kind.c_str(), r.input_points);
   std::printf("trunks:     %zu\n", m.trunks.size());
   std::printf("rows:       %zu\n", m.rows.size());
-  std::printf("corridors:  %zu\n", m.graph.corridors.size());
+  std::printf("corridors:  %zu, %zu side lane%s around the blocks\n", m.graph.corridors.size(),
+              r.side_lanes, r.side_lanes == 1 ? "" : "s");
   std::printf("graph:      %zu nodes, %zu edges, %zu component%s", m.graph.nodes.size(), edges,
               comps.size(), comps.size() == 1 ? "" : "s");
   if (comps.size() > 1) {

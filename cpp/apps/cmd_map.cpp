@@ -119,7 +119,8 @@ void print_summary(const OrchardMap& m, const MapArgs& a, const std::string& kin
     std::printf("trunks:     %zu\n", r.trunks);
   }
   std::printf("rows:       %zu\n", r.rows);
-  std::printf("corridors:  %zu\n", r.corridors);
+  std::printf("corridors:  %zu, %zu side lane%s around the blocks\n", r.corridors, r.side_lanes,
+              r.side_lanes == 1 ? "" : "s");
   std::printf("graph:      %zu nodes, %zu edges, %zu component%s", r.nodes, r.edges, r.components,
               r.components == 1 ? "" : "s");
   if (r.components > 1) {

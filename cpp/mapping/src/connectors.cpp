@@ -3,10 +3,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <optional>
 #include <utility>
 
+#include "agronav/core/geometry.hpp"
 #include "agronav/core/grid_search.hpp"
 #include "agronav/core/util.hpp"
 #include "agronav/mapping/cost_layers.hpp"
@@ -104,9 +106,10 @@ std::optional<Polyline2D> connector_path(const CostMap& walled, const Eigen::Vec
   return line;
 }
 
-/// Adds the polyline as a chain of lateral edges of at most l_max between new nodes; returns its
-/// length.
-double add_chain(const Polyline2D& line, int from, int to, double l_max, TopoGraph* g) {
+/// Adds the polyline as a chain of lateral edges of at most l_max between new nodes (pieces of a
+/// connector when `connector`); returns its length.
+double add_chain(const Polyline2D& line, int from, int to, double l_max, bool connector,
+                 TopoGraph* g) {
   double total = 0.0;
   int prev = from;
   for (std::size_t i = 1; i < line.size(); ++i) {
@@ -121,11 +124,49 @@ double add_chain(const Polyline2D& line, int from, int to, double l_max, TopoGra
         g->nodes.push_back(p + (q - p) * (static_cast<double>(k) / pieces));
         g->node_corridor.push_back(-1);
       }
-      g->edges.push_back({prev, next, (g->nodes[next] - g->nodes[prev]).norm(), true, true});
+      g->edges.push_back(
+          {prev, next, (g->nodes[next] - g->nodes[prev]).norm(), true, connector});
       prev = next;
     }
   }
   return total;
+}
+
+/// p mirrored across the row: through its foot on the row's polyline, whose first and last
+/// segments are extended as lines (so nodes beyond the row's ends mirror straight across too).
+Eigen::Vector2d mirror_across(const Polyline2D& row, const Eigen::Vector2d& p) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  Eigen::Vector2d foot = row.front();
+  double best = kInf;
+  for (std::size_t k = 0; k + 1 < row.size(); ++k) {
+    const Eigen::Vector2d a = row[k], ab = row[k + 1] - row[k];
+    const double len2 = ab.squaredNorm();
+    if (!(len2 > 0.0)) continue;
+    const double t = std::clamp((p - a).dot(ab) / len2, k == 0 ? -kInf : 0.0,
+                                k + 2 == row.size() ? kInf : 1.0);
+    const Eigen::Vector2d q = a + t * ab;
+    if ((p - q).squaredNorm() < best) {
+      best = (p - q).squaredNorm();
+      foot = q;
+    }
+  }
+  return 2.0 * foot - p;
+}
+
+/// The side lane of corridor c beyond `row`, from c's first headland node to its last, or
+/// nothing where a piece of it touches a blocked or unseen cell of `walled`.
+std::optional<Polyline2D> side_lane(const Polyline2D& row, const Corridor& c, const TopoGraph& g,
+                                    const CostMap& walled) {
+  Polyline2D mirrored;
+  for (const int n : c.nodes) mirrored.push_back(mirror_across(row, g.nodes[n]));
+  Polyline2D lane{g.nodes[c.nodes.front()]};
+  for (const Eigen::Vector2d& p : simplify_polyline(mirrored, 0.005)) lane.push_back(p);
+  lane.push_back(g.nodes[c.nodes.back()]);
+  const ObstacleModel seen_free{cost::kInscribed, false};
+  for (std::size_t i = 1; i < lane.size(); ++i) {
+    if (!segment_is_free(walled, lane[i - 1], lane[i], seen_free)) return std::nullopt;
+  }
+  return lane;
 }
 
 std::string describe(const Candidate& c, const TopoGraph& g, const std::string& why) {
@@ -137,6 +178,32 @@ std::string describe(const Candidate& c, const TopoGraph& g, const std::string& 
 }
 
 }  // namespace
+
+int add_side_lanes(const std::vector<TreeRow>& rows, const CostMap& cost,
+                   const GraphConfig& config, TopoGraph* graph) {
+  // The corridors each row bounds: a row with one is the outer row of a block.
+  std::vector<int> count(rows.size(), 0), corridor_of(rows.size(), -1);
+  for (std::size_t ci = 0; ci < graph->corridors.size(); ++ci) {
+    for (const int r : {graph->corridors[ci].row_a, graph->corridors[ci].row_b}) {
+      if (r < 0 || r >= static_cast<int>(rows.size())) continue;
+      ++count[r];
+      corridor_of[r] = static_cast<int>(ci);
+    }
+  }
+  CostMap walled = cost;
+  draw_row_walls(rows, &walled);
+  int lanes = 0;
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    if (count[r] != 1 || rows[r].line.size() < 2) continue;
+    const Corridor& c = graph->corridors[corridor_of[r]];
+    if (c.nodes.size() < 2) continue;
+    const auto lane = side_lane(rows[r].line, c, *graph, walled);
+    if (!lane) continue;
+    add_chain(*lane, c.nodes.front(), c.nodes.back(), config.l_max_m, false, graph);
+    ++lanes;
+  }
+  return lanes;
+}
 
 ConnectorReport connect_components(const std::vector<TreeRow>& rows, const CostMap& cost,
                                    const GraphConfig& config, TopoGraph* graph) {
@@ -160,7 +227,7 @@ ConnectorReport connect_components(const std::vector<TreeRow>& rows, const CostM
       const auto line = connector_path(walled, graph->nodes[p.a], graph->nodes[p.b]);
       if (!line) continue;
       report.unknown_m += unknown_length_m(cost, *line);
-      report.length_m += add_chain(*line, p.a, p.b, config.l_max_m, graph);
+      report.length_m += add_chain(*line, p.a, p.b, config.l_max_m, true, graph);
       ++report.connectors;
       sets.join(c.ca, c.cb);
       joined = true;

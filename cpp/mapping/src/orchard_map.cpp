@@ -107,13 +107,16 @@ void fill_counts(OrchardMap* m) {
   r.warnings = map_warnings(*m);
 }
 
-// The last steps of every build: connectors between the graph's parts through the cost map, the
-// counts and warnings of the report.
+// The last steps of every build: side lanes around each block and connectors between the graph's
+// parts through the cost map, the counts and warnings of the report.
 void finish(OrchardMap* m, StageRunner* s) {
+  int lanes = 0;
   const ConnectorReport c = s->run("connectors", "connectors", [&] {
+    lanes = add_side_lanes(m->rows, m->cost, m->config.graph, &m->graph);
     return connect_components(m->rows, m->cost, m->config.graph, &m->graph);
   });
   BuildReport& r = m->report;
+  r.side_lanes = static_cast<std::size_t>(lanes);
   r.connectors = static_cast<std::size_t>(c.connectors);
   r.connector_length_m = c.length_m;
   r.connector_unknown_m = c.unknown_m;
@@ -201,7 +204,7 @@ void rows_and_graph(OrchardMap* m, StageRunner* s) {
   m->graph = s->run("graph", "graph", [&] { return build_graph(m->rows, m->config.graph); });
 }
 
-// The extent of everything a map without a cloud holds: trunks, rows and graph nodes.
+// The extent a grid from trees or lines covers: trees, rows, graph nodes and the side lanes.
 std::pair<Eigen::Vector2d, Eigen::Vector2d> extent_of(const OrchardMap& m) {
   Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::max());
   Eigen::Vector2d hi = -lo;
@@ -215,7 +218,11 @@ std::pair<Eigen::Vector2d, Eigen::Vector2d> extent_of(const OrchardMap& m) {
     for (const auto& p : r.line) add(p);
   }
   for (const auto& p : m.graph.nodes) add(p);
-  return {lo, hi};
+  // Room for the side lanes (add_side_lanes) half a spacing beyond the outer rows, in the middle
+  // of a free band a spacing wide: a map from trees or lines is free wherever no tree stands.
+  double pad = 0.0;
+  for (const Corridor& c : m.graph.corridors) pad = std::max(pad, c.spacing_m);
+  return {lo.array() - pad, hi.array() + pad};
 }
 
 void rasterized_grids(OrchardMap* m, StageRunner* s) {
@@ -446,6 +453,7 @@ void emit_report(YAML::Emitter& out, const BuildReport& r) {
   emit(out, "edges", r.edges);
   emit(out, "components", r.components);
   out << YAML::Key << "component_sizes" << YAML::Value << YAML::Flow << r.component_sizes;
+  emit(out, "side_lanes", r.side_lanes);
   emit(out, "connectors", r.connectors);
   emit_m(out, "connector_length_m", r.connector_length_m);
   emit_m(out, "connector_unknown_m", r.connector_unknown_m);
@@ -463,7 +471,7 @@ std::string agronav_yaml(const OrchardMap& m) {
   out << YAML::Comment(
              "agronav map directory (open map.yaml in Nav2's map_server, graph.geojson in its "
              "Route Server)")
-      << YAML::Newline << YAML::BeginMap;
+      << YAML::BeginMap;
   emit(out, "format", "agronav-map");
   emit(out, "format_version", kMapFormatVersion);
   emit(out, "agronav_version", version());
@@ -527,6 +535,7 @@ void parse_agronav_yaml(const std::string& path, OrchardMap* m) {
       if (r["component_sizes"]) {
         rep.component_sizes = r["component_sizes"].as<std::vector<std::size_t>>();
       }
+      rep.side_lanes = r["side_lanes"].as<std::size_t>(0);
       rep.connectors = r["connectors"].as<std::size_t>(0);
       rep.connector_length_m = r["connector_length_m"].as<double>(0.0);
       rep.connector_unknown_m = r["connector_unknown_m"].as<double>(0.0);
@@ -838,6 +847,7 @@ std::string report_to_json(const BuildReport& r) {
                                     {"edges", r.edges},
                                     {"components", r.components},
                                     {"component_sizes", r.component_sizes},
+                                    {"side_lanes", r.side_lanes},
                                     {"connectors", r.connectors},
                                     {"connector_length_m", r.connector_length_m},
                                     {"connector_unknown_m", r.connector_unknown_m},

@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "agronav/core/geometry.hpp"
+#include "agronav/mapping/connectors.hpp"
 #include "agronav/mapping/inputs.hpp"
 #include "agronav/core/io.hpp"
 #include "agronav/mapping/orchard_map.hpp"
@@ -709,6 +711,60 @@ TEST(BuildMapReal, VineyardLinesWithSpacingFromConfig) {
   for (const auto& n : m.graph.nodes) {
     const auto c = m.cost.geometry.world_to_cell(n.x(), n.y());
     ASSERT_TRUE(c) << "node off the grid";
+  }
+}
+
+// The outermost rows of each block get a side lane: the headland lanes then run around the block.
+TEST(BuildMapFrom, SideLanesRunAlongTheOuterRowsOfEachBlock) {
+  const std::vector<TreeRow> rows = two_blocks_apart(20.0);  // 3 rows 4 m apart, twice
+  const OrchardMap m = build_map_from_rows(rows);
+  EXPECT_EQ(m.report.side_lanes, 4u);
+  EXPECT_EQ(m.report.components, 1u);
+  // A lane lies half a spacing (2 m) outside each outer row, over the row's whole length.
+  for (const double x0 : {0.0, 50.0}) {
+    for (const double y : {-2.0, 10.0}) {
+      for (double x = x0; x <= x0 + 30.0; x += 1.0) {
+        double nearest = std::numeric_limits<double>::max();
+        for (const auto& n : m.graph.nodes) nearest = std::min(nearest, (n - Eigen::Vector2d(x, y)).norm());
+        EXPECT_LT(nearest, 0.15) << "no lane node near (" << x << ", " << y << ")";
+      }
+    }
+  }
+  // No edge of the graph crosses a row.
+  for (const auto& e : m.graph.edges) {
+    for (const TreeRow& r : rows) {
+      const Eigen::Vector2d a = m.graph.nodes[e.a], b = m.graph.nodes[e.b];
+      const Eigen::Vector2d p = r.line.front(), q = r.line.back();
+      const bool crosses = cross2(b - a, p - a) * cross2(b - a, q - a) < 0.0 &&
+                           cross2(q - p, a - p) * cross2(q - p, b - p) < 0.0;
+      EXPECT_FALSE(crosses) << "edge " << e.a << "-" << e.b;
+    }
+  }
+}
+
+// A lane is added only where the survey saw free ground all along it.
+TEST(SideLanes, OnlyOverSeenFreeGround) {
+  std::vector<TreeRow> rows = two_blocks_apart(20.0);
+  rows.resize(3);  // one block: rows at y = 0, 4, 8
+  const OrchardMap m = build_map_from_rows(rows);
+  const TopoGraph plain = build_graph(rows, m.config.graph);
+  TopoGraph g = plain;
+  EXPECT_EQ(add_side_lanes(rows, m.cost, m.config.graph, &g), 2);
+  EXPECT_GT(g.nodes.size(), plain.nodes.size());
+  EXPECT_EQ(g.components().size(), 1u);
+  // The ground below the first row unseen, or a tree in the way: that lane is not added.
+  for (const std::uint8_t value : {cost::kUnknown, cost::kLethal}) {
+    CostMap cost = m.cost;
+    const GridGeometry& geo = cost.geometry;
+    for (int y = 0; y < geo.height; ++y) {
+      for (int x = 0; x < geo.width; ++x) {
+        const Eigen::Vector2d c = geo.cell_center(x, y);
+        const bool spot = value == cost::kLethal && (c - Eigen::Vector2d(15.0, -2.0)).norm() < 0.3;
+        if ((value == cost::kUnknown && c.y() < -1.0) || spot) cost.at(x, y) = value;
+      }
+    }
+    TopoGraph h = plain;
+    EXPECT_EQ(add_side_lanes(rows, cost, m.config.graph, &h), 1) << int(value);
   }
 }
 

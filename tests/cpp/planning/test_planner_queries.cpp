@@ -97,6 +97,27 @@ TEST(RowsAreWalls, StartsFarOffTheGraphGoAroundTheRowEnds) {
   }
 }
 
+// Beside an outer row, a route follows the block's side lane: a graph route, half a spacing from
+// the row, that never goes round the row ends or through the row.
+TEST(SideLanes, ARouteBesideAnOuterRowFollowsItsLane) {
+  std::vector<TreeRow> rows(3);
+  for (int r = 0; r < 3; ++r) rows[r].line = {{0.0, 4.0 * r}, {30.0, 4.0 * r}};
+  const auto map = std::make_shared<const OrchardMap>(build_map_from_rows(rows));
+  ASSERT_EQ(map->report.side_lanes, 2u);
+  const Planner planner(map);
+  for (const double y : {-2.0, 10.0}) {
+    const Pose2D start{5.0, y, 0.0}, goal{25.0, y, 0.0};
+    const PlanResult r = planner.plan(start, goal);
+    ASSERT_TRUE(r.ok()) << to_string(r.status) << ": " << r.message;
+    EXPECT_TRUE(r.fallback_legs.empty()) << r.message;
+    EXPECT_EQ(r.cusps, 0);
+    double off_lane = 0.0;
+    for (const Pose2D& p : r.poses) off_lane = std::max(off_lane, std::abs(p.y - y));
+    EXPECT_LT(off_lane, 0.05) << "lane at y = " << y;
+    EXPECT_NEAR(r.length_m, 20.0, 0.05);
+  }
+}
+
 TEST(RowsAreWalls, NoPathWithoutCrossingIsNoValidPathNamingTheLeg) {
   const BlockScene b;
   Scene scene = test::make_scene_with_rows({b}, 5);

@@ -21,6 +21,17 @@ struct ConnectorReport {
   std::vector<std::string> notes;  ///< one per pair of parts left apart, saying why
 };
 
+/// Adds a side lane along the outer side of every row that bounds one corridor only (the first
+/// and the last row of a block), so that the headland lanes run around each block: the
+/// corridor's nodes mirrored across the row (its end segments extended as lines), at the
+/// corridor's spacing from them, joined at both ends to the corridor's headland nodes. A lane is
+/// added only where all of it lies on seen cells below the inscribed cost, with every tree-row
+/// line drawn in as a wall: it never runs through trees, their canopies or ground the survey did
+/// not see. Its edges are lateral, no longer than config.l_max_m, between new nodes of corridor
+/// −1. Returns the number of lanes added.
+int add_side_lanes(const std::vector<TreeRow>& rows, const CostMap& cost,
+                   const GraphConfig& config, TopoGraph* graph);
+
 /// Joins the connected components of `graph` into one where the cost map allows it.
 ///
 /// The ports of a component are the outermost (headland) nodes of its corridors. Component pairs

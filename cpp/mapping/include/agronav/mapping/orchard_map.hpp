@@ -76,6 +76,7 @@ struct BuildReport {
   std::size_t edges = 0;             ///< graph edges (undirected)
   std::size_t components = 0;        ///< connected components of the graph (1 = connected)
   std::vector<std::size_t> component_sizes;              ///< nodes per component, largest first
+  std::size_t side_lanes = 0;         ///< lanes along the outer rows of blocks (add_side_lanes)
   std::size_t connectors = 0;         ///< connectors joining the graph's parts (connect_components)
   double connector_length_m = 0.0;    ///< their total length [m]
   double connector_unknown_m = 0.0;   ///< of which over cells the survey did not see [m]
