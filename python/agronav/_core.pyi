@@ -1760,6 +1760,11 @@ class BuildReport:
         growth of the seen mask at that spacing [m]
         """
     @property
+    def side_lanes(self) -> int:
+        """
+        lanes along the outer side of each block's outer rows (add_side_lanes)
+        """
+    @property
     def stage_ms(self) -> dict:
         """
         wall time per stage [ms], in stage order
