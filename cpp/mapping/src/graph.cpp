@@ -118,30 +118,6 @@ std::vector<Eigen::Vector2d> sample(const Polyline2D& line, double step) {
   return out;
 }
 
-bool segments_intersect(const Eigen::Vector2d& p1, const Eigen::Vector2d& p2,
-                        const Eigen::Vector2d& q1, const Eigen::Vector2d& q2) {
-  const Eigen::Vector2d r = p2 - p1, s = q2 - q1;
-  const double den = cross2(r, s);
-  const Eigen::Vector2d qp = q1 - p1;
-  if (std::abs(den) < 1e-12) {
-    if (std::abs(cross2(qp, r)) > 1e-9) return false;  // parallel, not collinear
-    const double rr = r.squaredNorm();
-    if (rr <= 0.0) return false;
-    const double t0 = qp.dot(r) / rr, t1 = (q2 - p1).dot(r) / rr;
-    return std::max(t0, t1) >= 0.0 && std::min(t0, t1) <= 1.0;
-  }
-  const double t = cross2(qp, s) / den, u = cross2(qp, r) / den;
-  return t >= 0.0 && t <= 1.0 && u >= 0.0 && u <= 1.0;
-}
-
-bool segment_hits_polyline(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
-                           const Polyline2D& line) {
-  for (std::size_t k = 0; k + 1 < line.size(); ++k) {
-    if (segments_intersect(a, b, line[k], line[k + 1])) return true;
-  }
-  return false;
-}
-
 bool inside_polygon(const Eigen::Vector2d& p, const Polyline2D& poly) {
   bool in = false;
   for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {

@@ -11,7 +11,8 @@ namespace agronav {
 namespace {
 
 TEST(Csv, HeaderRowsAndLineNumbersSkippingCommentsAndBlankLines) {
-  const csv::Table t = csv::parse("# trees\n\nX_m, \"y\" ,radius\r\n1,2,0.1\n# gap\n3,4,\n", "t.csv");
+  const csv::Table t =
+      csv::parse("# trees\n\nX_m, \"y\" ,radius\r\n1,2,0.1\n# gap\n3,4,\n", "t.csv");
   EXPECT_EQ(t.header_line, 3);
   EXPECT_EQ(t.header, (std::vector<std::string>{"X_m", "y", "radius"}));
   EXPECT_EQ(t.column({"x", "x_m"}), 0);

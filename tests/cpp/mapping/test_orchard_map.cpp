@@ -725,7 +725,9 @@ TEST(BuildMapFrom, SideLanesRunAlongTheOuterRowsOfEachBlock) {
     for (const double y : {-2.0, 10.0}) {
       for (double x = x0; x <= x0 + 30.0; x += 1.0) {
         double nearest = std::numeric_limits<double>::max();
-        for (const auto& n : m.graph.nodes) nearest = std::min(nearest, (n - Eigen::Vector2d(x, y)).norm());
+        for (const auto& n : m.graph.nodes) {
+          nearest = std::min(nearest, (n - Eigen::Vector2d(x, y)).norm());
+        }
         EXPECT_LT(nearest, 0.15) << "no lane node near (" << x << ", " << y << ")";
       }
     }

@@ -40,6 +40,14 @@ double distance_to_polyline(const Eigen::Vector2d& p, const Polyline2D& line,
 /// empty-length polyline). Throws std::invalid_argument for an empty polyline.
 Eigen::Vector2d point_at_fraction(const Polyline2D& line, double fraction);
 
+/// Whether segments p1–p2 and q1–q2 meet (touching and collinear overlap count).
+bool segments_intersect(const Eigen::Vector2d& p1, const Eigen::Vector2d& p2,
+                        const Eigen::Vector2d& q1, const Eigen::Vector2d& q2);
+
+/// Whether segment a–b meets any segment of `line`.
+bool segment_hits_polyline(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                           const Polyline2D& line);
+
 /// Working space of simplify_polyline_into, kept by callers that simplify on every query.
 struct SimplifyBuffers {
   std::vector<char> keep;
