@@ -81,6 +81,19 @@ bool segment_hits_polyline(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
   return false;
 }
 
+bool inside_polygon(const Eigen::Vector2d& p, const Polyline2D& poly) {
+  bool in = false;
+  for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
+    const Eigen::Vector2d& a = poly[i];
+    const Eigen::Vector2d& b = poly[j];
+    if ((a.y() > p.y()) != (b.y() > p.y()) &&
+        p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x()) {
+      in = !in;
+    }
+  }
+  return in;
+}
+
 Polyline2D simplify_polyline(const Polyline2D& line, double tolerance_m) {
   SimplifyBuffers buffers;
   Polyline2D out;

@@ -156,10 +156,13 @@ Eigen::Vector2d mirror_across(const Polyline2D& row, const Eigen::Vector2d& p) {
 /// The side lane of corridor c beyond `row`, from c's first headland node to its last, or
 /// nothing where a piece of it touches a blocked or unseen cell of `walled`.
 std::optional<Polyline2D> side_lane(const Polyline2D& row, const Corridor& c, const TopoGraph& g,
-                                    const CostMap& walled) {
+                                    const CostMap& walled, const Polyline2D& region) {
   Polyline2D mirrored;
   for (const int n : c.nodes) mirrored.push_back(mirror_across(row, g.nodes[n]));
   Polyline2D lane{g.nodes[c.nodes.front()]};
+  for (const Eigen::Vector2d& p : mirrored) {
+    if (!region.empty() && !inside_polygon(p, region)) return std::nullopt;  // outside a user Ω
+  }
   for (const Eigen::Vector2d& p : simplify_polyline(mirrored, 0.005)) lane.push_back(p);
   lane.push_back(g.nodes[c.nodes.back()]);
   const ObstacleModel seen_free{cost::kInscribed, false};
@@ -197,7 +200,7 @@ int add_side_lanes(const std::vector<TreeRow>& rows, const CostMap& cost,
     if (count[r] != 1 || rows[r].line.size() < 2) continue;
     const Corridor& c = graph->corridors[corridor_of[r]];
     if (c.nodes.size() < 2) continue;
-    const auto lane = side_lane(rows[r].line, c, *graph, walled);
+    const auto lane = side_lane(rows[r].line, c, *graph, walled, config.driving_region);
     if (!lane) continue;
     add_chain(*lane, c.nodes.front(), c.nodes.back(), config.l_max_m, false, graph);
     ++lanes;

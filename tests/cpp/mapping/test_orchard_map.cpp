@@ -768,6 +768,12 @@ TEST(SideLanes, OnlyOverSeenFreeGround) {
     TopoGraph h = plain;
     EXPECT_EQ(add_side_lanes(rows, cost, m.config.graph, &h), 1) << int(value);
   }
+  // A driving region that ends 1 m below the first row leaves out its lane, not the other.
+  GraphConfig region = m.config.graph;
+  region.driving_region = {{-1.5, -1.0}, {31.5, -1.0}, {31.5, 20.0}, {-1.5, 20.0}};
+  TopoGraph r = build_graph(rows, region);
+  EXPECT_EQ(add_side_lanes(rows, m.cost, region, &r), 1);
+  for (std::size_t n = 0; n < r.nodes.size(); ++n) EXPECT_GT(r.nodes[n].y(), -1.0) << n;
 }
 
 }  // namespace

@@ -48,6 +48,9 @@ bool segments_intersect(const Eigen::Vector2d& p1, const Eigen::Vector2d& p2,
 bool segment_hits_polyline(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
                            const Polyline2D& line);
 
+/// Whether p lies inside the polygon (closed implicitly; even-odd rule).
+bool inside_polygon(const Eigen::Vector2d& p, const Polyline2D& polygon);
+
 /// Working space of simplify_polyline_into, kept by callers that simplify on every query.
 struct SimplifyBuffers {
   std::vector<char> keep;

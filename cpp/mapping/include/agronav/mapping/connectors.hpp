@@ -27,8 +27,9 @@ struct ConnectorReport {
 /// corridor's spacing from them, joined at both ends to the corridor's headland nodes. A lane is
 /// added only where all of it lies on seen cells below the inscribed cost, with every tree-row
 /// line drawn in as a wall: it never runs through trees, their canopies or ground the survey did
-/// not see. Its edges are lateral, no longer than config.l_max_m, between new nodes of corridor
-/// −1. Returns the number of lanes added.
+/// not see; when config.driving_region is set, it lies wholly inside that polygon. Its edges are
+/// lateral, no longer than config.l_max_m, between new nodes of corridor −1. Returns the number
+/// of lanes added.
 int add_side_lanes(const std::vector<TreeRow>& rows, const CostMap& cost,
                    const GraphConfig& config, TopoGraph* graph);
 
