@@ -5,6 +5,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -94,6 +95,17 @@ double number(const Row& row, int column, const char* name, const std::string& s
                                 "' is not a finite number ('" + field + "')");
   }
   return v;
+}
+
+int count(const Row& row, int column, const char* name, const std::string& source) {
+  const double v = number(row, column, name, source);
+  if (!(v >= 0.0 && v <= std::numeric_limits<int>::max() && v == std::floor(v))) {
+    throw std::invalid_argument(where(source, row.line) + "column '" + name +
+                                "' must be a whole number in [0, " +
+                                std::to_string(std::numeric_limits<int>::max()) + "], got '" +
+                                row.fields.at(static_cast<std::size_t>(column)) + "'");
+  }
+  return static_cast<int>(v);
 }
 
 std::string line(const std::vector<std::string>& fields) {

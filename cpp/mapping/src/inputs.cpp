@@ -94,15 +94,7 @@ std::vector<Trunk> read_trees(const std::string& path) {
       t.radius_m = csv::number(row, cr, "radius", path);
       if (t.radius_m < 0.0) throw std::invalid_argument(where + "column 'radius' is negative");
     }
-    if (cp >= 0) {
-      const double v = csv::number(row, cp, "points", path);
-      if (!(v >= 0.0 && v <= std::numeric_limits<int>::max() && v == std::floor(v))) {
-        throw std::invalid_argument(where + "column 'points' must be a whole number in [0, " +
-                                    std::to_string(std::numeric_limits<int>::max()) + "], got '" +
-                                    row.fields[static_cast<std::size_t>(cp)] + "'");
-      }
-      t.points = static_cast<int>(v);
-    }
+    if (cp >= 0) t.points = csv::count(row, cp, "points", path);
     trees.push_back(t);
   }
   if (trees.empty()) throw std::invalid_argument(path + ": the tree CSV holds no tree positions");

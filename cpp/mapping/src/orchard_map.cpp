@@ -371,14 +371,11 @@ std::vector<Trunk> parse_trunks_csv(const std::string& text) {
     Trunk t;
     t.center_m = {csv::number(row, 0, "x", ""), csv::number(row, 1, "y", "")};
     t.radius_m = csv::number(row, 2, "radius", "");
-    const double points = csv::number(row, 3, "points", "");
-    if (t.center_m.cwiseAbs().maxCoeff() > 1e9 || t.radius_m < 0.0 || !(points >= 0.0) ||
-        points > std::numeric_limits<int>::max() || points != std::floor(points)) {
+    t.points = csv::count(row, 3, "points", "");
+    if (t.center_m.cwiseAbs().maxCoeff() > 1e9 || t.radius_m < 0.0) {
       throw std::invalid_argument("line " + std::to_string(row.line) +
-                                  ": holds a position beyond 1e9 m, a negative radius or a "
-                                  "count that is not a whole number >= 0");
+                                  ": holds a position beyond 1e9 m or a negative radius");
     }
-    t.points = static_cast<int>(points);
     out.push_back(t);
   }
   return out;

@@ -35,6 +35,16 @@ TEST(Csv, ErrorsNameTheSourceTheLineAndTheField) {
     EXPECT_NE(msg.find("line " + std::to_string(row.line) + ": column 'y'"), std::string::npos)
         << msg;
   }
+  const csv::Table counts = csv::parse("n\n7\n-1\n2.5\n3e9\n", "c.csv");
+  EXPECT_EQ(csv::count(counts.rows[0], 0, "n", "c.csv"), 7);
+  for (std::size_t k = 1; k < counts.rows.size(); ++k) {
+    const std::string msg =
+        test::invalid_argument_message([&] { csv::count(counts.rows[k], 0, "n", "c.csv"); });
+    EXPECT_NE(msg.find("c.csv:" + std::to_string(counts.rows[k].line) +
+                       ": column 'n' must be a whole number"),
+              std::string::npos)
+        << msg;
+  }
   EXPECT_EQ(csv::parse("# only a comment\n", "t.csv").header_line, 0);
 }
 

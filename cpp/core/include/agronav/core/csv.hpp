@@ -41,6 +41,10 @@ bool parse_double(const std::string& field, double* value);
 /// "SOURCE:LINE: column 'NAME' is not a finite number ('FIELD')".
 double number(const Row& row, int column, const char* name, const std::string& source);
 
+/// A whole number in [0, INT_MAX] from row field `column` (a count), or std::invalid_argument
+/// "SOURCE:LINE: column 'NAME' must be a whole number in [0, 2147483647], got 'FIELD'".
+int count(const Row& row, int column, const char* name, const std::string& source);
+
 /// One line of CSV text: the fields joined by commas, ending in a newline.
 std::string line(const std::vector<std::string>& fields);
 
