@@ -9,6 +9,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <numeric>
 #include <stdexcept>
 #include <string>
@@ -61,53 +62,142 @@ class SpatialHash {
 };
 
 
-/// The dominant orientation of the vectors between the trunks near `i` (1/d² weights), as a unit
-/// vector with an arbitrary sign.
-Eigen::Vector2d local_direction(const std::vector<Eigen::Vector2d>& pts, const std::vector<int>& nb,
-                                double radius) {
-  constexpr int kBins = 180;
-  std::array<double, kBins> hist{};
-  struct Pair {
-    double angle;  // [0, π)
-    double w;
-  };
-  std::vector<Pair> pairs;
+constexpr int kBins = 180;  // direction histogram over [0, π), 1° bins
+using DirHistogram = std::array<double, kBins>;
+
+struct DirPair {
+  double angle;  // [0, π)
+  double w;
+};
+
+/// The orientation of the vector from a to b with its weight 1/d², if it is up to `radius` long.
+void append_pair(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double radius,
+                 std::vector<DirPair>* pairs) {
+  const Eigen::Vector2d v = b - a;
+  const double d2 = v.squaredNorm();
+  if (d2 < 1e-6 || d2 > radius * radius) return;
+  double ang = std::atan2(v.y(), v.x());
+  if (ang < 0) ang += kPi;
+  if (ang >= kPi) ang -= kPi;
+  pairs->push_back({ang, 1.0 / d2});
+}
+
+/// The orientations of the vectors between the trunks `nb` (pairs up to `radius` long), each
+/// weighted by 1/d² so the short along-row spacing outvotes the longer cross-row one.
+std::vector<DirPair> direction_pairs(const std::vector<Eigen::Vector2d>& pts,
+                                     const std::vector<int>& nb, double radius) {
+  std::vector<DirPair> pairs;
   pairs.reserve(nb.size() * nb.size() / 2);
   for (std::size_t a = 0; a < nb.size(); ++a) {
-    for (std::size_t b = a + 1; b < nb.size(); ++b) {
-      const Eigen::Vector2d v = pts[nb[b]] - pts[nb[a]];
-      const double d2 = v.squaredNorm();
-      if (d2 < 1e-6 || d2 > radius * radius) continue;
-      double ang = std::atan2(v.y(), v.x());
-      if (ang < 0) ang += kPi;
-      if (ang >= kPi) ang -= kPi;
-      const double w = 1.0 / d2;
-      pairs.push_back({ang, w});
-      hist[static_cast<int>(ang / kPi * kBins) % kBins] += w;
-    }
+    for (std::size_t b = a + 1; b < nb.size(); ++b) append_pair(pts[nb[a]], pts[nb[b]], radius, &pairs);
   }
-  if (pairs.empty()) return {1.0, 0.0};
-  int best = 0;
+  return pairs;
+}
+
+DirHistogram histogram_of(const std::vector<DirPair>& pairs) {
+  DirHistogram hist{};
+  for (const auto& p : pairs) hist[static_cast<int>(p.angle / kPi * kBins) % kBins] += p.w;
+  return hist;
+}
+
+/// A histogram smoothed by a triangle of ±2 bins, at bin k.
+double smoothed(const DirHistogram& hist, int k) {
+  double v = 0.0;
+  for (int o = -2; o <= 2; ++o) v += (3 - std::abs(o)) * hist[(k + o + kBins) % kBins];
+  return v;
+}
+
+/// The bin of the smoothed histogram's highest value within ±`half` bins of `center` (the
+/// whole circle when half ≥ kBins / 2), and that value.
+std::pair<int, double> peak_bin(const DirHistogram& hist, int center, int half) {
+  int best = center;
   double best_v = -1.0;
-  for (int k = 0; k < kBins; ++k) {
-    double v = 0.0;
-    for (int o = -2; o <= 2; ++o) v += (3 - std::abs(o)) * hist[(k + o + kBins) % kBins];
+  const int h = std::min(half, kBins / 2);
+  for (int o = -h; o < (h == kBins / 2 ? h : h + 1); ++o) {
+    const int k = (center + o + kBins) % kBins;
+    const double v = smoothed(hist, k);
     if (v > best_v) {
       best_v = v;
       best = k;
     }
   }
-  // Refine: weighted mean of the doubled angles within ±4° of the peak.
-  const double peak = (best + 0.5) * kPi / kBins;
+  return {best, best_v};
+}
+
+/// The weighted mean direction of the pairs within ±4° of bin `peak` (doubled angles), as a unit
+/// vector with an arbitrary sign.
+Eigen::Vector2d refine_direction(const std::vector<DirPair>& pairs, int peak) {
+  const double center = (peak + 0.5) * kPi / kBins;
   double sx = 0.0, sy = 0.0;
   for (const auto& p : pairs) {
-    double diff = std::remainder(p.angle - peak, kPi);
+    const double diff = std::remainder(p.angle - center, kPi);
     if (std::abs(diff) > 4.0 * kPi / 180.0) continue;
     sx += p.w * std::cos(2.0 * p.angle);
     sy += p.w * std::sin(2.0 * p.angle);
   }
-  const double ang = 0.5 * std::atan2(sy, sx);
+  const double ang = (sx == 0.0 && sy == 0.0) ? center : 0.5 * std::atan2(sy, sx);
   return {std::cos(ang), std::sin(ang)};
+}
+
+/// The local row direction of every trunk. Each trunk's own neighbourhood (`radius`) votes, but
+/// where the rows are sparse (a few missing trees, rows close) that vote alone may prefer the
+/// direction across the rows. So the votes of all trunks within about 2.5 radii (the cells of
+/// `radius` around it) are summed, and the trunk takes the best direction of its own vote
+/// within 15° of the sum's: the rows of an area outvote one trunk's ambiguous neighbourhood, the
+/// trunk's own pairs still place the direction within that window (curved rows).
+std::vector<Eigen::Vector2d> local_directions(const std::vector<Eigen::Vector2d>& pos,
+                                              const SpatialHash& hash, double radius) {
+  const int n = static_cast<int>(pos.size());
+  // Sums of the trunks' histograms per cell of `radius` (the pairs themselves are not kept: a
+  // dense block has thousands per trunk).
+  using Cell = std::pair<long long, long long>;
+  std::map<Cell, DirHistogram> cell_sum;
+  auto cell_of = [&](const Eigen::Vector2d& p) {
+    return Cell(static_cast<long long>(std::floor(p.x() / radius)),
+                static_cast<long long>(std::floor(p.y() / radius)));
+  };
+  auto pairs_of = [&](int i) { return direction_pairs(pos, hash.within(pos[i], radius), radius); };
+  for (int i = 0; i < n; ++i) {
+    const DirHistogram h = histogram_of(pairs_of(i));
+    const auto c = cell_of(pos[i]);
+    auto& sum = cell_sum.try_emplace(c, DirHistogram{}).first->second;
+    for (int k = 0; k < kBins; ++k) sum[k] += h[k];
+  }
+  constexpr int kWindowBins = 15;  // ±15°
+  constexpr double kOwnShare = 0.2;  // of its own links' strongest direction
+  std::vector<Eigen::Vector2d> dir(n);
+  for (int i = 0; i < n; ++i) {
+    const std::vector<DirPair> pairs = pairs_of(i);
+    if (pairs.empty()) {
+      dir[i] = {1.0, 0.0};
+      continue;
+    }
+    const DirHistogram hist = histogram_of(pairs);
+    DirHistogram area{};
+    const auto c = cell_of(pos[i]);
+    for (long long dx = -2; dx <= 2; ++dx) {
+      for (long long dy = -2; dy <= 2; ++dy) {
+        const auto it = cell_sum.find(Cell(c.first + dx, c.second + dy));
+        if (it == cell_sum.end()) continue;
+        for (int k = 0; k < kBins; ++k) area[k] += it->second[k];
+      }
+    }
+    const int area_peak = peak_bin(area, 0, kBins / 2).first;
+    // The trunk's own links (its pairs with its neighbours) must support the area's direction:
+    // a pole on a cross line between rows keeps the direction of its line.
+    std::vector<DirPair> own_pairs;
+    for (int j : hash.within(pos[i], radius)) {
+      if (j != i) append_pair(pos[i], pos[j], radius, &own_pairs);
+    }
+    const DirHistogram own = histogram_of(own_pairs);
+    const double own_peak = peak_bin(own, 0, kBins / 2).second;
+    const double own_near_area = peak_bin(own, area_peak, kWindowBins).second;
+    const int use = own_near_area >= kOwnShare * own_peak
+                        ? peak_bin(hist, area_peak, kWindowBins).first
+                        : peak_bin(hist, 0, kBins / 2).first;
+    dir[i] = refine_direction(pairs, use);
+  }
+  return dir;
 }
 
 struct LineFit {
@@ -231,19 +321,45 @@ Polyline2D fit_chain(const std::vector<Eigen::Vector2d>& pts, double max_err) {
 
 struct ChainEnd {
   Eigen::Vector2d p;
-  Eigen::Vector2d out;  // unit direction pointing out of the chain
+  Eigen::Vector2d out;    // unit tangent pointing out of the chain
+  double curvature = 0;   // signed [1/m], positive turning left of `out`
 };
 
+/// A chain's end: its last trunk, the tangent there and the row's curvature, from a quadratic fit
+/// of the chain's last trunks (up to 10 within 30 m) in their PCA frame, so a curved row is
+/// followed along its arc across a gap instead of along a chord. Tails too short or too few to
+/// show a bend (fewer than 5 trunks or 8 m) are taken as straight, with the PCA direction of the
+/// last 5 trunks; the curvature is capped at 1/20 m.
 ChainEnd chain_end(const std::vector<Eigen::Vector2d>& pos, const std::vector<int>& chain,
                    bool back, const Eigen::Vector2d& single_dir) {
   const int n = static_cast<int>(chain.size());
-  const Eigen::Vector2d p = pos[back ? chain.back() : chain.front()];
+  auto at = [&](int k) { return pos[back ? chain[n - 1 - k] : chain[k]]; };  // k = 0: the end
+  const Eigen::Vector2d p = at(0);
   if (n == 1) return {p, back ? single_dir : Eigen::Vector2d(-single_dir)};
   const int m = std::min(n, 5);
   std::vector<Eigen::Vector2d> tail;
-  for (int k = 0; k < m; ++k) tail.push_back(pos[back ? chain[n - m + k] : chain[m - 1 - k]]);
+  for (int k = m - 1; k >= 0; --k) tail.push_back(at(k));
   const LineFit f = pca_fit(tail);  // oriented from inside towards the end
-  return {p, f.dir};
+  ChainEnd end{p, f.dir};
+  int t_count = 0;
+  while (t_count < std::min(n, 10) && (at(t_count) - p).norm() <= 30.0) ++t_count;
+  if (t_count < 5 || (at(t_count - 1) - p).norm() < 8.0) return end;
+  // e(t) = c0 + c1·t + c2·t² in the frame at the end point (t ≤ 0 inside the chain).
+  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
+  for (int k = 0; k < t_count; ++k) {
+    const Eigen::Vector2d v = at(k) - p;
+    const double t = v.dot(f.dir);
+    const Eigen::Vector3d phi(1.0, t, t * t);
+    A += phi * phi.transpose();
+    rhs += phi * cross2(f.dir, v);
+  }
+  A += 1e-9 * Eigen::Matrix3d::Identity();
+  const Eigen::Vector3d c = A.ldlt().solve(rhs);
+  end.out = (f.dir + c(1) * perp(f.dir)).normalized();
+  const double kappa = 2.0 * c(2) / std::pow(1.0 + c(1) * c(1), 1.5);
+  end.curvature = std::clamp(kappa, -1.0 / 20.0, 1.0 / 20.0);
+  return end;
 }
 
 /// How far off the line ahead a trunk `along` metres away may be: max_lateral_m, plus 3° for
@@ -256,6 +372,20 @@ double lateral_tolerance(const RowFitConfig& c, double along) {
 /// of fewer than kSureTrunks trunks has no direction of its own worth testing (its trunks'
 /// local directions may point across the rows); it may join a longer chain that it extends.
 constexpr int kSureTrunks = 3;
+
+/// Whether the point `g` away from a chain end lies on the row's continuation: ahead of the end,
+/// within `tol` of the arc the end's tangent and curvature describe.
+bool lies_ahead(const ChainEnd& e, const Eigen::Vector2d& g, double tol) {
+  const double along = g.dot(e.out);
+  if (along <= 0.0) return false;
+  return std::abs(cross2(e.out, g) - 0.5 * e.curvature * along * along) <= tol;
+}
+
+/// The row's tangent `g` beyond a chain end, following its curvature.
+Eigen::Vector2d tangent_at(const ChainEnd& e, const Eigen::Vector2d& g) {
+  const double turn = e.curvature * std::max(0.0, g.dot(e.out));
+  return std::cos(turn) * e.out + std::sin(turn) * perp(e.out);
+}
 
 struct EndRef {
   int chain = -1;
@@ -282,9 +412,9 @@ EndRef best_partner(const std::vector<std::vector<int>>& chains,
       const double gap = g.norm();
       if (gap > config.max_gap_m || gap < 1e-6 || gap >= best_gap) continue;
       const double tol = lateral_tolerance(config, gap);
-      if (a_sure && (g.dot(A.out) <= 0.0 || std::abs(cross2(A.out, g)) > tol)) continue;
-      if (b_sure && ((-g).dot(B.out) <= 0.0 || std::abs(cross2(B.out, g)) > tol)) continue;
-      if (a_sure && b_sure && A.out.dot(-B.out) < cos_join) continue;
+      if (a_sure && !lies_ahead(A, g, tol)) continue;
+      if (b_sure && !lies_ahead(B, -g, tol)) continue;
+      if (a_sure && b_sure && tangent_at(A, g).dot(-B.out) < cos_join) continue;
       best_gap = gap;
       best = {b, eb == 1};
     }
@@ -572,11 +702,7 @@ std::vector<TreeRow> fit_rows(const std::vector<Trunk>& trunks, const RowFitConf
   const SpatialHash hash(pos, std::max(config.direction_radius_m, config.max_gap_m));
 
   // 1. Local row direction per trunk.
-  std::vector<Eigen::Vector2d> dir(pos.size());
-  for (std::size_t i = 0; i < pos.size(); ++i) {
-    dir[i] = local_direction(pos, hash.within(pos[i], config.direction_radius_m),
-                             config.direction_radius_m);
-  }
+  const std::vector<Eigen::Vector2d> dir = local_directions(pos, hash, config.direction_radius_m);
 
   // 2.–4. Chains of trunks linked to their nearest neighbours along the row, both ways.
   std::vector<std::vector<int>> chains = chains_of(mutual_links(pos, dir, hash, config));

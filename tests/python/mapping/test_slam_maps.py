@@ -118,8 +118,9 @@ def test_canopy_above_the_robot_leaves_a_corridor_passable():
 def test_random_orchards_give_their_rows_corridors_and_one_component_per_block():
     results = [check_build(random_layout(seed), sweep_config()) for seed in range(1000, 1040)]
     bad = [r for r in results if not r["ok"]]
-    # The benchmark (benchmarks/orchard_sweep.py) gives the rate over 300; this guards it.
-    assert len(bad) <= 6, "\n".join(f"{r['layout']}: {r['why']}" for r in bad)
+    # The benchmark (benchmarks/orchard_sweep.py) gives the rate over 300 and more; this guards
+    # it: 2 of these 40 fail today (rows split or merged on sparse, curved blocks).
+    assert len(bad) <= 2, "\n".join(f"{r['layout']}: {r['why']}" for r in bad)
 
 
 def test_map_report_warns_about_what_a_field_user_should_check():

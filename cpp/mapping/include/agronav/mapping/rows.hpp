@@ -54,9 +54,11 @@ struct ConfigFields<RowFitConfig> {
 /// Method: detections closer than `min_trunk_distance_m` are merged first. Every trunk gets a local
 /// row direction, the dominant orientation of the vectors between the trunks within
 /// `direction_radius_m` (pairs weighted by 1/length, so the short along-row spacing outvotes the
-/// longer cross-row spacing, also at the end of a row). Each trunk then links to its nearest trunk
+/// longer cross-row spacing, also at the end of a row), kept within 15° of the direction the
+/// area around it (about 25 m) votes for where its own links support that. Each trunk then links to its nearest trunk
 /// ahead and behind along that direction (within `max_gap_m`, at most `max_lateral_m` off the
-/// line); mutual links form chains, and chains whose ends line up across a gap are joined. A chain
+/// line); mutual links form chains, and chains whose ends line up across a gap are joined (along
+/// the arc of a curved chain's end). A chain
 /// with fewer than `min_trunks` trunks is dropped (this removes isolated false trunks). Each chain
 /// is fitted by PCA and split at its middle, recursively, while a quadratic fit bends more than
 /// `max_segment_error_m` away from the PCA line: a straight row stays one segment, a curved row
