@@ -1503,7 +1503,7 @@ class GridConfig:
     @property
     def crop_margin_m(self) -> float:
         """
-        build_map: the grid covers the trunks' extent grown by this; farther points are cropped and counted (0: no crop) [m]
+        build_map: the grid covers the orchard (its rows' trunks and graph) grown by this; farther points are cropped and counted (0: no crop) [m]
         """
     @crop_margin_m.setter
     def crop_margin_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:

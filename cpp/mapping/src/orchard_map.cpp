@@ -86,6 +86,23 @@ class StageRunner {
   Clock::time_point start_ = Clock::now();
 };
 
+// The points that span the orchard: the trunks of its rows and the graph's nodes (headlands,
+// side lanes). Trunks in no row (a far structure's posts, a lone pole) do not stretch it; with
+// no rows, every trunk counts.
+std::vector<Eigen::Vector2d> orchard_points(const OrchardMap& m) {
+  std::vector<Eigen::Vector2d> out;
+  for (const TreeRow& row : m.rows) {
+    for (int id : row.trunk_ids) {
+      if (id >= 0 && id < static_cast<int>(m.trunks.size())) out.push_back(m.trunks[id].center_m);
+    }
+  }
+  if (out.empty()) {
+    for (const Trunk& t : m.trunks) out.push_back(t.center_m);
+  }
+  out.insert(out.end(), m.graph.nodes.begin(), m.graph.nodes.end());
+  return out;
+}
+
 void fill_counts(OrchardMap* m) {
   BuildReport& r = m->report;
   r.trunks = m->trunks.size();
@@ -100,10 +117,7 @@ void fill_counts(OrchardMap* m) {
   const GridGeometry& g = m->occupancy.geometry;
   r.grid_extent_m = {g.origin_x_m, g.origin_y_m, g.origin_x_m + g.width * g.resolution_m,
                      g.origin_y_m + g.height * g.resolution_m};
-  std::vector<Eigen::Vector2d> orchard;
-  for (const Trunk& t : m->trunks) orchard.push_back(t.center_m);
-  orchard.insert(orchard.end(), m->graph.nodes.begin(), m->graph.nodes.end());
-  r.unknown_inside = unknown_fraction_inside(m->occupancy, orchard);
+  r.unknown_inside = unknown_fraction_inside(m->occupancy, orchard_points(*m));
   r.warnings = map_warnings(*m);
 }
 
@@ -125,19 +139,15 @@ void finish(OrchardMap* m, StageRunner* s) {
   s->done();
 }
 
-// The region the grid of a cloud covers: the trunks' extent grown by crop_margin_m, within the
-// cloud's extent (none: the whole cloud).
+// The region the grid of a cloud covers: the orchard's extent (orchard_points) grown by
+// crop_margin_m, within the cloud's extent (none: the whole cloud).
 std::optional<Extent2D> crop_extent(const OrchardMap& m, const PointCloud& cloud) {
   const double margin = m.config.grid.crop_margin_m;
   if (!(margin > 0.0) || m.trunks.empty()) return std::nullopt;
   Extent2D e;
   e.lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::max());
   e.hi = -e.lo;
-  for (const Trunk& t : m.trunks) {
-    e.lo = e.lo.cwiseMin(t.center_m);
-    e.hi = e.hi.cwiseMax(t.center_m);
-  }
-  for (const auto& p : m.graph.nodes) {
+  for (const auto& p : orchard_points(m)) {
     e.lo = e.lo.cwiseMin(p);
     e.hi = e.hi.cwiseMax(p);
   }

@@ -99,6 +99,8 @@ def _block(
         keep = _present(rng, n_trees, density)
         s = np.arange(n_trees) * tree_spacing
         off = i * spacing
+        x: np.ndarray
+        y: np.ndarray
         if curved:
             # A circle centred at (0, radius) in the block frame; row i at radius rr.
             ang = s / abs(radius)

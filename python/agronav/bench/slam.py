@@ -7,7 +7,10 @@ with the truth (closest pairs first, within 0.3 m). Precision counts the detecti
 orchard (the trees' extent grown by 2 m); posts and corners of the far structures are poles,
 counted apart ("poles outside", mean per seed). Prints one row per preset x ground density
 (pooled recall and precision, the worst seed's, centre RMSE, median detect time) and the
-cloud statistics of each preset beside the real map's figures (``agronav.cloud_stats``).
+cloud statistics of each preset beside the real map's figures (``agronav.cloud_stats``). Each
+run also builds the whole map with the defaults (``agronav.build_map``): the seeds whose map
+has the true number of rows, the largest unknown share inside the orchard, the median build
+time.
 
 The tables are lists of columns (:class:`Column`): a column added to ``SWEEP_COLUMNS`` (say, rows
 found, unknown cells inside the orchard, map time) needs a name, a format and a function of the
@@ -97,6 +100,12 @@ class Column:
     value: Callable[[Cell], Any]
 
 
+def _true_rows(c: Cell) -> str:
+    """How many seeds' maps have the true number of rows, of all seeds."""
+    ok = sum(r.extra["rows"] == r.extra["true_rows"] for r in c.runs)
+    return f"{ok}/{len(c.runs)}"
+
+
 SWEEP_COLUMNS: list[Column] = [
     Column("preset", "{}", lambda c: c.preset),
     Column("density", "{:.1f}", lambda c: c.density),
@@ -111,6 +120,11 @@ SWEEP_COLUMNS: list[Column] = [
         "poles outside", "{:.1f}", lambda c: statistics.mean(r.extra["outside"] for r in c.runs)
     ),
     Column("detect [ms]", "{:.0f}", lambda c: statistics.median(r.detect_ms for r in c.runs)),
+    Column("seeds with the true rows", "{}", lambda c: _true_rows(c)),
+    Column(
+        "unknown inside, max", "{:.2%}", lambda c: max(r.extra["unknown_inside"] for r in c.runs)
+    ),
+    Column("map [ms]", "{:.0f}", lambda c: statistics.median(r.extra["map_ms"] for r in c.runs)),
 ]
 
 # (label, CloudStats attribute, format) of the realism table.
@@ -147,7 +161,18 @@ def run_one(
     lo, hi = trees[:, :2].min(axis=0) - 2.0, trees[:, :2].max(axis=0) + 2.0
     found = every[np.all((every[:, :2] >= lo) & (every[:, :2] <= hi), axis=1)]
     _, errs = match(found, trees)
-    run = Run(len(trees), len(found), errs, ms, tstats, {"outside": len(every) - len(found)})
+    # The whole map with the defaults: rows found, unknown inside the orchard, build time.
+    t1 = time.perf_counter()
+    m = agronav.build_map(orchard.cloud)
+    map_ms = 1e3 * (time.perf_counter() - t1)
+    extra = {
+        "outside": len(every) - len(found),
+        "rows": len(m.rows),
+        "true_rows": len(orchard.truth.rows),
+        "unknown_inside": m.report.unknown_inside,
+        "map_ms": map_ms,
+    }
+    run = Run(len(trees), len(found), errs, ms, tstats, extra)
     cstats = agronav.cloud_stats(orchard.cloud, trees[:, :2]) if with_stats else None
     return spec, run, cstats
 

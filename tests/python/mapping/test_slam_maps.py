@@ -140,3 +140,66 @@ def test_map_report_warns_about_what_a_field_user_should_check():
     assert "row 3 has 6 trunks" in w
     assert m.report.unknown_inside == 0.0
     assert "unknown" not in w and "components" not in w
+
+
+def _serpentine_errors_on_slam_half(seed: int) -> list[float]:
+    """Builds the slam preset at density 0.5 with 8 ground points per m² (far structures
+    included), checks the map, plans a three-corridor serpentine and returns its row-center
+    errors [m]."""
+    spec = agronav.orchard_preset("slam_half")
+    spec.seed = seed
+    spec.ground_points_per_m2 = 8.0
+    orchard = agronav.simulate_orchard(spec)
+    truth = orchard.truth
+    m = agronav.build_map(orchard.cloud)
+    rep = m.report
+    assert len(m.rows) == len(truth.rows)
+    assert len(m.graph.corridors) == len(truth.corridors)
+    assert rep.components == 1
+    # Unknown means unsurveyed: the far structures' posts (trunks in no row) neither stretch the
+    # orchard whose unknown share is reported nor the grid.
+    assert rep.unknown_inside <= 0.01, rep.unknown_inside
+    trees = truth.trees[:, :2]
+    lo, hi = trees.min(axis=0), trees.max(axis=0)
+    ext = rep.grid_extent_m
+    assert ext[0] >= lo[0] - 20.0 and ext[2] <= hi[0] + 20.0
+    assert ext[1] >= lo[1] - 20.0 and ext[3] <= hi[1] + 20.0
+    assert rep.cropped_points > 0
+    # Recall within 0.3 m.
+    found = np.asarray(m.trunks)[:, :2]
+    d = np.linalg.norm(trees[:, None, :] - found[None, :, :], axis=2)
+    assert np.mean(d.min(axis=1) <= 0.3) >= 0.9  # per seed; 0.93-0.95 pooled (benchmark)
+    # A serpentine through corridors 0-2 from the west headland to the east headland, with the
+    # default planner: start and goal 4 m beyond the rows' ends are free.
+    lines = [np.asarray(c.centerline)[:, :2] for c in truth.corridors[:3]]
+    x0, x1 = lo[0] - 4.0, hi[0] + 4.0
+    via = []
+    for k, line in enumerate(lines):
+        a, b = (0.25, 0.75) if k % 2 == 0 else (0.75, 0.25)
+        via += [line[0] + a * (line[-1] - line[0]), line[0] + b * (line[-1] - line[0])]
+    start = (x0, float(lines[0][0, 1]), 0.0)
+    goal = (x1, float(lines[2][-1, 1]), 0.0)
+    r = agronav.Planner(m).plan(start, goal, np.array(via))
+    assert r.ok, r.message
+    metrics = agronav.eval.evaluate_path(r.poses, truth, corridors=[0, 1, 2])
+    assert metrics.row_crossings == 0
+    # Row-center error where the corridor is a corridor: 11 points along each true centerline
+    # over the stretch where both of its rows stand (at density 0.5 a row may start with 4
+    # missing trees, and the route rightly turns there).
+    extents = agronav.eval.truth_row_extents(truth)
+    errors = []
+    for k in range(3):
+        xa = [extents[j][:, 0] for j in (k, k + 1)]
+        xs = np.linspace(max(x.min() for x in xa), min(x.max() for x in xa), 11)
+        y = float(lines[k][0, 1])
+        for x in xs:
+            errors.append(np.min(np.hypot(r.poses[:, 0] - x, r.poses[:, 1] - y)))
+    return errors
+
+
+def test_half_density_slam_maps_with_sparse_ground_plan_a_serpentine_between_headlands():
+    errors = {seed: _serpentine_errors_on_slam_half(seed) for seed in range(1, 9)}
+    pooled = [e for errs in errors.values() for e in errs]
+    # 0.02-0.03 m on 7 of these seeds; seed 2 has 0.05 m with one stretch 0.23 m off.
+    assert np.mean(pooled) <= 0.05, {s: np.mean(e) for s, e in errors.items()}
+    assert max(pooled) <= 0.3

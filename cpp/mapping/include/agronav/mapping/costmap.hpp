@@ -23,9 +23,10 @@ struct GridConfig {
   double max_ground_depth_m = 0.5;  ///< points deeper below the local ground are noise and
                                     ///< ignored (they do not make a cell seen) [m]
   double margin_m = 2.0;            ///< border added around the data's extent (unknown) [m]
-  double crop_margin_m = 10.0;      ///< build_map: the grid covers the trunks' extent grown by
-                                    ///< this (the headlands); farther points (far structures,
-                                    ///< stray returns) are cropped and counted (0: no crop) [m]
+  double crop_margin_m = 10.0;      ///< build_map: the grid covers the orchard (its rows' trunks
+                                    ///< and graph) grown by this (the headlands); farther points
+                                    ///< (far structures, stray returns, trunks in no row) are
+                                    ///< cropped and counted (0: no crop) [m]
   double d_max_m = 1.0;             ///< cost falls linearly from 254 to 0 at this distance [m]
   int min_obstacle_points = 1;      ///< band points in a cell that make it occupied
   int min_blob_points = 3;          ///< occupied 8-connected blobs with fewer band points in all
@@ -69,8 +70,8 @@ struct ConfigFields<GridConfig> {
       field("line_half_width_m", &C::line_half_width_m,
             "half width of a surveyed tree line drawn as occupied [m]", {0.001, 100}),
       field("crop_margin_m", &C::crop_margin_m,
-            "build_map: the grid covers the trunks' extent grown by this; farther points are "
-            "cropped and counted (0: no crop) [m]",
+            "build_map: the grid covers the orchard (its rows' trunks and graph) grown by this; "
+            "farther points are cropped and counted (0: no crop) [m]",
             {0, 1000}),
       field("seen_spacing_factor", &C::seen_spacing_factor,
             "the seen mask grows by at least this many measured ground spacings", {0, 1000}),
