@@ -136,6 +136,9 @@ if(AGRONAV_BUILD_BENCHMARKS)
   add_executable(agronav_bench_geometry benchmarks/cpp/geometry_libraries.cpp)
   target_link_libraries(agronav_bench_geometry PRIVATE agronav::agronav agronav::eval Boost::boost)
   agronav_target_warnings(agronav_bench_geometry)
+  add_executable(agronav_bench_query benchmarks/cpp/query_stages.cpp)
+  target_link_libraries(agronav_bench_query PRIVATE agronav::agronav agronav::eval)
+  agronav_target_warnings(agronav_bench_query)
 endif()
 
 # --- install and export (not part of the wheel: the wheel installs only COMPONENT python) ----

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "agronav/planning/plan_result.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -82,12 +83,12 @@ std::optional<PlanResult> check_query(const CostMap& cost, const ObstacleModel& 
                   "goal " + format_point(pg) + " is in an obstacle or unknown cell");
   }
   for (std::size_t i = 0; i < via.size(); ++i) {
-    const std::string name = "via[" + std::to_string(i) + "] " + format_point(via[i]);
+    auto name = [&] { return "via[" + std::to_string(i) + "] " + format_point(via[i]); };
     if (!geo.world_to_cell(via[i].x(), via[i].y())) {
-      return failed(PlanStatus::kInvalidVia, name + " lies outside the map");
+      return failed(PlanStatus::kInvalidVia, name() + " lies outside the map");
     }
     if (blocked(cost, obstacles, via[i])) {
-      return failed(PlanStatus::kInvalidVia, name + " is in an obstacle or unknown cell");
+      return failed(PlanStatus::kInvalidVia, name() + " is in an obstacle or unknown cell");
     }
   }
   return std::nullopt;
@@ -96,25 +97,79 @@ std::optional<PlanResult> check_query(const CostMap& cost, const ObstacleModel& 
 std::vector<Eigen::Vector2d> find_cusps(const std::vector<Pose2D>& poses) {
   constexpr double kWindow_m = 0.5;
   const double kReverse = 0.75 * M_PI, kKink = 0.5 * M_PI;
-  auto at = [&](std::size_t i) { return Eigen::Vector2d(poses[i].x, poses[i].y); };
-  std::vector<double> dirs(poses.size() > 1 ? poses.size() - 1 : 0);
-  for (std::size_t k = 0; k < dirs.size(); ++k) {
-    dirs[k] = std::atan2(poses[k + 1].y - poses[k].y, poses[k + 1].x - poses[k].x);
-  }
-  auto step_dir = [&](std::size_t k) { return dirs[k]; };
+  const std::size_t n = poses.size();
   std::vector<Eigen::Vector2d> out;
+  if (n < 3) return out;
+  auto at = [&](std::size_t i) { return Eigen::Vector2d(poses[i].x, poses[i].y); };
+  auto step_dir = [&](std::size_t k) {
+    return std::atan2(poses[k + 1].y - poses[k].y, poses[k + 1].x - poses[k].x);
+  };
+  // The turn from step k to step m, in [0, π].
+  auto turn_of = [&](std::size_t k, std::size_t m) {
+    const double turn = std::abs(step_dir(m) - step_dir(k));
+    return turn > M_PI ? 2.0 * M_PI - turn : turn;
+  };
+  // Most steps cannot start a reversal, and that is shown without an angle: the unit step
+  // directions u_k lie on the unit circle, the turn θ between two of them has the chord
+  // |u_m − u_k| = 2 sin(θ/2), and a chord is at most the sum of the chords of the steps between
+  // (the triangle inequality). sum[j] bounds the sum of the chords from step 0 to step j (a step
+  // parallel to the one before, as along a straight, adds 1e-8: its turn is below 1e-9 rad). A
+  // turn beyond kReverse needs a chord beyond 2 sin(3π/8), one beyond kKink a chord beyond √2;
+  // below those (with a margin far above the rounding) the exact test is skipped, otherwise it
+  // is the same.
+  constexpr double kMargin = 1e-7;
+  const double reverse_chord = 2.0 * std::sin(0.375 * M_PI) - kMargin;
+  const double kink_chord = std::sqrt(2.0) - kMargin;
+  const std::size_t steps = n - 1;
+  std::vector<double> sum(steps, 0.0);
+  Eigen::Vector2d prev = at(1) - at(0);
+  for (std::size_t j = 1; j < steps; ++j) {
+    const Eigen::Vector2d d = at(j + 1) - at(j);
+    const double dot = d.dot(prev), cross = d.x() * prev.y() - d.y() * prev.x();
+    const double norms2 = d.squaredNorm() * prev.squaredNorm();  // (|d|·|prev|)²
+    double chord = 4.0;                                          // a zero step: no bound
+    if (norms2 > 0.0 && dot > 0.0 && cross * cross <= 1e-18 * norms2) {
+      chord = 1e-8;
+    } else if (norms2 > 0.0) {
+      // 2 − 2 cos θ; + 2e-8 for the rounding of a cosine near 1 (the bound must not fall short)
+      chord = std::sqrt(std::max(0.0, 2.0 - 2.0 * dot / std::sqrt(norms2))) + 2e-8;
+    }
+    sum[j] = sum[j - 1] + chord;
+    prev = d;
+  }
+  std::size_t far = 0;  // the first step m ≥ k + 2 whose chord sum from k reaches reverse_chord
+  std::size_t out_of_window = 0;  // a pose beyond k + 1 farther than kWindow_m from pose k + 1
+  auto outside = [&](std::size_t m, std::size_t k) {
+    return (at(m) - at(k + 1)).squaredNorm() > kWindow_m * kWindow_m;
+  };
   std::size_t k = 0;
-  while (k + 2 < poses.size()) {
+  while (k + 2 < n) {
     // Steps k and m (m after k, within the window): a turn beyond kReverse, or beyond kKink
     // from one step to the next, is a reversal at the start of step m.
     std::size_t hit = 0;
-    for (std::size_t m = k + 1; m + 1 < poses.size(); ++m) {
-      if ((at(m) - at(k + 1)).squaredNorm() > kWindow_m * kWindow_m) break;
-      double turn = std::abs(step_dir(m) - step_dir(k));
-      if (turn > M_PI) turn = 2.0 * M_PI - turn;
-      if (turn > kReverse || (m == k + 1 && turn > kKink)) {
-        hit = m;
-        break;
+    const double chord1 = sum[k + 1] - sum[k];
+    if (!(chord1 < kink_chord)) {
+      if (turn_of(k, k + 1) > kKink) hit = k + 1;  // kReverse > kKink
+    }
+    if (hit == 0) {
+      far = std::max(far, k + 2);
+      while (far + 1 < n && sum[far] - sum[k] < reverse_chord) ++far;
+      // No step before `far` turns beyond kReverse from step k, so when a pose between k + 1
+      // and far lies outside the window (the window closes before it), k starts no reversal.
+      bool reachable = far + 1 < n;
+      if (reachable) {
+        // Any such pose will do: the last one found, or the next ones after it.
+        out_of_window = std::max(out_of_window, k + 2);
+        while (out_of_window < far && !outside(out_of_window, k)) ++out_of_window;
+        reachable = !(out_of_window < far && outside(out_of_window, k));
+      }
+      for (std::size_t m = k + 2; reachable && m + 1 < n; ++m) {
+        if (outside(m, k)) break;
+        if (m < far) continue;
+        if (turn_of(k, m) > kReverse) {
+          hit = m;
+          break;
+        }
       }
     }
     if (hit == 0) {
@@ -123,7 +178,7 @@ std::vector<Eigen::Vector2d> find_cusps(const std::vector<Pose2D>& poses) {
     }
     out.push_back(at(hit));
     k = hit;  // one reversal: go on once the path has left its window
-    while (k + 2 < poses.size() && (at(k) - out.back()).norm() <= kWindow_m) ++k;
+    while (k + 2 < n && (at(k) - out.back()).norm() <= kWindow_m) ++k;
   }
   return out;
 }

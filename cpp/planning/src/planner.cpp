@@ -140,7 +140,7 @@ CostMap make_planning_cost(const std::shared_ptr<const OrchardMap>& map,
 
 void append(Polyline2D* route, const Polyline2D& piece) {
   for (const auto& p : piece) {
-    if (route->empty() || (p - route->back()).norm() > 1e-9) route->push_back(p);
+    if (route->empty() || (p - route->back()).squaredNorm() > 1e-18) route->push_back(p);
   }
 }
 
@@ -244,7 +244,7 @@ struct Planner::Impl {
   bool budget_spent(const Query& q, const std::string& leg, PlanResult* r) const;
   void round_turns(const ObstacleModel& model, Polyline2D* route, PlanResult* r) const;
   bool entry_and_exit(const Query& q, Polyline2D* route, PlanResult* r) const;
-  bool smooth(const Polyline2D& route, const Ends& e, bool unknown, PlanResult* r) const;
+  bool smooth(Polyline2D full, const Ends& e, bool unknown, PlanResult* r) const;
   void report_path(PlanResult* r) const;
   int component_of(const Snap& s) const { return route_graph.component(map->graph.edges[s.edge].a); }
 };
@@ -297,9 +297,10 @@ PlanResult Planner::Impl::plan(Ends ends) const {
     }
   }
   const bool over_unknown = graph_legs_over_unknown(q, &r);
-  Polyline2D route;
+  // The route runs from the start to the lead-in point, … the lead-out point, to the goal.
+  Polyline2D route{Eigen::Vector2d(ends.start.x, ends.start.y)};
   if (!entry_and_exit(q, &route, &r)) return done(false);
-  if (!smooth(route, ends, q.unknown || over_unknown || !r.unknown_legs.empty(), &r)) {
+  if (!smooth(std::move(route), ends, q.unknown || over_unknown || !r.unknown_legs.empty(), &r)) {
     return done(false);
   }
   report_path(&r);
@@ -520,7 +521,7 @@ bool Planner::Impl::fallback_leg(Query* q, std::size_t a, PlanResult* r) const {
 }
 
 /// Entry (lead-in point → its snap point) and exit (the lead-out point's snap point → the
-/// lead-out point) by Theta*, joined with the legs into *route.
+/// lead-out point) by Theta*, appended with the legs to *route.
 bool Planner::Impl::entry_and_exit(const Query& q, Polyline2D* route, PlanResult* r) const {
   const auto t0 = Clock::now();
   const Eigen::Vector2d ps = q.points.front(), pg = q.points.back();
@@ -546,6 +547,9 @@ bool Planner::Impl::entry_and_exit(const Query& q, Polyline2D* route, PlanResult
     exit_piece = leg->line;
   }
   r->times.entry_exit_ms = ms_since(t0);
+  std::size_t points = entry.size() + exit_piece.size() + 2;  // + the start and the goal (smooth)
+  for (const Polyline2D& p : q.pieces) points += p.size();
+  route->reserve(points);
   append(route, entry);
   for (const Polyline2D& p : q.pieces) append(route, p);
   append(route, exit_piece);
@@ -553,18 +557,15 @@ bool Planner::Impl::entry_and_exit(const Query& q, Polyline2D* route, PlanResult
 }
 
 /// Smoothing, resampling and the safety check of the route from the start through the lead-in
-/// point … the lead-out point to the goal; legs that crossed unknown cells may be smoothed over
-/// them too.
-bool Planner::Impl::smooth(const Polyline2D& route, const Ends& e, bool unknown,
-                           PlanResult* r) const {
+/// point … the lead-out point (`full`, the goal appended here); legs that crossed unknown cells
+/// may be smoothed over them too.
+bool Planner::Impl::smooth(Polyline2D full, const Ends& e, bool unknown, PlanResult* r) const {
   const auto t0 = Clock::now();
   SmoothingReport rep;
   ObstacleModel model = config.obstacles;
   model.allow_unknown = model.allow_unknown || unknown;
   // The straight pieces from the start to the lead-in point and from the lead-out point to the
   // goal are part of the route: B-spline controls on them keep the path's ends along the yaws.
-  Polyline2D full{Eigen::Vector2d(e.start.x, e.start.y)};
-  append(&full, route);
   append(&full, {Eigen::Vector2d(e.goal.x, e.goal.y)});
   if (config.min_turning_radius_m > 0.0) round_turns(model, &full, r);
   double length = 0.0;

@@ -119,13 +119,17 @@ bool linear(const Eigen::Vector2d& q0, const Eigen::Vector2d& q1, const Eigen::V
          (q1 - 2.0 * q2 + q3).cwiseAbs().maxCoeff() < kLinearTol;
 }
 
+/// The basis weights of the samples of one spline interval.
+using Basis = std::vector<std::array<double, 4>>;
+
 /// Uniform cubic B-spline over controls with reflected phantom ends, carrying the route arc
 /// length of each control point along, sampled at most sample_step apart (the first and last
 /// samples exactly the end controls) into sink; with skip_straight, a straight interval gives only
-/// its start point.
+/// its start point. *basis is working space.
 template <typename Sink>
 void spline_samples(const Polyline2D& ctrl, const std::vector<double>& ctrl_s, double sample_step,
-                    bool skip_straight, const ClearanceField* field, Sink&& sink) {
+                    bool skip_straight, const ClearanceField* field, Basis* basis_buffer,
+                    Sink&& sink) {
   const std::size_t n = ctrl.size();
   if (n == 1) {
     sink({ctrl[0], ctrl_s[0]});
@@ -146,7 +150,7 @@ void spline_samples(const Polyline2D& ctrl, const std::vector<double>& ctrl_s, d
   if (!skip_straight) sink({ctrl.front(), ctrl_s.front()});
   // The basis weights of the m samples of an interval; most intervals have the same m (the
   // control spacing over the sample step), so they are computed once per m.
-  thread_local std::vector<std::array<double, 4>> basis;
+  Basis& basis = *basis_buffer;
   int basis_m = 0;
   for (std::size_t i = 0; i + 1 < n; ++i) {
     const Eigen::Vector2d q0 = q(i), q1 = q(i + 1), q2 = q(i + 2), q3 = q(i + 3);
@@ -220,26 +224,27 @@ void resample_samples(const std::vector<Sample>& in, double step, bool keep_corn
 }
 
 std::vector<Pose2D> to_poses(const std::vector<Sample>& pts) {
-  std::vector<Pose2D> poses(pts.size());
+  std::vector<Pose2D> poses;
+  poses.reserve(pts.size());
+  if (pts.size() < 2) {
+    for (const Sample& q : pts) poses.push_back({q.p.x(), q.p.y(), 0.0});
+    return poses;
+  }
   // Along straight stretches consecutive tangents are parallel to rounding: their yaw is reused
   // (an error below 1e-9 rad) instead of calling atan2 for every pose.
   Eigen::Vector2d last_d = Eigen::Vector2d::Zero();
   double last_yaw = 0.0;
   for (std::size_t i = 0; i < pts.size(); ++i) {
-    poses[i].x = pts[i].p.x();
-    poses[i].y = pts[i].p.y();
-    if (pts.size() < 2) continue;
     const std::size_t a = i == 0 ? 0 : i - 1;
     const std::size_t b = i + 1 == pts.size() ? i : i + 1;
     const Eigen::Vector2d d = pts[b].p - pts[a].p;
     const double cross = d.x() * last_d.y() - d.y() * last_d.x();
     const double norms2 = d.squaredNorm() * last_d.squaredNorm();  // (|d|·|last_d|)²
-    if (norms2 > 0.0 && d.dot(last_d) > 0.0 && cross * cross <= 1e-18 * norms2) {
-      poses[i].yaw_rad = last_yaw;
-    } else {
-      last_yaw = poses[i].yaw_rad = std::atan2(d.y(), d.x());
+    if (!(norms2 > 0.0 && d.dot(last_d) > 0.0 && cross * cross <= 1e-18 * norms2)) {
+      last_yaw = std::atan2(d.y(), d.x());
       last_d = d;
     }
+    poses.push_back({pts[i].p.x(), pts[i].p.y(), last_yaw});
   }
   return poses;
 }
@@ -296,20 +301,20 @@ void unsafe_places(const std::vector<Sample>& pts, const Polyline2D& route,
   std::size_t hint = 0;
   int pc = 0, pr = 0;
   bool p_in = false;
+  bool p_cell = false;  // pc, pr and p_in hold the cell of sample i − 1
   for (std::size_t i = 0; i < pts.size(); ++i) {
-    int c = 0, r = 0;
-    const bool in = loc.cell(pts[i].p, &c, &r);
-    bool is_bad = false;
     // Both ends on clear chords of adjacent straight intervals: the segment lies on them, and the
-    // curve there is the route itself (the route's cost at the same place).
+    // curve there is the route itself (the route's cost at the same place). Nothing is looked up.
     const bool on_chords = pts[i].chord >= 0 && i > 0 && pts[i - 1].chord >= 0 &&
                            pts[i].chord - pts[i - 1].chord <= 1;
     if (on_chords) {
-      pc = c;
-      pr = r;
-      p_in = in;
+      p_cell = false;
       continue;
     }
+    if (i > 0 && !p_cell) p_in = loc.cell(pts[i - 1].p, &pc, &pr);
+    int c = 0, r = 0;
+    const bool in = loc.cell(pts[i].p, &c, &r);
+    bool is_bad = false;
     if (i > 0 && !check.free(pts[i - 1].p, p_in, pc, pr, pts[i].p, in, c, r)) {
       is_bad = true;
       *lethal = true;
@@ -326,6 +331,7 @@ void unsafe_places(const std::vector<Sample>& pts, const Polyline2D& route,
     pc = c;
     pr = r;
     p_in = in;
+    p_cell = true;
   }
 }
 
@@ -406,12 +412,13 @@ struct Scratch {
   std::vector<Sample> pts, hybrid, clean;
   SimplifyBuffers simplify;
   Spans spans;
+  Basis basis;
 
   std::size_t bytes() const {
     auto b = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
     return b(route) + b(simp) + b(ctrl) + b(cum) + b(ctrl_s) + b(bad) + b(level) +
            b(next_level) + b(pts) + b(hybrid) + b(clean) + b(simplify.keep) + b(simplify.stack) +
-           b(spans);
+           b(spans) + b(basis);
   }
 };
 
@@ -468,7 +475,8 @@ Polyline2D cubic_bspline(const Polyline2D& control, double sample_step_m) {
   const Polyline2D clean = dedupe(control);
   if (clean.empty()) return {};
   Polyline2D out;
-  spline_samples(clean, arc_lengths(clean), sample_step_m, false, nullptr,
+  Basis basis;
+  spline_samples(clean, arc_lengths(clean), sample_step_m, false, nullptr, &basis,
                  [&](const Sample& s) { out.push_back(s.p); });
   return out;
 }
@@ -521,7 +529,7 @@ std::vector<Pose2D> smooth_path(const Polyline2D& route_in, const CostMap& cost,
   for (int iter = 0;; ++iter) {
     place_controls(simp, cum, spacing_at, &w.ctrl, &w.ctrl_s);
     Resampler resampler(step, &w.pts);
-    spline_samples(w.ctrl, w.ctrl_s, sample_step, true, check.field,
+    spline_samples(w.ctrl, w.ctrl_s, sample_step, true, check.field, &w.basis,
                    [&](const Sample& s) { resampler.feed(s); });
     resampler.finish();
     unsafe_places(w.pts, simp, cum, cost, cfg, check, true, &lethal, &w.bad);

@@ -4,10 +4,12 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <functional>
+#include <cstdint>
+#include <initializer_list>
 #include <limits>
-#include <queue>
 #include <utility>
+
+#include "agronav/core/util.hpp"
 
 namespace agronav {
 
@@ -22,69 +24,91 @@ struct OnChain {
 };
 
 /// Dijkstra over the chain graph from node x, never along the banned chains; stops once every
-/// target is settled. With `cycle`, x is not settled at the start: dist[x] is then the shortest
-/// loop from x back to x (leaving and returning along other chains).
-struct JunctionPaths {
-  int source = -1;
-  std::vector<double> dist;
-  std::vector<int> prev_arc;
-
-  JunctionPaths(const RouteGraph& g, int x, int ban_a, int ban_b, const std::vector<int>& targets,
-                bool cycle = false)
-      : source(x) {
-    const int n = static_cast<int>(g.graph().nodes.size());
-    dist.assign(n, kInf);
-    prev_arc.assign(n, -1);
-    using Item = std::pair<double, int>;
-    std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
-    if (!cycle) {
-      dist[x] = 0.0;
-      open.push({0.0, x});
+/// target is settled. With `cycle`, x is not settled at the start: distance(x) is then the
+/// shortest loop from x back to x (leaving and returning along other chains). One per thread,
+/// reused by every search (generation stamps say which entries belong to the current one), so a
+/// search costs what it visits, not the size of the graph; its answers hold until the next run.
+class JunctionSearch {
+ public:
+  void run(const RouteGraph& g, int x, int ban_a, int ban_b, std::initializer_list<int> targets,
+           bool cycle = false) {
+    const std::size_t n = g.graph().nodes.size();
+    if (dist_.size() < n) {
+      dist_.resize(n);
+      prev_arc_.resize(n);
+      seen_.resize(n, 0);
+      settled_.resize(n, 0);
     }
+    if (++gen_ == 0) {  // wrapped: clear once every 2^32 searches
+      std::fill(seen_.begin(), seen_.end(), 0);
+      std::fill(settled_.begin(), settled_.end(), 0);
+      gen_ = 1;
+    }
+    source_ = x;
+    heap_.clear();
+    if (!cycle) relax(x, 0.0, -1);
     for (int k = g.offset(x); cycle && k < g.offset(x + 1); ++k) {
-      const int c = g.chain_of_arc(k), v = g.head(k);
-      if (c == ban_a || c == ban_b || !(g.weight(k) < dist[v])) continue;
-      dist[v] = g.weight(k);
-      prev_arc[v] = k;
-      open.push({dist[v], v});
+      const int c = g.chain_of_arc(k);
+      if (c == ban_a || c == ban_b) continue;
+      relax(g.head(k), g.weight(k), k);
     }
     std::size_t left = targets.size();
-    std::vector<char> settled(n, 0);
-    while (!open.empty() && left > 0) {
-      const auto [d, u] = open.top();
-      open.pop();
-      if (settled[u]) continue;
-      settled[u] = 1;
+    while (!heap_.empty() && left > 0) {
+      const auto [d, u] = heap_.pop();
+      if (settled_[u] == gen_) continue;
+      settled_[u] = gen_;
       left -= static_cast<std::size_t>(std::count(targets.begin(), targets.end(), u));
       for (int k = g.offset(u); k < g.offset(u + 1); ++k) {
         const int c = g.chain_of_arc(k);
         if (c == ban_a || c == ban_b) continue;
-        const int v = g.head(k);
-        if (d + g.weight(k) < dist[v]) {
-          dist[v] = d + g.weight(k);
-          prev_arc[v] = k;
-          open.push({dist[v], v});
-        }
+        relax(g.head(k), d + g.weight(k), k);
       }
     }
   }
 
-  /// Appends the chains from x to y (each arc's chain walked from its tail to its head).
-  void append(const RouteGraph& g, int y, Polyline2D* out) const {
-    std::vector<int> arcs;
-    for (int v = y; prev_arc[v] >= 0;) {
-      arcs.push_back(prev_arc[v]);
-      v = g.tail(prev_arc[v]);
-      if (v == source) break;
+  double distance(int v) const { return seen_[v] == gen_ ? dist_[v] : kInf; }
+
+  /// Appends the chains from the source to y (each arc's chain walked from its tail to its head).
+  void append(const RouteGraph& g, int y, Polyline2D* out) {
+    arcs_.clear();
+    for (int v = y; seen_[v] == gen_ && prev_arc_[v] >= 0;) {
+      arcs_.push_back(prev_arc_[v]);
+      v = g.tail(prev_arc_[v]);
+      if (v == source_) break;
     }
-    for (auto it = arcs.rbegin(); it != arcs.rend(); ++it) {
+    for (auto it = arcs_.rbegin(); it != arcs_.rend(); ++it) {
       const RouteGraph::Chain& c = g.chains()[g.chain_of_arc(*it)];
       const bool forward = c.u == g.tail(*it);
       g.append_chain(g.chain_of_arc(*it), forward ? 0.0 : c.length, forward ? c.length : 0.0,
                      out);
     }
   }
+
+ private:
+  using Item = std::pair<double, int>;
+
+  void relax(int v, double d, int arc) {
+    if (d < distance(v)) {
+      seen_[v] = gen_;
+      dist_[v] = d;
+      prev_arc_[v] = arc;
+      heap_.push({d, v});
+    }
+  }
+
+  int source_ = -1;
+  std::vector<double> dist_;
+  std::vector<int> prev_arc_;
+  std::vector<std::uint32_t> seen_, settled_;  ///< == gen_: dist_ and prev_arc_ valid; settled
+  std::uint32_t gen_ = 0;
+  detail::MinHeap<Item> heap_;
+  std::vector<int> arcs_;
 };
+
+JunctionSearch& junction_search() {
+  thread_local JunctionSearch s;
+  return s;
+}
 
 /// One transition's cost and how to draw it.
 struct Step {
@@ -131,8 +155,11 @@ bool through_route(const RouteGraph& graph, const std::vector<Snap>& points,
       const int d = di == 0 ? 1 : -1;
       const int x = d > 0 ? ci.v : ci.u;
       const double a = d > 0 ? ci.length - at[i].s : at[i].s;
-      const JunctionPaths paths(graph, x, at[i].chain, at[i + 1].chain, {cj.u, cj.v});
+      JunctionSearch& search = junction_search();
+      search.run(graph, x, at[i].chain, at[i + 1].chain, {cj.u, cj.v});
+      const double to_u = search.distance(cj.u), to_v = search.distance(cj.v);
       const bool same = at[i].chain == at[i + 1].chain;
+      double loop_mid = -1.0;  // the loop from x back to x, searched when first needed
       for (int dj = 0; dj < 2; ++dj) {
         const int e = dj == 0 ? 1 : -1;
         if (!allowed(i + 1, e)) continue;
@@ -144,8 +171,11 @@ bool through_route(const RouteGraph& graph, const std::vector<Snap>& points,
         // Leaving a chain at x and entering it again at x needs a loop through other chains
         // (a U-turn at its end would be a reversal).
         const bool loop = x == y && same;
-        const double mid =
-            loop ? JunctionPaths(graph, x, at[i].chain, -1, {x}, true).dist[x] : paths.dist[y];
+        if (loop && loop_mid < 0.0) {
+          search.run(graph, x, at[i].chain, -1, {x}, true);
+          loop_mid = search.distance(x);
+        }
+        const double mid = loop ? loop_mid : (y == cj.u ? to_u : to_v);
         st.cost = best[i][di] + a + mid + b;
         st.loop = loop;
         const double ahead = (at[i + 1].s - at[i].s) * d;
@@ -181,7 +211,9 @@ bool through_route(const RouteGraph& graph, const std::vector<Snap>& points,
     const RouteGraph::Chain& cj = chains[q.chain];
     graph.append_chain(p.chain, p.s, chain_end_s(ci, st.from_dir), out);
     const int x = st.from_dir > 0 ? ci.v : ci.u, y = st.to_dir > 0 ? cj.u : cj.v;
-    JunctionPaths(graph, x, p.chain, st.loop ? -1 : q.chain, {y}, st.loop).append(graph, y, out);
+    JunctionSearch& search = junction_search();
+    search.run(graph, x, p.chain, st.loop ? -1 : q.chain, {y}, st.loop);
+    search.append(graph, y, out);
     graph.append_chain(q.chain, chain_end_s(cj, -st.to_dir), q.s, out);
   }
   return true;

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // The planner's parts one by one, each against an independent reference: grid legs, the route
 // graph's chains and components, the edge index against brute-force snapping, and the route
-// search against a plain Dijkstra over the uncontracted graph.
+// search against a plain Dijkstra over the uncontracted graph, find_cusps against its definition
+// tested at every pair of steps.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,6 +14,7 @@
 #include "agronav/planning/clearance.hpp"
 #include "agronav/planning/edge_index.hpp"
 #include "agronav/planning/grid_leg.hpp"
+#include "agronav/planning/plan_result.hpp"
 #include "agronav/planning/route_graph.hpp"
 #include "agronav/planning/route_search.hpp"
 #include "agronav/planning/smoothing.hpp"
@@ -271,6 +273,69 @@ TEST(ClearanceField, SegmentsAreFreeExactlyWhenTheWalkSaysSo) {
   }
   EXPECT_GT(free, 5000);  // both outcomes are exercised
   EXPECT_LT(free, 19000);
+}
+
+/// find_cusps by its definition: from each step k, every later step m within 0.5 m of the pose
+/// after k, its turn from k by atan2 (beyond 135°, or beyond 90° from one step to the next).
+std::vector<Eigen::Vector2d> cusps_by_definition(const std::vector<Pose2D>& poses) {
+  auto at = [&](std::size_t i) { return Eigen::Vector2d(poses[i].x, poses[i].y); };
+  auto dir = [&](std::size_t k) {
+    return std::atan2(poses[k + 1].y - poses[k].y, poses[k + 1].x - poses[k].x);
+  };
+  std::vector<Eigen::Vector2d> out;
+  std::size_t k = 0;
+  while (k + 2 < poses.size()) {
+    std::size_t hit = 0;
+    for (std::size_t m = k + 1; m + 1 < poses.size(); ++m) {
+      if ((at(m) - at(k + 1)).squaredNorm() > 0.25) break;
+      double turn = std::abs(dir(m) - dir(k));
+      if (turn > M_PI) turn = 2.0 * M_PI - turn;
+      if (turn > 0.75 * M_PI || (m == k + 1 && turn > 0.5 * M_PI)) {
+        hit = m;
+        break;
+      }
+    }
+    if (hit == 0) {
+      ++k;
+      continue;
+    }
+    out.push_back(at(hit));
+    k = hit;
+    while (k + 2 < poses.size() && (at(k) - out.back()).norm() <= 0.5) ++k;
+  }
+  return out;
+}
+
+TEST(FindCusps, SameAsItsDefinitionOnStraightsTurnsLoopsAndReversals) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int with_cusps = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    // Pieces of straights, arcs of random radius (tight ones curl within the window), sharp
+    // kinks, reversals and repeated poses, 0.05 m steps.
+    std::vector<Pose2D> poses{{0.0, 0.0, 0.0}};
+    double yaw = 2.0 * M_PI * u(rng);
+    for (int piece = 0; piece < 12; ++piece) {
+      const double kind = u(rng);
+      const int steps = 1 + static_cast<int>(60 * u(rng));
+      // Curvature up to 1 / 0.15 m: the tightest arcs curl back within the 0.5 m window.
+      const double curve = kind >= 0.4 && kind < 0.8 ? (u(rng) - 0.5) * 2.0 / 0.15 : 0.0;
+      if (kind >= 0.8 && kind < 0.9) yaw += M_PI * (0.4 + 0.6 * u(rng));  // a kink or reversal
+      for (int i = 0; i < steps; ++i) {
+        yaw += curve * 0.05;
+        const Pose2D& p = poses.back();
+        const double step = kind >= 0.9 && i % 7 == 0 ? 0.0 : 0.05;  // a repeated pose now and then
+        poses.push_back({p.x + step * std::cos(yaw), p.y + step * std::sin(yaw), yaw});
+      }
+    }
+    const auto fast = find_cusps(poses);
+    const auto reference = cusps_by_definition(poses);
+    ASSERT_EQ(fast.size(), reference.size()) << "trial " << trial;
+    for (std::size_t i = 0; i < fast.size(); ++i) EXPECT_EQ(fast[i], reference[i]);
+    with_cusps += !reference.empty();
+  }
+  EXPECT_GT(with_cusps, 100);
+  EXPECT_LT(with_cusps, 300);
 }
 
 TEST(Smoothing, TheClearanceFieldGivesTheSamePosesAsTheWalk) {
