@@ -151,6 +151,10 @@ int main(int argc, char** argv) {
     grid.push_back(t.grid_search_ms);
     rest.push_back(t.total_ms - t.snap_ms - t.graph_search_ms - t.entry_exit_ms - t.smoothing_ms -
                    t.grid_search_ms);
+    // Only the figures are kept: results held on would make every query fault in fresh pages
+    // for its poses, which a robot that uses a path and drops it does not see.
+    std::vector<Pose2D>().swap(r.poses);
+    agronav::Polyline2D().swap(r.route);
     rows.push_back({i, std::move(r)});
   }
   std::printf("%s (allow_unknown=%d): %zu ok, %d failed\n", preset.c_str(), allow_unknown,
@@ -170,12 +174,11 @@ int main(int argc, char** argv) {
     const auto& r = rows[k].r;
     std::printf(
         "  #%d %.3f ms: snap %.3f graph %.3f entry/exit %.3f smoothing %.3f grid %.3f; "
-        "%zu fallback legs, %d repairs, %d local fallbacks, %zu route points, %zu poses, "
-        "%zu warnings\n",
+        "%zu fallback legs, %d repairs, %d local fallbacks, %.1f m, %zu warnings\n",
         rows[k].index, r.times.total_ms, r.times.snap_ms, r.times.graph_search_ms,
         r.times.entry_exit_ms, r.times.smoothing_ms, r.times.grid_search_ms,
-        r.fallback_legs.size(), r.repair_iterations, r.local_fallbacks, r.route.size(),
-        r.poses.size(), r.warnings.size());
+        r.fallback_legs.size(), r.repair_iterations, r.local_fallbacks, r.length_m,
+        r.warnings.size());
     for (const auto& w : r.warnings) std::printf("      %s\n", w.c_str());
   }
   return 0;

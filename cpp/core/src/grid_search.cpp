@@ -57,7 +57,9 @@ struct Scratch {
   HeapItem pop() { return heap.pop(); }
 };
 
-Scratch& scratch() {
+// Not inlined: inlined, gcc re-derives the thread-local address (a __tls_get_addr call in a
+// shared library) at many of its uses instead of keeping the reference.
+[[gnu::noinline]] Scratch& scratch() {
   thread_local Scratch s;
   return s;
 }

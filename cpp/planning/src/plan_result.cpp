@@ -122,6 +122,7 @@ std::vector<Eigen::Vector2d> find_cusps(const std::vector<Pose2D>& poses) {
   const double kink_chord = std::sqrt(2.0) - kMargin;
   const std::size_t steps = n - 1;
   std::vector<double> sum(steps, 0.0);
+  std::vector<char> parallel(steps, 0);  // step j runs on along step j − 1
   Eigen::Vector2d prev = at(1) - at(0);
   for (std::size_t j = 1; j < steps; ++j) {
     const Eigen::Vector2d d = at(j + 1) - at(j);
@@ -130,6 +131,7 @@ std::vector<Eigen::Vector2d> find_cusps(const std::vector<Pose2D>& poses) {
     double chord = 4.0;                                          // a zero step: no bound
     if (norms2 > 0.0 && dot > 0.0 && cross * cross <= 1e-18 * norms2) {
       chord = 1e-8;
+      parallel[j] = 1;
     } else if (norms2 > 0.0) {
       // 2 − 2 cos θ; + 2e-8 for the rounding of a cosine near 1 (the bound must not fall short)
       chord = std::sqrt(std::max(0.0, 2.0 - 2.0 * dot / std::sqrt(norms2))) + 2e-8;
@@ -142,8 +144,19 @@ std::vector<Eigen::Vector2d> find_cusps(const std::vector<Pose2D>& poses) {
   auto outside = [&](std::size_t m, std::size_t k) {
     return (at(m) - at(k + 1)).squaredNorm() > kWindow_m * kWindow_m;
   };
+  // Along a straight (steps k … run_end each parallel to the one before) the poses advance
+  // along a line: when the run goes on beyond the window of step k, nothing in it turns.
+  std::size_t run_end = 0;
   std::size_t k = 0;
   while (k + 2 < n) {
+    if (run_end < k) {
+      run_end = k;
+      while (run_end + 1 < steps && parallel[run_end + 1]) ++run_end;
+    }
+    if (run_end > k && outside(run_end + 1, k)) {
+      ++k;
+      continue;
+    }
     // Steps k and m (m after k, within the window): a turn beyond kReverse, or beyond kKink
     // from one step to the next, is a reversal at the start of step m.
     std::size_t hit = 0;

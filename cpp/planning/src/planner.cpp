@@ -260,7 +260,7 @@ PlanResult Planner::Impl::plan(Ends ends) const {
   auto done = [&](bool ok) {
     if (ok) finish_ok("agronav", &r);
     r.times.total_ms = ms_since(t_total);
-    return r;
+    return std::move(r);  // (a copy of the poses otherwise: r is captured, not a local)
   };
   if (ends.via.size() > static_cast<std::size_t>(config.max_via_points)) {
     r.status = PlanStatus::kLimitExceeded;

@@ -50,7 +50,8 @@ struct Scratch {
   HeapItem pop() { return heap.pop(); }
 };
 
-Scratch& scratch() {
+// Not inlined (see grid_search.cpp's scratch()).
+[[gnu::noinline]] Scratch& scratch() {
   thread_local Scratch s;
   return s;
 }

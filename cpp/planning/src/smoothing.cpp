@@ -422,7 +422,8 @@ struct Scratch {
   }
 };
 
-Scratch& scratch() {
+// Not inlined (see grid_search.cpp's scratch()).
+[[gnu::noinline]] Scratch& scratch() {
   thread_local Scratch s;
   return s;
 }

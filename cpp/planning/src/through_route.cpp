@@ -105,7 +105,8 @@ class JunctionSearch {
   std::vector<int> arcs_;
 };
 
-JunctionSearch& junction_search() {
+// Not inlined (see grid_search.cpp's scratch()).
+[[gnu::noinline]] JunctionSearch& junction_search() {
   thread_local JunctionSearch s;
   return s;
 }
