@@ -2,7 +2,8 @@
 """Query benchmark: agronav's online planner next to the grid planners, in the same run.
 
 1. Presets. For each orchard preset (built from its synthetic point cloud by the whole offline
-   pipeline), random serpentine routes over three corridors of the 8 x 40 block (4.0 m x 2.5 m):
+   pipeline), random serpentine routes over three corridors of its block (the 8 x 40 block,
+   4.0 m x 2.5 m, of ``default`` and ``lio_sam``; the 4 x 45 block, 3.75 m x 1.4 m, of ``slam``):
    two via points per corridor choose it and its direction, start and goal lie in the headlands.
    Every route is planned by ``method="agronav"``, ``"thetastar"`` and ``"astar"`` through the
    same Planner (same map, cost map, obstacle model and via points), and by pyastar2d on the same
@@ -10,16 +11,17 @@
    stage breakdown, the ratios, the map build time per million points and the peak RSS.
    ``lio_sam`` is the SLAM-like feature map; ``lio_sam_sparse_ground`` is that cloud with 90 % of
    its ground points dropped (points within 0.15 m of the lowest point of their 1 m cell), so
-   that much of the ground is unknown. The SLAM-like maps are planned with ``allow_unknown`` on,
-   as Nav2 users run them.
+   that much of the ground is unknown; ``slam`` is a LIO-SAM map of an apple block as saved
+   (sparse ground with empty cells, noisy trunks, far structures). The SLAM-like maps are planned
+   with ``allow_unknown`` on, as Nav2 users run them.
 2. Scaling. Maps from tree positions (``build_map_from_trees``): blocks of 8, 32 and 128 rows of
    40 trees, and a farm of 16 blocks of 8 rows (4 x 4, 12 m apart, columns shifted by 1.7 m).
    Each is queried with a three-corridor serpentine (fixed route length) and a serpentine over
    every corridor of one block (growing route length): the query time follows the route, not the
    orchard's area.
 
-    python benchmarks/query.py [--queries 300] [--grid-queries 20] [--presets default,lio_sam]
-                               [--no-scaling] [--seed 1]
+    python benchmarks/query.py [--queries 300] [--grid-queries 20]
+                               [--presets default,lio_sam,slam] [--no-scaling] [--seed 1]
 """
 
 from __future__ import annotations
@@ -27,15 +29,16 @@ from __future__ import annotations
 import argparse
 import resource
 import time
+from dataclasses import dataclass
 
 import numpy as np
 
 import agronav
 
 ROW_SP, TREE_SP, TREES = 4.0, 2.5, 40
-LENGTH = (TREES - 1) * TREE_SP
 GROUND_KEPT = 0.3  # fraction of the ground points lio_sam_sparse_ground keeps
-PRESETS = ("default", "flat", "lio_sam", "lio_sam_sparse_ground")
+PRESETS = ("default", "flat", "lio_sam", "lio_sam_sparse_ground", "slam")
+SLAM_LIKE = ("lio_sam", "lio_sam_sparse_ground", "slam")  # planned with allow_unknown
 STAGES = ("snap_ms", "graph_search_ms", "entry_exit_ms", "smoothing_ms", "grid_search_ms")
 
 try:
@@ -52,25 +55,42 @@ def pct(values, q) -> float:
     return float(np.percentile(values, q)) if len(values) else float("nan")
 
 
-def serpentine(rng, first: int, count: int, origin=(0.0, 0.0), out=(2.5, 4.5)):
+@dataclass(frozen=True)
+class Block:
+    """A straight block along +x: its number of rows, row spacing [m] and row length [m]."""
+
+    rows: int = 8
+    row_sp: float = ROW_SP
+    length: float = (TREES - 1) * TREE_SP
+
+
+def preset_block(name: str) -> Block:
+    base = "lio_sam" if name == "lio_sam_sparse_ground" else name
+    b = agronav.orchard_preset(base).blocks[0]
+    assert b.heading_rad == 0.0 and b.curve_radius_m == 0.0, "serpentine needs straight +x rows"
+    return Block(b.rows, b.row_spacing_m, (b.trees_per_row - 1) * b.tree_spacing_m)
+
+
+def serpentine(rng, first: int, count: int, origin=(0.0, 0.0), out=(2.5, 4.5), block=Block()):
     """Two jittered via points per corridor first .. first + count - 1, alternating direction;
     start before the first corridor's entry, goal beyond the last one's exit (out [m] beyond the
     rows' ends)."""
     x0, y0 = origin
+    length = block.length
     via = []
     for k in range(count):
-        y = y0 + (first + k + 0.5) * ROW_SP
+        y = y0 + (first + k + 0.5) * block.row_sp
         a, b = rng.uniform(0.1, 0.3), rng.uniform(0.7, 0.9)
         if k % 2 == 1:
             a, b = b, a
         via += [
-            (x0 + a * LENGTH, y + rng.uniform(-0.4, 0.4)),
-            (x0 + b * LENGTH, y + rng.uniform(-0.4, 0.4)),
+            (x0 + a * length, y + rng.uniform(-0.4, 0.4)),
+            (x0 + b * length, y + rng.uniform(-0.4, 0.4)),
         ]
-    y_start = y0 + (first + 0.5) * ROW_SP
-    y_goal = y0 + (first + count - 0.5) * ROW_SP
+    y_start = y0 + (first + 0.5) * block.row_sp
+    y_goal = y0 + (first + count - 0.5) * block.row_sp
     start = (x0 - rng.uniform(*out), y_start + rng.uniform(-0.8, 0.8), 0.0)
-    x_goal = x0 + LENGTH + rng.uniform(*out) if count % 2 == 1 else x0 - rng.uniform(*out)
+    x_goal = x0 + length + rng.uniform(*out) if count % 2 == 1 else x0 - rng.uniform(*out)
     goal = (x_goal, y_goal + rng.uniform(-0.8, 0.8), 0.0)
     return start, goal, np.array(via)
 
@@ -145,7 +165,7 @@ def bench_preset(name: str, args, rng) -> dict:
     t1 = time.perf_counter()
     orchard_map = agronav.build_map(cloud)
     build_s = time.perf_counter() - t1
-    slam_like = name.startswith("lio_sam")
+    slam_like = name in SLAM_LIKE
     config = agronav.PlannerConfig(obstacles={"allow_unknown": slam_like})
     planner = agronav.Planner(orchard_map, config)
     geo = orchard_map.cost.geometry
@@ -154,7 +174,11 @@ def bench_preset(name: str, args, rng) -> dict:
         f"({build_s / (len(cloud) / 1e6):.2f} s per M points; cloud made in {t1 - t0:.1f} s), "
         f"cost map {geo.width} x {geo.height}, allow_unknown={slam_like}"
     )
-    routes = [serpentine(rng, int(rng.integers(0, 8 - 1 - 2)), 3) for _ in range(args.queries)]
+    block = preset_block(name)
+    routes = [
+        serpentine(rng, int(rng.integers(0, block.rows - 1 - 2)), 3, block=block)
+        for _ in range(args.queries)
+    ]
     for r in routes[:5]:  # warm-up (page faults, thread-local buffers)
         planner.plan(*r)
     a, repairs, fail = run_agronav(planner, routes)
@@ -188,6 +212,7 @@ def bench_preset(name: str, args, rng) -> dict:
     print(f"peak RSS so far: {rss_mb():.0f} MB")
     return {
         "p50": med["agronav"],
+        "p90": pct(a["total_ms"], 90),
         "p99": pct(a["total_ms"], 99),
         "thetastar": med["thetastar"] / med["agronav"],
         "astar": med["astar"] / med["agronav"],
@@ -203,8 +228,9 @@ def bench_scaling(args, rng) -> None:
     gap = 12.0
     # Each column of blocks is shifted by 1.7 m across the rows, so that rows of neighbouring
     # blocks do not line up into one long row.
+    length = Block().length
     farm = [
-        (i * (LENGTH + gap), j * (7 * ROW_SP + gap) + 1.7 * i) for i in range(4) for j in range(4)
+        (i * (length + gap), j * (7 * ROW_SP + gap) + 1.7 * i) for i in range(4) for j in range(4)
     ]
     layouts = [
         ("block of 8 rows", [(0.0, 0.0)], 8),
@@ -258,11 +284,11 @@ def main() -> None:
     with open("/proc/loadavg") as f:
         print(f"load average at start: {' '.join(f.read().split()[:3])}")
     summary = {p: bench_preset(p, args, rng) for p in args.presets.split(",") if p}
-    print("\n| preset | p50 [ms] | p99 [ms] | vs Theta* | vs A* |")
-    print("|---|---|---|---|---|")
+    print("\n| preset | p50 [ms] | p90 [ms] | p99 [ms] | vs Theta* | vs A* |")
+    print("|---|---|---|---|---|---|")
     for p, s in summary.items():
         print(
-            f"| {p} | {s['p50']:.3f} | {s['p99']:.3f} | {s['thetastar']:.0f} x "
+            f"| {p} | {s['p50']:.3f} | {s['p90']:.3f} | {s['p99']:.3f} | {s['thetastar']:.0f} x "
             f"| {s['astar']:.0f} x |"
         )
     if not args.no_scaling:

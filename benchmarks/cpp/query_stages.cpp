@@ -25,27 +25,28 @@ namespace {
 
 using agronav::Pose2D;
 
-constexpr double kRowSp = 4.0, kTreeSp = 2.5, kLength = 39 * kTreeSp;
-
 struct Route {
   Pose2D start, goal;
   std::vector<Eigen::Vector2d> via;
 };
 
-/// Two jittered via points per corridor first .. first + 2, alternating direction; the start
-/// 2.5-4.5 m before the first corridor's entry, the goal as far beyond the last one's exit.
-Route serpentine(std::mt19937_64& rng, int first) {
+/// Two jittered via points per corridor first .. first + 2 of a straight block along +x from the
+/// origin, alternating direction; the start 2.5-4.5 m before the first corridor's entry, the goal
+/// as far beyond the last one's exit.
+Route serpentine(std::mt19937_64& rng, const agronav::OrchardBlockSpec& block, int first) {
   auto u = [&](double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); };
+  const double row_sp = block.row_spacing_m;
+  const double length = (block.trees_per_row - 1) * block.tree_spacing_m;
   Route r;
   for (int k = 0; k < 3; ++k) {
-    const double y = (first + k + 0.5) * kRowSp;
+    const double y = (first + k + 0.5) * row_sp;
     double a = u(0.1, 0.3), b = u(0.7, 0.9);
     if (k % 2 == 1) std::swap(a, b);
-    r.via.emplace_back(a * kLength, y + u(-0.4, 0.4));
-    r.via.emplace_back(b * kLength, y + u(-0.4, 0.4));
+    r.via.emplace_back(a * length, y + u(-0.4, 0.4));
+    r.via.emplace_back(b * length, y + u(-0.4, 0.4));
   }
-  r.start = {-u(2.5, 4.5), (first + 0.5) * kRowSp + u(-0.8, 0.8), 0.0};
-  r.goal = {kLength + u(2.5, 4.5), (first + 2.5) * kRowSp + u(-0.8, 0.8), 0.0};
+  r.start = {-u(2.5, 4.5), (first + 0.5) * row_sp + u(-0.8, 0.8), 0.0};
+  r.goal = {length + u(2.5, 4.5), (first + 2.5) * row_sp + u(-0.8, 0.8), 0.0};
   return r;
 }
 
@@ -84,12 +85,13 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  const agronav::OrchardSpec spec = agronav::orchard_preset(preset);
   std::shared_ptr<const agronav::OrchardMap> map;
   const std::string dir = cache.empty() ? "" : cache + "/" + preset;
   if (!dir.empty() && std::filesystem::exists(dir)) {
     map = std::make_shared<const agronav::OrchardMap>(agronav::load_map(dir));
   } else {
-    const auto orchard = agronav::simulate_orchard(agronav::orchard_preset(preset));
+    const auto orchard = agronav::simulate_orchard(spec);
     map = std::make_shared<const agronav::OrchardMap>(agronav::build_map(orchard.cloud));
     if (!dir.empty()) agronav::save_map(*map, dir);
   }
@@ -99,7 +101,9 @@ int main(int argc, char** argv) {
   std::mt19937_64 rng(seed);
   std::vector<Route> routes;
   for (int i = 0; i < queries; ++i) {
-    routes.push_back(serpentine(rng, std::uniform_int_distribution<int>(0, 4)(rng)));
+    const int last_first = spec.blocks[0].rows - 4;  // three corridors from `first`
+    routes.push_back(serpentine(rng, spec.blocks[0],
+                                std::uniform_int_distribution<int>(0, last_first)(rng)));
   }
   for (int i = 0; i < 5 && i < queries; ++i) {
     planner.plan(routes[i].start, routes[i].goal, routes[i].via);

@@ -231,18 +231,22 @@ std::vector<Pose2D> to_poses(const std::vector<Sample>& pts) {
     return poses;
   }
   // Along straight stretches consecutive tangents are parallel to rounding: their yaw is reused
-  // (an error below 1e-9 rad) instead of calling atan2 for every pose.
-  Eigen::Vector2d last_d = Eigen::Vector2d::Zero();
+  // (an error below 1e-9 rad) instead of calling atan2 for every pose. (Scalar code: the same
+  // arithmetic as Eigen's, in fewer instructions.)
+  const std::size_t n = pts.size();
+  double lx = 0.0, ly = 0.0, l2 = 0.0;  // the last tangent atan2 was taken of, its |.|²
   double last_yaw = 0.0;
-  for (std::size_t i = 0; i < pts.size(); ++i) {
-    const std::size_t a = i == 0 ? 0 : i - 1;
-    const std::size_t b = i + 1 == pts.size() ? i : i + 1;
-    const Eigen::Vector2d d = pts[b].p - pts[a].p;
-    const double cross = d.x() * last_d.y() - d.y() * last_d.x();
-    const double norms2 = d.squaredNorm() * last_d.squaredNorm();  // (|d|·|last_d|)²
-    if (!(norms2 > 0.0 && d.dot(last_d) > 0.0 && cross * cross <= 1e-18 * norms2)) {
-      last_yaw = std::atan2(d.y(), d.x());
-      last_d = d;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector2d& pa = pts[i == 0 ? 0 : i - 1].p;
+    const Eigen::Vector2d& pb = pts[i + 1 == n ? i : i + 1].p;
+    const double dx = pb.x() - pa.x(), dy = pb.y() - pa.y();
+    const double cross = dx * ly - dy * lx;
+    const double norms2 = (dx * dx + dy * dy) * l2;  // (|d|·|last_d|)²
+    if (!(norms2 > 0.0 && dx * lx + dy * ly > 0.0 && cross * cross <= 1e-18 * norms2)) {
+      last_yaw = std::atan2(dy, dx);
+      lx = dx;
+      ly = dy;
+      l2 = dx * dx + dy * dy;
     }
     poses.push_back({pts[i].p.x(), pts[i].p.y(), last_yaw});
   }
