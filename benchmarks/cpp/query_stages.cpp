@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 // Where a query's time goes: random three-corridor serpentines (as benchmarks/query.py draws
 // them) on a preset's map, each planned once after a warm-up; prints the percentiles of the total
-// and of every stage, and the slowest queries with what they needed (grid legs, smoothing
-// repairs, the route's size). With --only K --repeat R it plans query K R times (for perf or
+// (wall time, and the thread's CPU time: where the wall time is far above it, the query was
+// preempted) and of every stage, and the slowest queries with what they needed (grid legs,
+// smoothing repairs, the route's length). With --only K --repeat R it plans query K R times (for perf or
 // callgrind). Built with -DAGRONAV_BUILD_BENCHMARKS=ON:
 //   build/agronav_bench_query [--preset default] [--queries 300] [--allow-unknown]
 //                             [--map-cache DIR] [--only K --repeat R] [--seed 1]
@@ -11,6 +12,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <memory>
 #include <random>
@@ -48,6 +50,13 @@ Route serpentine(std::mt19937_64& rng, const agronav::OrchardBlockSpec& block, i
   r.start = {-u(2.5, 4.5), (first + 0.5) * row_sp + u(-0.8, 0.8), 0.0};
   r.goal = {length + u(2.5, 4.5), (first + 2.5) * row_sp + u(-0.8, 0.8), 0.0};
   return r;
+}
+
+/// This thread's CPU time [ms].
+double thread_cpu_ms() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
 }
 
 double pct(std::vector<double> v, double q) {
@@ -137,10 +146,12 @@ int main(int argc, char** argv) {
     agronav::PlanResult r;
   };
   std::vector<Row> rows;
-  std::vector<double> total, snap, graph, entry, smooth, grid, rest;
-  int failed = 0;
+  std::vector<double> total, cpu, snap, graph, entry, smooth, grid, rest;
+  int failed = 0, preempted = 0;
   for (int i = 0; i < queries; ++i) {
+    const double cpu0 = thread_cpu_ms();
     agronav::PlanResult r = planner.plan(routes[i].start, routes[i].goal, routes[i].via);
+    const double cpu_ms = thread_cpu_ms() - cpu0;
     if (!r.ok()) {
       ++failed;
       std::printf("query %d: %s: %s\n", i, agronav::to_string(r.status), r.message.c_str());
@@ -148,6 +159,8 @@ int main(int argc, char** argv) {
     }
     const auto& t = r.times;
     total.push_back(t.total_ms);
+    cpu.push_back(cpu_ms);
+    preempted += t.total_ms > cpu_ms + 1.0;
     snap.push_back(t.snap_ms);
     graph.push_back(t.graph_search_ms);
     entry.push_back(t.entry_exit_ms);
@@ -161,10 +174,12 @@ int main(int argc, char** argv) {
     agronav::Polyline2D().swap(r.route);
     rows.push_back({i, std::move(r)});
   }
-  std::printf("%s (allow_unknown=%d): %zu ok, %d failed\n", preset.c_str(), allow_unknown,
-              total.size(), failed);
+  std::printf("%s (allow_unknown=%d): %zu ok, %d failed; %d queries took over 1 ms more wall "
+              "than CPU time (preempted)\n", preset.c_str(), allow_unknown, total.size(), failed,
+              preempted);
   std::printf("| stage | p50 [ms] | p90 [ms] | p99 [ms] | max [ms] |\n|---|---|---|---|---|\n");
-  for (const auto& [name, v] : {std::pair{"total", &total}, std::pair{"snap", &snap},
+  for (const auto& [name, v] : {std::pair{"total", &total}, std::pair{"CPU time", &cpu},
+                                std::pair{"snap", &snap},
                                 std::pair{"graph", &graph}, std::pair{"entry/exit", &entry},
                                 std::pair{"smoothing", &smooth}, std::pair{"grid legs", &grid},
                                 std::pair{"rest", &rest}}) {
