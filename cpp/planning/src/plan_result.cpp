@@ -123,12 +123,13 @@ std::vector<Eigen::Vector2d> find_cusps(const std::vector<Pose2D>& poses) {
   const std::size_t steps = n - 1;
   std::vector<double> sum(steps, 0.0);
   std::vector<char> parallel(steps, 0);  // step j runs on along step j − 1
-  Eigen::Vector2d prev = at(1) - at(0);
+  const Pose2D* q = poses.data();
+  double px = q[1].x - q[0].x, py = q[1].y - q[0].y, p2 = px * px + py * py;  // step j − 1
   for (std::size_t j = 1; j < steps; ++j) {
-    const Eigen::Vector2d d = at(j + 1) - at(j);
-    const double dot = d.dot(prev), cross = d.x() * prev.y() - d.y() * prev.x();
-    const double norms2 = d.squaredNorm() * prev.squaredNorm();  // (|d|·|prev|)²
-    double chord = 4.0;                                          // a zero step: no bound
+    const double dx = q[j + 1].x - q[j].x, dy = q[j + 1].y - q[j].y, d2 = dx * dx + dy * dy;
+    const double dot = dx * px + dy * py, cross = dx * py - dy * px;
+    const double norms2 = d2 * p2;  // (|d|·|prev|)²
+    double chord = 4.0;             // a zero step: no bound
     if (norms2 > 0.0 && dot > 0.0 && cross * cross <= 1e-18 * norms2) {
       chord = 1e-8;
       parallel[j] = 1;
@@ -137,12 +138,13 @@ std::vector<Eigen::Vector2d> find_cusps(const std::vector<Pose2D>& poses) {
       chord = std::sqrt(std::max(0.0, 2.0 - 2.0 * dot / std::sqrt(norms2))) + 2e-8;
     }
     sum[j] = sum[j - 1] + chord;
-    prev = d;
+    px = dx, py = dy, p2 = d2;
   }
   std::size_t far = 0;  // the first step m ≥ k + 2 whose chord sum from k reaches reverse_chord
   std::size_t out_of_window = 0;  // a pose beyond k + 1 farther than kWindow_m from pose k + 1
   auto outside = [&](std::size_t m, std::size_t k) {
-    return (at(m) - at(k + 1)).squaredNorm() > kWindow_m * kWindow_m;
+    const double dx = q[m].x - q[k + 1].x, dy = q[m].y - q[k + 1].y;
+    return dx * dx + dy * dy > kWindow_m * kWindow_m;
   };
   // Along a straight (steps k … run_end each parallel to the one before) the poses advance
   // along a line: when the run goes on beyond the window of step k, nothing in it turns.
