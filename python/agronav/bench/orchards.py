@@ -109,7 +109,7 @@ def _block(
             x = rr * np.sin(ang)
             y = sign * (abs(radius) - rr * np.cos(ang))
         else:
-            x = np.asarray(s, dtype=np.float64)
+            x = s
             y = np.full_like(s, off)
         pts = origin + np.outer(x, u) + np.outer(y, v)
         pts = pts + rng.normal(0.0, noise_m, pts.shape)
