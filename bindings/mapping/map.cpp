@@ -93,7 +93,7 @@ void bind_map(py::module_& m) {
       .def_readonly("holes_filled", &BuildReport::holes_filled,
                     "enclosed unseen patches taken as free")
       .def_readonly("unknown_inside", &BuildReport::unknown_inside,
-                    "share of unknown cells inside the orchard (trunks' hull with the headlands)")
+                    "share of unknown cells inside the orchard (the hull of its rows' trunks and the graph)")
       .def_readonly("warnings", &BuildReport::warnings, "quality warnings, one line each")
       .def_property_readonly(
           "stage_ms",

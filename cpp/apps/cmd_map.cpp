@@ -87,7 +87,7 @@ void print_quality(const BuildReport& r, const std::string& kind) {
                   r.grid_extent_m[3] - r.grid_extent_m[1], r.cropped_points);
     }
   }
-  std::printf("orchard:    %.2f %% unknown inside (the trunks' hull with the headlands)\n",
+  std::printf("orchard:    %.2f %% unknown inside (the hull of the rows' trunks and the graph)\n",
               100.0 * r.unknown_inside);
   if (r.warnings.empty()) {
     std::printf("warnings:   none\n");

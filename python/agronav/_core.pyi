@@ -1789,7 +1789,7 @@ class BuildReport:
     @property
     def unknown_inside(self) -> float:
         """
-        share of unknown cells inside the orchard (trunks' hull with the headlands)
+        share of unknown cells inside the orchard (the hull of its rows' trunks and the graph)
         """
     @property
     def warnings(self) -> list[str]:

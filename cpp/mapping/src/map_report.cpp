@@ -96,7 +96,7 @@ std::vector<std::string> map_warnings(const OrchardMap& m, const WarningConfig& 
   const BuildReport& r = m.report;
   if (r.unknown_inside > c.max_unknown_inside) {
     out.push_back(fmt("%.1f", 100.0 * r.unknown_inside) +
-                  " % of the orchard (the trunks' hull with the headlands) is unknown: "
+                  " % of the orchard (the hull of its rows' trunks and the graph) is unknown: "
                   "unsurveyed, or the cloud is too sparse there; plans cannot cross it");
   }
   if (r.components > 1) {

@@ -70,7 +70,8 @@ def test_sparse_ground_reads_free_inside_the_orchard_and_the_grid_ignores_outlie
     rep = m.report
     truth = orchard.truth
     assert len(m.rows) == len(truth.rows)
-    # Unknown means unsurveyed: at most 1 % of the orchard (trunks' hull with the headlands).
+    # Unknown means unsurveyed: at most 1 % of the orchard (the hull of its rows' trunks and the
+    # graph).
     assert rep.unknown_inside <= 0.01, rep.unknown_inside
     # A start in the headland, 4 m before the rows' start, is free (not START_OCCUPIED).
     geo = m.occupancy.geometry

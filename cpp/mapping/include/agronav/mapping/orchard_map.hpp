@@ -90,7 +90,7 @@ struct BuildReport {
   double seen_radius_m = 0.0;           ///< the seen mask's growth at that spacing (cloud) [m]
   std::size_t holes_filled = 0;         ///< enclosed unseen patches taken as free (cloud)
   double unknown_inside = 0.0;          ///< share of unknown cells inside the orchard: the convex
-                                        ///< hull of the trunks and the graph's nodes [0, 1]
+                                        ///< hull of the rows' trunks and the graph's nodes [0, 1]
   std::vector<std::string> warnings;    ///< what a field user should check (map_warnings)
   std::vector<std::pair<std::string, double>> stage_ms;  ///< wall time per stage [ms]
   double total_ms = 0.0;                                 ///< wall time of the whole build [ms]
