@@ -94,12 +94,46 @@ std::optional<PlanResult> check_query(const CostMap& cost, const ObstacleModel& 
   return std::nullopt;
 }
 
+namespace {
+
+/// find_cusps' per-step bounds, reused by each thread's queries.
+struct CuspScratch {
+  std::vector<double> sum;
+  std::vector<char> parallel;
+};
+
+// Not inlined (see grid_search.cpp's scratch()).
+[[gnu::noinline]] CuspScratch& cusp_scratch() {
+  thread_local CuspScratch s;
+  return s;
+}
+
+/// The length of a path: the sum of its steps in order.
+double path_length(const std::vector<Pose2D>& poses) {
+  double length = 0.0;
+  for (std::size_t i = 1; i < poses.size(); ++i) {
+    const double dx = poses[i].x - poses[i - 1].x, dy = poses[i].y - poses[i - 1].y;
+    length += std::sqrt(dx * dx + dy * dy);
+  }
+  return length;
+}
+
+}  // namespace
+
 std::vector<Eigen::Vector2d> find_cusps(const std::vector<Pose2D>& poses) {
+  double length = 0.0;
+  return find_cusps(poses, &length);
+}
+
+std::vector<Eigen::Vector2d> find_cusps(const std::vector<Pose2D>& poses, double* length_m) {
   constexpr double kWindow_m = 0.5;
   const double kReverse = 0.75 * M_PI, kKink = 0.5 * M_PI;
   const std::size_t n = poses.size();
   std::vector<Eigen::Vector2d> out;
-  if (n < 3) return out;
+  if (n < 3) {
+    *length_m = path_length(poses);
+    return out;
+  }
   auto at = [&](std::size_t i) { return Eigen::Vector2d(poses[i].x, poses[i].y); };
   auto step_dir = [&](std::size_t k) {
     return std::atan2(poses[k + 1].y - poses[k].y, poses[k + 1].x - poses[k].x);
@@ -121,25 +155,36 @@ std::vector<Eigen::Vector2d> find_cusps(const std::vector<Pose2D>& poses) {
   const double reverse_chord = 2.0 * std::sin(0.375 * M_PI) - kMargin;
   const double kink_chord = std::sqrt(2.0) - kMargin;
   const std::size_t steps = n - 1;
-  std::vector<double> sum(steps, 0.0);
-  std::vector<char> parallel(steps, 0);  // step j runs on along step j − 1
+  CuspScratch& scratch = cusp_scratch();
+  scratch.sum.resize(steps);  // every element is written below
+  scratch.parallel.resize(steps);
+  double* sum = scratch.sum.data();
+  char* parallel = scratch.parallel.data();  // step j runs on along step j − 1
   const Pose2D* q = poses.data();
   double px = q[1].x - q[0].x, py = q[1].y - q[0].y, p2 = px * px + py * py;  // step j − 1
+  // The path's length in the same pass: the steps' lengths summed in order, as path_length does.
+  double length = std::sqrt(p2);
+  sum[0] = 0.0;
+  parallel[0] = 0;
   for (std::size_t j = 1; j < steps; ++j) {
     const double dx = q[j + 1].x - q[j].x, dy = q[j + 1].y - q[j].y, d2 = dx * dx + dy * dy;
+    length += std::sqrt(d2);
     const double dot = dx * px + dy * py, cross = dx * py - dy * px;
     const double norms2 = d2 * p2;  // (|d|·|prev|)²
     double chord = 4.0;             // a zero step: no bound
+    char par = 0;
     if (norms2 > 0.0 && dot > 0.0 && cross * cross <= 1e-18 * norms2) {
       chord = 1e-8;
-      parallel[j] = 1;
+      par = 1;
     } else if (norms2 > 0.0) {
       // 2 − 2 cos θ; + 2e-8 for the rounding of a cosine near 1 (the bound must not fall short)
       chord = std::sqrt(std::max(0.0, 2.0 - 2.0 * dot / std::sqrt(norms2))) + 2e-8;
     }
+    parallel[j] = par;
     sum[j] = sum[j - 1] + chord;
     px = dx, py = dy, p2 = d2;
   }
+  *length_m = length;
   std::size_t far = 0;  // the first step m ≥ k + 2 whose chord sum from k reaches reverse_chord
   std::size_t out_of_window = 0;  // a pose beyond k + 1 farther than kWindow_m from pose k + 1
   auto outside = [&](std::size_t m, std::size_t k) {
@@ -199,11 +244,11 @@ std::vector<Eigen::Vector2d> find_cusps(const std::vector<Pose2D>& poses) {
 }
 
 void finish_ok(const std::string& planner, PlanResult* r) {
-  r->length_m = 0.0;
-  for (std::size_t i = 1; i < r->poses.size(); ++i) {
-    const double dx = r->poses[i].x - r->poses[i - 1].x, dy = r->poses[i].y - r->poses[i - 1].y;
-    r->length_m += std::sqrt(dx * dx + dy * dy);
-  }
+  finish_ok(planner, path_length(r->poses), r);
+}
+
+void finish_ok(const std::string& planner, double length_m, PlanResult* r) {
+  r->length_m = length_m;
   r->status = PlanStatus::kOk;
   std::ostringstream msg;
   msg << planner << ": " << r->poses.size() << " poses, " << r->length_m << " m";

@@ -258,7 +258,7 @@ PlanResult Planner::Impl::plan(Ends ends) const {
   }
   PlanResult r;
   auto done = [&](bool ok) {
-    if (ok) finish_ok("agronav", &r);
+    if (ok) finish_ok("agronav", r.length_m, &r);  // report_path summed the length
     r.times.total_ms = ms_since(t_total);
     return std::move(r);  // (a copy of the poses otherwise: r is captured, not a local)
   };
@@ -614,9 +614,10 @@ void Planner::Impl::round_turns(const ObstacleModel& model, Polyline2D* route,
   }
 }
 
-/// Cusps, turns tighter than min_turning_radius_m and narrow corridors, as warnings.
+/// The path's length; cusps, turns tighter than min_turning_radius_m and narrow corridors, as
+/// warnings.
 void Planner::Impl::report_path(PlanResult* r) const {
-  const std::vector<Eigen::Vector2d> cusps = find_cusps(r->poses);
+  const std::vector<Eigen::Vector2d> cusps = find_cusps(r->poses, &r->length_m);
   r->cusps = static_cast<int>(cusps.size());
   for (const auto& c : cusps) {
     r->warnings.push_back("the path reverses its direction of travel (or turns in place by more "

@@ -119,8 +119,37 @@ bool linear(const Eigen::Vector2d& q0, const Eigen::Vector2d& q1, const Eigen::V
          (q1 - 2.0 * q2 + q3).cwiseAbs().maxCoeff() < kLinearTol;
 }
 
-/// The basis weights of the samples of one spline interval.
-using Basis = std::vector<std::array<double, 4>>;
+/// The basis weights of the m samples of a spline interval, kept per m: most intervals share a
+/// few sample counts (the control spacing over the sample step, give or take one where the
+/// division rounds up), so a thread computes each table once.
+class Basis {
+ public:
+  using Table = std::vector<std::array<double, 4>>;
+  const Table& of(int m) {
+    const auto um = static_cast<std::size_t>(m);
+    Table& t = um < kKept ? kept_[um] : other_;
+    if (t.size() != um) {  // (a kept table, once filled, has m rows)
+      t.resize(um);
+      for (int k = 0; k < m; ++k) {
+        const double u = static_cast<double>(k) / m;
+        const double u2 = u * u, u3 = u2 * u;
+        t[k] = {(1.0 - u) * (1.0 - u) * (1.0 - u) / 6.0, (3.0 * u3 - 6.0 * u2 + 4.0) / 6.0,
+                (-3.0 * u3 + 3.0 * u2 + 3.0 * u + 1.0) / 6.0, u3 / 6.0};
+      }
+    }
+    return t;
+  }
+  std::size_t bytes() const {
+    std::size_t b = other_.capacity();
+    for (const Table& t : kept_) b += t.capacity();
+    return b * sizeof(Table::value_type);
+  }
+
+ private:
+  static constexpr std::size_t kKept = 64;
+  std::array<Table, kKept> kept_;
+  Table other_;  // a longer interval's, recomputed when its m changes
+};
 
 /// Uniform cubic B-spline over controls with reflected phantom ends, carrying the route arc
 /// length of each control point along, sampled at most sample_step apart (the first and last
@@ -148,25 +177,12 @@ void spline_samples(const Polyline2D& ctrl, const std::vector<double>& ctrl_s, d
   };
   // Exact ends (the algebra gives them too).
   if (!skip_straight) sink({ctrl.front(), ctrl_s.front()});
-  // The basis weights of the m samples of an interval; most intervals have the same m (the
-  // control spacing over the sample step), so they are computed once per m.
-  Basis& basis = *basis_buffer;
-  int basis_m = 0;
+  Basis& bases = *basis_buffer;
   for (std::size_t i = 0; i + 1 < n; ++i) {
     const Eigen::Vector2d q0 = q(i), q1 = q(i + 1), q2 = q(i + 2), q3 = q(i + 3);
     const double s0 = qs(i), s1 = qs(i + 1), s2 = qs(i + 2), s3 = qs(i + 3);
     const double len = (ctrl[i + 1] - ctrl[i]).norm();
     const int m = std::max(1, static_cast<int>(std::ceil(len / sample_step)));
-    if (m != basis_m) {
-      basis.resize(static_cast<std::size_t>(m));
-      for (int k = 0; k < m; ++k) {
-        const double u = static_cast<double>(k) / m;
-        const double u2 = u * u, u3 = u2 * u;
-        basis[k] = {(1.0 - u) * (1.0 - u) * (1.0 - u) / 6.0, (3.0 * u3 - 6.0 * u2 + 4.0) / 6.0,
-                    (-3.0 * u3 + 3.0 * u2 + 3.0 * u + 1.0) / 6.0, u3 / 6.0};
-      }
-      basis_m = m;
-    }
     // Four collinear, evenly spaced controls (a straight stretch of the route): the curve over
     // this interval is the chord between its two middle controls, run at uniform speed, so the
     // interval needs only its start point: the resampler interpolates along the chord (the same
@@ -180,6 +196,7 @@ void spline_samples(const Polyline2D& ctrl, const std::vector<double>& ctrl_s, d
       continue;
     }
     if (skip_straight && i == 0) sink({ctrl.front(), ctrl_s.front()});
+    const Basis::Table& basis = bases.of(m);
     for (int k = i == 0 ? 1 : 0; k < m; ++k) {
       const auto& b = basis[k];
       sink({b[0] * q0 + b[1] * q1 + b[2] * q2 + b[3] * q3,
@@ -224,22 +241,23 @@ void resample_samples(const std::vector<Sample>& in, double step, bool keep_corn
 }
 
 std::vector<Pose2D> to_poses(const std::vector<Sample>& pts) {
-  std::vector<Pose2D> poses;
-  poses.reserve(pts.size());
-  if (pts.size() < 2) {
+  const std::size_t n = pts.size();
+  if (n < 2) {
+    std::vector<Pose2D> poses;
     for (const Sample& q : pts) poses.push_back({q.p.x(), q.p.y(), 0.0});
     return poses;
   }
+  std::vector<Pose2D> poses(n);  // written through a pointer: no capacity check per pose
+  Pose2D* out = poses.data();
+  const Sample* in = pts.data();
   // Along straight stretches consecutive tangents are parallel to rounding: their yaw is reused
   // (an error below 1e-9 rad) instead of calling atan2 for every pose. (Scalar code: the same
   // arithmetic as Eigen's, in fewer instructions.)
-  const std::size_t n = pts.size();
   double lx = 0.0, ly = 0.0, l2 = 0.0;  // the last tangent atan2 was taken of, its |.|²
   double last_yaw = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Vector2d& pa = pts[i == 0 ? 0 : i - 1].p;
-    const Eigen::Vector2d& pb = pts[i + 1 == n ? i : i + 1].p;
-    const double dx = pb.x() - pa.x(), dy = pb.y() - pa.y();
+  // Pose i, its tangent from sample a to sample b (its neighbours; itself at an end).
+  auto pose = [&](std::size_t i, std::size_t a, std::size_t b) {
+    const double dx = in[b].p.x() - in[a].p.x(), dy = in[b].p.y() - in[a].p.y();
     const double cross = dx * ly - dy * lx;
     const double norms2 = (dx * dx + dy * dy) * l2;  // (|d|·|last_d|)²
     if (!(norms2 > 0.0 && dx * lx + dy * ly > 0.0 && cross * cross <= 1e-18 * norms2)) {
@@ -248,8 +266,11 @@ std::vector<Pose2D> to_poses(const std::vector<Sample>& pts) {
       ly = dy;
       l2 = dx * dx + dy * dy;
     }
-    poses.push_back({pts[i].p.x(), pts[i].p.y(), last_yaw});
-  }
+    out[i] = {in[i].p.x(), in[i].p.y(), last_yaw};
+  };
+  pose(0, 0, 1);
+  for (std::size_t i = 1; i + 1 < n; ++i) pose(i, i - 1, i + 1);
+  pose(n - 1, n - 2, n - 1);
   return poses;
 }
 
@@ -422,7 +443,7 @@ struct Scratch {
     auto b = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
     return b(route) + b(simp) + b(ctrl) + b(cum) + b(ctrl_s) + b(bad) + b(level) +
            b(next_level) + b(pts) + b(hybrid) + b(clean) + b(simplify.keep) + b(simplify.stack) +
-           b(spans) + b(basis);
+           b(spans) + basis.bytes();
   }
 };
 

@@ -64,11 +64,16 @@ std::optional<PlanResult> check_query(const CostMap& cost, const ObstacleModel& 
 /// message "<planner>: N poses, L m" followed by what the result's counters say (fallback and
 /// unknown legs, smoothing repairs) and the warnings.
 void finish_ok(const std::string& planner, PlanResult* result);
+/// The same with the length already summed over the poses (find_cusps gives it).
+void finish_ok(const std::string& planner, double length_m, PlanResult* result);
 
 /// Places where the direction of travel reverses: it turns by more than 135° within 0.5 m of
 /// path, or by more than 90° from one step to the next (a turn in place); a U-turn in a 4 m
 /// headland takes about 6 m and is none. One place per reversal.
 std::vector<Eigen::Vector2d> find_cusps(const std::vector<Pose2D>& poses);
+/// The same, and the path's length in the same pass over the poses (the sum of its steps in
+/// order, bit for bit what finish_ok computes) [m].
+std::vector<Eigen::Vector2d> find_cusps(const std::vector<Pose2D>& poses, double* length_m);
 
 /// "(x, y)" as messages print a point.
 std::string format_point(const Eigen::Vector2d& p);
