@@ -419,6 +419,34 @@ void write_cost_image(const std::string& path, const CostMap& costmap) {
   if (!ok) throw std::runtime_error("cannot write cost image '" + path + "'");
 }
 
+void write_cost_yaml(const std::string& yaml_path, const std::string& image_name,
+                     const GridGeometry& geometry) {
+  if (fs::path(yaml_path).extension() != ".yaml") {
+    throw std::invalid_argument("cost map YAML path '" + yaml_path + "' must end in .yaml");
+  }
+  if (geometry.size() == 0) {
+    throw std::invalid_argument("cannot write cost map YAML '" + yaml_path +
+                                "': the geometry is empty");
+  }
+  // Pixel = cost, so occupancy p = gray / 255 (negate: 1). With free_thresh 0 and occupied_thresh
+  // 254/255 the band between maps linearly onto 0..100: 100 * (c / 255) / (254 / 255) = 100 c / 254,
+  // and lethal (254) lands on the threshold, which both comparison rules (>= now, > before) read
+  // as 100. No cost falls on a .5 of that scale, so rint and round agree.
+  YAML::Emitter yaml;
+  yaml << YAML::BeginMap << YAML::Key << "image" << YAML::Value << image_name << YAML::Key
+       << "mode" << YAML::Value << "scale" << YAML::Key << "resolution" << YAML::Value
+       << format_double(geometry.resolution_m) << YAML::Key << "origin" << YAML::Value
+       << YAML::Flow << YAML::BeginSeq << format_double(geometry.origin_x_m)
+       << format_double(geometry.origin_y_m) << format_double(geometry.origin_yaw_rad)
+       << YAML::EndSeq << YAML::Key << "negate" << YAML::Value << 1 << YAML::Key
+       << "occupied_thresh" << YAML::Value << format_double(254.0 / 255.0) << YAML::Key
+       << "free_thresh" << YAML::Value << format_double(0.0) << YAML::EndMap;
+  std::ofstream out(yaml_path);
+  out << yaml.c_str() << "\n";
+  out.flush();
+  if (!out) throw std::runtime_error("cannot write cost map YAML '" + yaml_path + "'");
+}
+
 namespace {
 
 CostMap read_cost(const std::string& path, const GridGeometry& geometry) {

@@ -331,6 +331,7 @@ PointCloud finite_points(const float* p, Eigen::Index n, std::size_t* dropped) {
 
 constexpr const char* kOccupancyYaml = "map.yaml";
 constexpr const char* kCostImage = "costmap.pgm";
+constexpr const char* kCostYaml = "costmap.yaml";
 constexpr const char* kTrunksCsv = "trunks.csv";
 constexpr const char* kRowsGeojson = "rows.geojson";
 constexpr const char* kGraphGeojson = "graph.geojson";
@@ -486,6 +487,8 @@ std::string agronav_yaml(const OrchardMap& m) {
   emit(out, "occupancy", kOccupancyYaml);
   out << YAML::Comment("Nav2 map_server YAML + map.pgm");
   emit(out, "costmap", kCostImage);
+  emit(out, "costmap_yaml", kCostYaml);
+  out << YAML::Comment("Nav2 map_server YAML of costmap.pgm (scale mode)");
   emit(out, "trunks", kTrunksCsv);
   emit(out, "rows", kRowsGeojson);
   emit(out, "graph", kGraphGeojson);
@@ -498,6 +501,8 @@ std::string agronav_yaml(const OrchardMap& m) {
   out << YAML::Key << "formula" << YAML::Value << YAML::SingleQuoted
       << "round(254 * (1 - d / d_max_m)) capped at 252 for 0 < d < d_max_m, 0 beyond";
   emit_m(out, "d_max_m", m.config.grid.d_max_m);
+  emit(out, "nav2_yaml", kCostYaml);
+  out << YAML::Comment("scale mode: cost c reads round(100 c / 254), lethal and unknown read 100");
   out << YAML::EndMap;
   out << YAML::Key << "config" << YAML::Value << YAML::Load(dump_map_config(m.config));
   out << YAML::Key << "report" << YAML::Value;
@@ -668,6 +673,7 @@ void write_map_files(const OrchardMap& map, const fs::path& tmp) {
     throw std::invalid_argument("the cost map's geometry differs from the occupancy grid's");
   }
   write_cost_image((tmp / kCostImage).string(), map.cost);
+  write_cost_yaml((tmp / kCostYaml).string(), kCostImage, map.cost.geometry);
   write_text(tmp / kTrunksCsv, trunks_csv(map.trunks));
   write_rows_geojson((tmp / kRowsGeojson).string(), map.rows);
   write_route_graph_geojson((tmp / kGraphGeojson).string(), map.graph);

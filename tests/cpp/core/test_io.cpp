@@ -341,6 +341,32 @@ TEST(MapIo, NegateAndThresholdsFollowMapServer) {
   EXPECT_EQ(g.data, (std::vector<std::int8_t>{0, 100, -1, -1}));
 }
 
+TEST(MapIo, CostYamlLoadsEveryCostAsNav2ScaleOccupancy) {
+  // Every cost 0..255 once: the cost YAML reads cost c as round(100 c / 254), 0 free, lethal (254)
+  // and unknown (255, a PGM has no alpha) as 100, the geometry as the cost map's.
+  ScratchDir dir;
+  GridGeometry g;
+  g.width = 16;
+  g.height = 16;
+  g.resolution_m = 0.05;
+  g.origin_x_m = -3.25;
+  g.origin_y_m = 7.5;
+  CostMap cm(g, 0);
+  for (int i = 0; i < 256; ++i) cm.data[i] = static_cast<std::uint8_t>(i);
+  write_cost_image(dir / "costmap.pgm", cm);
+  write_cost_yaml(dir / "costmap.yaml", "costmap.pgm", cm.geometry);
+  MapMetadata meta;
+  const OccupancyGrid occ = read_nav2_map(dir / "costmap.yaml", &meta);
+  EXPECT_EQ(meta.mode, MapMode::kScale);
+  EXPECT_TRUE(meta.negate);
+  EXPECT_EQ(occ.geometry, g);
+  for (int c = 0; c < 256; ++c) {
+    const int want = c >= 254 ? 100 : static_cast<int>(std::lround(100.0 * c / 254.0));
+    EXPECT_EQ(occ.data[c], want) << "cost " << c;
+  }
+  EXPECT_THROW(write_cost_yaml(dir / "costmap.txt", "costmap.pgm", g), std::invalid_argument);
+}
+
 TEST(MapIo, ThresholdsAreInclusiveAndAlphaBelowOpaqueIsUnknown) {
   ScratchDir dir;
   // Gray 51: p = 1 − 51/255 = 0.8 exactly; gray 204: p = 0.2 exactly.

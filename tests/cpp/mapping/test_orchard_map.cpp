@@ -343,8 +343,9 @@ TEST(MapDirectory, SaveThenLoadGivesTheSameMap) {
   const std::string out = dir / "orchard";
   save_map(m, out);
   EXPECT_EQ(entries(out),
-            (std::vector<std::string>{"agronav.yaml", "costmap.pgm", "graph.geojson", "map.pgm",
-                                      "map.yaml", "rows.geojson", "trunks.csv"}));
+            (std::vector<std::string>{"agronav.yaml", "costmap.pgm", "costmap.yaml",
+                                      "graph.geojson", "map.pgm", "map.yaml", "rows.geojson",
+                                      "trunks.csv"}));
   EXPECT_EQ(entries(dir.path()), std::vector<std::string>{"orchard"});  // no temporaries left
   const OrchardMap back = load_map(out);
   expect_maps_equal(m, back);
@@ -359,6 +360,15 @@ TEST(MapDirectory, SaveThenLoadGivesTheSameMap) {
   const std::string text((std::istreambuf_iterator<char>(yaml)), std::istreambuf_iterator<char>());
   EXPECT_MESSAGE_HAS(text, "format_version: 1");
   EXPECT_MESSAGE_HAS(text, "costmap: costmap.pgm");
+  EXPECT_MESSAGE_HAS(text, "costmap_yaml: costmap.yaml");
+  // The cost YAML loads in Nav2's scale mode onto the occupancy's geometry, cell for cell.
+  const OccupancyGrid cost_occ = read_nav2_map((dir / "orchard/costmap.yaml").string());
+  ASSERT_EQ(cost_occ.geometry, m.cost.geometry);
+  for (std::size_t i = 0; i < m.cost.data.size(); ++i) {
+    const int c = m.cost.data[i];
+    const int want = c >= 254 ? 100 : static_cast<int>(std::lround(100.0 * c / 254.0));
+    ASSERT_EQ(cost_occ.data[i], want) << "cell " << i;
+  }
 
   // Saving again over the map replaces it, and a config can be read from its agronav.yaml.
   OrchardMap changed = m;

@@ -101,6 +101,12 @@ void write_nav2_map(const std::string& yaml_path, const OccupancyGrid& grid,
 
 /// Writes a cost map as an 8-bit grayscale image (top row first), value = Nav2 cost.
 void write_cost_image(const std::string& path, const CostMap& costmap);
+/// Writes the Nav2 map_server YAML that loads a cost image (written by write_cost_image, named
+/// `image_name` relative to the YAML) as an occupancy grid: `mode: scale`, `negate: 1`,
+/// `free_thresh: 0`, `occupied_thresh: 254/255`, so cost 0 reads 0, cost c in 1..253 reads
+/// round(100 c / 254) and 254 (lethal) and 255 (unknown: a PGM has no alpha) read 100.
+void write_cost_yaml(const std::string& yaml_path, const std::string& image_name,
+                     const GridGeometry& geometry);
 /// Reads a cost image written by write_cost_image onto the given geometry.
 CostMap read_cost_image(const std::string& path, const GridGeometry& geometry);
 
