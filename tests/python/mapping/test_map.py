@@ -100,6 +100,49 @@ def test_build_map_on_a_hand_made_orchard(tmp_path: Path):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["orchard"]
 
 
+def _nav2_map_io(yaml_path: Path) -> np.ndarray:
+    """Loads a map_server YAML + PGM as Nav2's map_io does (the Humble..Jazzy rule, in double,
+    strict comparisons): p = v/255 (1 - v/255 unless negate), occupied above occupied_thresh,
+    free below free_thresh, else trinary unknown or scale rint((p - free) / (occ - free) * 100).
+    Returns the (height, width) occupancy in agronav's row order (row 0 at the bottom)."""
+    doc = dict(line.split(": ", 1) for line in yaml_path.read_text().splitlines() if line)
+    raw = (yaml_path.parent / doc["image"]).read_bytes()
+    magic, w, h, maxval, rest = raw.split(maxsplit=4)
+    assert magic == b"P5" and maxval == b"255"
+    v = np.frombuffer(rest, np.uint8, int(w) * int(h)).reshape(int(h), int(w)).astype(float)
+    p = v / 255.0 if doc["negate"] == "1" else 1.0 - v / 255.0
+    occ_t, free_t = float(doc["occupied_thresh"]), float(doc["free_thresh"])
+    between = np.rint((p - free_t) / (occ_t - free_t) * 100.0) if doc["mode"] == "scale" else -1
+    out = np.where(p > occ_t, 100, np.where(p < free_t, 0, between))
+    return out[::-1].astype(np.int8)
+
+
+def test_costmap_yaml_loads_the_cost_map_in_nav2(tmp_path: Path):
+    cloud, _ = cylinder_orchard()
+    m = agronav.build_map(cloud)
+    m.save(tmp_path / "m")
+    cost = m.cost.data.astype(int)
+    assert {0, 254, 255} <= set(np.unique(cost)) and ((cost > 0) & (cost < 253)).any()
+    # Under costmap.yaml's mode a cost c reads round(100 c / 254); lethal and unknown read 100
+    # (a PGM has no alpha); the geometry is the occupancy's.
+    want = np.where(cost >= 254, 100, np.rint(cost * 100 / 254)).astype(np.int8)
+    grid, meta = agronav.read_nav2_map(tmp_path / "m/costmap.yaml")
+    assert meta.mode == "scale" and meta.negate
+    assert grid.geometry == m.occupancy.geometry
+    np.testing.assert_array_equal(grid.data, want)
+    np.testing.assert_array_equal(_nav2_map_io(tmp_path / "m/costmap.yaml"), want)
+    # Nav2's static layer (trinary_costmap: false, lethal_cost_threshold: 100) turns k into
+    # k >= 100 ? 254 : int(k / 100 * 254): agronav's cost within 2, lethal stays lethal.
+    k = grid.data.astype(float)
+    layer = np.where(k >= 100, 254, (k / 100 * 254).astype(int))
+    known = cost < 255
+    assert np.abs(layer[known] - cost[known]).max() <= 2
+    assert np.array_equal(layer[known] == 254, cost[known] == 254)
+    # The map's own map.yaml under the same reader gives its occupancy.
+    np.testing.assert_array_equal(_nav2_map_io(tmp_path / "m/map.yaml"), m.occupancy.data)
+    assert "\n  costmap_yaml: costmap.yaml" in (tmp_path / "m/agronav.yaml").read_text()
+
+
 def test_bad_input_raises_value_error(tmp_path: Path):
     with pytest.raises(ValueError, match="empty"):
         agronav.build_map(np.zeros((0, 3), np.float32))
@@ -163,8 +206,8 @@ def test_cli_map_writes_the_map_directory_and_reports_json(tmp_path: Path):
     assert rep["rows"] == 3 and rep["corridors"] == 2 and rep["components"] == 1
     assert list(rep["stage_ms"])[0] == "read" and list(rep["stage_ms"])[-1] == "save"
     assert sorted(p.name for p in (tmp_path / "m").iterdir()) == [
-        "agronav.yaml", "costmap.pgm", "graph.geojson", "map.pgm", "map.yaml", "rows.geojson",
-        "trunks.csv"]
+        "agronav.yaml", "costmap.pgm", "costmap.yaml", "graph.geojson", "map.pgm", "map.yaml",
+        "rows.geojson", "trunks.csv"]
     text = subprocess.run([exe, "map", tmp_path / "c.pcd", "-o", tmp_path / "m"],
                           capture_output=True, text=True, check=True).stdout
     for word in ("points", "trunks:", "rows:", "corridors:", "nodes", "edges", "component",
