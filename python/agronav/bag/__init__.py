@@ -27,6 +27,7 @@ from rosbags.typesys import Stores, get_typestore
 __all__ = [
     "POINTCLOUD2",
     "PATH",
+    "accumulate_cloud",
     "extract_cloud",
     "cloud_from_pointcloud2",
     "read_path_csv",
@@ -37,6 +38,7 @@ PathLike = Union[str, "os.PathLike[str]"]
 
 POINTCLOUD2 = "sensor_msgs/msg/PointCloud2"
 PATH = "nav_msgs/msg/Path"
+TF_MESSAGE = "tf2_msgs/msg/TFMessage"
 
 # sensor_msgs/msg/PointField datatypes that x, y, z may have (FLOAT32 = 7, FLOAT64 = 8).
 _FLOAT_TYPES = {7: "f4", 8: "f8"}
@@ -80,7 +82,9 @@ def cloud_from_pointcloud2(msg: Any, what: str = "PointCloud2") -> npt.NDArray[n
     if n == 0:
         return np.zeros((0, 3), np.float32)
     if row_step < width * step:
-        raise ValueError(f"{what}: row_step {row_step} is less than width {width} × point_step {step}")
+        raise ValueError(
+            f"{what}: row_step {row_step} is less than width {width} × point_step {step}"
+        )
     data = np.asarray(msg.data, dtype=np.uint8)
     need = (height - 1) * row_step + width * step
     if data.size < need:
@@ -133,6 +137,157 @@ def extract_cloud(
     return cloud
 
 
+def accumulate_cloud(
+    bag: PathLike, topic: str, *, frame: str = "map", tf_topics: tuple[str, ...] = ("/tf",),
+    static_tf_topics: tuple[str, ...] = ("/tf_static",),
+) -> npt.NDArray[np.float32]:
+    """Merge every ``sensor_msgs/msg/PointCloud2`` message of ``topic`` into one ``(N, 3)``
+    float32 cloud in ``frame`` [m], each scan moved by its tf pose at its header stamp.
+
+    Transforms come from the bag's ``tf2_msgs/msg/TFMessage`` topics (``/tf``, interpolated
+    between samples: linear in translation, slerp in rotation; ``/tf_static``, at any time); a
+    chain of frames is followed through their common ancestor, as tf2 does. A scan already in
+    ``frame`` is taken as it is. Raises ``ValueError`` naming the bag, topic and frames when a scan
+    has no transform to ``frame`` at its stamp, and as :func:`extract_cloud` for the topic.
+    """
+    path = _bag_path(bag)
+    where = f"bag '{bag}', topic '{topic}'"
+    tf = _TfBuffer()
+    scans: list[tuple[str, int, npt.NDArray[np.float32]]] = []
+    try:
+        with AnyReader([path], default_typestore=_TYPESTORE) as reader:
+            topics = reader.topics
+            if topic not in topics:
+                have = ", ".join(f"{t} ({i.msgtype})" for t, i in topics.items()) or "none"
+                raise ValueError(f"{where}: no such topic (the bag's topics: {have})")
+            info = topics[topic]
+            if info.msgtype != POINTCLOUD2:
+                raise ValueError(f"{where}: the messages are {info.msgtype}, not {POINTCLOUD2}")
+            if info.msgcount == 0:
+                raise ValueError(f"{where}: the topic holds no message")
+            tf_conns = [
+                c for c in reader.connections
+                if c.topic in tf_topics + static_tf_topics and c.msgtype == TF_MESSAGE
+            ]
+            conns = info.connections + tf_conns
+            for conn, _, raw in reader.messages(connections=conns):
+                msg: Any = reader.deserialize(raw, conn.msgtype)
+                if conn.msgtype == TF_MESSAGE:
+                    tf.add(msg, conn.topic in static_tf_topics)
+                    continue
+                k = len(scans)
+                pts = cloud_from_pointcloud2(msg, f"{where}, message {k}")
+                stamp = int(msg.header.stamp.sec) * 1_000_000_000 + int(msg.header.stamp.nanosec)
+                scans.append((msg.header.frame_id.lstrip("/"), stamp, pts))
+    except AnyReaderError as e:
+        raise ValueError(f"bag '{bag}': cannot be read: {e}") from None
+    target = frame.lstrip("/")
+    parts = []
+    for k, (src, stamp, pts) in enumerate(scans):
+        if src == target or len(pts) == 0:
+            parts.append(pts)
+            continue
+        T = tf.lookup(target, src, stamp)
+        if T is None:
+            raise ValueError(
+                f"{where}, message {k}: no transform from '{src}' to '{target}' at "
+                f"{stamp / 1e9:.9f} s in the bag's tf (frames: {', '.join(tf.frames()) or 'none'})"
+            )
+        moved = pts.astype(np.float64) @ T[:3, :3].T + T[:3, 3]
+        parts.append(moved.astype(np.float32))
+    cloud = np.concatenate(parts) if parts else np.zeros((0, 3), np.float32)
+    if len(cloud) == 0:
+        raise ValueError(f"{where}: the clouds hold no finite point")
+    return np.ascontiguousarray(cloud)
+
+
+class _TfBuffer:
+    """tf's transform tree from TFMessages: per child frame its parent and its samples."""
+
+    def __init__(self) -> None:
+        self.static: dict[str, tuple[str, npt.NDArray[np.float64]]] = {}
+        self.dynamic: dict[str, tuple[str, list[tuple[int, npt.NDArray[np.float64]]]]] = {}
+
+    def add(self, msg: Any, static: bool) -> None:
+        for t in msg.transforms:
+            child, parent = t.child_frame_id.lstrip("/"), t.header.frame_id.lstrip("/")
+            tr, q = t.transform.translation, t.transform.rotation
+            v = np.array([tr.x, tr.y, tr.z, q.x, q.y, q.z, q.w], dtype=np.float64)
+            if static:
+                self.static[child] = (parent, v)
+            else:
+                ns = int(t.header.stamp.sec) * 1_000_000_000 + int(t.header.stamp.nanosec)
+                self.dynamic.setdefault(child, (parent, []))[1].append((ns, v))
+
+    def frames(self) -> list[str]:
+        names = set(self.static) | set(self.dynamic)
+        names |= {p for p, _ in self.static.values()} | {p for p, _ in self.dynamic.values()}
+        return sorted(names)
+
+    def parent(self, child: str, ns: int) -> tuple[str, npt.NDArray[np.float64]] | None:
+        """The parent of ``child`` and T_parent_child (4 × 4) at ``ns``, or None."""
+        if child in self.static:
+            parent, v = self.static[child]
+            return parent, _matrix(v)
+        if child not in self.dynamic:
+            return None
+        parent, samples = self.dynamic[child]
+        samples.sort(key=lambda s: s[0])
+        stamps = [s[0] for s in samples]
+        i = int(np.searchsorted(stamps, ns))
+        if i < len(samples) and stamps[i] == ns:
+            return parent, _matrix(samples[i][1])
+        if i == 0 or i == len(samples):
+            return None  # extrapolation, which tf2 refuses too
+        (t0, a), (t1, b) = samples[i - 1], samples[i]
+        w = (ns - t0) / (t1 - t0)
+        v = np.concatenate([a[:3] + w * (b[:3] - a[:3]), _slerp(a[3:], b[3:], w)])
+        return parent, _matrix(v)
+
+    def lookup(self, target: str, source: str, ns: int) -> npt.NDArray[np.float64] | None:
+        """T_target_source (4 × 4) at ``ns`` through the frames' common ancestor, or None."""
+        up: dict[str, npt.NDArray[np.float64]] = {source: np.eye(4)}  # frame -> T_frame_source
+        f, M = source, np.eye(4)
+        while (p := self.parent(f, ns)) is not None and p[0] not in up:
+            f, M = p[0], p[1] @ M
+            up[f] = M
+        g, N = target, np.eye(4)  # N = T_g_target
+        seen = {target}
+        while g not in up:
+            p = self.parent(g, ns)
+            if p is None or p[0] in seen:
+                return None
+            g, N = p[0], p[1] @ N
+            seen.add(g)
+        return np.linalg.inv(N) @ up[g]
+
+
+def _matrix(v: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+    """4 × 4 transform of translation v[:3] and quaternion v[3:] (x, y, z, w)."""
+    x, y, z, w = v[3:] / np.linalg.norm(v[3:])
+    T = np.eye(4)
+    T[:3, :3] = [
+        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+    ]
+    T[:3, 3] = v[:3]
+    return T
+
+
+def _slerp(a: npt.NDArray[np.float64], b: npt.NDArray[np.float64], w: float
+           ) -> npt.NDArray[np.float64]:
+    a, b = a / np.linalg.norm(a), b / np.linalg.norm(b)
+    d = float(np.dot(a, b))
+    if d < 0:
+        b, d = -b, -d
+    if d > 0.9995:
+        q = a + w * (b - a)
+        return q / np.linalg.norm(q)
+    th = math.acos(d)
+    return (math.sin((1 - w) * th) * a + math.sin(w * th) * b) / math.sin(th)
+
+
 def read_path_csv(path: PathLike) -> npt.NDArray[np.float64]:
     """Read agronav's path CSV (header ``x,y,yaw,s``; ``agronav_plan plan -o``) as ``(M, 4)``
     float64 x [m], y [m], yaw [rad], s [m]. Raises ``ValueError`` naming the file and line."""
@@ -182,7 +337,9 @@ def write_path_bag(
     if storage not in plugins:
         raise ValueError(f"path bag '{bagdir}': storage '{storage}' is not sqlite3 or mcap")
     if os.path.lexists(bagdir):
-        raise ValueError(f"path bag '{bagdir}': already exists (a bag is written to a new directory)")
+        raise ValueError(
+            f"path bag '{bagdir}': already exists (a bag is written to a new directory)"
+        )
     ns = time.time_ns() if stamp_ns is None else int(stamp_ns)
     t = _TYPESTORE.types
     stamp = t["builtin_interfaces/msg/Time"](sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)

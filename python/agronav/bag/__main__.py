@@ -1,5 +1,6 @@
 # SPDX-License-Identifier: Apache-2.0
-"""``python -m agronav.bag extract BAG --topic TOPIC -o cloud.pcd [--index N]`` and
+"""``python -m agronav.bag extract BAG --topic TOPIC -o cloud.pcd [--index N | --accumulate
+[--frame map]]`` and
 ``python -m agronav.bag path path.csv -o BAGDIR [--frame map] [--topic /plan] [--storage S]``.
 
 Exits 0 on success and 2 on bad input or usage, with one line on stderr naming the bag, topic or
@@ -12,7 +13,7 @@ import argparse
 import sys
 
 from .. import write_cloud_pcd
-from . import extract_cloud, read_path_csv, write_path_bag
+from . import accumulate_cloud, extract_cloud, read_path_csv, write_path_bag
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -30,6 +31,11 @@ def main(argv: list[str] | None = None) -> int:
         "--index", type=int, default=-1,
         help="which message, in recording order (default -1: the last, the final map)",
     )
+    ex.add_argument(
+        "--accumulate", action="store_true",
+        help="merge every message of the topic, each moved into --frame by the bag's tf",
+    )
+    ex.add_argument("--frame", default="map", help="with --accumulate: the target frame (map)")
     pa = sub.add_parser("path", help="write agronav's path CSV as a nav_msgs/Path bag")
     pa.add_argument("csv", help="path CSV (x,y,yaw,s), as agronav_plan plan -o writes it")
     pa.add_argument("-o", "--output", required=True, help="rosbag2 directory to create")
@@ -39,7 +45,10 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     try:
         if args.command == "extract":
-            cloud = extract_cloud(args.bag, args.topic, index=args.index)
+            if args.accumulate:
+                cloud = accumulate_cloud(args.bag, args.topic, frame=args.frame)
+            else:
+                cloud = extract_cloud(args.bag, args.topic, index=args.index)
             write_cloud_pcd(args.output, cloud)
             print(f"{len(cloud)} points from '{args.topic}' -> {args.output}")
         else:

@@ -17,7 +17,7 @@ from rosbags.rosbag2 import StoragePlugin, Writer
 from rosbags.typesys import Stores, get_typestore
 
 import agronav
-from agronav.bag import cloud_from_pointcloud2, extract_cloud
+from agronav.bag import accumulate_cloud, cloud_from_pointcloud2, extract_cloud
 
 TS = get_typestore(Stores.ROS2_HUMBLE)
 T = TS.types
@@ -113,6 +113,64 @@ def test_a_cloud_bag_gives_the_same_map_as_the_pcd(tmp_path: Path, storage: str,
     inner = next(p for p in bag.iterdir() if p.suffix in (".db3", ".mcap"))
     np.testing.assert_array_equal(extract_cloud(inner, "/cloud_registered"), cloud)
     np.testing.assert_array_equal(extract_cloud(bag, "/cloud_registered", index=0), cloud[:1000])
+
+
+def _stamp(ns: int) -> Any:
+    return T["builtin_interfaces/msg/Time"](sec=ns // 10**9, nanosec=ns % 10**9)
+
+
+def _tf(parent: str, child: str, ns: int, xyz: np.ndarray, yaw: float) -> Any:
+    """A tf2_msgs/msg/TFMessage with one transform (yaw about +z)."""
+    tr = T["geometry_msgs/msg/Vector3"](x=float(xyz[0]), y=float(xyz[1]), z=float(xyz[2]))
+    q = T["geometry_msgs/msg/Quaternion"](x=0.0, y=0.0, z=math.sin(yaw / 2), w=math.cos(yaw / 2))
+    ts = T["geometry_msgs/msg/TransformStamped"](
+        header=T["std_msgs/msg/Header"](stamp=_stamp(ns), frame_id=parent), child_frame_id=child,
+        transform=T["geometry_msgs/msg/Transform"](translation=tr, rotation=q))
+    return T["tf2_msgs/msg/TFMessage"](transforms=[ts])
+
+
+def _rz(a: float) -> np.ndarray:
+    return np.array([[math.cos(a), -math.sin(a), 0], [math.sin(a), math.cos(a), 0], [0, 0, 1]])
+
+
+def test_accumulate_merges_scans_by_their_tf_poses(tmp_path: Path,
+                                                   orchard: agronav.SyntheticOrchard):
+    """The orchard as 4 scans in a moving lidar frame: map -> odom on /tf_static, odom -> lidar
+    on /tf every 2 s (the scans fall between samples: interpolated), back into map."""
+    cloud = orchard.cloud
+    map_odom = (np.array([1.0, -2.0, 0.0]), 0.5)
+
+    def odom_lidar(s: float) -> tuple[np.ndarray, float]:
+        return np.array([10.0 * s, 2.0 * s, 0.4]), 0.1 * s
+
+    tf_type = "tf2_msgs/msg/TFMessage"
+    with Writer(tmp_path / "acc", version=8, storage_plugin=StoragePlugin.MCAP) as w:
+        ctf = w.add_connection("/tf", tf_type, typestore=TS)
+        cst = w.add_connection("/tf_static", tf_type, typestore=TS)
+        ccl = w.add_connection("/cloud", CLOUD, typestore=TS)
+        w.write(cst, 1, TS.serialize_cdr(_tf("map", "odom", 0, *map_odom), tf_type))
+        for s in range(0, 11, 2):
+            msg = _tf("odom", "lidar", s * 10**9, *odom_lidar(s))
+            w.write(ctf, s * 10**9 + 1, TS.serialize_cdr(msg, tf_type))
+        for k, (s, chunk) in enumerate(zip([1.0, 3.5, 6.25, 9.0], np.array_split(cloud, 4))):
+            tr, yaw = odom_lidar(s)
+            rot = _rz(map_odom[1]) @ _rz(yaw)
+            local = (chunk.astype(np.float64) - (_rz(map_odom[1]) @ tr + map_odom[0])) @ rot
+            scan = pointcloud2(local.astype(np.float32))
+            scan.header = T["std_msgs/msg/Header"](stamp=_stamp(int(s * 1e9)), frame_id="lidar")
+            w.write(ccl, int(s * 1e9) + 5 + k, TS.serialize_cdr(scan, CLOUD))
+
+    out = run_bag("extract", tmp_path / "acc", "--topic", "/cloud", "--accumulate",
+                  "-o", tmp_path / "acc.pcd")
+    assert out.returncode == 0, out.stderr
+    merged = agronav.read_cloud(tmp_path / "acc.pcd")
+    assert merged.shape == cloud.shape
+    assert np.abs(merged - cloud).max() < 1e-3  # float32 scans 100 m from the lidar
+    m = agronav.build_map(merged)
+    assert len(m.rows) == len(orchard.truth.rows) and m.report.components == 1
+    assert abs(len(m.trunks) - len(orchard.truth.trees)) <= 2
+    with pytest.raises(ValueError, match="no transform from 'lidar' to 'base_link' at 1.0"):
+        accumulate_cloud(tmp_path / "acc", "/cloud", frame="base_link")
 
 
 def test_fields_at_any_offset_either_byte_order_and_float64():
