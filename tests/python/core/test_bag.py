@@ -26,7 +26,8 @@ STORAGES = {"sqlite3": StoragePlugin.SQLITE3, "mcap": StoragePlugin.MCAP}
 
 
 def pointcloud2(points: np.ndarray, *, big_endian: bool = False, float64: bool = False,
-                fields: tuple[str, ...] = ("x", "y", "z")) -> Any:
+                fields: tuple[str, ...] = ("x", "y", "z"), frame: str = "map",
+                stamp_ns: int = 100 * 10**9) -> Any:
     """A PointCloud2 as a lidar driver lays it out: intensity first, then z, x, y (each of the
     given names; FLOAT32 or FLOAT64), a ring field and padding, 4 rows with padded row_step."""
     kind = (">" if big_endian else "<") + ("f8" if float64 else "f4")
@@ -49,9 +50,9 @@ def pointcloud2(points: np.ndarray, *, big_endian: bool = False, float64: bool =
     flds += [pf(name=f, offset=offsets[f], datatype=dt, count=1) for f in ("z", "x", "y")
              if f in fields]
     flds.append(pf(name="ring", offset=4 + 3 * size, datatype=4, count=1))
-    stamp = T["builtin_interfaces/msg/Time"](sec=100, nanosec=0)
+    stamp = T["builtin_interfaces/msg/Time"](sec=stamp_ns // 10**9, nanosec=stamp_ns % 10**9)
     return T[CLOUD](
-        header=T["std_msgs/msg/Header"](stamp=stamp, frame_id="map"), height=height,
+        header=T["std_msgs/msg/Header"](stamp=stamp, frame_id=frame), height=height,
         width=width, fields=flds, is_bigendian=big_endian, point_step=step, row_step=row_step,
         data=buf, is_dense=False)
 
@@ -156,8 +157,7 @@ def test_accumulate_merges_scans_by_their_tf_poses(tmp_path: Path,
             tr, yaw = odom_lidar(s)
             rot = _rz(map_odom[1]) @ _rz(yaw)
             local = (chunk.astype(np.float64) - (_rz(map_odom[1]) @ tr + map_odom[0])) @ rot
-            scan = pointcloud2(local.astype(np.float32))
-            scan.header = T["std_msgs/msg/Header"](stamp=_stamp(int(s * 1e9)), frame_id="lidar")
+            scan = pointcloud2(local.astype(np.float32), frame="lidar", stamp_ns=int(s * 1e9))
             w.write(ccl, int(s * 1e9) + 5 + k, TS.serialize_cdr(scan, CLOUD))
 
     out = run_bag("extract", tmp_path / "acc", "--topic", "/cloud", "--accumulate",
