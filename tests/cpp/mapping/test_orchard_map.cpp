@@ -362,7 +362,7 @@ TEST(MapDirectory, SaveThenLoadGivesTheSameMap) {
   EXPECT_MESSAGE_HAS(text, "costmap: costmap.pgm");
   EXPECT_MESSAGE_HAS(text, "costmap_yaml: costmap.yaml");
   // The cost YAML loads in Nav2's scale mode onto the occupancy's geometry, cell for cell.
-  const OccupancyGrid cost_occ = read_nav2_map((dir / "orchard/costmap.yaml").string());
+  const OccupancyGrid cost_occ = read_nav2_map(dir / "orchard/costmap.yaml");
   ASSERT_EQ(cost_occ.geometry, m.cost.geometry);
   for (std::size_t i = 0; i < m.cost.data.size(); ++i) {
     const int c = m.cost.data[i];
