@@ -129,7 +129,7 @@ def extract_cloud(
                 raise ValueError(f"{where}: message index {index} is out of range ({count} held)")
             conn, raw = raws
             msg = reader.deserialize(raw, conn.msgtype)
-    except AnyReaderError as e:
+    except (AnyReaderError, OSError) as e:
         raise ValueError(f"bag '{bag}': cannot be read: {e}") from None
     cloud = cloud_from_pointcloud2(msg, where)
     if len(cloud) == 0:
@@ -179,7 +179,7 @@ def accumulate_cloud(
                 pts = cloud_from_pointcloud2(msg, f"{where}, message {k}")
                 stamp = int(msg.header.stamp.sec) * 1_000_000_000 + int(msg.header.stamp.nanosec)
                 scans.append((msg.header.frame_id.lstrip("/"), stamp, pts))
-    except AnyReaderError as e:
+    except (AnyReaderError, OSError) as e:
         raise ValueError(f"bag '{bag}': cannot be read: {e}") from None
     target = frame.lstrip("/")
     parts = []

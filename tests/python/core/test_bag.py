@@ -38,12 +38,13 @@ def pointcloud2(points: np.ndarray, *, big_endian: bool = False, float64: bool =
     height = 4 if n % 4 == 0 else 1
     width = n // height
     row_step = width * step + 8
-    buf = np.zeros(height * row_step, np.uint8)
-    rows = buf.reshape(height, row_step)[:, : width * step].reshape(n, step)
+    rows = np.zeros((n, step), np.uint8)
     rows[:, 0:4] = np.full(n, 42.0, "<f4").view(np.uint8).reshape(n, 4)
     for name, col in (("x", 0), ("y", 1), ("z", 2)):
         o = offsets[name]
         rows[:, o:o + size] = points[:, col].astype(kind).view(np.uint8).reshape(n, size)
+    buf = np.zeros((height, row_step), np.uint8)
+    buf[:, : width * step] = rows.reshape(height, width * step)
     pf = T["sensor_msgs/msg/PointField"]
     dt = 8 if float64 else 7
     flds = [pf(name="intensity", offset=0, datatype=7, count=1)]
@@ -54,7 +55,7 @@ def pointcloud2(points: np.ndarray, *, big_endian: bool = False, float64: bool =
     return T[CLOUD](
         header=T["std_msgs/msg/Header"](stamp=stamp, frame_id=frame), height=height,
         width=width, fields=flds, is_bigendian=big_endian, point_step=step, row_step=row_step,
-        data=buf, is_dense=False)
+        data=buf.reshape(-1), is_dense=False)
 
 
 def write_bag(path: Path, messages: dict[str, list[Any]], storage: str = "sqlite3",
@@ -188,7 +189,8 @@ def test_path_bag_reads_back_as_nav_msgs_path(tmp_path: Path):
     s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(xy, axis=0), axis=1))])
     csv = tmp_path / "path.csv"
     csv.write_text("x,y,yaw,s\n" + "".join(
-        f"{x!r},{y!r},{t!r},{d!r}\n" for (x, y), t, d in zip(xy, yaw, s)))
+        ",".join(repr(float(v)) for v in (x, y, t, d)) + "\n"
+        for (x, y), t, d in zip(xy, yaw, s)))
     out = run_bag("path", csv, "-o", tmp_path / "plan", "--frame", "odom")
     assert out.returncode == 0, out.stderr
     with AnyReader([tmp_path / "plan"]) as reader:
