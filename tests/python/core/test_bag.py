@@ -151,9 +151,9 @@ def test_accumulate_merges_scans_by_their_tf_poses(tmp_path: Path,
         cst = w.add_connection("/tf_static", tf_type, typestore=TS)
         ccl = w.add_connection("/cloud", CLOUD, typestore=TS)
         w.write(cst, 1, TS.serialize_cdr(_tf("map", "odom", 0, *map_odom), tf_type))
-        for s in range(0, 11, 2):
-            msg = _tf("odom", "lidar", s * 10**9, *odom_lidar(s))
-            w.write(ctf, s * 10**9 + 1, TS.serialize_cdr(msg, tf_type))
+        for sec in range(0, 11, 2):
+            msg = _tf("odom", "lidar", sec * 10**9, *odom_lidar(sec))
+            w.write(ctf, sec * 10**9 + 1, TS.serialize_cdr(msg, tf_type))
         for k, (s, chunk) in enumerate(zip([1.0, 3.5, 6.25, 9.0], np.array_split(cloud, 4))):
             tr, yaw = odom_lidar(s)
             rot = _rz(map_odom[1]) @ _rz(yaw)
