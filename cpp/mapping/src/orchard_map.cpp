@@ -477,8 +477,8 @@ void emit_report(YAML::Emitter& out, const BuildReport& r) {
 std::string agronav_yaml(const OrchardMap& m) {
   YAML::Emitter out;
   out << YAML::Comment(
-             "agronav map directory (open map.yaml in Nav2's map_server, graph.geojson in its "
-             "Route Server)")
+             "agronav map directory (open map.yaml and costmap.yaml in Nav2's map_server, "
+             "graph.geojson in its Route Server)")
       << YAML::BeginMap;
   emit(out, "format", "agronav-map");
   emit(out, "format_version", kMapFormatVersion);
