@@ -143,8 +143,10 @@ Eigen::Vector2d refine_direction(const std::vector<DirPair>& pairs, int peak) {
 /// where the rows are sparse (a few missing trees, rows close) that vote alone may prefer the
 /// direction across the rows. So the votes of all trunks within about 2.5 radii (the cells of
 /// `radius` around it) are summed, and the trunk takes the best direction of its own vote
-/// within 15° of the sum's: the rows of an area outvote one trunk's ambiguous neighbourhood, the
-/// trunk's own pairs still place the direction within that window (curved rows).
+/// within 15° of the sum's, provided its own links (its pairs with its neighbours) give that
+/// window at least a fifth of their strongest direction: the rows of an area outvote one trunk's
+/// ambiguous neighbourhood, a pole on a cross line keeps its line, and the trunk's own pairs
+/// still place the direction within the window (curved rows).
 std::vector<Eigen::Vector2d> local_directions(const std::vector<Eigen::Vector2d>& pos,
                                               const SpatialHash& hash, double radius) {
   const int n = static_cast<int>(pos.size());
@@ -156,9 +158,8 @@ std::vector<Eigen::Vector2d> local_directions(const std::vector<Eigen::Vector2d>
     return Cell(static_cast<long long>(std::floor(p.x() / radius)),
                 static_cast<long long>(std::floor(p.y() / radius)));
   };
-  auto pairs_of = [&](int i) { return direction_pairs(pos, hash.within(pos[i], radius), radius); };
   for (int i = 0; i < n; ++i) {
-    const DirHistogram h = histogram_of(pairs_of(i));
+    const DirHistogram h = histogram_of(direction_pairs(pos, hash.within(pos[i], radius), radius));
     const auto c = cell_of(pos[i]);
     auto& sum = cell_sum.try_emplace(c, DirHistogram{}).first->second;
     for (int k = 0; k < kBins; ++k) sum[k] += h[k];
@@ -167,7 +168,8 @@ std::vector<Eigen::Vector2d> local_directions(const std::vector<Eigen::Vector2d>
   constexpr double kOwnShare = 0.2;  // of its own links' strongest direction
   std::vector<Eigen::Vector2d> dir(n);
   for (int i = 0; i < n; ++i) {
-    const std::vector<DirPair> pairs = pairs_of(i);
+    const std::vector<int> nb = hash.within(pos[i], radius);
+    const std::vector<DirPair> pairs = direction_pairs(pos, nb, radius);
     if (pairs.empty()) {
       dir[i] = {1.0, 0.0};
       continue;
@@ -186,7 +188,7 @@ std::vector<Eigen::Vector2d> local_directions(const std::vector<Eigen::Vector2d>
     // The trunk's own links (its pairs with its neighbours) must support the area's direction:
     // a pole on a cross line between rows keeps the direction of its line.
     std::vector<DirPair> own_pairs;
-    for (int j : hash.within(pos[i], radius)) {
+    for (int j : nb) {
       if (j != i) append_pair(pos[i], pos[j], radius, &own_pairs);
     }
     const DirHistogram own = histogram_of(own_pairs);

@@ -98,6 +98,18 @@ def cloud_from_pointcloud2(msg: Any, what: str = "PointCloud2") -> npt.NDArray[n
     return np.ascontiguousarray(xyz[np.isfinite(xyz).all(axis=1)])
 
 
+def _cloud_topic(reader: AnyReader, topic: str, where: str) -> Any:
+    """The bag's information on ``topic``, which must hold ``sensor_msgs/msg/PointCloud2``."""
+    topics = reader.topics
+    if topic not in topics:
+        have = ", ".join(f"{t} ({i.msgtype})" for t, i in topics.items()) or "none"
+        raise ValueError(f"{where}: no such topic (the bag's topics: {have})")
+    info = topics[topic]
+    if info.msgtype != POINTCLOUD2:
+        raise ValueError(f"{where}: the messages are {info.msgtype}, not {POINTCLOUD2}")
+    return info
+
+
 def extract_cloud(
     bag: PathLike, topic: str, *, index: int = -1
 ) -> npt.NDArray[np.float32]:
@@ -114,13 +126,7 @@ def extract_cloud(
     where = f"bag '{bag}', topic '{topic}'"
     try:
         with AnyReader([path], default_typestore=_TYPESTORE) as reader:
-            topics = reader.topics
-            if topic not in topics:
-                have = ", ".join(f"{t} ({i.msgtype})" for t, i in topics.items()) or "none"
-                raise ValueError(f"{where}: no such topic (the bag's topics: {have})")
-            info = topics[topic]
-            if info.msgtype != POINTCLOUD2:
-                raise ValueError(f"{where}: the messages are {info.msgtype}, not {POINTCLOUD2}")
+            info = _cloud_topic(reader, topic, where)
             raws = _pick(reader.messages(connections=info.connections), index)
             if raws is None:
                 count = info.msgcount
@@ -156,13 +162,7 @@ def accumulate_cloud(
     scans: list[tuple[str, int, npt.NDArray[np.float32]]] = []
     try:
         with AnyReader([path], default_typestore=_TYPESTORE) as reader:
-            topics = reader.topics
-            if topic not in topics:
-                have = ", ".join(f"{t} ({i.msgtype})" for t, i in topics.items()) or "none"
-                raise ValueError(f"{where}: no such topic (the bag's topics: {have})")
-            info = topics[topic]
-            if info.msgtype != POINTCLOUD2:
-                raise ValueError(f"{where}: the messages are {info.msgtype}, not {POINTCLOUD2}")
+            info = _cloud_topic(reader, topic, where)
             if info.msgcount == 0:
                 raise ValueError(f"{where}: the topic holds no message")
             tf_conns = [
