@@ -44,6 +44,7 @@ find_package(PCL 1.10 REQUIRED COMPONENTS ${AGRONAV_PCL_COMPONENTS})
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(ompl 1.5 REQUIRED)  # Reeds–Shepp curves of coverage turns (libompl-dev)
 find_package(Threads REQUIRED)
 
 # --- the stages and the two libraries ----------------------------------------------------------
@@ -76,7 +77,7 @@ endforeach()
 target_include_directories(agronav PUBLIC $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(agronav
   PUBLIC Eigen3::Eigen
-  PRIVATE ${PCL_LIBRARIES} ${OpenCV_LIBS} yaml-cpp nlohmann_json::nlohmann_json Threads::Threads)
+  PRIVATE ${PCL_LIBRARIES} ${OpenCV_LIBS} ${OMPL_LIBRARIES} yaml-cpp nlohmann_json::nlohmann_json Threads::Threads)
 target_include_directories(agronav_eval PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/cpp/eval/include>)
 target_link_libraries(agronav_eval PUBLIC agronav)

@@ -22,6 +22,9 @@ function(agronav_add_stage stage)
       # PCL's include directories stay private to the stage, never reaching a consumer.
       target_include_directories(${target} SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
       target_compile_definitions(${target} PRIVATE ${PCL_DEFINITIONS})
+    elseif(dep STREQUAL "OMPL")
+      # OMPL (Reeds–Shepp curves) stays private too; its headers bring Boost's.
+      target_include_directories(${target} SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
     elseif(dep STREQUAL "OpenCV")
       target_include_directories(${target} SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
     else()

@@ -36,6 +36,8 @@ agronav_add_test(test_planner planning/test_planner.cpp)
 agronav_add_test(test_planner_parts planning/test_planner_parts.cpp)
 agronav_add_test(test_query_allocations planning/test_query_allocations.cpp)
 agronav_add_test(test_planner_queries planning/test_planner_queries.cpp)
+agronav_add_test(test_curves planning/test_curves.cpp)
+agronav_add_test(test_coverage planning/test_coverage.cpp)
 # eval
 agronav_add_test(test_synthetic eval/test_synthetic.cpp)
 agronav_add_test(test_metrics eval/test_metrics.cpp)
@@ -43,3 +45,6 @@ agronav_add_test(test_ransac eval/test_ransac.cpp)
 agronav_add_test(test_baselines eval/test_baselines.cpp)
 # The graph tests inspect the GeoJSON they write.
 target_link_libraries(test_graph PRIVATE nlohmann_json::nlohmann_json)
+# The curve tests compare with OMPL's own state spaces.
+target_include_directories(test_curves SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+target_link_libraries(test_curves PRIVATE ${OMPL_LIBRARIES})

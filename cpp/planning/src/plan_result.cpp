@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -268,6 +269,28 @@ void finish_ok(const std::string& planner, double length_m, PlanResult* r) {
   }
   for (const std::string& w : r->warnings) msg << "; warning: " << w;
   r->message = msg.str();
+}
+
+std::pair<double, Eigen::Vector2d> tightest_turn(const std::vector<Pose2D>& poses) {
+  double best = std::numeric_limits<double>::infinity();
+  Eigen::Vector2d where = Eigen::Vector2d::Zero();
+  std::size_t j = 0;
+  double s = 0.0;  // arc length from pose i to pose j
+  for (std::size_t i = 0; i + 1 < poses.size(); ++i) {
+    if (j < i) j = i, s = 0.0;
+    while (j + 1 < poses.size() && s < 0.3) {
+      s += std::hypot(poses[j + 1].x - poses[j].x, poses[j + 1].y - poses[j].y);
+      ++j;
+    }
+    if (s < 0.3) break;
+    const double turn = std::abs(std::remainder(poses[j].yaw_rad - poses[i].yaw_rad, 2 * M_PI));
+    if (turn > 1e-9 && s / turn < best) {
+      best = s / turn;
+      where = {poses[i].x, poses[i].y};
+    }
+    s -= std::hypot(poses[i + 1].x - poses[i].x, poses[i + 1].y - poses[i].y);
+  }
+  return {best, where};
 }
 
 }  // namespace agronav

@@ -175,29 +175,6 @@ struct Query {
   bool on_graph(std::size_t i) const { return !cands[i].empty(); }
 };
 
-/// Smallest turning radius along the poses (Δs / Δyaw over 0.3 m), and where.
-std::pair<double, Eigen::Vector2d> tightest_turn(const std::vector<Pose2D>& poses) {
-  double best = std::numeric_limits<double>::infinity();
-  Eigen::Vector2d where = Eigen::Vector2d::Zero();
-  std::size_t j = 0;
-  double s = 0.0;  // arc length from pose i to pose j
-  for (std::size_t i = 0; i + 1 < poses.size(); ++i) {
-    if (j < i) j = i, s = 0.0;
-    while (j + 1 < poses.size() && s < 0.3) {
-      s += std::hypot(poses[j + 1].x - poses[j].x, poses[j + 1].y - poses[j].y);
-      ++j;
-    }
-    if (s < 0.3) break;
-    const double turn = std::abs(std::remainder(poses[j].yaw_rad - poses[i].yaw_rad, 2 * M_PI));
-    if (turn > 1e-9 && s / turn < best) {
-      best = s / turn;
-      where = {poses[i].x, poses[i].y};
-    }
-    s -= std::hypot(poses[i + 1].x - poses[i].x, poses[i + 1].y - poses[i].y);
-  }
-  return {best, where};
-}
-
 std::string format_m(double v) {
   std::ostringstream os;
   os.precision(3);

@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "agronav/core/grid.hpp"
@@ -74,6 +75,10 @@ std::vector<Eigen::Vector2d> find_cusps(const std::vector<Pose2D>& poses);
 /// The same, and the path's length in the same pass over the poses (the sum of its steps in
 /// order, bit for bit what finish_ok computes) [m].
 std::vector<Eigen::Vector2d> find_cusps(const std::vector<Pose2D>& poses, double* length_m);
+
+/// The smallest turning radius along the poses (arc length over the change of yaw across each
+/// 0.3 m of path), and where it is; infinity on a straight path [m].
+std::pair<double, Eigen::Vector2d> tightest_turn(const std::vector<Pose2D>& poses);
 
 /// "(x, y)" as messages print a point.
 std::string format_point(const Eigen::Vector2d& p);

@@ -9,6 +9,7 @@
 #include "agronav/core/types.hpp"
 #include "agronav/mapping/orchard_map.hpp"
 #include "agronav/core/grid_search.hpp"
+#include "agronav/planning/coverage.hpp"
 #include "agronav/planning/plan_result.hpp"
 #include "agronav/planning/smoothing.hpp"
 
@@ -132,6 +133,16 @@ class Planner {
   /// corridor it lies in.
   PlanResult plan_through(const Pose2D& start, const Pose2D& goal,
                           const std::vector<Pose2D>& via) const;
+
+  /// A coverage route from `start`: every selected corridor driven once, end to end, in the
+  /// request's order, each turn between two corridors a headland turn of the turning radius
+  /// (Dubins curves forward only; Reeds–Shepp when reversing is allowed) that stays in free
+  /// space and out of every other corridor, or else a route over the graph that keeps the radius;
+  /// then to the goal when one is given. Poses every smoothing.resample_step_m (each piece in
+  /// equal steps), with the corridor and segment kind of each. A turn that cannot be driven
+  /// fails the query (kNoValidPath) with a message naming every such turn; bad requests (a
+  /// corridor or block that does not exist, non-finite poses) throw std::invalid_argument.
+  CoverageResult cover(const Pose2D& start, const CoverageRequest& request = {}) const;
 
   /// The cost map the planner plans on: the map's, with the robot's inscribed radius (253) and,
   /// with rows_are_walls, the tree-row lines (254) drawn in.
