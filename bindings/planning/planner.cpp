@@ -136,6 +136,60 @@ void bind_planner(py::module_& m) {
       .def_readonly("cusps", &PlanResult::cusps)
       .def_readonly("warnings", &PlanResult::warnings);
 
+  py::enum_<SegmentKind>(m, "SegmentKind", "What a pose of a coverage route is part of")
+      .value("ROW", SegmentKind::kRow)
+      .value("TURN", SegmentKind::kTurn)
+      .value("TRANSIT", SegmentKind::kTransit);
+
+  py::class_<CoverageMetrics>(m, "CoverageMetrics", "The figures of a coverage route")
+      .def_readonly("row_length_m", &CoverageMetrics::row_length_m)
+      .def_readonly("turn_length_m", &CoverageMetrics::turn_length_m)
+      .def_readonly("transit_length_m", &CoverageMetrics::transit_length_m)
+      .def_readonly("row_share", &CoverageMetrics::row_share)
+      .def_readonly("turns", &CoverageMetrics::turns)
+      .def_readonly("transits", &CoverageMetrics::transits)
+      .def_readonly("min_turn_radius_m", &CoverageMetrics::min_turn_radius_m)
+      .def_readonly("order_cost_m", &CoverageMetrics::order_cost_m,
+                    "the order's estimated headland travel, what order='shortest' minimises [m]");
+
+  py::class_<CoverageResult, PlanResult>(m, "CoverageResult",
+                                         "A coverage route: a PlanResult with the corridor and "
+                                         "segment kind of every pose")
+      .def_property_readonly(
+          "pose_corridor",
+          [](const CoverageResult& r) {
+            std::vector<int> v = r.pose_corridor;
+            const auto n = static_cast<py::ssize_t>(v.size());
+            return move_to_numpy(std::move(v), {n});
+          },
+          "(M,) int: the corridor each pose drives, -1 in turns and transits")
+      .def_property_readonly(
+          "pose_kind",
+          [](const CoverageResult& r) {
+            std::vector<std::uint8_t> v;
+            v.reserve(r.pose_kind.size());
+            for (const SegmentKind k : r.pose_kind) v.push_back(static_cast<std::uint8_t>(k));
+            const auto n = static_cast<py::ssize_t>(v.size());
+            return move_to_numpy(std::move(v), {n});
+          },
+          "(M,) uint8: each pose's SegmentKind (0 row, 1 turn, 2 transit)")
+      .def_readonly("order", &CoverageResult::order, "the corridors in the order driven")
+      .def_readonly("directions", &CoverageResult::directions,
+                    "+1: along the corridor's node order, -1 against it")
+      .def_readonly("metrics", &CoverageResult::metrics);
+
+  m.def("corridor_blocks", &corridor_blocks, py::arg("graph"),
+        "the corridors as blocks: runs side by side (each shares a row with the next), in order "
+        "across the rows");
+  m.def(
+      "parse_coverage_order",
+      [](const std::string& text) {
+        int skip = 0;
+        const CoverageOrder o = parse_coverage_order(text, &skip);
+        return py::make_tuple(std::string(to_string(o)), skip);
+      },
+      py::arg("text"), "('snake'|'skip'|'shortest'|'given', skip) from 'snake', 'skip:N', ...");
+
   py::class_<Planner, std::shared_ptr<Planner>>(m, "Planner",
                                                 "The row-centered planner over an OrchardMap")
       .def(py::init([](std::shared_ptr<OrchardMap> map, const py::object& config) {
@@ -172,6 +226,39 @@ void bind_planner(py::module_& m) {
           },
           py::arg("start"), py::arg("goal"), py::arg("via"),
           "through via poses (x, y, yaw): each yaw fixes the direction of travel there")
+      .def(
+          "cover",
+          [](const Planner& p, const py::object& start, const py::object& corridors,
+             const std::string& order, const py::object& goal, const py::object& blocks,
+             const py::object& region, const py::object& min_turning_radius_m,
+             bool allow_reverse, int exact_max_corridors) {
+            const Pose2D s = pose_from(start, "start");
+            CoverageRequest req;
+            req.order = parse_coverage_order(order, &req.skip);
+            if (!corridors.is_none()) req.corridors = corridors.cast<std::vector<int>>();
+            if (!blocks.is_none()) req.blocks = blocks.cast<std::vector<int>>();
+            req.region = points_from(region, "region");
+            if (!goal.is_none()) req.goal = pose_from(goal, "goal");
+            if (!min_turning_radius_m.is_none()) {
+              req.min_turning_radius_m = min_turning_radius_m.cast<double>();
+              if (!(req.min_turning_radius_m >= 0.0)) {
+                throw std::invalid_argument("min_turning_radius_m must be >= 0");
+              }
+            }
+            req.allow_reverse = allow_reverse;
+            req.exact_max_corridors = exact_max_corridors;
+            py::gil_scoped_release release;
+            return p.cover(s, req);
+          },
+          py::arg("start"), py::arg("corridors") = py::none(), py::arg("order") = "snake",
+          py::arg("goal") = py::none(), py::arg("blocks") = py::none(),
+          py::arg("region") = py::none(), py::arg("min_turning_radius_m") = py::none(),
+          py::arg("allow_reverse") = false, py::arg("exact_max_corridors") = 10,
+          "a coverage route from start (x, y, yaw): every selected corridor (all by default; or "
+          "by id, by block, or those whose midpoint lies in a (K, 2) region) driven once end to "
+          "end in order 'snake', 'skip:N', 'shortest' or 'given' (the corridors' order), joined "
+          "by headland turns of min_turning_radius_m (default: the config's; Dubins, or "
+          "Reeds-Shepp with allow_reverse), then to the goal when given")
       .def_property_readonly("config", &Planner::config)
       .def_property_readonly("notes", &Planner::notes)
       .def("planning_cost", &Planner::planning_cost,

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
-// `agronav_plan plan` (a route on a map directory) and `agronav_plan render` (a PNG of a map,
-// drawn by agronav::render_map).
+// `agronav_plan plan` (a route on a map directory), `agronav_plan cover` (a coverage route) and
+// `agronav_plan render` (a PNG of a map, drawn by agronav::render_map).
 #include <algorithm>
+#include <cstdint>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -60,7 +61,8 @@ Pose2D parse_pose(const std::string& text, const std::string& name) {
   return {v[0], v[1], v.size() == 3 ? v[2] : 0.0};
 }
 
-std::vector<Pose2D> read_path_csv(const std::string& path) {
+/// A path CSV's poses; a coverage route's `kind` column (row, turn, transit) into *kinds.
+std::vector<Pose2D> read_path_csv(const std::string& path, std::vector<std::uint8_t>* kinds) {
   std::ifstream in(path, std::ios::binary);
   if (!in) bad_argument("--path", "cannot read '" + path + "'");
   std::stringstream text;
@@ -72,9 +74,18 @@ std::vector<Pose2D> read_path_csv(const std::string& path) {
       bad_argument("--path", "'" + path + "' has no x,y,... header");
     }
     const int yaw = table.column({"yaw"});
+    const int kind = table.column({"kind"});
     for (const csv::Row& row : table.rows) {
       poses.push_back({csv::number(row, 0, "x", path), csv::number(row, 1, "y", path),
                        yaw < 0 ? 0.0 : csv::number(row, yaw, "yaw", path)});
+      if (kind < 0) continue;
+      const std::size_t at = static_cast<std::size_t>(kind);
+      const std::string k = at < row.fields.size() ? row.fields[at] : "";
+      if (k != "row" && k != "turn" && k != "transit") {
+        bad_argument("--path", "'" + path + "' line " + std::to_string(row.line) + ": kind '" +
+                                   k + "' is not row, turn or transit");
+      }
+      kinds->push_back(k == "row" ? 0 : (k == "turn" ? 1 : 2));
     }
   } catch (const std::invalid_argument& e) {
     bad_argument("--path", e.what());
@@ -130,6 +141,27 @@ void write_path_csv(const std::vector<Pose2D>& poses, const std::string& path) {
   if (!out) throw std::runtime_error("failed writing path CSV '" + path + "'");
 }
 
+/// A coverage route as CSV: x,y,yaw,s,corridor,kind (corridor -1 outside one; kind row, turn or
+/// transit).
+void write_coverage_csv(const CoverageResult& r, const std::string& path) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error("cannot write route CSV '" + path + "'");
+  out << csv::line({"x", "y", "yaw", "s", "corridor", "kind"});
+  const auto fixed = [](double v, int digits) {
+    char buf[48];
+    std::snprintf(buf, sizeof(buf), "%.*f", digits, v);
+    return std::string(buf);
+  };
+  double s = 0.0;
+  for (std::size_t i = 0; i < r.poses.size(); ++i) {
+    const Pose2D& p = r.poses[i];
+    if (i > 0) s += std::hypot(p.x - r.poses[i - 1].x, p.y - r.poses[i - 1].y);
+    out << csv::line({fixed(p.x, 4), fixed(p.y, 4), fixed(p.yaw_rad, 5), fixed(s, 4),
+                      std::to_string(r.pose_corridor[i]), to_string(r.pose_kind[i])});
+  }
+  if (!out) throw std::runtime_error("failed writing route CSV '" + path + "'");
+}
+
 namespace {
 
 struct PlanArgs {
@@ -169,6 +201,118 @@ PlannerConfig planner_config(const PlanArgs& a) {
                  e.what());
   }
   return c;
+}
+
+std::vector<int> parse_ids(const std::string& text, const std::string& name) {
+  std::vector<int> ids;
+  for (const double v : parse_numbers(text, name, 1, 100000, "a list of ids as 1,3,5")) {
+    if (v != std::floor(v) || v < 0 || v > 1e9) {
+      bad_argument(name, "expected a list of ids as 1,3,5, got '" + text + "'");
+    }
+    ids.push_back(static_cast<int>(v));
+  }
+  return ids;
+}
+
+/// `cover`: the planner settings of `plan` (shared PlanArgs), and what to cover.
+void add_cover_command(CLI::App& app) {
+  struct CoverArgs {
+    std::string map_dir, start, goal, out, corridors, blocks, order = "snake";
+    bool allow_reverse = false, json = false;
+    int exact_max = 10;
+  };
+  auto c = std::make_shared<CoverArgs>();
+  auto a = std::make_shared<PlanArgs>();
+  auto* cover = app.add_subcommand(
+      "cover", "Plan a coverage route: every corridor (or a chosen set) driven once");
+  cover->add_option("MAPDIR", c->map_dir, "map directory written by `agronav_plan map`")->required();
+  cover->add_option("--start", c->start, "start pose X,Y,YAW [m, m, rad]")->required();
+  cover->add_option("--goal", c->goal, "pose X,Y,YAW to end at after the last corridor");
+  cover->add_option("--corridors", c->corridors, "corridor ids to drive, as 1,3,5 (default: all)");
+  cover->add_option("--blocks", c->blocks, "or every corridor of these blocks, as 0,1");
+  cover->add_option("--order", c->order,
+                    "snake | skip:N | shortest | given (the --corridors order)");
+  cover->add_option("--min-turning-radius", a->min_turning_radius,
+                    "the robot's turning radius; turns are Dubins curves of it (default: the "
+                    "planner config's) [m]");
+  cover->add_flag("--allow-reverse", c->allow_reverse,
+                  "turns may reverse (Reeds-Shepp: three-point turns in short headlands)");
+  cover->add_option("--exact-max", c->exact_max,
+                    "--order shortest is exact up to this many corridors (at most 16)");
+  cover->add_option("-o,--output", c->out, "write the route as CSV (x,y,yaw,s,corridor,kind)");
+  cover->add_flag("--json", c->json, "print the result as JSON (without the poses)");
+  cover->add_option("--planner-config", a->planner_config,
+                    "planner settings as YAML (see dump-config --planner)");
+  cover->add_option("--robot-radius", a->robot_radius,
+                    "robot radius: cells this near an obstacle are inscribed [m]");
+  cover->add_option("--footprint", a->footprint,
+                    "robot outline as Nav2's footprint, \"[[x, y], ...]\" [m]");
+  cover->add_flag("--allow-unknown", a->allow_unknown, "unknown (unseen) cells are passable");
+  cover->callback([a, c] {
+    CoverageRequest req;
+    try {
+      req.order = parse_coverage_order(c->order, &req.skip);
+    } catch (const std::invalid_argument& e) {
+      bad_argument("--order", e.what());
+    }
+    const Pose2D start = parse_pose(c->start, "--start");
+    if (!c->goal.empty()) req.goal = parse_pose(c->goal, "--goal");
+    if (!c->corridors.empty()) req.corridors = parse_ids(c->corridors, "--corridors");
+    if (!c->blocks.empty()) req.blocks = parse_ids(c->blocks, "--blocks");
+    if (c->exact_max < 0) bad_argument("--exact-max", "must be >= 0");
+    req.exact_max_corridors = c->exact_max;
+    req.allow_reverse = c->allow_reverse;
+    // The transits over the graph (from the start, to the goal) round their corners by the
+    // same radius.
+    const PlannerConfig config = planner_config(*a);
+    req.min_turning_radius_m = config.min_turning_radius_m;
+    auto map = std::make_shared<const OrchardMap>(load_map(c->map_dir));
+    const Planner planner(map, config);
+    CoverageResult r;
+    try {
+      r = planner.cover(start, req);
+    } catch (const std::invalid_argument& e) {
+      bad_argument(!req.corridors.empty() ? "--corridors" : (!req.blocks.empty() ? "--blocks" : "cover"),
+                   e.what());
+    }
+    const CoverageMetrics& m = r.metrics;
+    if (c->json) {
+      const nlohmann::ordered_json j = {
+          {"status", to_string(r.status)},
+          {"message", r.message},
+          {"order", r.order},
+          {"directions", r.directions},
+          {"length_m", rounded(r.length_m, 1e3)},
+          {"row_length_m", rounded(m.row_length_m, 1e3)},
+          {"turn_length_m", rounded(m.turn_length_m, 1e3)},
+          {"transit_length_m", rounded(m.transit_length_m, 1e3)},
+          {"row_share", rounded(m.row_share, 1e4)},
+          {"turns", m.turns},
+          {"transits", m.transits},
+          {"min_turn_radius_m", std::isfinite(m.min_turn_radius_m) ? rounded(m.min_turn_radius_m, 1e3) : -1.0},
+          {"cusps", r.cusps},
+          {"time_ms", rounded(r.times.total_ms, 1e3)},
+          {"warnings", r.warnings}};
+      std::printf("%s\n", j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
+    } else if (r.ok()) {
+      std::string order;
+      for (std::size_t k = 0; k < r.order.size(); ++k) {
+        order += (k ? " " : "") + std::to_string(r.order[k]) + (r.directions[k] > 0 ? "+" : "-");
+      }
+      std::printf("status:   OK (cover, %s)\n", c->order.c_str());
+      std::printf("route:    %zu poses, %.2f m, %.1f %% in rows, %d turns, %d transits\n",
+                  r.poses.size(), r.length_m, 100.0 * m.row_share, m.turns, m.transits);
+      std::printf("order:    %s\n", order.c_str());
+      std::printf("tightest: %.2f m radius\n", m.min_turn_radius_m);
+      std::printf("time:     %.3f ms\n", r.times.total_ms);
+      for (const auto& w : r.warnings) std::printf("warning:  %s\n", w.c_str());
+    }
+    if (!r.ok()) {
+      if (!c->json) std::printf("%s: %s\n", to_string(r.status), r.message.c_str());
+      throw ExitRequest{kExitNoPath};
+    }
+    if (!c->out.empty()) write_coverage_csv(r, c->out);
+  });
 }
 
 }  // namespace
@@ -231,19 +375,23 @@ void add_plan_commands(CLI::App& app) {
     if (!a->out.empty()) write_path_csv(r.poses, a->out);
   });
 
+  add_cover_command(app);
+
   struct RenderArgs {
     std::string map_dir, path, start, goal, out;
   };
   auto ra = std::make_shared<RenderArgs>();
   auto* render = app.add_subcommand("render", "Draw a map directory (and a path) as a PNG");
   render->add_option("MAPDIR", ra->map_dir, "map directory")->required();
-  render->add_option("--path", ra->path, "path CSV (x,y,yaw,s) to draw");
+  render->add_option("--path", ra->path,
+                     "path CSV (x,y,yaw,s) to draw; a `cover` route's kind column colours its "
+                     "rows, turns and transits");
   render->add_option("--start", ra->start, "start pose X,Y,YAW to mark");
   render->add_option("--goal", ra->goal, "goal pose X,Y,YAW to mark");
   render->add_option("-o,--output", ra->out, "output PNG")->required();
   render->callback([ra] {
     RenderOverlay overlay;
-    if (!ra->path.empty()) overlay.path = read_path_csv(ra->path);
+    if (!ra->path.empty()) overlay.path = read_path_csv(ra->path, &overlay.path_kind);
     if (!ra->start.empty()) overlay.start = parse_pose(ra->start, "--start");
     if (!ra->goal.empty()) overlay.goal = parse_pose(ra->goal, "--goal");
     const OrchardMap map = load_map(ra->map_dir);

@@ -69,10 +69,20 @@ void draw_map_features(const OrchardMap& map, const Projection& px, int thick, c
 
 void draw_overlay(const RenderOverlay& o, const Projection& px, int thick, cv::Mat* img) {
   if (o.path.size() > 1) {
+    // One polyline per run of poses of one kind (a coverage route's rows, turns and transits).
+    const cv::Scalar colors[3] = {bgr(220, 20, 160), bgr(20, 170, 230), bgr(120, 70, 200)};
+    const bool kinds = o.path_kind.size() == o.path.size();
+    auto color_of = [&](std::size_t i) { return kinds ? std::min<int>(o.path_kind[i], 2) : 0; };
     std::vector<cv::Point> pts;
-    pts.reserve(o.path.size());
-    for (const auto& p : o.path) pts.push_back(px({p.x, p.y}));
-    cv::polylines(*img, pts, false, bgr(220, 20, 160), 2 * thick + 1, cv::LINE_AA);
+    for (std::size_t i = 0; i < o.path.size(); ++i) {
+      pts.push_back(px({o.path[i].x, o.path[i].y}));
+      const bool last = i + 1 == o.path.size();
+      if (last || color_of(i + 1) != color_of(i)) {
+        if (!last) pts.push_back(px({o.path[i + 1].x, o.path[i + 1].y}));  // runs meet
+        cv::polylines(*img, pts, false, colors[color_of(i)], 2 * thick + 1, cv::LINE_AA);
+        pts.clear();
+      }
+    }
   }
   for (const auto& v : o.via) {
     cv::circle(*img, px(v), 3 * thick + 3, bgr(250, 190, 20), cv::FILLED, cv::LINE_AA);

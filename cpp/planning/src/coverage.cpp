@@ -162,7 +162,8 @@ struct Join {
   SegmentKind kind = SegmentKind::kTurn;
   std::vector<Pose2D> poses;
   double length_m = 0.0;
-  std::string why;  ///< when not ok
+  std::string why;      ///< when not ok
+  std::string warning;  ///< a transit from the start or to the goal tighter than the radius
 };
 
 class CoverageBuilder {
@@ -197,9 +198,10 @@ class CoverageBuilder {
                          std::vector<std::pair<int, int>>* out);
   double start_cost(const Pose2D& start, int i, int a) const;
   double goal_cost(int i, int a) const;
-  Join curve_join(const Pose2D& from, const Pose2D& to, bool lead_room) const;
+  Join curve_join(const Pose2D& from, const Pose2D& to, bool exit_room, bool entry_room) const;
   Join join(int i, int a, int j, int b);
-  Join transit(const Pose2D& from, const Pose2D& to, bool from_lane, bool to_lane) const;
+  Join transit(const Pose2D& from, const Pose2D& to, bool from_lane, bool to_lane,
+               bool accept_tight = false) const;
   std::vector<std::pair<int, int>> repair(std::vector<std::pair<int, int>> order,
                                           const Pose2D& start, std::vector<std::string>* blocked);
 
@@ -559,50 +561,65 @@ std::vector<std::pair<int, int>> CoverageBuilder::order_shortest(const Pose2D& s
 }
 
 /// The shortest valid curve from one pose to the next, trying straight run-outs of 0–3 m beyond
-/// the exit and before the entry so that a turn can use the depth of the headland.
-Join CoverageBuilder::curve_join(const Pose2D& from, const Pose2D& to, bool lead_room) const {
+/// a corridor's exit (exit_room) and before a corridor's entry (entry_room), so that a turn can
+/// use the depth of the headland.
+/// A robot that turns in place (radius 0) still gets a smooth turn where one fits: arcs of
+/// 0.45, 0.3 and 0.15 times the distance between the poses, else the straight line.
+Join CoverageBuilder::curve_join(const Pose2D& from, const Pose2D& to, bool exit_room,
+                                 bool entry_room) const {
   Join best;
-  if (!(radius_ > 0.0)) {
-    // A robot that turns in place: the straight line, if free.
-    std::vector<Pose2D> poses = resample_polyline({{from.x, from.y}, {to.x, to.y}}, step_);
-    if (poses_free(poses)) {
-      best.ok = true;
-      best.poses = std::move(poses);
-      best.length_m = std::hypot(to.x - from.x, to.y - from.y);
-    }
-    return best;
-  }
+  const double gap = std::hypot(to.x - from.x, to.y - from.y);
+  std::vector<double> radii{radius_};
+  if (!(radius_ > 0.0)) radii = {0.45 * gap, 0.3 * gap, 0.15 * gap};
   struct Candidate {
     double length;
     double e1, e2;
     Curve curve;
   };
-  std::vector<Candidate> cands;
-  const std::vector<double> runs = lead_room ? std::vector<double>{0.0, 1.0, 2.0, 3.0}
-                                             : std::vector<double>{0.0};
-  for (double e1 : runs) {
-    for (double e2 : runs) {
-      const Pose2D a{from.x + e1 * std::cos(from.yaw_rad), from.y + e1 * std::sin(from.yaw_rad), from.yaw_rad};
-      const Pose2D b{to.x - e2 * std::cos(to.yaw_rad), to.y - e2 * std::sin(to.yaw_rad), to.yaw_rad};
-      for (const Curve& c : dubins_curves(a, b, radius_)) cands.push_back({c.length_m() + e1 + e2, e1, e2, c});
-      if (req_.allow_reverse) {
-        const Curve c = reeds_shepp_curve(a, b, radius_);
-        cands.push_back({c.length_m() + e1 + e2, e1, e2, c});
+  const std::vector<double> runs{0.0, 1.0, 2.0, 3.0};
+  const std::vector<double> exit_runs = exit_room ? runs : std::vector<double>{0.0};
+  const std::vector<double> entry_runs = entry_room ? runs : std::vector<double>{0.0};
+  for (const double radius : radii) {
+    if (!(radius > 0.01)) continue;
+    std::vector<Candidate> cands;
+    for (double e1 : exit_runs) {
+      for (double e2 : entry_runs) {
+        const Pose2D a{from.x + e1 * std::cos(from.yaw_rad), from.y + e1 * std::sin(from.yaw_rad),
+                       from.yaw_rad};
+        const Pose2D b{to.x - e2 * std::cos(to.yaw_rad), to.y - e2 * std::sin(to.yaw_rad), to.yaw_rad};
+        for (const Curve& c : dubins_curves(a, b, radius)) {
+          cands.push_back({c.length_m() + e1 + e2, e1, e2, c});
+        }
+        if (req_.allow_reverse) {
+          const Curve c = reeds_shepp_curve(a, b, radius);
+          cands.push_back({c.length_m() + e1 + e2, e1, e2, c});
+        }
       }
     }
+    std::stable_sort(cands.begin(), cands.end(),
+                     [](const Candidate& x, const Candidate& y) { return x.length < y.length; });
+    for (const Candidate& c : cands) {
+      Curve full = c.curve;
+      if (c.e1 > 0.0) full.segments.insert(full.segments.begin(), {0, c.e1});
+      if (c.e2 > 0.0) full.segments.push_back({0, c.e2});
+      std::vector<Pose2D> poses = sample_curve(full, from, step_);
+      if (!poses_free(poses)) continue;
+      poses.back() = to;  // the curve ends there up to rounding
+      best.ok = true;
+      best.poses = std::move(poses);
+      best.length_m = c.length;
+      return best;
+    }
   }
-  std::stable_sort(cands.begin(), cands.end(),
-                   [](const Candidate& x, const Candidate& y) { return x.length < y.length; });
-  for (const Candidate& c : cands) {
-    Curve full = c.curve;
-    if (c.e1 > 0.0) full.segments.insert(full.segments.begin(), {0, c.e1});
-    if (c.e2 > 0.0) full.segments.push_back({0, c.e2});
-    std::vector<Pose2D> poses = sample_curve(full, from, step_);
-    if (!poses_free(poses)) continue;
-    poses.back() = to;  // the curve ends there up to rounding
-    best.ok = true;
-    best.poses = std::move(poses);
-    best.length_m = c.length;
+  if (!(radius_ > 0.0)) {  // a robot that turns in place: the straight line, if free
+    std::vector<Pose2D> poses = resample_polyline({{from.x, from.y}, {to.x, to.y}}, step_);
+    if (poses_free(poses)) {
+      best.ok = true;
+      best.poses = std::move(poses);
+      best.length_m = gap;
+      return best;
+    }
+    best.why = "no free line or arc fits the headland";
     return best;
   }
   best.why = "no turn of radius " + format_m(radius_) + " m fits the headland";
@@ -614,8 +631,10 @@ Join CoverageBuilder::curve_join(const Pose2D& from, const Pose2D& to, bool lead
 /// (from_lane, to_lane) is planned from heading_lead_m inside the corridor, so that the route
 /// leaves and reaches it straight along the corridor rather than turning back at the graph's
 /// dead end; the piece inside the corridor is cut off again (the corridor's own poses cover it).
+/// With accept_tight (the start's and the goal's transits) a turn tighter than the radius is a
+/// warning, not a refusal: those legs follow the planner's own min_turning_radius_m.
 Join CoverageBuilder::transit(const Pose2D& from, const Pose2D& to, bool from_lane,
-                              bool to_lane) const {
+                              bool to_lane, bool accept_tight) const {
   Join j;
   j.kind = SegmentKind::kTransit;
   const double lead = planner_.config().heading_lead_m;
@@ -658,7 +677,10 @@ Join CoverageBuilder::transit(const Pose2D& from, const Pose2D& to, bool from_la
     const double tight = tightest_turn(poses).first;
     if (tight < 0.95 * radius_) {
       j.why = "the route over the graph turns at a radius of " + format_m(tight) + " m";
-      return j;
+      if (!accept_tight) return j;
+      j.warning = "the way " + std::string(from_lane ? "to the goal" : "from the start") +
+                  " turns at a radius of " + format_m(tight) + " m, tighter than " +
+                  format_m(radius_) + " m (PlannerConfig.min_turning_radius_m rounds its corners)";
     }
   }
   j.ok = true;
@@ -675,7 +697,7 @@ Join CoverageBuilder::join(int i, int a, int j, int b) {
   if (it != joins_.end()) return it->second;
   const Pose2D& from = lanes_[i].exit[dir_index(a)];
   const Pose2D& to = lanes_[j].entry[dir_index(b)];
-  Join out = curve_join(from, to, true);
+  Join out = curve_join(from, to, true, true);
   if (!out.ok) {
     Join t = transit(from, to, true, true);
     if (t.ok) {
@@ -797,8 +819,9 @@ CoverageResult CoverageBuilder::run(const Pose2D& start) {
   // From the start to the first corridor: a curve when one fits, else a route over the graph.
   const Pose2D& entry0 = lanes_[order[0].first].entry[dir_index(order[0].second)];
   if (std::hypot(entry0.x - start.x, entry0.y - start.y) > 1e-6) {
-    Join s = curve_join(start, entry0, false);
-    if (!s.ok) s = transit(start, entry0, false, true);
+    Join s = curve_join(start, entry0, false, true);
+    if (!s.ok) s = transit(start, entry0, false, true, true);
+    if (!s.warning.empty()) r.warnings.push_back(s.warning);
     if (!s.ok) return fail(PlanStatus::kNoValidPath, "cover: no way from the start to corridor " +
                                                          std::to_string(lanes_[order[0].first].id) + ": " + s.why);
     append(s.poses, SegmentKind::kTransit, -1);
@@ -820,8 +843,9 @@ CoverageResult CoverageBuilder::run(const Pose2D& start) {
   }
   if (req_.goal) {
     const Pose2D& exit = lanes_[order.back().first].exit[dir_index(order.back().second)];
-    Join g = curve_join(exit, *req_.goal, false);
-    if (!g.ok) g = transit(exit, *req_.goal, true, false);
+    Join g = curve_join(exit, *req_.goal, true, false);
+    if (!g.ok) g = transit(exit, *req_.goal, true, false, true);
+    if (!g.warning.empty()) r.warnings.push_back(g.warning);
     if (!g.ok) return fail(PlanStatus::kNoValidPath, "cover: no way from corridor " +
                                                          std::to_string(lanes_[order.back().first].id) +
                                                          " to the goal: " + g.why);

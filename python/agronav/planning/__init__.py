@@ -2,6 +2,9 @@
 """planning: online, per query: the row-centered planner and its grid searches."""
 
 from .planner import (
+    SEGMENT_KINDS,
+    CoverageMetrics,
+    CoverageResult,
     Method,
     Planner,
     PlannerConfig,
@@ -10,7 +13,9 @@ from .planner import (
     SmoothingConfig,
     StageTimes,
     ThetaStarConfig,
+    SegmentKind,
     astar,
+    corridor_blocks,
     dump_planner_config,
     inscribed_radius_m,
     load_planner_config,
@@ -18,7 +23,12 @@ from .planner import (
 )
 
 __all__ = [
+    "SEGMENT_KINDS",
+    "CoverageMetrics",
+    "CoverageResult",
     "Method",
+    "SegmentKind",
+    "corridor_blocks",
     "PlanResult",
     "PlanStatus",
     "Planner",

@@ -16,9 +16,11 @@ import numpy.typing as npt
 from .. import _core
 from .._core import (
     CostMap,
+    CoverageMetrics,
     ObstacleModel,
     OrchardMap,
     PlannerConfig,
+    SegmentKind,
     PlanStatus,
     SmoothingConfig,
     StageTimes,
@@ -26,10 +28,17 @@ from .._core import (
 )
 
 Method = Literal["agronav", "astar", "thetastar", "ransac"]
+#: The kind of each pose of a coverage route, by its ``pose_kind`` code.
+SEGMENT_KINDS = ("row", "turn", "transit")
 PoseLike = Union[Sequence[float], npt.ArrayLike]
 
 __all__ = [
+    "SEGMENT_KINDS",
+    "CoverageMetrics",
+    "CoverageResult",
     "Method",
+    "SegmentKind",
+    "corridor_blocks",
     "PlanResult",
     "PlanStatus",
     "Planner",
@@ -131,6 +140,56 @@ class PlanResult:
         )
 
 
+class CoverageResult(PlanResult):
+    """A coverage route (:meth:`Planner.cover`): a :class:`PlanResult` whose poses drive every
+    selected corridor once, with what each pose is part of.
+
+    Attributes:
+        pose_corridor: ``(M,)`` int array, the corridor each pose drives (``-1`` in turns and
+            transits).
+        pose_kind: ``(M,)`` uint8 array of :class:`SegmentKind` codes: 0 row, 1 turn, 2 transit
+            (``SEGMENT_KINDS[code]`` names them).
+        order: the corridors in the order driven.
+        directions: ``+1`` where a corridor is driven along its node order, ``-1`` against it.
+        metrics: :class:`CoverageMetrics` (row, turn and transit lengths, the share in rows, the
+            number of turns, the tightest turn, the order's estimated cost).
+    """
+
+    __slots__ = ("pose_corridor", "pose_kind")
+
+    def __init__(self, core_result: _core.CoverageResult) -> None:
+        super().__init__(core_result)
+        self.pose_corridor: np.ndarray = core_result.pose_corridor
+        self.pose_kind: np.ndarray = core_result.pose_kind
+
+    @property
+    def order(self) -> list[int]:
+        return list(self._r.order)
+
+    @property
+    def directions(self) -> list[int]:
+        return list(self._r.directions)
+
+    @property
+    def metrics(self) -> CoverageMetrics:
+        return self._r.metrics
+
+    def __repr__(self) -> str:
+        if not self.ok:
+            return f"CoverageResult({self.status.name}: {self.message!r})"
+        m = self.metrics
+        return (
+            f"CoverageResult(OK, {len(self.order)} corridors, length={self.length:.1f} m, "
+            f"{m.turns} turns, {100 * m.row_share:.0f} % in rows)"
+        )
+
+
+def corridor_blocks(graph: _core.TopoGraph) -> list[list[int]]:
+    """The graph's corridors as blocks: runs of corridors side by side (each shares a row with
+    the next), each in order across the rows; every corridor is in exactly one block."""
+    return [list(b) for b in _core.corridor_blocks(graph)]
+
+
 class Planner:
     """The row-centered planner over a built :class:`OrchardMap`.
 
@@ -197,6 +256,59 @@ class Planner:
             return PlanResult(self._p.plan(s, g, via_arr))
         # The baselines live in the evaluation library, on this planner's map and settings.
         return PlanResult(_core.plan_with(self._p, method, s, g, via_arr))
+
+    def cover(
+        self,
+        start: PoseLike,
+        corridors: Sequence[int] | None = None,
+        order: str = "snake",
+        *,
+        goal: PoseLike | None = None,
+        blocks: Sequence[int] | None = None,
+        region: npt.ArrayLike | None = None,
+        min_turning_radius_m: float | None = None,
+        allow_reverse: bool = False,
+        exact_max_corridors: int = 10,
+    ) -> CoverageResult:
+        """A route that drives every selected corridor once, end to end.
+
+        Args:
+            start: ``(x, y, yaw)`` where the robot is.
+            corridors: corridor ids to drive (for ``order="given"`` in that order); ``None``
+                selects every corridor, or those of ``blocks``, or those whose midpoint lies in
+                ``region``.
+            order: ``"snake"`` (the next corridor over), ``"skip:N"`` (every (N+1)-th first,
+                for a turning circle wider than the rows), ``"shortest"`` (least headland
+                travel; exact up to ``exact_max_corridors`` corridors, at most 16), or
+                ``"given"``.
+            goal: ``(x, y, yaw)`` to end at after the last corridor.
+            blocks: block indices (:func:`corridor_blocks`) whose corridors to drive.
+            region: ``(K, 2)`` polygon [m].
+            min_turning_radius_m: the robot's turning radius [m]; ``None`` takes the config's.
+                Turns are Dubins curves (forward only), or Reeds–Shepp with ``allow_reverse``.
+            allow_reverse: turns may reverse (three-point turns where the headland is short).
+            exact_max_corridors: ``order="shortest"`` is solved exactly up to this many.
+
+        Raises ``ValueError`` for a corridor or block that does not exist, a bad order or
+        non-finite poses. A turn that cannot be driven gives ``ok == False`` and a message naming
+        every such turn.
+        """
+        s = np.asarray(start, dtype=np.float64)
+        g = None if goal is None else np.asarray(goal, dtype=np.float64)
+        reg = None if region is None else np.asarray(region, dtype=np.float64)
+        return CoverageResult(
+            self._p.cover(
+                s,
+                None if corridors is None else [int(c) for c in corridors],
+                order,
+                g,
+                None if blocks is None else [int(b) for b in blocks],
+                reg,
+                min_turning_radius_m,
+                bool(allow_reverse),
+                int(exact_max_corridors),
+            )
+        )
 
     def __repr__(self) -> str:
         return f"Planner(usable_edges={self.usable_edges}, config={self.config!r})"

@@ -17,6 +17,8 @@ namespace agronav {
 /// What is drawn over the map.
 struct RenderOverlay {
   std::vector<Pose2D> path;             ///< drawn as a line when it has two or more poses
+  std::vector<std::uint8_t> path_kind;  ///< per pose of a coverage route: 0 row (magenta), 1 turn
+                                        ///< (cyan), 2 transit (violet); empty: all magenta
   std::optional<Pose2D> start;          ///< a marker with a heading tick
   std::optional<Pose2D> goal;           ///< a marker with a heading tick
   std::vector<Eigen::Vector2d> via;     ///< small markers [m]
