@@ -27,9 +27,16 @@ void bind_render(py::module_& m) {
   m.def(
       "render_map",
       [](const OrchardMap& map, const py::object& path, const py::object& start,
-         const py::object& goal, const py::object& via, int max_side_px) {
+         const py::object& goal, const py::object& via, int max_side_px,
+         const py::object& path_kind) {
         RenderOverlay o;
         o.path = poses_from(path);
+        if (!path_kind.is_none()) {
+          o.path_kind = path_kind.cast<std::vector<std::uint8_t>>();
+          if (o.path_kind.size() != o.path.size()) {
+            throw std::invalid_argument("render_map: path_kind needs one kind per pose of path");
+          }
+        }
         if (!start.is_none()) o.start = pose_from(start, "start");
         if (!goal.is_none()) o.goal = pose_from(goal, "goal");
         o.via = points_from(via, "via");
@@ -44,8 +51,9 @@ void bind_render(py::module_& m) {
       },
       py::arg("map"), py::arg("path") = py::none(), py::arg("start") = py::none(),
       py::arg("goal") = py::none(), py::arg("via") = py::none(),
-      py::arg("max_side_px") = RenderOverlay{}.max_side_px,
-      "The map (and a path) as an (H, W, 3) uint8 RGB image, top row first");
+      py::arg("max_side_px") = RenderOverlay{}.max_side_px, py::arg("path_kind") = py::none(),
+      "The map (and a path) as an (H, W, 3) uint8 RGB image, top row first; path_kind (one "
+      "code per pose: 0 row, 1 turn, 2 transit) colours a coverage route");
   m.def(
       "write_png",
       [](const py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>& rgb,

@@ -7,7 +7,7 @@ import numpy
 import numpy.typing
 import os
 import typing
-__all__: list[str] = ['BuildReport', 'CloudInfo', 'CloudStats', 'CloudStatsConfig', 'Corridor', 'CostMap', 'GraphConfig', 'GridConfig', 'GridGeometry', 'GroundConfig', 'GroundModel', 'MapConfig', 'MapMetadata', 'MapMode', 'MidlineEstimate', 'ObstacleModel', 'OccupancyGrid', 'OrchardBlockSpec', 'OrchardCorridor', 'OrchardMap', 'OrchardRow', 'OrchardSpec', 'OrchardTree', 'OrchardTruth', 'PathMetrics', 'PathMetricsConfig', 'PlanResult', 'PlanStatus', 'Planner', 'PlannerConfig', 'PoleConfig', 'RansacConfig', 'RowFitConfig', 'RowLineFit', 'SmoothingConfig', 'StageTimes', 'Summary', 'ThetaStarConfig', 'TopoGraph', 'TreeRow', 'TrunkDetectorConfig', 'TrunkStats', 'astar', 'build_costmap', 'build_graph', 'build_map', 'build_map_from_occupancy', 'build_map_from_rows', 'build_map_from_trees', 'build_occupancy', 'clearance_profile', 'cloud_stats', 'corridor_coverage', 'count_crossings', 'detect_trunks', 'dump_map_config', 'dump_planner_config', 'estimate_ground', 'estimate_midline', 'evaluate_path_arrays', 'extract_poles', 'fit_rows', 'inscribed_radius_m', 'inspect_cloud', 'linear_cost', 'lio_sam_apple_reference', 'load_map', 'load_map_config', 'load_planner_config', 'lonlat_to_local', 'orchard_ground_height', 'orchard_preset', 'orchard_preset_names', 'parse_map_config', 'parse_planner_config', 'plan_with', 'polyline_length', 'ransac_midline_plan', 'read_cloud', 'read_cost_image', 'read_nav2_map', 'read_route_graph_geojson', 'read_rows_geojson', 'read_tree_csv', 'read_tree_lines_geojson', 'reference_points', 'render_map', 'row_extent', 'save_map', 'simulate_orchard', 'summarize', 'theta_star', 'traversed_corridors_of', 'version', 'write_cloud_pcd', 'write_cost_image', 'write_nav2_map', 'write_png', 'write_route_graph_geojson', 'write_rows_geojson']
+__all__: list[str] = ['BuildReport', 'CloudInfo', 'CloudStats', 'CloudStatsConfig', 'Corridor', 'CostMap', 'CoverageMetrics', 'CoverageResult', 'GraphConfig', 'GridConfig', 'GridGeometry', 'GroundConfig', 'GroundModel', 'MapConfig', 'MapMetadata', 'MapMode', 'MidlineEstimate', 'ObstacleModel', 'OccupancyGrid', 'OrchardBlockSpec', 'OrchardCorridor', 'OrchardMap', 'OrchardRow', 'OrchardSpec', 'OrchardTree', 'OrchardTruth', 'PathMetrics', 'PathMetricsConfig', 'PlanResult', 'PlanStatus', 'Planner', 'PlannerConfig', 'PoleConfig', 'RansacConfig', 'RowFitConfig', 'RowLineFit', 'SegmentKind', 'SmoothingConfig', 'StageTimes', 'Summary', 'ThetaStarConfig', 'TopoGraph', 'TreeRow', 'TrunkDetectorConfig', 'TrunkStats', 'astar', 'build_costmap', 'build_graph', 'build_map', 'build_map_from_occupancy', 'build_map_from_rows', 'build_map_from_trees', 'build_occupancy', 'clearance_profile', 'cloud_stats', 'corridor_blocks', 'corridor_coverage', 'count_crossings', 'detect_trunks', 'dump_map_config', 'dump_planner_config', 'estimate_ground', 'estimate_midline', 'evaluate_path_arrays', 'extract_poles', 'fit_rows', 'inscribed_radius_m', 'inspect_cloud', 'linear_cost', 'lio_sam_apple_reference', 'load_map', 'load_map_config', 'load_planner_config', 'lonlat_to_local', 'orchard_ground_height', 'orchard_preset', 'orchard_preset_names', 'parse_coverage_order', 'parse_map_config', 'parse_planner_config', 'plan_with', 'polyline_length', 'ransac_midline_plan', 'read_cloud', 'read_cost_image', 'read_nav2_map', 'read_route_graph_geojson', 'read_rows_geojson', 'read_tree_csv', 'read_tree_lines_geojson', 'reference_points', 'render_map', 'row_extent', 'save_map', 'simulate_orchard', 'summarize', 'theta_star', 'traversed_corridors_of', 'version', 'write_cloud_pcd', 'write_cost_image', 'write_nav2_map', 'write_png', 'write_route_graph_geojson', 'write_rows_geojson']
 class ObstacleModel:
     """
     Which cost-map cells are obstacles (Nav2 lethal_from, allow_unknown)
@@ -2191,12 +2191,123 @@ class PlanResult:
     @property
     def warnings(self) -> list[str]:
         ...
+class SegmentKind:
+    """
+    What a pose of a coverage route is part of
+    
+    Members:
+    
+      ROW
+    
+      TURN
+    
+      TRANSIT
+    """
+    ROW: typing.ClassVar[SegmentKind]
+    TRANSIT: typing.ClassVar[SegmentKind]
+    TURN: typing.ClassVar[SegmentKind]
+    __members__: typing.ClassVar[dict[str, SegmentKind]]
+    @typing.overload
+    def __eq__(self, other: SegmentKind) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: SegmentKind) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class CoverageMetrics:
+    """
+    The figures of a coverage route
+    """
+    @property
+    def min_turn_radius_m(self) -> float:
+        ...
+    @property
+    def order_cost_m(self) -> float:
+        """
+        the order's estimated headland travel, what order='shortest' minimises [m]
+        """
+    @property
+    def row_length_m(self) -> float:
+        ...
+    @property
+    def row_share(self) -> float:
+        ...
+    @property
+    def transit_length_m(self) -> float:
+        ...
+    @property
+    def transits(self) -> int:
+        ...
+    @property
+    def turn_length_m(self) -> float:
+        ...
+    @property
+    def turns(self) -> int:
+        ...
+class CoverageResult(PlanResult):
+    """
+    A coverage route: a PlanResult with the corridor and segment kind of every pose
+    """
+    @property
+    def directions(self) -> list[int]:
+        """
+        +1: along the corridor's node order, -1 against it
+        """
+    @property
+    def metrics(self) -> CoverageMetrics:
+        ...
+    @property
+    def order(self) -> list[int]:
+        """
+        the corridors in the order driven
+        """
+    @property
+    def pose_corridor(self) -> numpy.typing.NDArray[numpy.int32]:
+        """
+        (M,) int: the corridor each pose drives, -1 in turns and transits
+        """
+    @property
+    def pose_kind(self) -> numpy.typing.NDArray[numpy.uint8]:
+        """
+        (M,) uint8: each pose's SegmentKind (0 row, 1 turn, 2 transit)
+        """
 class Planner:
     """
     The row-centered planner over an OrchardMap
     """
     def __init__(self, map: OrchardMap, config: typing.Any = None) -> None:
         ...
+    def cover(self, start: typing.Any, corridors: typing.Any = None, order: str = 'snake', goal: typing.Any = None, blocks: typing.Any = None, region: typing.Any = None, min_turning_radius_m: typing.Any = None, allow_reverse: bool = False, exact_max_corridors: typing.SupportsInt | typing.SupportsIndex = 10) -> CoverageResult:
+        """
+        a coverage route from start (x, y, yaw): every selected corridor (all by default; or by id, by block, or those whose midpoint lies in a (K, 2) region) driven once end to end in order 'snake', 'skip:N', 'shortest' or 'given' (the corridors' order), joined by headland turns of min_turning_radius_m (default: the config's; Dubins, or Reeds-Shepp with allow_reverse), then to the goal when given
+        """
     def plan(self, start: typing.Any, goal: typing.Any, via: typing.Any = None) -> PlanResult:
         ...
     def plan_through(self, start: typing.Any, goal: typing.Any, via: list) -> PlanResult:
@@ -2486,6 +2597,10 @@ def cloud_stats(cloud: typing.Annotated[numpy.typing.ArrayLike, numpy.float32], 
     """
     CloudStats of an (N, 3) cloud around the trunk centres [(x, y), ...] [m]
     """
+def corridor_blocks(graph: TopoGraph) -> list[list[int]]:
+    """
+    the corridors as blocks: runs side by side (each shares a row with the next), in order across the rows
+    """
 def corridor_coverage(path: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.c_contiguous"], centerline: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.c_contiguous"], radius_m: typing.SupportsFloat | typing.SupportsIndex, step_m: typing.SupportsFloat | typing.SupportsIndex = 0.25) -> float:
     ...
 def count_crossings(path: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.c_contiguous"], lines: collections.abc.Sequence[typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"]]) -> int:
@@ -2538,6 +2653,10 @@ def orchard_preset(name: str) -> OrchardSpec:
     """
 def orchard_preset_names() -> list[str]:
     ...
+def parse_coverage_order(text: str) -> tuple[str, int]:
+    """
+    ('snake'|'skip'|'shortest'|'given', skip) from 'snake', 'skip:N', ...
+    """
 def parse_map_config(text: str, source: str = '<string>') -> MapConfig:
     ...
 def parse_planner_config(text: str, source: str = '<string>') -> PlannerConfig:
@@ -2566,9 +2685,9 @@ def read_tree_lines_geojson(path: str, origin_lonlat: tuple[typing.SupportsFloat
     ...
 def reference_points(centerline: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.c_contiguous"], count: typing.SupportsInt | typing.SupportsIndex = 11) -> numpy.typing.NDArray[numpy.float64]:
     ...
-def render_map(map: OrchardMap, path: typing.Any = None, start: typing.Any = None, goal: typing.Any = None, via: typing.Any = None, max_side_px: typing.SupportsInt | typing.SupportsIndex = 2400) -> numpy.typing.NDArray[numpy.uint8]:
+def render_map(map: OrchardMap, path: typing.Any = None, start: typing.Any = None, goal: typing.Any = None, via: typing.Any = None, max_side_px: typing.SupportsInt | typing.SupportsIndex = 2400, path_kind: typing.Any = None) -> numpy.typing.NDArray[numpy.uint8]:
     """
-    The map (and a path) as an (H, W, 3) uint8 RGB image, top row first
+    The map (and a path) as an (H, W, 3) uint8 RGB image, top row first; path_kind (one code per pose: 0 row, 1 turn, 2 transit) colours a coverage route
     """
 def row_extent(line: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.c_contiguous"], trees: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.c_contiguous"]) -> numpy.typing.NDArray[numpy.float64]:
     """

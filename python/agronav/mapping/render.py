@@ -30,15 +30,18 @@ def render(
 
     Args:
         orchard_map: an OrchardMap.
-        result: a plan result whose poses are drawn (or give ``path``: ``(M, 3)`` x, y, yaw).
+        result: a plan result whose poses are drawn (or give ``path``: ``(M, 3)`` x, y, yaw);
+            a coverage result's rows, turns and transits in their own colours.
         start, goal: ``(x, y, yaw)`` markers with a heading tick; via: ``(K, 2)`` points [m].
         output: also write the image as a PNG there (the name must end in ``.png``).
         max_side_px: the longer image side [px] (at least one pixel per cell).
 
     Raises ``ValueError`` for a map without a cost map or an output that is not a ``.png``.
     """
+    kinds = None
     if result is not None and path is None:
         path = result.poses
+        kinds = getattr(result, "pose_kind", None)
     image = _core.render_map(
         orchard_map,
         None if path is None else np.asarray(path, dtype=np.float64),
@@ -46,6 +49,7 @@ def render(
         None if goal is None else np.asarray(goal, dtype=np.float64),
         None if via is None else np.asarray(via, dtype=np.float64),
         max_side_px,
+        None if kinds is None else [int(k) for k in kinds],
     )
     if output is not None:
         _core.write_png(image, str(output))

@@ -20,8 +20,8 @@ from .._core import (
     ObstacleModel,
     OrchardMap,
     PlannerConfig,
-    SegmentKind,
     PlanStatus,
+    SegmentKind,
     SmoothingConfig,
     StageTimes,
     ThetaStarConfig,
@@ -155,24 +155,25 @@ class CoverageResult(PlanResult):
             number of turns, the tightest turn, the order's estimated cost).
     """
 
-    __slots__ = ("pose_corridor", "pose_kind")
+    __slots__ = ("_c", "pose_corridor", "pose_kind")
 
     def __init__(self, core_result: _core.CoverageResult) -> None:
         super().__init__(core_result)
+        self._c = core_result
         self.pose_corridor: np.ndarray = core_result.pose_corridor
         self.pose_kind: np.ndarray = core_result.pose_kind
 
     @property
     def order(self) -> list[int]:
-        return list(self._r.order)
+        return list(self._c.order)
 
     @property
     def directions(self) -> list[int]:
-        return list(self._r.directions)
+        return list(self._c.directions)
 
     @property
     def metrics(self) -> CoverageMetrics:
-        return self._r.metrics
+        return self._c.metrics
 
     def __repr__(self) -> str:
         if not self.ok:
