@@ -198,7 +198,15 @@ void bind_rows_graph(py::module_& m) {
       py::arg("trunks"), py::arg("config") = RowFitConfig{});
   m.def("build_graph", &build_graph, py::arg("rows"), py::arg("config") = GraphConfig{},
         py::call_guard<py::gil_scoped_release>());
-  m.def("write_route_graph_geojson", &write_route_graph_geojson, py::arg("path"), py::arg("graph"),
+  m.def(
+      "write_route_graph_geojson",
+      [](const std::string& path, const TopoGraph& graph, double headland_speed_limit,
+         double headland_penalty) {
+        write_route_graph_geojson(path, graph, {headland_speed_limit, headland_penalty});
+      },
+      py::arg("path"), py::arg("graph"), py::arg("headland_speed_limit") = 0.0,
+      py::arg("headland_penalty") = 0.0, py::call_guard<py::gil_scoped_release>());
+  m.def("route_server_graph", &route_server_graph, py::arg("graph"), py::arg("spacing_m") = GraphConfig{}.route_spacing_m,
         py::call_guard<py::gil_scoped_release>());
   m.def("read_route_graph_geojson", &read_route_graph_geojson, py::arg("path"),
         py::call_guard<py::gil_scoped_release>());

@@ -66,21 +66,43 @@ std::vector<TreeRow> read_rows(const std::string& path);
 
 }  // namespace
 
-void write_route_graph_geojson(const std::string& path, const TopoGraph& graph) {
+namespace {
+
+/// A metadata value of the Route Server graph: not written when 0, refused when negative.
+bool metadata_value(double v, const char* name, const std::string& path) {
+  if (!(v >= 0.0) || !std::isfinite(v)) {
+    throw std::invalid_argument(path + ": the route graph's " + name +
+                                " must be a finite number >= 0 (0: not written)");
+  }
+  return v > 0.0;
+}
+
+}  // namespace
+
+void write_route_graph_geojson(const std::string& path, const TopoGraph& graph,
+                               const RouteGraphMetadata& metadata) {
+  const bool speed = metadata_value(metadata.headland_speed_limit, "headland speed_limit", path);
+  const bool penalty = metadata_value(metadata.headland_penalty, "headland penalty", path);
   const int n = static_cast<int>(graph.nodes.size());
-  // Each node's position within its corridor.
+  // Each node's corridor (-1: none) and position within it.
   std::vector<int> order(n, -1);
   for (const auto& c : graph.corridors) {
     for (std::size_t k = 0; k < c.nodes.size(); ++k) {
       if (c.nodes[k] >= 0 && c.nodes[k] < n) order[c.nodes[k]] = static_cast<int>(k);
     }
   }
+  auto corridor_of = [&](int i) {
+    return i < static_cast<int>(graph.node_corridor.size()) ? graph.node_corridor[i] : -1;
+  };
   ojson features = ojson::array();
   for (int i = 0; i < n; ++i) {
-    const int corridor =
-        i < static_cast<int>(graph.node_corridor.size()) ? graph.node_corridor[i] : -1;
-    ojson props{
-        {"id", i}, {"frame", "map"}, {"metadata", {{"corridor", corridor}, {"order", order[i]}}}};
+    const int corridor = corridor_of(i);
+    ojson meta{{"class", corridor >= 0 ? "corridor" : "headland"}};
+    if (corridor >= 0) {
+      meta["corridor"] = static_cast<unsigned>(corridor);
+      if (order[i] >= 0) meta["order"] = static_cast<unsigned>(order[i]);
+    }
+    ojson props{{"id", i}, {"frame", "map"}, {"metadata", meta}};
     features.push_back({{"type", "Feature"},
                         {"properties", props},
                         {"geometry", {{"type", "Point"}, {"coordinates", xy(graph.nodes[i])}}}});
@@ -90,11 +112,18 @@ void write_route_graph_geojson(const std::string& path, const TopoGraph& graph) 
     if (e.a < 0 || e.b < 0 || e.a >= n || e.b >= n) {
       throw std::runtime_error(path + ": graph edge refers to a node that does not exist");
     }
+    const int corridor = corridor_of(e.a) == corridor_of(e.b) ? corridor_of(e.a) : -1;
+    ojson meta{{"class", e.lateral ? "headland" : "corridor"}};
+    if (!e.lateral && corridor >= 0) meta["corridor"] = static_cast<unsigned>(corridor);
+    if (e.connector) meta["connector"] = true;
+    if (e.lateral && speed) meta["speed_limit"] = metadata.headland_speed_limit;
+    if (e.lateral && penalty) meta["penalty"] = metadata.headland_penalty;
     for (const auto& [s, t] : {std::pair{e.a, e.b}, std::pair{e.b, e.a}}) {
-      ojson props{{"id", id++},           {"startid", s},
-                  {"endid", t},           {"cost", e.length_m},
-                  {"overridable", false}, {"metadata", {{"lateral", e.lateral}}}};
-      if (e.connector) props["metadata"]["connector"] = true;
+      ojson props{{"id", id++},
+                  {"startid", s},
+                  {"endid", t},
+                  {"cost", e.length_m},
+                  {"metadata", meta}};
       ojson coords = ojson::array({ojson::array({xy(graph.nodes[s]), xy(graph.nodes[t])})});
       features.push_back({{"type", "Feature"},
                           {"properties", props},
@@ -144,6 +173,13 @@ struct GraphIn {
   std::vector<EdgeIn> edges;
 };
 
+/// An edge is lateral when its class is "headland", or (files of agronav 0.2) its metadata says
+/// `lateral: true`.
+bool is_lateral(const json& meta) {
+  if (meta.contains("class")) return meta["class"].get<std::string>() == "headland";
+  return meta.contains("lateral") && meta["lateral"].get<bool>();
+}
+
 /// Appends feature `f` to `in` when it is a node (Point) or an edge (MultiLineString,
 /// LineString); `where` names it.
 void add_graph_feature(const json& f, const std::string& where, GraphIn* in) {
@@ -172,7 +208,7 @@ void add_graph_feature(const json& f, const std::string& where, GraphIn* in) {
     in->edges.push_back({id, pr["startid"].get<long long>(), pr["endid"].get<long long>(),
                          pr.contains("cost") ? pr["cost"].get<double>() : 0.0,
                          pr.contains("cost"),
-                         meta.contains("lateral") && meta["lateral"].get<bool>(),
+                         is_lateral(meta),
                          meta.contains("connector") && meta["connector"].get<bool>()});
   }
 }

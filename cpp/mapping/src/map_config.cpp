@@ -34,9 +34,9 @@ static_assert(sizeof(TrunkDetectorConfig) == 280,
               "TrunkDetectorConfig changed: add the member to its table");
 static_assert(sizeof(RowFitConfig) == 48, "RowFitConfig changed: add the member to its table");
 static_assert(sizeof(GridConfig) == 112, "GridConfig changed: add the member to its table");
-static_assert(sizeof(GraphConfig) == 96, "GraphConfig changed: add the member to its table");
+static_assert(sizeof(GraphConfig) == 120, "GraphConfig changed: add the member to its table");
 static_assert(sizeof(PoleConfig) == 56, "PoleConfig changed: add the member to its table");
-static_assert(sizeof(MapConfig) == 592, "MapConfig changed: add the member to its table");
+static_assert(sizeof(MapConfig) == 616, "MapConfig changed: add the member to its table");
 #endif
 
 // Calls f(field) for every field of config C that is a key of its section (not a nested config).

@@ -20,6 +20,7 @@
 #include <optional>
 #include <nlohmann/json.hpp>
 #include <random>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -335,6 +336,7 @@ constexpr const char* kCostYaml = "costmap.yaml";
 constexpr const char* kTrunksCsv = "trunks.csv";
 constexpr const char* kRowsGeojson = "rows.geojson";
 constexpr const char* kGraphGeojson = "graph.geojson";
+constexpr const char* kPlanningGraphGeojson = "planning_graph.geojson";
 constexpr const char* kAgronavYaml = "agronav.yaml";
 
 std::string random_suffix() {
@@ -474,7 +476,34 @@ void emit_report(YAML::Emitter& out, const BuildReport& r) {
   out << YAML::EndSeq << YAML::EndMap;
 }
 
-std::string agronav_yaml(const OrchardMap& m) {
+// The Route Server graph's section: its file, counts and connected components. Nav2 fails the
+// routes between components without a word of why, so each is listed with its corridors, and
+// every component but the largest with its node ids in graph.geojson.
+void emit_route_graph(YAML::Emitter& out, const TopoGraph& route) {
+  out << YAML::Key << "route_graph" << YAML::Value << YAML::BeginMap;
+  emit(out, "file", kGraphGeojson);
+  emit(out, "nodes", route.nodes.size());
+  emit(out, "edges", route.edges.size());
+  out << YAML::Comment("undirected; the file has two directed edge features per edge");
+  const auto comps = route.components();
+  out << YAML::Key << "components" << YAML::Value << YAML::BeginSeq;
+  for (std::size_t k = 0; k < comps.size(); ++k) {
+    std::set<int> corridors;
+    for (int v : comps[k]) {
+      if (route.node_corridor[v] >= 0) corridors.insert(route.node_corridor[v]);
+    }
+    out << YAML::BeginMap;
+    emit(out, "nodes", comps[k].size());
+    out << YAML::Key << "corridors" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    for (int c : corridors) out << c;
+    out << YAML::EndSeq;
+    if (k > 0) out << YAML::Key << "node_ids" << YAML::Value << YAML::Flow << comps[k];
+    out << YAML::EndMap;
+  }
+  out << YAML::EndSeq << YAML::EndMap;
+}
+
+std::string agronav_yaml(const OrchardMap& m, const TopoGraph& route) {
   YAML::Emitter out;
   out << YAML::Comment(
              "agronav map directory (open map.yaml and costmap.yaml in Nav2's map_server, "
@@ -492,7 +521,11 @@ std::string agronav_yaml(const OrchardMap& m) {
   emit(out, "trunks", kTrunksCsv);
   emit(out, "rows", kRowsGeojson);
   emit(out, "graph", kGraphGeojson);
-  out << YAML::Comment("Nav2 Route Server GeoJSON") << YAML::EndMap;
+  out << YAML::Comment("Nav2 Route Server GeoJSON, nodes every graph.route_spacing_m");
+  emit(out, "planning_graph", kPlanningGraphGeojson);
+  out << YAML::Comment("agronav's own planning graph (edges <= graph.l_max_m), same format")
+      << YAML::EndMap;
+  emit_route_graph(out, route);
   out << YAML::Key << "costmap" << YAML::Value << YAML::BeginMap;
   emit(out, "image", kCostImage);
   out << YAML::Comment("8-bit, top row first, the geometry of map.yaml");
@@ -512,7 +545,8 @@ std::string agronav_yaml(const OrchardMap& m) {
   return std::string(out.c_str()) + "\n";
 }
 
-void parse_agronav_yaml(const std::string& path, OrchardMap* m) {
+// Reads agronav.yaml into *m and returns its format_version.
+int parse_agronav_yaml(const std::string& path, OrchardMap* m) {
   YAML::Node doc;
   try {
     doc = YAML::LoadFile(path);
@@ -568,6 +602,7 @@ void parse_agronav_yaml(const std::string& path, OrchardMap* m) {
   } catch (const YAML::Exception& e) {
     throw std::invalid_argument(std::string("malformed report: ") + e.what());
   }
+  return version;
 }
 
 // map.yaml and agronav.yaml describe one map: the grid's resolution is the config's, and the graph
@@ -676,8 +711,12 @@ void write_map_files(const OrchardMap& map, const fs::path& tmp) {
   write_cost_yaml((tmp / kCostYaml).string(), kCostImage, map.cost.geometry);
   write_text(tmp / kTrunksCsv, trunks_csv(map.trunks));
   write_rows_geojson((tmp / kRowsGeojson).string(), map.rows);
-  write_route_graph_geojson((tmp / kGraphGeojson).string(), map.graph);
-  write_text(tmp / kAgronavYaml, agronav_yaml(map));  // last: its presence marks a complete map
+  write_route_graph_geojson((tmp / kPlanningGraphGeojson).string(), map.graph);
+  const GraphConfig& gc = map.config.graph;
+  const TopoGraph route = route_server_graph(map.graph, gc.route_spacing_m);
+  write_route_graph_geojson((tmp / kGraphGeojson).string(), route,
+                            {gc.route_headland_speed_limit, gc.route_headland_penalty});
+  write_text(tmp / kAgronavYaml, agronav_yaml(map, route));  // last: it marks a complete map
 }
 
 }  // namespace
@@ -823,13 +862,26 @@ OrchardMap load_map(const std::string& dir) {
       throw std::invalid_argument("map directory '" + dir + "': file '" + file + "': " + e.what());
     }
   };
+  int version = 0;
+  step(kAgronavYaml, [&](const std::string& p) { version = parse_agronav_yaml(p, &m); });
   step(kOccupancyYaml, [&](const std::string& p) { m.occupancy = read_nav2_map(p); });
   step(kCostImage,
        [&](const std::string& p) { m.cost = read_cost_image(p, m.occupancy.geometry); });
   step(kTrunksCsv, [&](const std::string& p) { m.trunks = parse_trunks_csv(read_text(p)); });
   step(kRowsGeojson, [&](const std::string& p) { m.rows = read_rows_geojson(p); });
-  step(kGraphGeojson, [&](const std::string& p) { m.graph = read_route_graph_geojson(p); });
-  step(kAgronavYaml, [&](const std::string& p) { parse_agronav_yaml(p, &m); });
+  // Format 1 kept the planning graph in graph.geojson; from format 2 that file is the Route Server
+  // graph (read here only to check it) and the planning graph has a file of its own.
+  if (version >= 2) {
+    if (!fs::is_regular_file(d / kPlanningGraphGeojson, ec)) {
+      throw std::invalid_argument("map directory '" + dir + "': missing file '" +
+                                  kPlanningGraphGeojson + "'");
+    }
+    step(kGraphGeojson, [&](const std::string& p) { read_route_graph_geojson(p); });
+    step(kPlanningGraphGeojson,
+         [&](const std::string& p) { m.graph = read_route_graph_geojson(p); });
+  } else {
+    step(kGraphGeojson, [&](const std::string& p) { m.graph = read_route_graph_geojson(p); });
+  }
   step(kOccupancyYaml, [&](const std::string&) { check_agreement(m); });
   for (const TreeRow& r : m.rows) {
     for (int id : r.trunk_ids) {

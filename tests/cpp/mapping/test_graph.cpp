@@ -360,22 +360,119 @@ TEST(GraphGeoJson, RoundTripGivesAnEqualGraphInTheRouteServerFormat) {
   for (const auto& ft : doc["features"]) {
     const auto& pr = ft["properties"];
     EXPECT_TRUE(ids.insert(pr["id"].get<long long>()).second) << "ids share one id space";
+    const auto& meta = pr["metadata"];
+    // Stable types for Nav2's metadata (an int >= 0 loads unsigned, -1 signed): a corridor id is
+    // unsigned wherever it is written, and headland nodes and edges have none.
+    const std::string cls = meta["class"].get<std::string>();
+    EXPECT_TRUE(cls == "corridor" || cls == "headland") << cls;
+    EXPECT_EQ(meta.contains("corridor"), cls == "corridor");
+    if (meta.contains("corridor")) {
+      EXPECT_TRUE(meta["corridor"].is_number_unsigned());
+    }
     if (ft["geometry"]["type"] == "Point") {
       ++points;
       EXPECT_EQ(pr["frame"], "map");
-      EXPECT_TRUE(pr["metadata"].contains("corridor"));
     } else {
       ++lines;
       EXPECT_EQ(ft["geometry"]["type"], "MultiLineString");
       EXPECT_EQ(ft["geometry"]["coordinates"][0].size(), 2u);
-      EXPECT_FALSE(pr["overridable"].get<bool>());
+      EXPECT_FALSE(pr.contains("overridable")) << "Nav2's edge scorers must apply";
+      EXPECT_TRUE(pr["cost"].is_number_float());
       EXPECT_GT(pr["cost"].get<double>(), 0.0);
+      EXPECT_FALSE(meta.contains("speed_limit") || meta.contains("penalty"));  // not asked for
       directed[{pr["startid"].get<long long>(), pr["endid"].get<long long>()}]++;
     }
   }
   EXPECT_EQ(points, g.nodes.size());
   EXPECT_EQ(lines, 2 * g.edges.size());
   for (const auto& [k, n] : directed) EXPECT_EQ(directed.count({k.second, k.first}), 1u);
+}
+
+TEST(RouteServerGraph, KeepsEveryJunctionAndCorridorEndAtAFewMetres) {
+  const Layout L = test::make_layout({block(0.4, {0, 0}, 4.0, 2.5, 4, 30, 150.0)}, {});
+  const TopoGraph g = build_graph(fit_rows(L.trunks));
+  const TopoGraph r = route_server_graph(g, 2.5);
+  ASSERT_EQ(r.corridors.size(), g.corridors.size());
+  EXPECT_LT(r.nodes.size() * 5, g.nodes.size());
+  EXPECT_EQ(r.components().size(), g.components().size());
+  std::vector<double> len;
+  double total = 0.0, dense_total = 0.0;
+  for (const auto& e : r.edges) {
+    len.push_back(e.length_m);
+    total += e.length_m;
+    EXPECT_LE((r.nodes[e.a] - r.nodes[e.b]).norm(), e.length_m + 1e-9);  // the chain's length
+  }
+  for (const auto& e : g.edges) dense_total += e.length_m;
+  EXPECT_NEAR(total, dense_total, 1e-6) << "every chain is replaced by edges of its length";
+  std::sort(len.begin(), len.end());
+  EXPECT_GE(len.front(), 0.5);
+  EXPECT_GE(len[len.size() / 2], 1.0);
+  EXPECT_LE(len[len.size() / 2], 3.0);
+  // Every corridor end (the headland node beyond each row end) is a node, as is every node of
+  // degree other than 2, at the same place and in the same corridor.
+  std::vector<int> degree(g.nodes.size(), 0);
+  for (const auto& e : g.edges) ++degree[e.a], ++degree[e.b];
+  auto kept = [&](int v) {
+    return std::count(r.nodes.begin(), r.nodes.end(), g.nodes[v]) == 1;
+  };
+  for (std::size_t c = 0; c < g.corridors.size(); ++c) {
+    const auto& dc = g.corridors[c].nodes;
+    const auto& rc = r.corridors[c].nodes;
+    ASSERT_GE(rc.size(), 2u);
+    EXPECT_EQ(r.nodes[rc.front()], g.nodes[dc.front()]);
+    EXPECT_EQ(r.nodes[rc.back()], g.nodes[dc.back()]);
+    for (int v : rc) EXPECT_EQ(r.node_corridor[v], static_cast<int>(c));
+  }
+  for (std::size_t v = 0; v < g.nodes.size(); ++v) {
+    if (degree[v] != 2) {
+      EXPECT_TRUE(kept(static_cast<int>(v))) << "node " << v;
+    }
+  }
+  // Each edge stays within 5 cm of the chain it replaces (curved rows, 150 m radius).
+  for (const auto& e : r.edges) {
+    const Eigen::Vector2d mid = 0.5 * (r.nodes[e.a] + r.nodes[e.b]);
+    double best = 1e9;
+    for (const auto& d : g.edges) {
+      best = std::min(best, distance_to_segment(mid, g.nodes[d.a], g.nodes[d.b]));
+    }
+    EXPECT_LE(best, 0.05 + 1e-9);
+  }
+  // The file round-trips, and a spacing that means nothing is refused.
+  test::ScratchDir dir;
+  write_route_graph_geojson(dir / "graph.geojson", r);
+  EXPECT_TRUE(read_route_graph_geojson(dir / "graph.geojson") == r);
+  EXPECT_THROW(route_server_graph(g, 0.0), std::invalid_argument);
+}
+
+TEST(RouteServerGraph, HeadlandMetadataIsWrittenAsFloatsWhenAskedFor) {
+  const Layout L = test::make_layout({block(0.0, {0, 0}, 4.0, 2.5, 3, 10)}, {});
+  const TopoGraph r = route_server_graph(build_graph(fit_rows(L.trunks)), 2.5);
+  test::ScratchDir dir;
+  const std::string path = dir / "graph.geojson";
+  write_route_graph_geojson(path, r, {50.0, 2.0});
+  std::ifstream f(path);
+  const auto doc = nlohmann::json::parse(f);
+  std::size_t headland = 0;
+  for (const auto& ft : doc["features"]) {
+    if (ft["geometry"]["type"] == "Point") continue;
+    const auto& meta = ft["properties"]["metadata"];
+    const bool lateral = meta["class"] == "headland";
+    EXPECT_EQ(meta.contains("speed_limit"), lateral);
+    EXPECT_EQ(meta.contains("penalty"), lateral);
+    if (!lateral) continue;
+    ++headland;
+    EXPECT_TRUE(meta["speed_limit"].is_number_float());  // 50.0, not 50: Nav2 reads a float
+    EXPECT_EQ(meta["speed_limit"].get<double>(), 50.0);
+    EXPECT_TRUE(meta["penalty"].is_number_float());
+  }
+  EXPECT_GT(headland, 0u);
+  try {
+    write_route_graph_geojson(path, r, {-1.0, 0.0});
+    FAIL() << "a negative speed limit must be refused";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("speed_limit"), std::string::npos) << e.what();
+  }
 }
 
 TEST(GraphGeoJson, RowsRoundTripAndBadFiles) {

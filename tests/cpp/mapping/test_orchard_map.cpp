@@ -344,8 +344,8 @@ TEST(MapDirectory, SaveThenLoadGivesTheSameMap) {
   save_map(m, out);
   EXPECT_EQ(entries(out),
             (std::vector<std::string>{"agronav.yaml", "costmap.pgm", "costmap.yaml",
-                                      "graph.geojson", "map.pgm", "map.yaml", "rows.geojson",
-                                      "trunks.csv"}));
+                                      "graph.geojson", "map.pgm", "map.yaml",
+                                      "planning_graph.geojson", "rows.geojson", "trunks.csv"}));
   EXPECT_EQ(entries(dir.path()), std::vector<std::string>{"orchard"});  // no temporaries left
   const OrchardMap back = load_map(out);
   expect_maps_equal(m, back);
@@ -358,7 +358,17 @@ TEST(MapDirectory, SaveThenLoadGivesTheSameMap) {
   EXPECT_EQ(header, "x,y,radius,points");
   std::ifstream yaml(dir / "orchard/agronav.yaml");
   const std::string text((std::istreambuf_iterator<char>(yaml)), std::istreambuf_iterator<char>());
-  EXPECT_MESSAGE_HAS(text, "format_version: 1");
+  EXPECT_MESSAGE_HAS(text, "format_version: 2");
+  EXPECT_MESSAGE_HAS(text, "planning_graph: planning_graph.geojson");
+  // graph.geojson is the Route Server graph, listed with its components in agronav.yaml.
+  const TopoGraph route = route_server_graph(m.graph, m.config.graph.route_spacing_m);
+  EXPECT_TRUE(read_route_graph_geojson(dir / "orchard/graph.geojson") == route);
+  ASSERT_EQ(route.components().size(), 1u);
+  ASSERT_EQ(m.graph.corridors.size(), 2u);
+  const std::string listed = text.substr(text.find("route_graph:"));
+  EXPECT_MESSAGE_HAS(listed, "nodes: " + std::to_string(route.nodes.size()));
+  EXPECT_MESSAGE_HAS(listed, "edges: " + std::to_string(route.edges.size()));
+  EXPECT_MESSAGE_HAS(listed, "corridors: [0, 1]");
   EXPECT_MESSAGE_HAS(text, "costmap: costmap.pgm");
   EXPECT_MESSAGE_HAS(text, "costmap_yaml: costmap.yaml");
   // The cost YAML loads in Nav2's scale mode onto the occupancy's geometry, cell for cell.
@@ -377,6 +387,24 @@ TEST(MapDirectory, SaveThenLoadGivesTheSameMap) {
   EXPECT_EQ(load_map(out).trunks.back().radius_m, 0.5);
   EXPECT_EQ(entries(dir.path()), std::vector<std::string>{"orchard"});
   EXPECT_EQ(load_map_config(dir / "orchard/agronav.yaml").graph.d_node_m, 1.7);
+}
+
+TEST(MapDirectory, AFormatOneMapLoadsItsPlanningGraphFromGraphGeojson) {
+  // Maps of format_version 1 had no planning_graph.geojson: their graph.geojson was the planning
+  // graph.
+  ScratchDir dir;
+  const OrchardMap m = hand_made_map();
+  const std::string out = dir / "orchard";
+  save_map(m, out);
+  fs::rename(dir / "orchard/planning_graph.geojson", dir / "orchard/graph.geojson");
+  std::ifstream in(dir / "orchard/agronav.yaml");
+  std::string yaml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  in.close();
+  const std::string v2 = "format_version: 2";
+  ASSERT_NE(yaml.find(v2), std::string::npos);
+  yaml.replace(yaml.find(v2), v2.size(), "format_version: 1");
+  std::ofstream(dir / "orchard/agronav.yaml", std::ios::trunc) << yaml;
+  expect_maps_equal(m, load_map(out));
 }
 
 TEST(MapDirectory, AFailingSaveLeavesNothingBehind) {
@@ -443,7 +471,7 @@ TEST(MapDirectory, BadOrMissingFilesAreNamed) {
     return invalid_argument_message([&] { load_map(d.string()); });
   };
   for (const char* f : {"agronav.yaml", "map.yaml", "map.pgm", "costmap.pgm", "trunks.csv",
-                        "rows.geojson", "graph.geojson"}) {
+                        "rows.geojson", "graph.geojson", "planning_graph.geojson"}) {
     const std::string missing = corrupt(f, "");
     EXPECT_MESSAGE_HAS(missing, f);
     const std::string garbage = corrupt(f, "{{{ not this file's format \x01\x02");

@@ -44,6 +44,13 @@ struct GraphConfig {
   Polyline2D driving_region;      ///< optional polygon Ω for every corridor (closed implicitly);
                                   ///< empty: each corridor's Ω is the row pair's bounding box in
                                   ///< the corridor's own frame, grown by omega_margin_m
+  double route_spacing_m = 2.5;   ///< node spacing of the Nav2 Route Server graph written as
+                                  ///< graph.geojson (route_server_graph) [m]
+  double route_headland_speed_limit = 0.0;  ///< `speed_limit` metadata of that graph's headland
+                                            ///< edges, as Nav2's scorers read it (DistanceScorer
+                                            ///< divides the length by it); 0: not written
+  double route_headland_penalty = 0.0;  ///< `penalty` metadata of its headland edges (Nav2's
+                                        ///< PenaltyScorer adds weight × penalty); 0: not written
 };
 
 template <>
@@ -72,7 +79,13 @@ struct ConfigFields<GraphConfig> {
             "the cost map; 0: never [m]",
             {0, 100000}),
       field("driving_region", &C::driving_region,
-            "(K, 2) polygon Omega for every corridor [m]; empty: each row pair's box"));
+            "(K, 2) polygon Omega for every corridor [m]; empty: each row pair's box"),
+      field("route_spacing_m", &C::route_spacing_m,
+            "node spacing of graph.geojson, the Nav2 Route Server graph [m]", {0.5, 1000}),
+      field("route_headland_speed_limit", &C::route_headland_speed_limit,
+            "speed_limit metadata of graph.geojson's headland edges; 0: not written", {0, 1000}),
+      field("route_headland_penalty", &C::route_headland_penalty,
+            "penalty metadata of graph.geojson's headland edges; 0: not written", {0, 1e6}));
 };
 
 /// A corridor: the driving lane between two adjacent tree rows.
@@ -147,19 +160,44 @@ struct TopoGraph {
 /// corridor, and for bad settings or degenerate rows.
 TopoGraph build_graph(const std::vector<TreeRow>& rows, const GraphConfig& config = {});
 
+/// The graph at a node spacing that suits Nav2's Route Server (its sample graphs space nodes
+/// 1–9 m apart; its corner smoothing needs edges longer than the smoothing radius). Kept are every
+/// node of degree other than 2, both end nodes of every corridor (the headland nodes beyond the
+/// row ends), every node where edges of different kinds meet (corridor / headland / connector,
+/// so every corridor node where a lateral edge attaches) and, on each chain of degree-2 nodes
+/// between them, the nodes where the chain bends away from a straight chord by more than 5 cm.
+/// Between those, each chain keeps round(length / spacing_m) edges (at least one), at the nodes
+/// nearest to equal steps along it. An edge weighs the length of the chain it replaces; it is
+/// lateral and a connector when the chain's edges are. Node order, corridors and corridor
+/// membership are kept (each corridor's nodes are its kept nodes, in order). Throws
+/// std::invalid_argument for a spacing that is not positive and finite.
+TopoGraph route_server_graph(const TopoGraph& graph, double spacing_m);
+
+/// Optional metadata of a Route Server graph's headland edges (0: the key is not written).
+struct RouteGraphMetadata {
+  double headland_speed_limit = 0.0;  ///< `speed_limit` of each headland edge
+  double headland_penalty = 0.0;      ///< `penalty` of each headland edge
+};
+
 /// Writes the graph in the Nav2 Route Server GeoJSON format: a FeatureCollection named "graph"
 /// with the `crs` member Nav2's saver writes; nodes are Point features (properties id, frame
-/// "map", metadata {corridor, order}); each undirected edge is two directed MultiLineString
-/// features (id, startid, endid, cost = length [m], overridable false, metadata {lateral, connector
-/// (written only when true)}, and the
-/// segment's coordinates). Node ids are 0..N−1, edge ids follow, in one id space. A top-level
-/// "agronav" member (ignored by Nav2) keeps the corridors (rows, spacing, centerline).
-/// Throws std::runtime_error when the file cannot be written.
-void write_route_graph_geojson(const std::string& path, const TopoGraph& graph);
+/// "map", metadata {class, and on corridor nodes corridor, order}); each undirected edge is two
+/// directed MultiLineString features (id, startid, endid, cost = length [m] as a float,
+/// metadata {class, corridor on corridor edges, connector when true, speed_limit and penalty on
+/// headland edges when given}, and the segment's coordinates). `class` is "corridor" for nodes and
+/// edges inside a corridor and "headland" for everything else (lateral edges, side lanes and
+/// connectors between blocks, which also carry `connector: true`); `corridor` is always a
+/// non-negative integer and `overridable` is left out, so Nav2's edge scorers apply. Node ids are
+/// 0..N−1, edge ids follow, in one id space. A top-level "agronav" member (ignored by Nav2) keeps
+/// the corridors (rows, spacing, centerline). Throws std::runtime_error when the file cannot be
+/// written, std::invalid_argument for metadata that is negative or not finite.
+void write_route_graph_geojson(const std::string& path, const TopoGraph& graph,
+                               const RouteGraphMetadata& metadata = {});
 /// Reads a graph written by write_route_graph_geojson and gives back an equal graph, corridors
 /// included. Other Route Server files load too (corridors then come from node metadata when
-/// present; directed edges are merged into undirected ones). Throws std::invalid_argument naming
-/// the file and the problem.
+/// present; directed edges are merged into undirected ones; an edge is lateral when its class is
+/// "headland" or, in files of agronav 0.2, its metadata says `lateral: true`). Throws
+/// std::invalid_argument naming the file and the problem.
 TopoGraph read_route_graph_geojson(const std::string& path);
 
 /// Writes tree rows as GeoJSON: one LineString per tree line, properties id, trunks (the count)

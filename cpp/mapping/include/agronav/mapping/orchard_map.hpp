@@ -146,12 +146,15 @@ struct WarningConfig {
 std::vector<std::string> map_warnings(const OrchardMap& map, const WarningConfig& config = {});
 
 /// Version of the map directory layout written by save_map (agronav.yaml `format_version`).
-constexpr int kMapFormatVersion = 1;
+constexpr int kMapFormatVersion = 2;
 
 /// Writes the map directory (README, "Map construction"): map.yaml + map.pgm (Nav2 map_server,
-/// occupancy), costmap.pgm (Nav2 cost values, same geometry), trunks.csv (`x,y,radius,points`),
-/// rows.geojson (write_rows_geojson), graph.geojson (Nav2 Route Server, corridors included) and
-/// agronav.yaml (format version, the files and the cost encoding, every parameter, the build
+/// occupancy), costmap.pgm (Nav2 cost values, same geometry) with its map_server costmap.yaml,
+/// trunks.csv (`x,y,radius,points`), rows.geojson (write_rows_geojson), graph.geojson (the Nav2
+/// Route Server graph: route_server_graph at graph.route_spacing_m, with the headland metadata of
+/// the config), planning_graph.geojson (the planning graph itself, in the same format, so a
+/// loaded map plans exactly as the saved one) and agronav.yaml (format version, the files and
+/// the cost encoding, the Route Server graph's counts and components, every parameter, the build
 /// report). The files go to a temporary sibling directory `.NAME.tmp-*` which is renamed into
 /// place at the end, or swapped with an existing `dir` in one renameat2(RENAME_EXCHANGE): a kill
 /// at any moment leaves the old map or the new one at `dir`. (Where the file system cannot
@@ -163,7 +166,9 @@ constexpr int kMapFormatVersion = 1;
 /// fails.
 void save_map(const OrchardMap& map, const std::string& dir);
 
-/// Reads a map directory written by save_map. Throws std::invalid_argument naming the bad or
+/// Reads a map directory written by save_map; the graph is planning_graph.geojson's (graph.geojson
+/// for maps of format_version 1, where that file held the planning graph), and graph.geojson is
+/// read to check it. Throws std::invalid_argument naming the bad or
 /// missing file, also when map.yaml disagrees with agronav.yaml (resolution, a graph off the
 /// grid) or a file is beyond the InputLimits.
 OrchardMap load_map(const std::string& dir);
