@@ -17,6 +17,7 @@ from .graph import (
     read_rows_geojson,
     read_tree_csv,
     read_tree_lines_geojson,
+    route_server_graph,
     write_route_graph_geojson,
     write_rows_geojson,
 )
@@ -93,6 +94,7 @@ __all__ = [
     "read_tree_csv",
     "read_tree_lines_geojson",
     "render",
+    "route_server_graph",
     "save_map",
     "write_route_graph_geojson",
     "write_rows_geojson",

@@ -41,6 +41,7 @@ __all__ = [
     "read_rows_geojson",
     "read_tree_csv",
     "read_tree_lines_geojson",
+    "route_server_graph",
     "write_route_graph_geojson",
     "write_rows_geojson",
 ]
@@ -68,9 +69,37 @@ def build_graph(rows: list[TreeRow], config: GraphConfig | None = None) -> TopoG
     return _core.build_graph(rows, config if config is not None else GraphConfig())
 
 
-def write_route_graph_geojson(path: PathLike, graph: TopoGraph) -> None:
-    """Write the graph as a Nav2 Route Server GeoJSON file (corridors kept in an extra member)."""
-    _core.write_route_graph_geojson(os.fspath(path), graph)
+def write_route_graph_geojson(
+    path: PathLike,
+    graph: TopoGraph,
+    headland_speed_limit: float = 0.0,
+    headland_penalty: float = 0.0,
+) -> None:
+    """Write the graph as a Nav2 Route Server GeoJSON file (corridors kept in an extra member).
+
+    Nodes and edges carry ``metadata.class`` ("corridor" or "headland"; connectors between blocks
+    are "headland" with ``connector: true``) and, inside corridors, ``metadata.corridor`` (an
+    integer >= 0). ``overridable`` is left out, so Nav2's edge scorers apply. A positive
+    ``headland_speed_limit`` / ``headland_penalty`` is written as ``speed_limit`` / ``penalty`` on
+    every headland edge (as a float); 0 writes nothing. Write :func:`route_server_graph` of a
+    planning graph for a file at Nav2's node spacing.
+    """
+    _core.write_route_graph_geojson(
+        os.fspath(path), graph, headland_speed_limit, headland_penalty
+    )
+
+
+def route_server_graph(graph: TopoGraph, spacing_m: float | None = None) -> TopoGraph:
+    """The graph at a node spacing that suits Nav2's Route Server (what ``graph.geojson`` holds).
+
+    Junctions, dead ends, both ends of every corridor, the nodes where corridor and headland edges
+    meet and the bends of a chain (more than 5 cm off its chord) are kept; between them each chain
+    of degree-2 nodes keeps edges of about ``spacing_m`` [m] (default
+    ``GraphConfig().route_spacing_m``), each weighing the length of the chain it replaces.
+    """
+    if spacing_m is None:
+        spacing_m = GraphConfig().route_spacing_m
+    return _core.route_server_graph(graph, spacing_m)
 
 
 def read_route_graph_geojson(path: PathLike) -> TopoGraph:

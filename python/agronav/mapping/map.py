@@ -110,8 +110,10 @@ def build_map_from_occupancy(
 
 def save_map(orchard_map: OrchardMap, path: PathLike) -> None:
     """Write the map directory (map.yaml + map.pgm, costmap.pgm + costmap.yaml, trunks.csv,
-    rows.geojson, graph.geojson, agronav.yaml). Written to a temporary sibling and renamed into
-    place: a failure leaves nothing behind. Same as ``orchard_map.save(path)``."""
+    rows.geojson, graph.geojson: the Nav2 Route Server graph at ``graph.route_spacing_m``,
+    planning_graph.geojson: the planning graph itself, agronav.yaml). Written to a temporary
+    sibling and renamed into place: a failure leaves nothing behind. Same as
+    ``orchard_map.save(path)``."""
     _core.save_map(orchard_map, os.fspath(path))
 
 

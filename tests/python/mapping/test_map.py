@@ -207,7 +207,7 @@ def test_cli_map_writes_the_map_directory_and_reports_json(tmp_path: Path):
     assert list(rep["stage_ms"])[0] == "read" and list(rep["stage_ms"])[-1] == "save"
     assert sorted(p.name for p in (tmp_path / "m").iterdir()) == [
         "agronav.yaml", "costmap.pgm", "costmap.yaml", "graph.geojson", "map.pgm", "map.yaml",
-        "rows.geojson", "trunks.csv"]
+        "planning_graph.geojson", "rows.geojson", "trunks.csv"]
     text = subprocess.run([exe, "map", tmp_path / "c.pcd", "-o", tmp_path / "m"],
                           capture_output=True, text=True, check=True).stdout
     for word in ("points", "trunks:", "rows:", "corridors:", "nodes", "edges", "component",
