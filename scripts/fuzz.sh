@@ -66,7 +66,7 @@ make_inputs() {
   s=$(seeds fuzz_tree_csv)
   cp "$WORK/trees.csv" "$m/trunks.csv" "$DATA/jojo_vineyard/jojo_rows_enu.csv" "$s/"
   s=$(seeds fuzz_geojson)
-  cp "$m/graph.geojson" "$m/rows.geojson" "$s/"
+  cp "$m/graph.geojson" "$m/planning_graph.geojson" "$m/rows.geojson" "$s/"
   head -c 60000 "$DATA/jojo_vineyard/jojo.geojson" >"$s/jojo_head.geojson"
   s=$(seeds fuzz_config)
   cp "$m/agronav.yaml" "$ROOT"/examples/configs/*.yaml "$WORK/coarse.yaml" "$s/"
@@ -98,7 +98,7 @@ PY
   done
   s=$(seeds fuzz_mapdir)
   local k=0
-  for f in map.yaml map.pgm costmap.pgm trunks.csv rows.geojson graph.geojson agronav.yaml; do
+  for f in map.yaml map.pgm costmap.pgm trunks.csv rows.geojson graph.geojson agronav.yaml planning_graph.geojson; do
     { printf "\\x$(printf %02x $k)"; cat "$m/$f"; } >"$s/$f"
     k=$((k + 1))
   done
@@ -117,7 +117,7 @@ PY
   for d in "$REG"/mapdir/*/; do
     for f in "$d"*; do
       k=0
-      for g in map.yaml map.pgm costmap.pgm trunks.csv rows.geojson graph.geojson agronav.yaml; do
+      for g in map.yaml map.pgm costmap.pgm trunks.csv rows.geojson graph.geojson agronav.yaml planning_graph.geojson; do
         [ "$(basename "$f")" = "$g" ] && break
         k=$((k + 1))
       done

@@ -206,7 +206,8 @@ void bind_rows_graph(py::module_& m) {
       },
       py::arg("path"), py::arg("graph"), py::arg("headland_speed_limit") = 0.0,
       py::arg("headland_penalty") = 0.0, py::call_guard<py::gil_scoped_release>());
-  m.def("route_server_graph", &route_server_graph, py::arg("graph"), py::arg("spacing_m") = GraphConfig{}.route_spacing_m,
+  m.def("route_server_graph", &route_server_graph, py::arg("graph"),
+        py::arg("spacing_m") = GraphConfig{}.route_spacing_m,
         py::call_guard<py::gil_scoped_release>());
   m.def("read_route_graph_geojson", &read_route_graph_geojson, py::arg("path"),
         py::call_guard<py::gil_scoped_release>());

@@ -15,8 +15,10 @@
 
 namespace {
 
-const char* const kFiles[] = {"map.yaml",     "map.pgm",       "costmap.pgm", "trunks.csv",
-                              "rows.geojson", "graph.geojson", "agronav.yaml"};
+// Appended to, never reordered: the first byte of the committed corpus picks a file by index.
+const char* const kFiles[] = {"map.yaml",      "map.pgm",      "costmap.pgm",
+                              "trunks.csv",    "rows.geojson", "graph.geojson",
+                              "agronav.yaml",  "planning_graph.geojson"};
 constexpr std::size_t kFileCount = sizeof kFiles / sizeof kFiles[0];
 
 std::string slurp(const std::filesystem::path& p) {
