@@ -130,6 +130,9 @@ void print_orchard_info(const std::string& dir) {
                 r.connectors == 1 ? "" : "s", r.connector_length_m);
   }
   std::printf("\n");
+  const TopoGraph route = route_server_graph(m.graph, m.config.graph.route_spacing_m);
+  std::printf("route graph: %zu nodes, %zu edges (graph.geojson, for Nav2's Route Server)\n",
+              route.nodes.size(), route.edges.size());
   std::printf("orchard:    %.2f %% unknown inside\n", 100.0 * r.unknown_inside);
   std::printf("warnings:   %zu\n", r.warnings.size());
   for (const auto& w : r.warnings) std::printf("  - %s\n", w.c_str());
