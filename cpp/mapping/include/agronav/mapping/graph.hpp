@@ -170,7 +170,8 @@ TopoGraph build_graph(const std::vector<TreeRow>& rows, const GraphConfig& confi
 /// nearest to equal steps along it. An edge weighs the length of the chain it replaces; it is
 /// lateral and a connector when the chain's edges are. Node order, corridors and corridor
 /// membership are kept (each corridor's nodes are its kept nodes, in order). Throws
-/// std::invalid_argument for a spacing that is not positive and finite.
+/// std::invalid_argument for a spacing that is not positive and finite, and for a graph whose
+/// node_corridor does not hold one entry per node or whose edges name missing nodes.
 TopoGraph route_server_graph(const TopoGraph& graph, double spacing_m);
 
 /// Optional metadata of a Route Server graph's headland edges (0: the key is not written).
