@@ -7,7 +7,7 @@ import numpy
 import numpy.typing
 import os
 import typing
-__all__: list[str] = ['BuildReport', 'CloudInfo', 'CloudStats', 'CloudStatsConfig', 'Corridor', 'CostMap', 'CoverageMetrics', 'CoverageResult', 'GraphConfig', 'GridConfig', 'GridGeometry', 'GroundConfig', 'GroundModel', 'MapConfig', 'MapMetadata', 'MapMode', 'MidlineEstimate', 'ObstacleModel', 'OccupancyGrid', 'OrchardBlockSpec', 'OrchardCorridor', 'OrchardMap', 'OrchardRow', 'OrchardSpec', 'OrchardTree', 'OrchardTruth', 'PathMetrics', 'PathMetricsConfig', 'PlanResult', 'PlanStatus', 'Planner', 'PlannerConfig', 'PoleConfig', 'RansacConfig', 'RowFitConfig', 'RowLineFit', 'SegmentKind', 'SmoothingConfig', 'StageTimes', 'Summary', 'ThetaStarConfig', 'TopoGraph', 'TreeRow', 'TrunkDetectorConfig', 'TrunkStats', 'astar', 'build_costmap', 'build_graph', 'build_map', 'build_map_from_occupancy', 'build_map_from_rows', 'build_map_from_trees', 'build_occupancy', 'clearance_profile', 'cloud_stats', 'corridor_blocks', 'corridor_coverage', 'count_crossings', 'detect_trunks', 'dump_map_config', 'dump_planner_config', 'estimate_ground', 'estimate_midline', 'evaluate_path_arrays', 'extract_poles', 'fit_rows', 'inscribed_radius_m', 'inspect_cloud', 'linear_cost', 'lio_sam_apple_reference', 'load_map', 'load_map_config', 'load_planner_config', 'lonlat_to_local', 'orchard_ground_height', 'orchard_preset', 'orchard_preset_names', 'parse_coverage_order', 'parse_map_config', 'parse_planner_config', 'plan_with', 'polyline_length', 'ransac_midline_plan', 'read_cloud', 'read_cost_image', 'read_nav2_map', 'read_route_graph_geojson', 'read_rows_geojson', 'read_tree_csv', 'read_tree_lines_geojson', 'reference_points', 'render_map', 'row_extent', 'save_map', 'simulate_orchard', 'summarize', 'theta_star', 'traversed_corridors_of', 'version', 'write_cloud_pcd', 'write_cost_image', 'write_nav2_map', 'write_png', 'write_route_graph_geojson', 'write_rows_geojson']
+__all__: list[str] = ['BuildReport', 'CloudInfo', 'CloudStats', 'CloudStatsConfig', 'Corridor', 'CostMap', 'CoverageMetrics', 'CoverageResult', 'GraphConfig', 'GridConfig', 'GridGeometry', 'GroundConfig', 'GroundModel', 'MapConfig', 'MapMetadata', 'MapMode', 'MidlineEstimate', 'ObstacleModel', 'OccupancyGrid', 'OrchardBlockSpec', 'OrchardCorridor', 'OrchardMap', 'OrchardRow', 'OrchardSpec', 'OrchardTree', 'OrchardTruth', 'PathMetrics', 'PathMetricsConfig', 'PlanResult', 'PlanStatus', 'Planner', 'PlannerConfig', 'PoleConfig', 'RansacConfig', 'RowFitConfig', 'RowLineFit', 'SegmentKind', 'SmoothingConfig', 'StageTimes', 'Summary', 'ThetaStarConfig', 'TopoGraph', 'TreeRow', 'TrunkDetectorConfig', 'TrunkStats', 'astar', 'build_costmap', 'build_graph', 'build_map', 'build_map_from_occupancy', 'build_map_from_rows', 'build_map_from_trees', 'build_occupancy', 'clearance_profile', 'cloud_stats', 'corridor_blocks', 'corridor_coverage', 'count_crossings', 'detect_trunks', 'dump_map_config', 'dump_planner_config', 'estimate_ground', 'estimate_midline', 'evaluate_path_arrays', 'extract_poles', 'fit_rows', 'inscribed_radius_m', 'inspect_cloud', 'linear_cost', 'lio_sam_apple_reference', 'load_map', 'load_map_config', 'load_planner_config', 'lonlat_to_local', 'orchard_ground_height', 'orchard_preset', 'orchard_preset_names', 'parse_coverage_order', 'parse_map_config', 'parse_planner_config', 'plan_with', 'polyline_length', 'ransac_midline_plan', 'read_cloud', 'read_cost_image', 'read_nav2_map', 'read_route_graph_geojson', 'read_rows_geojson', 'read_tree_csv', 'read_tree_lines_geojson', 'reference_points', 'render_map', 'route_server_graph', 'row_extent', 'save_map', 'simulate_orchard', 'summarize', 'theta_star', 'traversed_corridors_of', 'version', 'write_cloud_pcd', 'write_cost_image', 'write_nav2_map', 'write_png', 'write_route_graph_geojson', 'write_rows_geojson']
 class ObstacleModel:
     """
     Which cost-map cells are obstacles (Nav2 lethal_from, allow_unknown)
@@ -1301,6 +1301,30 @@ class GraphConfig:
         """
     @omega_margin_m.setter
     def omega_margin_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def route_headland_penalty(self) -> float:
+        """
+        penalty metadata of graph.geojson's headland edges; 0: not written
+        """
+    @route_headland_penalty.setter
+    def route_headland_penalty(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def route_headland_speed_limit(self) -> float:
+        """
+        speed_limit metadata of graph.geojson's headland edges; 0: not written
+        """
+    @route_headland_speed_limit.setter
+    def route_headland_speed_limit(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def route_spacing_m(self) -> float:
+        """
+        node spacing of graph.geojson, the Nav2 Route Server graph [m]
+        """
+    @route_spacing_m.setter
+    def route_spacing_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def tau_row_m(self) -> float:
@@ -2689,6 +2713,8 @@ def render_map(map: OrchardMap, path: typing.Any = None, start: typing.Any = Non
     """
     The map (and a path) as an (H, W, 3) uint8 RGB image, top row first; path_kind (one code per pose: 0 row, 1 turn, 2 transit) colours a coverage route
     """
+def route_server_graph(graph: TopoGraph, spacing_m: typing.SupportsFloat | typing.SupportsIndex = 2.5) -> TopoGraph:
+    ...
 def row_extent(line: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.c_contiguous"], trees: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.c_contiguous"]) -> numpy.typing.NDArray[numpy.float64]:
     """
     (M, 2) part of a row line between its first and last standing tree
@@ -2721,7 +2747,7 @@ def write_png(image: typing.Annotated[numpy.typing.ArrayLike, numpy.uint8], path
     """
     Writes an (H, W, 3) uint8 RGB image as a PNG
     """
-def write_route_graph_geojson(path: str, graph: TopoGraph) -> None:
+def write_route_graph_geojson(path: str, graph: TopoGraph, headland_speed_limit: typing.SupportsFloat | typing.SupportsIndex = 0.0, headland_penalty: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
     ...
 def write_rows_geojson(path: str, rows: collections.abc.Sequence[TreeRow]) -> None:
     ...
