@@ -131,14 +131,12 @@ struct Lane {
   int id = -1;
   int block = 0, rank = 0;  ///< its block and its place across it
   Polyline2D line;          ///< its graph nodes in node order
-  /// The pose it is entered at and left at when driven in direction +1 (index 0) or −1.
+  std::vector<Pose2D> poses[2];  ///< driven along the node order (0) and against it (1)
+  double length_m = 0.0;
+  /// The pose it is entered at and left at when driven in direction +1 (index 0) or −1: the
+  /// first and last of its poses.
   Pose2D entry[2], exit[2];
 };
-
-Pose2D pose_at(const Eigen::Vector2d& p, const Eigen::Vector2d& towards_or_from, bool towards) {
-  const Eigen::Vector2d d = towards ? towards_or_from - p : p - towards_or_from;
-  return {p.x(), p.y(), std::atan2(d.y(), d.x())};
-}
 
 int dir_index(int dir) { return dir > 0 ? 0 : 1; }
 
@@ -313,11 +311,18 @@ void CoverageBuilder::select_lanes() {
     if (l.line.size() < 2) {
       throw std::invalid_argument("cover: corridor " + std::to_string(c) + " has fewer than 2 nodes");
     }
-    const std::size_t m = l.line.size();
-    l.entry[0] = pose_at(l.line[0], l.line[1], true);
-    l.exit[0] = pose_at(l.line[m - 1], l.line[m - 2], false);
-    l.entry[1] = pose_at(l.line[m - 1], l.line[m - 2], true);
-    l.exit[1] = pose_at(l.line[0], l.line[1], false);
+    // The corridor as the robot drives it: its node line, resampled once for both directions.
+    l.poses[0] = resample_polyline(l.line, step_);
+    l.poses[1].assign(l.poses[0].rbegin(), l.poses[0].rend());
+    for (Pose2D& q : l.poses[1]) q.yaw_rad = std::remainder(q.yaw_rad + M_PI, 2.0 * M_PI);
+    for (int d = 0; d < 2; ++d) {
+      l.entry[d] = l.poses[d].front();
+      l.exit[d] = l.poses[d].back();
+    }
+    for (std::size_t k = 1; k < l.poses[0].size(); ++k) {
+      l.length_m += std::hypot(l.poses[0][k].x - l.poses[0][k - 1].x,
+                               l.poses[0][k].y - l.poses[0][k - 1].y);
+    }
     lanes_.push_back(std::move(l));
   }
 }
@@ -830,10 +835,8 @@ CoverageResult CoverageBuilder::run(const Pose2D& start) {
   }
   for (std::size_t k = 0; k < order.size(); ++k) {
     const auto [lane, d] = order[k];
-    Polyline2D line = lanes_[lane].line;
-    if (d < 0) std::reverse(line.begin(), line.end());
-    append(resample_polyline(line, step_), SegmentKind::kRow, lanes_[lane].id);
-    add_length(SegmentKind::kRow, polyline_length(line));
+    append(lanes_[lane].poses[dir_index(d)], SegmentKind::kRow, lanes_[lane].id);
+    add_length(SegmentKind::kRow, lanes_[lane].length_m);
     if (k + 1 < order.size()) {
       const Join jn = join(lane, d, order[k + 1].first, order[k + 1].second);
       append(jn.poses, jn.kind, -1);
@@ -861,7 +864,14 @@ CoverageResult CoverageBuilder::run(const Pose2D& start) {
   const std::vector<Eigen::Vector2d> cusps = find_cusps(r.poses, &r.length_m);
   r.cusps = static_cast<int>(cusps.size());
   r.metrics.row_share = r.length_m > 0.0 ? r.metrics.row_length_m / r.length_m : 0.0;
-  r.metrics.min_turn_radius_m = tightest_turn(r.poses).first;
+  const auto [tightest, where] = tightest_turn(r.poses);
+  r.metrics.min_turn_radius_m = tightest;
+  if (radius_ > 0.0 && tightest < 0.95 * radius_) {
+    r.warnings.push_back("the route turns at a radius of " + format_m(tightest) + " m at " +
+                         format_point(where) + ", tighter than " + format_m(radius_) +
+                         " m (a bend of the map's corridor line, or the way from the start or to "
+                         "the goal)");
+  }
   finish_ok("agronav cover", r.length_m, &r);
   r.message += "; " + std::to_string(order.size()) + " corridors, " +
                std::to_string(r.metrics.turns) + " turns, " + format_m(100.0 * r.metrics.row_share) +

@@ -106,6 +106,28 @@ def turns_in_free_space(planner, r) -> None:
     assert not (values == 255).any()
 
 
+def inside(points: np.ndarray, polygon: np.ndarray) -> np.ndarray:
+    """Even-odd rule for many points in one polygon."""
+    x, y = points[:, 0][:, None], points[:, 1][:, None]
+    a, b = polygon, np.roll(polygon, -1, axis=0)
+    crosses = (a[:, 1] > y) != (b[:, 1] > y)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        at = a[:, 0] + (y - a[:, 1]) * (b[:, 0] - a[:, 0]) / (b[:, 1] - a[:, 1])
+    return np.count_nonzero(crosses & (x < at), axis=1) % 2 == 1
+
+
+def turns_outside_corridors(orchard, r) -> None:
+    """No turn pose lies between the two true tree rows of any corridor."""
+    turn = r.poses[r.pose_kind == int(agronav.SegmentKind.TURN), :2]
+    rows = orchard.truth.rows
+    for c in orchard.truth.corridors:
+        a, b = np.asarray(rows[c.row_a].line), np.asarray(rows[c.row_b].line)
+        if np.dot(a[-1] - a[0], b[-1] - b[0]) > 0:
+            b = b[::-1]
+        polygon = np.vstack([a, b])
+        assert not inside(turn, polygon).any(), (c.row_a, c.row_b)
+
+
 @pytest.mark.parametrize("preset", PRESETS)
 @pytest.mark.parametrize("order", ["snake", "skip:1", "shortest"])
 def test_forward_coverage_drives_every_corridor_once(preset: str, order: str) -> None:
@@ -121,6 +143,7 @@ def test_forward_coverage_drives_every_corridor_once(preset: str, order: str) ->
     assert tightest_radius(r.poses) >= 0.95 * radius
     assert r.metrics.min_turn_radius_m >= 0.95 * radius
     turns_in_free_space(planner, r)
+    turns_outside_corridors(orchard, r)
     assert r.metrics.turns + r.metrics.transits == len(r.order)  # + the way from the start
     np.testing.assert_allclose(
         r.metrics.row_length_m + r.metrics.turn_length_m + r.metrics.transit_length_m,
@@ -231,3 +254,32 @@ def test_render_colours_the_turns(tmp_path) -> None:
         and np.all(plain == np.array([20, 170, 230], dtype=np.uint8), axis=-1).sum() == 0
     )
     assert (tmp_path / "cover.png").stat().st_size > 1000
+
+
+def test_the_corridor_check_sees_a_turn_inside_a_corridor() -> None:
+    orchard, _ = built("default")
+    rows = orchard.truth.rows
+    c = orchard.truth.corridors[0]
+    a, b = np.asarray(rows[c.row_a].line), np.asarray(rows[c.row_b].line)
+    mid = 0.25 * (a[0] + a[-1] + b[0] + b[-1])
+    polygon = np.vstack([a, b[::-1] if np.dot(a[-1] - a[0], b[-1] - b[0]) > 0 else b])
+    assert inside(np.array([mid, mid + 1000.0]), polygon).tolist() == [True, False]
+
+
+def test_riseholme_polytunnel_is_covered_leg_by_leg(real) -> None:
+    # The real polytunnel map (LCAS Riseholme): 8 corridors between 9 leg lines of poles, about
+    # 3 m apart. Start below the tunnels facing them.
+    grid, _ = agronav.read_nav2_map(real("polytunnel_maps/riseholme.yaml"))
+    m = agronav.build_map_from_occupancy(grid)
+    assert len(m.graph.corridors) == 8
+    planner = agronav.Planner(m)
+    r = planner.cover((42.0, 31.0, 1.6), order="snake", min_turning_radius_m=1.0)
+    assert r.ok, r.message
+    assert sorted(r.order) == list(range(8))
+    driven_once(m, r)
+    assert r.cusps == 0 and reversals(r.poses) == 0
+    turns_in_free_space(planner, r)
+    # A 2 m radius needs 4 m between corridors driven one after another: the snake cannot, and
+    # says which turn.
+    wide = planner.cover((42.0, 31.0, 1.6), order="snake", min_turning_radius_m=2.0)
+    assert not wide.ok and "cannot be driven" in wide.message
