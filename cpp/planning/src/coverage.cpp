@@ -191,6 +191,7 @@ class CoverageBuilder {
   std::vector<std::pair<int, int>> order_given(const Pose2D& start);
   std::vector<std::pair<int, int>> order_shortest(const Pose2D& start);
   std::vector<std::pair<int, int>> exact_order(const Pose2D& start);
+  std::vector<std::vector<int>> start_sequences(const Pose2D& start);
   std::vector<std::pair<int, int>> heuristic_order(const Pose2D& start);
   double best_directions(const std::vector<int>& seq, const Pose2D& start,
                          std::vector<std::pair<int, int>>* out);
@@ -213,6 +214,7 @@ class CoverageBuilder {
   std::vector<Lane> lanes_;
   std::map<std::tuple<int, int, int, int>, Join> joins_;  ///< computed joins (i, a, j, b)
   std::map<std::tuple<int, int, int, int>, double> costs_;
+  std::vector<int> warm_;  ///< the lanes of the last order, for heuristic_order's search again
 };
 
 Interior CoverageBuilder::interior_of(const Corridor& c) const {
@@ -327,9 +329,10 @@ void CoverageBuilder::select_lanes() {
   }
 }
 
-/// The headland travel from one pose to another as the order search counts it: the curve's
-/// length when the straight line between them stays in free space, else that line's length
-/// plus a penalty of the corridor it would have to go round.
+/// The headland travel from one corridor's exit to another's entry as the order search counts it
+/// before the join is computed: the shortest curve's length when the two lie on one headland
+/// (the exit heads out where the entry heads in: their headings are opposed), and that plus a
+/// penalty when they lie on opposite headlands (the route would have to go round a block).
 double CoverageBuilder::estimate(const Pose2D& from, const Pose2D& to) const {
   const Eigen::Vector2d a(from.x, from.y), b(to.x, to.y);
   double curve = (b - a).norm();
@@ -337,7 +340,8 @@ double CoverageBuilder::estimate(const Pose2D& from, const Pose2D& to) const {
     curve = req_.allow_reverse ? reeds_shepp_curve(from, to, radius_).length_m()
                                : dubins_curves(from, to, radius_).front().length_m();
   }
-  if (segment_is_free(cost_, a, b, planner_.config().obstacles)) return curve;
+  const double opposed = std::cos(from.yaw_rad - to.yaw_rad);
+  if (opposed < 0.0) return curve;
   return curve + 1000.0 + (b - a).norm();
 }
 
@@ -500,11 +504,10 @@ std::vector<std::pair<int, int>> CoverageBuilder::exact_order(const Pose2D& star
   return order;
 }
 
-/// The best of the snake, skip and nearest-neighbour sequences with their best directions, then
-/// improved by reversing stretches of it (2-opt) while that pays.
-std::vector<std::pair<int, int>> CoverageBuilder::heuristic_order(const Pose2D& start) {
+/// The snake, skip:1, skip:2 and nearest-neighbour sequences of the lanes.
+std::vector<std::vector<int>> CoverageBuilder::start_sequences(const Pose2D& start) {
   std::vector<std::vector<int>> seeds;
-  CoverageRequest saved = req_;
+  const CoverageRequest saved = req_;
   for (int stride : {0, 1, 2}) {
     req_.order = stride == 0 ? CoverageOrder::kSnake : CoverageOrder::kSkip;
     req_.skip = stride;
@@ -513,28 +516,38 @@ std::vector<std::pair<int, int>> CoverageBuilder::heuristic_order(const Pose2D& 
     seeds.push_back(s);
   }
   req_ = saved;
-  {  // nearest neighbour
-    std::vector<char> used(lanes_.size(), 0);
-    std::vector<int> s;
-    Pose2D at = start;
-    bool first = true;
-    int last = -1, last_d = 1;
-    for (std::size_t k = 0; k < lanes_.size(); ++k) {
-      double best = std::numeric_limits<double>::infinity();
-      int pick = -1, pick_d = 1;
-      for (std::size_t j = 0; j < lanes_.size(); ++j) {
-        if (used[j]) continue;
-        for (int d : {1, -1}) {
-          const double c = first ? start_cost(at, static_cast<int>(j), d)
-                                 : pair_cost(last, last_d, static_cast<int>(j), d);
-          if (c < best) best = c, pick = static_cast<int>(j), pick_d = d;
-        }
+  std::vector<char> used(lanes_.size(), 0);
+  std::vector<int> s;
+  int last = -1, last_d = 1;
+  for (std::size_t k = 0; k < lanes_.size(); ++k) {
+    double best = std::numeric_limits<double>::infinity();
+    int pick = -1, pick_d = 1;
+    for (std::size_t j = 0; j < lanes_.size(); ++j) {
+      if (used[j]) continue;
+      for (int d : {1, -1}) {
+        const double c = k == 0 ? start_cost(start, static_cast<int>(j), d)
+                                : pair_cost(last, last_d, static_cast<int>(j), d);
+        if (c < best || pick < 0) best = c, pick = static_cast<int>(j), pick_d = d;
       }
-      used[pick] = 1;
-      s.push_back(pick);
-      last = pick, last_d = pick_d, first = false;
     }
-    seeds.push_back(s);
+    used[pick] = 1;
+    s.push_back(pick);
+    last = pick, last_d = pick_d;
+  }
+  seeds.push_back(s);
+  return seeds;
+}
+
+/// The best of the start sequences with their best directions, each improved by reversing
+/// stretches of it (2-opt) while that pays; a search again (warm_ set by repair) starts from the
+/// last order alone.
+std::vector<std::pair<int, int>> CoverageBuilder::heuristic_order(const Pose2D& start) {
+  std::vector<std::vector<int>> seeds;
+  if (!warm_.empty()) {
+    seeds.push_back(warm_);
+    warm_.clear();
+  } else {
+    seeds = start_sequences(start);
   }
   std::vector<std::pair<int, int>> best_order;
   double best = std::numeric_limits<double>::infinity();
@@ -715,27 +728,39 @@ Join CoverageBuilder::join(int i, int a, int j, int b) {
   return out;
 }
 
-/// The order with every join computed; a blocked join makes its pair infinitely dear and the
-/// order is searched again (shortest, and skip, whose pass pattern may need rearranging), up to
-/// a bound. *blocked lists the joins that stayed blocked.
+/// The order with every join computed. A join's length replaces its pair's estimate, a blocked
+/// join makes its pair infinitely dear, and the order is searched again (shortest when a join was
+/// dearer than estimated; skip when its pass pattern has a blocked turn), up to a bound.
+/// *blocked lists the joins that stayed blocked.
 std::vector<std::pair<int, int>> CoverageBuilder::repair(std::vector<std::pair<int, int>> order,
                                                          const Pose2D& start,
                                                          std::vector<std::string>* blocked) {
   const bool research = req_.order == CoverageOrder::kShortest || req_.order == CoverageOrder::kSkip;
-  for (int round = 0; round < 50; ++round) {
+  for (int round = 0; round < 12; ++round) {
     blocked->clear();
-    bool changed = false;
+    bool changed = false;  // a join dearer than its estimate, or blocked
     for (std::size_t k = 0; k + 1 < order.size(); ++k) {
       const auto [i, a] = order[k];
       const auto [j, b] = order[k + 1];
       const Join jn = join(i, a, j, b);
-      if (jn.ok) continue;
+      double& cost = costs_[std::make_tuple(i, a, j, b)];
+      if (jn.ok) {
+        // The estimate becomes the join's true length; a dearer join than estimated sends the
+        // order search round again.
+        if (jn.length_m > cost + 1e-6) changed = true;
+        cost = jn.length_m;
+        continue;
+      }
       blocked->push_back("corridor " + std::to_string(lanes_[i].id) + " to corridor " +
                          std::to_string(lanes_[j].id) + ": " + jn.why);
-      costs_[std::make_tuple(i, a, j, b)] = std::numeric_limits<double>::infinity();
+      cost = std::numeric_limits<double>::infinity();
       changed = true;
     }
-    if (!changed || !research) return order;
+    // skip keeps its pattern unless a turn of it is blocked; shortest searches again whenever
+    // a join proved dearer than estimated.
+    if (!research || !changed || (req_.order == CoverageOrder::kSkip && blocked->empty())) {
+      return order;
+    }
     if (req_.order == CoverageOrder::kSkip) {
       // Keep skip's spirit: corridors driven one after another stay skip + 1 apart in a block.
       for (std::size_t x = 0; x < lanes_.size(); ++x) {
@@ -750,6 +775,10 @@ std::vector<std::pair<int, int>> CoverageBuilder::repair(std::vector<std::pair<i
           }
         }
       }
+    }
+    warm_.clear();
+    if (req_.order == CoverageOrder::kShortest) {  // skip's blocked pattern is no good start
+      for (const auto& [lane, d] : order) warm_.push_back(lane);
     }
     std::vector<std::pair<int, int>> next = order_shortest(start);
     if (next.empty() || next == order) return order;  // blocked stays as it is
