@@ -181,13 +181,12 @@ class CoverageBuilder {
 
  private:
   Interior interior_of(const Corridor& c) const;
-  bool in_other_corridor(const Eigen::Vector2d& p) const;
+  bool in_a_corridor(const Eigen::Vector2d& p) const;
   bool poses_free(const std::vector<Pose2D>& poses) const;
   void select_lanes();
   double estimate(const Pose2D& from, const Pose2D& to) const;
   double pair_cost(int i, int a, int j, int b);
   std::vector<std::pair<int, int>> order_snake(const Pose2D& start) const;
-  std::vector<std::pair<int, int>> order_skip(const Pose2D& start) const;
   std::vector<std::pair<int, int>> order_given(const Pose2D& start);
   std::vector<std::pair<int, int>> order_shortest(const Pose2D& start);
   std::vector<std::pair<int, int>> exact_order(const Pose2D& start);
@@ -235,7 +234,7 @@ Interior CoverageBuilder::interior_of(const Corridor& c) const {
   return in;
 }
 
-bool CoverageBuilder::in_other_corridor(const Eigen::Vector2d& p) const {
+bool CoverageBuilder::in_a_corridor(const Eigen::Vector2d& p) const {
   for (const Interior& in : interiors_) {
     if (in.polygon.empty() || (p.array() < in.lo.array()).any() ||
         (p.array() > in.hi.array()).any()) {
@@ -252,7 +251,7 @@ bool CoverageBuilder::poses_free(const std::vector<Pose2D>& poses) const {
   for (const Pose2D& q : poses) {
     const auto cell = cost_.geometry.world_to_cell(q.x, q.y);
     if (!cell || model.blocks(cost_.at(cell->x(), cell->y()))) return false;
-    if (in_other_corridor({q.x, q.y})) return false;
+    if (in_a_corridor({q.x, q.y})) return false;
   }
   return true;
 }
