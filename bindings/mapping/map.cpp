@@ -17,13 +17,22 @@
 namespace agronav::py_bindings {
 namespace {
 
-// A C++ progress callback that calls a Python callable with the GIL held.
+// A C++ progress callback that calls progress(stage, fraction, message) with the GIL held. The
+// library copies and drops the callback without the GIL, so the Python object is held by a
+// shared_ptr (copies touch no reference count) whose deleter takes the GIL. An exception raised
+// by the callable propagates as itself (py::error_already_set through the C++ stages).
 ProgressCallback wrap_progress(const py::object& progress) {
   if (progress.is_none()) return {};
-  py::function f = progress;
-  return [f](const std::string& stage, double fraction) {
+  if (!PyCallable_Check(progress.ptr())) {
+    throw py::type_error("progress must be callable as progress(stage, fraction, message)");
+  }
+  std::shared_ptr<py::object> f(new py::object(progress), [](py::object* o) {
     py::gil_scoped_acquire gil;
-    f(stage, fraction);
+    delete o;
+  });
+  return [f](const ProgressStep& step) {
+    py::gil_scoped_acquire gil;
+    (*f)(step.stage, step.fraction(), step.message);
   };
 }
 
@@ -137,11 +146,14 @@ void bind_map(py::module_& m) {
       .def_readonly("report", &OrchardMap::report)
       .def(
           "save",
-          [](const OrchardMap& om, const std::filesystem::path& dir) {
-            save_map(om, dir.string());
+          [](const OrchardMap& om, const std::filesystem::path& dir, const py::object& progress) {
+            const ProgressCallback cb = wrap_progress(progress);
+            py::gil_scoped_release nogil;
+            save_map(om, dir.string(), cb);
           },
-          py::arg("dir"), py::call_guard<py::gil_scoped_release>(),
-          "Write the map directory (temporary sibling, renamed into place)")
+          py::arg("dir"), py::arg("progress") = py::none(),
+          "Write the map directory (temporary sibling, renamed into place); progress(file, "
+          "fraction, size) after each file")
       .def_static(
           "load",
           [](const std::filesystem::path& dir) {
@@ -192,40 +204,50 @@ void bind_map(py::module_& m) {
       py::arg("cloud"), py::arg("config") = MapConfig{}, py::arg("progress") = py::none());
   m.def(
       "build_map_from_trees",
-      [](const Eigen::Ref<const Eigen::MatrixXd>& trees, const MapConfig& config) {
+      [](const Eigen::Ref<const Eigen::MatrixXd>& trees, const MapConfig& config,
+         const py::object& progress) {
         const std::vector<Trunk> t = trunks_from_array(trees);
+        const ProgressCallback cb = wrap_progress(progress);
         OrchardMap om;
         {
           py::gil_scoped_release nogil;
-          om = build_map_from_trees(t, config);
+          om = build_map_from_trees(t, config, cb);
         }
         return shared(std::move(om));
       },
-      py::arg("trees"), py::arg("config") = MapConfig{});
+      py::arg("trees"), py::arg("config") = MapConfig{}, py::arg("progress") = py::none());
   m.def(
       "build_map_from_rows",
-      [](const std::vector<TreeRow>& rows, const MapConfig& config) {
+      [](const std::vector<TreeRow>& rows, const MapConfig& config, const py::object& progress) {
+        const ProgressCallback cb = wrap_progress(progress);
         OrchardMap om;
         {
           py::gil_scoped_release nogil;
-          om = build_map_from_rows(rows, config);
+          om = build_map_from_rows(rows, config, cb);
         }
         return shared(std::move(om));
       },
-      py::arg("rows"), py::arg("config") = MapConfig{});
+      py::arg("rows"), py::arg("config") = MapConfig{}, py::arg("progress") = py::none());
   m.def(
       "build_map_from_occupancy",
-      [](const OccupancyGrid& grid, const MapConfig& config) {
+      [](const OccupancyGrid& grid, const MapConfig& config, const py::object& progress) {
+        const ProgressCallback cb = wrap_progress(progress);
         OrchardMap om;
         {
           py::gil_scoped_release nogil;
-          om = build_map_from_occupancy(grid, config);
+          om = build_map_from_occupancy(grid, config, cb);
         }
         return shared(std::move(om));
       },
-      py::arg("occupancy"), py::arg("config") = MapConfig{});
-  m.def("save_map", &save_map, py::arg("map"), py::arg("dir"),
-        py::call_guard<py::gil_scoped_release>());
+      py::arg("occupancy"), py::arg("config") = MapConfig{}, py::arg("progress") = py::none());
+  m.def(
+      "save_map",
+      [](const OrchardMap& om, const std::string& dir, const py::object& progress) {
+        const ProgressCallback cb = wrap_progress(progress);
+        py::gil_scoped_release nogil;
+        save_map(om, dir, cb);
+      },
+      py::arg("map"), py::arg("dir"), py::arg("progress") = py::none());
   m.def(
       "load_map",
       [](const std::string& dir) {

@@ -158,55 +158,67 @@ void run_map(const MapArgs& a) {
   const MapConfig config = a.config.empty() ? MapConfig{} : load_map_config(a.config);
   const auto origin = parse_origin(a.geo_origin);
 
-  // Stage lines on stderr once the job has run for more than a second.
-  bool shown = false;
-  auto progress = [&](const std::string& stage, double fraction) {
-    if (a.quiet || stage == "done") return;
-    const double t = ms_since(t0) / 1e3;
-    if (t < 1.0 && !shown) return;
-    shown = true;
-    std::fprintf(stderr, "agronav_plan map: [%6.1f s] %3.0f %% %s ...\n", t, 100.0 * fraction,
-                 stage.c_str());
+  // A line on stderr per stage: read, the build's stages, save (and a file of it that is slow).
+  // The read line waits for the build's first stage, which tells how many stages there are.
+  const auto t_read = Clock::now();
+  double read_s = 0.0;
+  std::string read_line;
+  int total = 0;
+  auto line = [&](int index, const std::string& stage, const std::string& message, double s) {
+    if (a.quiet) return;
+    std::fprintf(stderr, "agronav_plan map: [%d/%d] %s: %s (%.2f s)\n", index, total,
+                 stage.c_str(), message.c_str(), s);
+  };
+  auto progress = [&](const ProgressStep& step) {
+    if (total == 0) {
+      total = step.total + 2;
+      if (!read_line.empty()) line(1, "read", read_line, read_s);
+    }
+    line(step.index + 1, step.stage, step.message, step.seconds);
+  };
+  auto read_done = [&](const std::string& message) {
+    read_s = ms_since(t_read) / 1e3;
+    read_line = message;
   };
 
   OrchardMap m;
-  const auto t_read = Clock::now();
   if (kind == "cloud") {
     std::size_t dropped = 0;
     const PointCloud cloud = read_cloud(a.input, &dropped);
-    const double read_ms = ms_since(t_read);
-    progress("read", 0.0);
+    read_done(a.input + ": " + std::to_string(cloud.rows() + static_cast<Eigen::Index>(dropped)) +
+              " points");
     m = build_map(cloud, config, progress);
     m.report.input_points += dropped;
     m.report.dropped_points += dropped;
-    m.report.stage_ms.insert(m.report.stage_ms.begin(), {"read", read_ms});
+  } else if (kind == "trees") {
+    const auto trees = read_tree_csv(a.input);
+    read_done(a.input + ": " + std::to_string(trees.size()) + " trees");
+    m = build_map_from_trees(trees, config, progress);
+  } else if (kind == "lines") {
+    TreeLinesOptions line_options;
+    line_options.origin = origin;
+    line_options.required_property = a.line_property;
+    const auto rows = read_tree_lines_geojson(a.input, line_options);
+    read_done(a.input + ": " + std::to_string(rows.size()) + " tree lines");
+    m = build_map_from_rows(rows, config, progress);
+  } else if (kind == "nav2") {
+    const OccupancyGrid grid = read_nav2_map(a.input);
+    read_done(a.input + ": " + std::to_string(grid.geometry.width) + " x " +
+              std::to_string(grid.geometry.height) + " cells");
+    m = build_map_from_occupancy(grid, config, progress);
   } else {
-    if (kind == "trees") {
-      const auto trees = read_tree_csv(a.input);
-      const double read_ms = ms_since(t_read);
-      m = build_map_from_trees(trees, config);
-      m.report.stage_ms.insert(m.report.stage_ms.begin(), {"read", read_ms});
-    } else if (kind == "lines") {
-      TreeLinesOptions line_options;
-      line_options.origin = origin;
-      line_options.required_property = a.line_property;
-      const auto rows = read_tree_lines_geojson(a.input, line_options);
-      const double read_ms = ms_since(t_read);
-      m = build_map_from_rows(rows, config);
-      m.report.stage_ms.insert(m.report.stage_ms.begin(), {"read", read_ms});
-    } else if (kind == "nav2") {
-      const OccupancyGrid grid = read_nav2_map(a.input);
-      const double read_ms = ms_since(t_read);
-      m = build_map_from_occupancy(grid, config);
-      m.report.stage_ms.insert(m.report.stage_ms.begin(), {"read", read_ms});
-    } else {
-      throw std::invalid_argument("--input-kind '" + kind + "' is not cloud, trees, lines or nav2");
-    }
+    throw std::invalid_argument("--input-kind '" + kind + "' is not cloud, trees, lines or nav2");
   }
-  progress("save", 1.0);
+  m.report.stage_ms.insert(m.report.stage_ms.begin(), {"read", read_s * 1e3});
   const auto t_save = Clock::now();
-  save_map(m, a.output);
-  m.report.stage_ms.emplace_back("save", ms_since(t_save));
+  std::size_t files = 0;
+  save_map(m, a.output, [&](const ProgressStep& f) {
+    ++files;
+    if (f.seconds >= 0.5) line(total, "save", f.stage + ", " + f.message, f.seconds);
+  });
+  const double save_ms = ms_since(t_save);
+  m.report.stage_ms.emplace_back("save", save_ms);
+  line(total, "save", std::to_string(files) + " files in " + a.output, save_ms / 1e3);
   const double wall_s = ms_since(t0) / 1e3;
   if (a.json) {
     const nlohmann::ordered_json j = {

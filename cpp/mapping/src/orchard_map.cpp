@@ -8,7 +8,9 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
+#include <functional>
 
 #include <algorithm>
 #include <charconv>
@@ -49,17 +51,17 @@ class StageRunner {
   StageRunner(BuildReport* report, const ProgressCallback& progress, int stages)
       : report_(report), progress_(progress), stages_(stages) {}
 
-  template <typename F>
-  auto run(const std::string& key, const std::string& label, F&& f) {
-    if (progress_) progress_(key, static_cast<double>(done_) / stages_);
+  /// Runs f; `describe(result)` (or `describe()` for a void f) is the progress message.
+  template <typename F, typename D>
+  auto run(const std::string& key, const std::string& label, F&& f, D&& describe) {
     const auto t0 = Clock::now();
     try {
       if constexpr (std::is_void_v<decltype(f())>) {
         f();
-        finish(key, t0);
+        finish(key, t0, describe());
       } else {
         auto r = f();
-        finish(key, t0);
+        finish(key, t0, describe(r));
         return r;
       }
     } catch (const std::invalid_argument& e) {
@@ -69,15 +71,21 @@ class StageRunner {
     }
   }
 
-  void done() {
-    report_->total_ms = ms_since(start_);
-    if (progress_) progress_("done", 1.0);
+  /// A stage already run, `ms` long.
+  void record(const std::string& key, double ms, std::string message) {
+    report_->stage_ms.emplace_back(key, ms);
+    ++done_;
+    if (progress_) progress_({key, done_, stages_, std::move(message), ms / 1e3});
   }
 
+  void done() { report_->total_ms = ms_since(start_); }
+
  private:
-  void finish(const std::string& key, Clock::time_point t0) {
-    report_->stage_ms.emplace_back(key, ms_since(t0));
+  void finish(const std::string& key, Clock::time_point t0, std::string message) {
+    const double ms = ms_since(t0);
+    report_->stage_ms.emplace_back(key, ms);
     ++done_;
+    if (progress_) progress_({key, done_, stages_, std::move(message), ms / 1e3});
   }
 
   BuildReport* report_;
@@ -86,6 +94,29 @@ class StageRunner {
   int done_ = 0;
   Clock::time_point start_ = Clock::now();
 };
+
+std::string plural(std::size_t n, const char* what) {
+  return std::to_string(n) + " " + what + (n == 1 ? "" : "s");
+}
+
+std::string grid_message(const GridGeometry& g) {
+  return std::to_string(g.width) + " x " + std::to_string(g.height) + " cells at " +
+         format_double(g.resolution_m) + " m";
+}
+
+std::string rows_message(const std::vector<TreeRow>& rows) { return plural(rows.size(), "row"); }
+
+std::string graph_message(const TopoGraph& g) {
+  return plural(g.corridors.size(), "corridor") + ", " + plural(g.nodes.size(), "node") + ", " +
+         plural(g.edges.size(), "edge");
+}
+
+std::string trunks_message(const std::vector<Trunk>& t) { return plural(t.size(), "trunk"); }
+
+std::string cost_message(const CostMap& c) {
+  const auto lethal = std::count(c.data.begin(), c.data.end(), cost::kLethal);
+  return grid_message(c.geometry) + ", " + plural(static_cast<std::size_t>(lethal), "lethal cell");
+}
 
 // The points that span the orchard: the trunks of its rows and the graph's nodes (headlands,
 // side lanes). Trunks in no row (a far structure's posts, a lone pole) do not stretch it; with
@@ -126,10 +157,16 @@ void fill_counts(OrchardMap* m) {
 // parts through the cost map, the counts and warnings of the report.
 void finish(OrchardMap* m, StageRunner* s) {
   int lanes = 0;
-  const ConnectorReport c = s->run("connectors", "connectors", [&] {
-    lanes = add_side_lanes(m->rows, m->cost, m->config.graph, &m->graph);
-    return connect_components(m->rows, m->cost, m->config.graph, &m->graph);
-  });
+  const ConnectorReport c = s->run(
+      "connectors", "connectors",
+      [&] {
+        lanes = add_side_lanes(m->rows, m->cost, m->config.graph, &m->graph);
+        return connect_components(m->rows, m->cost, m->config.graph, &m->graph);
+      },
+      [&](const ConnectorReport& r) {
+        return plural(static_cast<std::size_t>(lanes), "side lane") + ", " +
+               plural(static_cast<std::size_t>(r.connectors), "connector");
+      });
   BuildReport& r = m->report;
   r.side_lanes = static_cast<std::size_t>(lanes);
   r.connectors = static_cast<std::size_t>(c.connectors);
@@ -209,10 +246,12 @@ void rows_and_graph(OrchardMap* m, StageRunner* s) {
   if (m->trunks.empty()) {
     throw std::invalid_argument("row fitting: no tree rows found (no trunks were detected)");
   }
-  m->rows = s->run("rows", "row fitting", [&] { return fit_rows(m->trunks, m->config.rows); });
+  m->rows = s->run(
+      "rows", "row fitting", [&] { return fit_rows(m->trunks, m->config.rows); }, rows_message);
   if (m->rows.empty()) throw std::invalid_argument("row fitting: no tree rows found");
   check_graph_size(m->rows, m->config.graph);
-  m->graph = s->run("graph", "graph", [&] { return build_graph(m->rows, m->config.graph); });
+  m->graph = s->run(
+      "graph", "graph", [&] { return build_graph(m->rows, m->config.graph); }, graph_message);
 }
 
 // The extent a grid from trees or lines covers: trees, rows, graph nodes and the side lanes.
@@ -244,11 +283,13 @@ void rasterized_grids(OrchardMap* m, StageRunner* s) {
   const auto extent = extent_of(*m);  // captured below: no structured binding (C++17)
   const Eigen::Vector2d lo = extent.first, hi = extent.second;
   check_grid_cells(lo, hi, m->config.grid);
-  m->occupancy = s->run("occupancy", "occupancy", [&] {
-    return rasterize_occupancy(m->trunks, lines, lo, hi, m->config.grid);
-  });
-  m->cost = s->run("cost", "cost map",
-                   [&] { return build_costmap(m->occupancy, m->config.grid.d_max_m); });
+  m->occupancy = s->run(
+      "occupancy", "occupancy",
+      [&] { return rasterize_occupancy(m->trunks, lines, lo, hi, m->config.grid); },
+      [](const OccupancyGrid& g) { return grid_message(g.geometry); });
+  m->cost = s->run(
+      "cost", "cost map", [&] { return build_costmap(m->occupancy, m->config.grid.d_max_m); },
+      cost_message);
 }
 
 OrchardMap build_from_finite(const PointCloud& cloud, std::size_t input_points, std::size_t dropped,
@@ -260,8 +301,9 @@ OrchardMap build_from_finite(const PointCloud& cloud, std::size_t input_points, 
   m.report.input_points = input_points;
   m.report.dropped_points = dropped;
   StageRunner s(&m.report, progress, 8);
-  s.run("filter", "filter", [] {});
-  m.report.stage_ms.back().second = filter_ms;
+  s.record("filter", filter_ms,
+           std::to_string(cloud.rows()) + " points kept, " + std::to_string(dropped) +
+               " non-finite dropped");
   if (cloud.rows() == 0) {
     throw std::invalid_argument(
         "cloud: the cloud is empty" +
@@ -271,11 +313,19 @@ OrchardMap build_from_finite(const PointCloud& cloud, std::size_t input_points, 
   check_grid_cells(cloud.leftCols<2>().colwise().minCoeff().transpose().cast<double>(),
                    cloud.leftCols<2>().colwise().maxCoeff().transpose().cast<double>(),
                    config.grid);
-  const GroundModel ground =
-      s.run("ground", "ground", [&] { return estimate_ground(cloud, config.trunks.ground); });
+  const GroundModel ground = s.run(
+      "ground", "ground", [&] { return estimate_ground(cloud, config.trunks.ground); },
+      [](const GroundModel& g) {
+        return std::to_string(g.width) + " x " + std::to_string(g.height) + " cells of " +
+               format_double(g.cell_m) + " m";
+      });
   TrunkStats stats;
-  m.trunks = s.run("trunks", "trunk detection",
-                   [&] { return detect_trunks(cloud, ground, config.trunks, &stats); });
+  m.trunks = s.run(
+      "trunks", "trunk detection",
+      [&] { return detect_trunks(cloud, ground, config.trunks, &stats); },
+      [&](const std::vector<Trunk>& t) {
+        return trunks_message(t) + " (of " + plural(stats.clusters, "cluster") + ")";
+      });
   m.report.trunk_clusters = stats.clusters;
   m.report.trunk_rejected = stats.rejected;
   m.report.trunk_rejections = trunk_rejections(stats);
@@ -293,9 +343,10 @@ OrchardMap build_from_finite(const PointCloud& cloud, std::size_t input_points, 
     r.seen_radius_m = st.seen_radius_m;
     r.holes_filled = st.holes_filled;
     return grid;
-  });
-  m.cost =
-      s.run("cost", "cost map", [&] { return build_costmap(m.occupancy, config.grid.d_max_m); });
+  }, [](const OccupancyGrid& g) { return grid_message(g.geometry); });
+  m.cost = s.run(
+      "cost", "cost map", [&] { return build_costmap(m.occupancy, config.grid.d_max_m); },
+      cost_message);
   finish(&m, &s);
   return m;
 }
@@ -702,21 +753,50 @@ void replace_dir(const fs::path& target, const fs::path& tmp) {
   fs::remove_all(old, ec);
 }
 
-void write_map_files(const OrchardMap& map, const fs::path& tmp) {
-  write_nav2_map((tmp / kOccupancyYaml).string(), map.occupancy);
+// The files of a map directory, written into `tmp`, each reported to `progress` as it is done.
+void write_map_files(const OrchardMap& map, const fs::path& tmp, const ProgressCallback& progress) {
   if (!(map.cost.geometry == map.occupancy.geometry)) {
     throw std::invalid_argument("the cost map's geometry differs from the occupancy grid's");
   }
-  write_cost_image((tmp / kCostImage).string(), map.cost);
-  write_cost_yaml((tmp / kCostYaml).string(), kCostImage, map.cost.geometry);
-  write_text(tmp / kTrunksCsv, trunks_csv(map.trunks));
-  write_rows_geojson((tmp / kRowsGeojson).string(), map.rows);
-  write_route_graph_geojson((tmp / kPlanningGraphGeojson).string(), map.graph);
   const GraphConfig& gc = map.config.graph;
   const TopoGraph route = route_server_graph(map.graph, gc.route_spacing_m);
-  write_route_graph_geojson((tmp / kGraphGeojson).string(), route,
-                            {gc.route_headland_speed_limit, gc.route_headland_penalty});
-  write_text(tmp / kAgronavYaml, agronav_yaml(map, route));  // last: it marks a complete map
+  const std::vector<std::pair<const char*, std::function<void(const fs::path&)>>> files = {
+      {kOccupancyYaml, [&](const fs::path& p) { write_nav2_map(p.string(), map.occupancy); }},
+      {kCostImage, [&](const fs::path& p) { write_cost_image(p.string(), map.cost); }},
+      {kCostYaml,
+       [&](const fs::path& p) { write_cost_yaml(p.string(), kCostImage, map.cost.geometry); }},
+      {kTrunksCsv, [&](const fs::path& p) { write_text(p, trunks_csv(map.trunks)); }},
+      {kRowsGeojson, [&](const fs::path& p) { write_rows_geojson(p.string(), map.rows); }},
+      {kPlanningGraphGeojson,
+       [&](const fs::path& p) { write_route_graph_geojson(p.string(), map.graph); }},
+      {kGraphGeojson,
+       [&](const fs::path& p) {
+         write_route_graph_geojson(p.string(), route,
+                                   {gc.route_headland_speed_limit, gc.route_headland_penalty});
+       }},
+      // last: it marks a complete map
+      {kAgronavYaml, [&](const fs::path& p) { write_text(p, agronav_yaml(map, route)); }},
+  };
+  auto bytes_in = [&] {  // map.yaml brings map.pgm: count what each step adds
+    std::uintmax_t n = 0;
+    std::error_code ec;
+    for (const auto& f : fs::directory_iterator(tmp, ec)) n += f.file_size(ec);
+    return n;
+  };
+  const int total = static_cast<int>(files.size());
+  std::uintmax_t before = 0;
+  for (int i = 0; i < total; ++i) {
+    const auto& [name, write] = files[static_cast<std::size_t>(i)];
+    const auto t0 = Clock::now();
+    write(tmp / name);
+    if (!progress) continue;
+    const double s = ms_since(t0) / 1e3;
+    const std::uintmax_t after = bytes_in();
+    char size[32];
+    std::snprintf(size, sizeof size, "%.2f MB", static_cast<double>(after - before) / 1e6);
+    before = after;
+    progress({name, i + 1, total, size, s});
+  }
 }
 
 }  // namespace
@@ -735,13 +815,14 @@ OrchardMap build_map(const PointCloud& cloud, const MapConfig& config,
   return build_from_finite(finite, cloud.rows(), dropped, ms_since(t0), config, progress);
 }
 
-OrchardMap build_map_from_trees(const std::vector<Trunk>& trees, const MapConfig& config) {
+OrchardMap build_map_from_trees(const std::vector<Trunk>& trees, const MapConfig& config,
+                                const ProgressCallback& progress) {
   validate_map_config(config);
   OrchardMap m;
   m.config = config;
   m.report.input_kind = "trees";
   m.report.input_points = trees.size();
-  StageRunner s(&m.report, {}, 5);
+  StageRunner s(&m.report, progress, 5);
   if (trees.empty()) throw std::invalid_argument("trees: the tree list is empty");
   m.trunks = trees;
   rows_and_graph(&m, &s);
@@ -750,13 +831,14 @@ OrchardMap build_map_from_trees(const std::vector<Trunk>& trees, const MapConfig
   return m;
 }
 
-OrchardMap build_map_from_rows(const std::vector<TreeRow>& rows, const MapConfig& config) {
+OrchardMap build_map_from_rows(const std::vector<TreeRow>& rows, const MapConfig& config,
+                               const ProgressCallback& progress) {
   validate_map_config(config);
   OrchardMap m;
   m.config = config;
   m.report.input_kind = "lines";
   m.report.input_points = rows.size();
-  StageRunner s(&m.report, {}, 4);
+  StageRunner s(&m.report, progress, 4);
   if (rows.empty()) throw std::invalid_argument("tree lines: the list of tree lines is empty");
   for (std::size_t i = 0; i < rows.size(); ++i) {
     if (rows[i].line.size() < 2) {
@@ -766,13 +848,15 @@ OrchardMap build_map_from_rows(const std::vector<TreeRow>& rows, const MapConfig
   }
   m.rows = rows;
   for (TreeRow& r : m.rows) r.trunk_ids.clear();  // no trunks exist in this map
-  m.graph = s.run("graph", "graph", [&] { return build_graph(m.rows, m.config.graph); });
+  m.graph = s.run(
+      "graph", "graph", [&] { return build_graph(m.rows, m.config.graph); }, graph_message);
   rasterized_grids(&m, &s);
   finish(&m, &s);
   return m;
 }
 
-OrchardMap build_map_from_occupancy(const OccupancyGrid& occupancy, const MapConfig& config) {
+OrchardMap build_map_from_occupancy(const OccupancyGrid& occupancy, const MapConfig& config,
+                                    const ProgressCallback& progress) {
   validate_map_config(config);
   OrchardMap m;
   m.config = config;
@@ -781,23 +865,25 @@ OrchardMap build_map_from_occupancy(const OccupancyGrid& occupancy, const MapCon
   validate_map_config(m.config, "the occupancy grid's resolution");
   m.report.input_kind = "nav2";
   m.report.input_points = occupancy.data.size();
-  StageRunner s(&m.report, {}, 5);
+  StageRunner s(&m.report, progress, 5);
   if (occupancy.geometry.size() == 0 || occupancy.data.size() != occupancy.geometry.size()) {
     throw std::invalid_argument("occupancy map: the grid is empty or inconsistent");
   }
-  m.trunks =
-      s.run("trunks", "pole extraction", [&] { return extract_poles(occupancy, config.poles); });
+  m.trunks = s.run(
+      "trunks", "pole extraction", [&] { return extract_poles(occupancy, config.poles); },
+      trunks_message);
   rows_and_graph(&m, &s);
   m.occupancy = occupancy;
-  m.cost =
-      s.run("cost", "cost map", [&] { return build_costmap(m.occupancy, config.grid.d_max_m); });
+  m.cost = s.run(
+      "cost", "cost map", [&] { return build_costmap(m.occupancy, config.grid.d_max_m); },
+      cost_message);
   finish(&m, &s);
   return m;
 }
 
 // ---- map directory -----------------------------------------------------------------------------
 
-void save_map(const OrchardMap& map, const std::string& dir) {
+void save_map(const OrchardMap& map, const std::string& dir, const ProgressCallback& progress) {
   if (dir.empty()) throw std::invalid_argument("map directory: the path is empty");
   fs::path target = fs::absolute(fs::path(dir)).lexically_normal();
   if (target.filename().empty()) target = target.parent_path();  // a trailing slash
@@ -826,7 +912,7 @@ void save_map(const OrchardMap& map, const std::string& dir) {
                              "': " + ec.message());
   }
   try {
-    write_map_files(map, tmp);
+    write_map_files(map, tmp, progress);
     if (replace) {
       replace_dir(target, tmp);
     } else {
@@ -835,9 +921,12 @@ void save_map(const OrchardMap& map, const std::string& dir) {
   } catch (const std::invalid_argument& e) {
     fs::remove_all(tmp, ec);
     throw std::invalid_argument("map directory '" + dir + "': " + e.what());
-  } catch (const std::exception& e) {
+  } catch (const std::runtime_error& e) {
     fs::remove_all(tmp, ec);
     throw std::runtime_error("map directory '" + dir + "': " + e.what());
+  } catch (...) {  // the progress callback's own (a Python exception): as it is
+    fs::remove_all(tmp, ec);
+    throw;
   }
 }
 

@@ -544,20 +544,43 @@ TEST(BuildMap, NonFinitePointsAreDroppedAndCounted) {
   EXPECT_EQ(m.cost.at(mid->x(), mid->y()), cost::kFree);
 }
 
-TEST(BuildMap, ProgressReportsEveryStage) {
-  std::vector<std::string> seen;
-  double last = -1.0;
-  bool monotone = true;
-  build_map(cylinder_orchard(3, 6), MapConfig{}, [&](const std::string& s, double f) {
-    seen.push_back(s);
-    monotone = monotone && f >= last;
-    last = f;
-  });
-  EXPECT_TRUE(monotone);
-  ASSERT_FALSE(seen.empty());
-  EXPECT_EQ(seen.back(), "done");
-  EXPECT_EQ(last, 1.0);
-  EXPECT_NE(std::find(seen.begin(), seen.end(), "trunks"), seen.end());
+TEST(BuildMap, ProgressReportsEveryStageInOrderWithWhatItFound) {
+  std::vector<ProgressStep> seen;
+  const OrchardMap m =
+      build_map(cylinder_orchard(3, 6), MapConfig{}, [&](const ProgressStep& p) { seen.push_back(p); });
+  std::vector<std::string> stages;
+  for (const auto& p : seen) stages.push_back(p.stage);
+  EXPECT_EQ(stages, (std::vector<std::string>{"filter", "ground", "trunks", "rows", "graph",
+                                              "occupancy", "cost", "connectors"}));
+  for (std::size_t i = 0; i < seen.size(); ++i) {
+    EXPECT_EQ(seen[i].index, static_cast<int>(i) + 1);
+    EXPECT_EQ(seen[i].total, 8);
+    EXPECT_GE(seen[i].seconds, 0.0);
+  }
+  EXPECT_EQ(seen.back().fraction(), 1.0);
+  EXPECT_EQ(seen[3].message, std::to_string(m.rows.size()) + " rows");
+  EXPECT_EQ(seen[2].message.rfind(std::to_string(m.trunks.size()) + " trunks", 0), 0u);
+}
+
+TEST(MapDirectory, SaveReportsEveryFileAndAThrowingCallbackLeavesNothing) {
+  const OrchardMap m = build_map(cylinder_orchard(3, 6));
+  const fs::path dir = fs::temp_directory_path() / "agronav_save_progress";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::vector<std::string> files;
+  save_map(m, (dir / "a").string(), [&](const ProgressStep& p) { files.push_back(p.stage); });
+  EXPECT_EQ(files.size(), 8u);
+  EXPECT_EQ(files.back(), "agronav.yaml");
+  struct Stop {};
+  EXPECT_THROW(save_map(m, (dir / "b").string(),
+                        [](const ProgressStep& p) {
+                          if (p.index == 3) throw Stop{};
+                        }),
+               Stop);
+  std::vector<std::string> left;
+  for (const auto& e : fs::directory_iterator(dir)) left.push_back(e.path().filename().string());
+  EXPECT_EQ(left, std::vector<std::string>{"a"});
+  fs::remove_all(dir);
 }
 
 // ---- other inputs -------------------------------------------------------------------------------

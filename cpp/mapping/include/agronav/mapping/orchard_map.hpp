@@ -107,30 +107,47 @@ struct OrchardMap {
   BuildReport report;
 };
 
-/// Progress of a long build: the stage name and the fraction of the stages done in [0, 1]; called
-/// when a stage starts and once with ("done", 1) at the end.
-using ProgressCallback = std::function<void(const std::string& stage, double fraction)>;
+/// One finished step of a long job (a stage of a build, a file of save_map).
+struct ProgressStep {
+  std::string stage;     ///< build: "filter", "ground", "trunks", "rows", "graph", "occupancy",
+                         ///< "cost", "connectors" (those of the input kind); save_map: the file
+  int index = 0;         ///< 1-based number of the step
+  int total = 0;         ///< steps of the job
+  std::string message;   ///< what the step found or wrote, e.g. "8 rows"
+  double seconds = 0.0;  ///< the step's wall time [s]
+
+  /// index / total, in (0, 1].
+  double fraction() const { return total > 0 ? static_cast<double>(index) / total : 1.0; }
+};
+
+/// Called by the library as each step ends, on the calling thread. An exception it throws ends
+/// the job and propagates unchanged (save_map leaves no directory behind).
+using ProgressCallback = std::function<void(const ProgressStep& step)>;
 
 /// The whole offline stage from a cloud: non-finite points are dropped (and counted), the ground
 /// is estimated once and shared by trunk detection and occupancy; then trunks, rows, graph,
 /// occupancy and cost (stages "filter", "ground", "trunks", "rows", "graph", "occupancy",
-/// "cost"). Throws std::invalid_argument for an empty cloud, and with a message that starts with
+/// "cost", "connectors"). Throws std::invalid_argument for an empty cloud, and with a message that starts with
 /// the failing stage ("row fitting: no tree rows found ...", "graph: no corridor ...") when a
 /// stage finds nothing to build on. A graph with several components is reported, not an error.
+/// `progress`, when given, is called as each stage ends, with what it found.
 OrchardMap build_map(const PointCloud& cloud, const MapConfig& config = {},
                      const ProgressCallback& progress = {});
 
 /// The same from tree positions (a CSV survey): rows, graph, and an occupancy rasterised from the
 /// trunk discs over the trees' extent (free elsewhere; no cloud exists to say otherwise).
-OrchardMap build_map_from_trees(const std::vector<Trunk>& trees, const MapConfig& config = {});
+OrchardMap build_map_from_trees(const std::vector<Trunk>& trees, const MapConfig& config = {},
+                                const ProgressCallback& progress = {});
 
 /// The same from surveyed tree lines: the graph, and an occupancy rasterised from the lines
 /// (a band of grid.line_half_width_m) and the rows' trunks when given; free elsewhere.
-OrchardMap build_map_from_rows(const std::vector<TreeRow>& rows, const MapConfig& config = {});
+OrchardMap build_map_from_rows(const std::vector<TreeRow>& rows, const MapConfig& config = {},
+                               const ProgressCallback& progress = {});
 
 /// The same from an existing Nav2 occupancy map: trunks and poles by extract_poles, rows, graph;
 /// the occupancy is the given grid, the cost computed from it.
-OrchardMap build_map_from_occupancy(const OccupancyGrid& occupancy, const MapConfig& config = {});
+OrchardMap build_map_from_occupancy(const OccupancyGrid& occupancy, const MapConfig& config = {},
+                                    const ProgressCallback& progress = {});
 
 /// Thresholds of the quality warnings.
 struct WarningConfig {
@@ -163,8 +180,9 @@ constexpr int kMapFormatVersion = 2;
 /// an agronav map directory. On any failure nothing is left behind, and every save removes the
 /// temporaries of killed saves (one writer per map directory at a time). Throws
 /// std::invalid_argument for a target that is not replaceable, std::runtime_error when writing
-/// fails.
-void save_map(const OrchardMap& map, const std::string& dir);
+/// fails. `progress` is called after each file is written (stage = the file name, message = its
+/// size); an exception from it propagates unchanged, with nothing left behind.
+void save_map(const OrchardMap& map, const std::string& dir, const ProgressCallback& progress = {});
 
 /// Reads a map directory written by save_map; the graph is planning_graph.geojson's (graph.geojson
 /// for maps of format_version 1, where that file held the planning graph), and graph.geojson is
