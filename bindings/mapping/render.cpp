@@ -28,7 +28,8 @@ void bind_render(py::module_& m) {
       "render_map",
       [](const OrchardMap& map, const py::object& path, const py::object& start,
          const py::object& goal, const py::object& via, int max_side_px,
-         const py::object& path_kind) {
+         const py::object& path_kind, const std::string& title, bool legend, bool scale_bar,
+         bool grid) {
         RenderOverlay o;
         o.path = poses_from(path);
         if (!path_kind.is_none()) {
@@ -41,19 +42,51 @@ void bind_render(py::module_& m) {
         if (!goal.is_none()) o.goal = pose_from(goal, "goal");
         o.via = points_from(via, "via");
         o.max_side_px = max_side_px;
+        o.title = title;
+        o.legend = legend;
+        o.scale_bar = scale_bar;
+        o.grid = grid;
         RgbImage im;
         {
           py::gil_scoped_release release;
           im = render_map(map, o);
         }
         const py::ssize_t h = im.height, w = im.width;
-        return move_to_numpy(std::move(im.pixels), {h, w, 3});
+        py::dict layout;
+        layout["map_left_px"] = im.map_left_px;
+        layout["map_top_px"] = im.map_top_px;
+        layout["px_per_m"] = im.px_per_m;
+        layout["scale_bar_m"] = im.scale_bar_m;
+        return py::make_tuple(move_to_numpy(std::move(im.pixels), {h, w, 3}), layout);
       },
       py::arg("map"), py::arg("path") = py::none(), py::arg("start") = py::none(),
       py::arg("goal") = py::none(), py::arg("via") = py::none(),
       py::arg("max_side_px") = RenderOverlay{}.max_side_px, py::arg("path_kind") = py::none(),
-      "The map (and a path) as an (H, W, 3) uint8 RGB image, top row first; path_kind (one "
-      "code per pose: 0 row, 1 turn, 2 transit) colours a coverage route");
+      py::arg("title") = "", py::arg("legend") = RenderOverlay{}.legend,
+      py::arg("scale_bar") = RenderOverlay{}.scale_bar, py::arg("grid") = RenderOverlay{}.grid,
+      "The map (and a path) as an (H, W, 3) uint8 RGB image, top row first, and its layout "
+      "(map_left_px, map_top_px, px_per_m, scale_bar_m); path_kind (one code per pose: 0 row, "
+      "1 turn, 2 transit) colours a coverage route");
+  m.def(
+      "cost_colors",
+      [](const CostMap& cost) {
+        RgbImage im = cost_colors(cost);
+        const py::ssize_t h = im.height, w = im.width;
+        return move_to_numpy(std::move(im.pixels), {h, w, 3});
+      },
+      py::arg("cost"), "The cells of a cost map in render_map's colours: (H, W, 3) uint8 RGB, top "
+                       "row first (one pixel per cell)");
+  m.def("round_step_m", &round_step_m, py::arg("span_m"), py::arg("parts"),
+        "The round length (1, 2 or 5 x 10^k) at most span_m / parts: render_map's scale bar and "
+        "grid step [m]");
+  m.def(
+      "render_palette",
+      [] {
+        py::dict d;
+        for (const auto& c : render_palette()) d[py::str(c.name)] = py::make_tuple(c.r, c.g, c.b);
+        return d;
+      },
+      "render_map's colours by name, as (r, g, b) 0-255");
   m.def(
       "write_png",
       [](const py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>& rgb,

@@ -107,6 +107,7 @@ void add_demo_command(CLI::App& app) {
     overlay.start = start;
     overlay.goal = goal;
     overlay.via = via;
+    overlay.title = "demo: default synthetic orchard";
     write_png(render_map(*map, overlay), png.string());
     std::printf(
         "  route:     start (%.2f, %.2f) -> 6 via points in corridors %d-%d -> goal "

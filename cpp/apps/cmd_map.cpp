@@ -211,14 +211,16 @@ void run_map(const MapArgs& a) {
   }
   m.report.stage_ms.insert(m.report.stage_ms.begin(), {"read", read_s * 1e3});
   const auto t_save = Clock::now();
-  std::size_t files = 0;
-  save_map(m, a.output, [&](const ProgressStep& f) {
-    ++files;
+  save_map(m, a.output, [&](const ProgressStep& f) {  // a slow file gets a line of its own
     if (f.seconds >= 0.5) line(total, "save", f.stage + ", " + f.message, f.seconds);
   });
   const double save_ms = ms_since(t_save);
   m.report.stage_ms.emplace_back("save", save_ms);
-  line(total, "save", std::to_string(files) + " files in " + a.output, save_ms / 1e3);
+  std::uintmax_t bytes = 0;
+  for (const auto& f : fs::directory_iterator(a.output, ec)) bytes += f.file_size(ec);
+  char size[32];
+  std::snprintf(size, sizeof size, ", %.2f MB", static_cast<double>(bytes) / 1e6);
+  line(total, "save", a.output + size, save_ms / 1e3);
   const double wall_s = ms_since(t0) / 1e3;
   if (a.json) {
     const nlohmann::ordered_json j = {

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -54,6 +55,13 @@ std::vector<double> parse_numbers(const std::string& text, const std::string& na
     bad_argument(name, std::string("expected ") + form + ", got '" + text + "'");
   }
   return v;
+}
+
+/// The name a map directory goes by: its last path component ("." and a trailing "/" aside).
+std::string map_name(const std::string& dir) {
+  std::filesystem::path p = std::filesystem::absolute(dir).lexically_normal();
+  if (p.filename().empty()) p = p.parent_path();
+  return p.filename().string();
 }
 
 Pose2D parse_pose(const std::string& text, const std::string& name) {
@@ -378,7 +386,10 @@ void add_plan_commands(CLI::App& app) {
   add_cover_command(app);
 
   struct RenderArgs {
-    std::string map_dir, path, start, goal, out;
+    std::string map_dir, path, start, goal, out, title;
+    std::vector<std::string> via;
+    bool plain = false;
+    int size_px = RenderOverlay{}.max_side_px;
   };
   auto ra = std::make_shared<RenderArgs>();
   auto* render = app.add_subcommand("render", "Draw a map directory (and a path) as a PNG");
@@ -388,14 +399,40 @@ void add_plan_commands(CLI::App& app) {
                      "rows, turns and transits");
   render->add_option("--start", ra->start, "start pose X,Y,YAW to mark");
   render->add_option("--goal", ra->goal, "goal pose X,Y,YAW to mark");
-  render->add_option("-o,--output", ra->out, "output PNG")->required();
+  render->add_option("--via", ra->via, "via point X,Y to mark (repeat in order)");
+  render->add_option("--title", ra->title, "the title's name (default: the map directory's)");
+  render->add_option("--size", ra->size_px, "the map's longer side [px]")
+      ->check(CLI::Range(16, 20000));
+  render->add_flag("--plain", ra->plain, "the map alone: no title, grid, legend or scale bar");
+  render->add_option("-o,--output", ra->out, "output PNG (must end in .png)")->required();
   render->callback([ra] {
     RenderOverlay overlay;
     if (!ra->path.empty()) overlay.path = read_path_csv(ra->path, &overlay.path_kind);
     if (!ra->start.empty()) overlay.start = parse_pose(ra->start, "--start");
     if (!ra->goal.empty()) overlay.goal = parse_pose(ra->goal, "--goal");
+    for (const auto& v : ra->via) {
+      const auto xy = parse_numbers(v, "--via", 2, 2, "X,Y");
+      overlay.via.emplace_back(xy[0], xy[1]);
+    }
+    overlay.max_side_px = ra->size_px;
+    if (ra->plain) {
+      overlay.legend = overlay.scale_bar = overlay.grid = false;
+    } else {
+      overlay.title = !ra->title.empty() ? ra->title : map_name(ra->map_dir);
+    }
     const OrchardMap map = load_map(ra->map_dir);
-    write_png(render_map(map, overlay), ra->out);
+    RgbImage image;
+    try {
+      image = render_map(map, overlay);
+    } catch (const std::invalid_argument& e) {
+      const std::string what = e.what();
+      const std::string path = "render: the path";  // "... lies off the map, up to ..."
+      if (!ra->path.empty() && what.rfind(path + " lies off", 0) == 0) {
+        bad_argument("--path", "'" + ra->path + "'" + what.substr(path.size()));
+      }
+      throw;
+    }
+    write_png(image, ra->out);
     std::printf("wrote %s\n", ra->out.c_str());
   });
 }

@@ -39,6 +39,7 @@ from .map import (
     save_map,
 )
 from .render import (
+    plot,
     render,
 )
 from .trunks import (
@@ -93,6 +94,7 @@ __all__ = [
     "read_rows_geojson",
     "read_tree_csv",
     "read_tree_lines_geojson",
+    "plot",
     "render",
     "route_server_graph",
     "save_map",

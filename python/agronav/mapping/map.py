@@ -28,13 +28,18 @@ from .._core import (
 )
 
 PathLike = Union[str, "os.PathLike[str]"]
-Progress = Callable[[str, float], None]
+Progress = Callable[[str, float, str], None]
+"""``progress(stage, fraction, message)``: called as each stage of a build (or each file of a
+save) ends; ``fraction`` is the share of the steps done, in (0, 1]; ``message`` says what the
+step found (``"8 rows"``) or wrote (``"0.35 MB"``). An exception it raises ends the job and
+propagates as itself."""
 
 __all__ = [
     "BuildReport",
     "GridConfig",
     "MapConfig",
     "OrchardMap",
+    "Progress",
     "build_costmap",
     "build_map",
     "build_map_from_occupancy",
@@ -69,8 +74,9 @@ def build_map(
 
     ``cloud`` is an ``(N, 3)`` array of x, y, z in the map frame [m], z up (float32 is used as
     given; other dtypes are converted). Points with a NaN or infinite coordinate are dropped and
-    counted in ``report.dropped_points``. ``progress(stage, fraction)`` is called as each stage
-    starts. Runs without the GIL.
+    counted in ``report.dropped_points``. ``progress(stage, fraction, message)`` is called as each
+    stage ends: filter, ground, trunks, rows, graph, occupancy, cost, connectors (see
+    :data:`Progress`). Runs without the GIL (taken for each call of ``progress``).
 
     Raises ``ValueError`` for an empty cloud, and with the failing stage first in the message
     ("row fitting: no tree rows found ...", "graph: no corridor ...") when a stage finds nothing.
@@ -79,42 +85,58 @@ def build_map(
     return _core.build_map(_cloud(cloud), config or MapConfig(), progress)
 
 
-def build_map_from_trees(trees: npt.ArrayLike, config: MapConfig | None = None) -> OrchardMap:
+def build_map_from_trees(
+    trees: npt.ArrayLike,
+    config: MapConfig | None = None,
+    *,
+    progress: Progress | None = None,
+) -> OrchardMap:
     """Build a map from tree positions: an ``(N, 2..4)`` array of x, y[, radius[, points]] [m]
     (the trunk arrays of agronav, e.g. from ``read_tree_csv``; radius 0 draws
     ``config.grid.trunk_radius_m``).
 
     The occupancy is rasterised from the trunk discs over the trees' extent and is free
-    elsewhere (no cloud exists to say otherwise).
+    elsewhere (no cloud exists to say otherwise). ``progress`` as in :func:`build_map`.
     """
     arr = np.asarray(trees, dtype=np.float64)
     if arr.ndim != 2 or not 2 <= arr.shape[1] <= 4:
         raise ValueError(f"trees must have shape (N, 2..4), got {arr.shape}")
-    return _core.build_map_from_trees(np.ascontiguousarray(arr), config or MapConfig())
+    return _core.build_map_from_trees(np.ascontiguousarray(arr), config or MapConfig(), progress)
 
 
-def build_map_from_rows(rows: Sequence[TreeRow], config: MapConfig | None = None) -> OrchardMap:
+def build_map_from_rows(
+    rows: Sequence[TreeRow],
+    config: MapConfig | None = None,
+    *,
+    progress: Progress | None = None,
+) -> OrchardMap:
     """Build a map from surveyed tree lines (a list of ``TreeRow``, e.g. from
     ``read_tree_lines_geojson``). The occupancy is a band of ``config.grid.line_half_width_m``
-    along each line, free elsewhere."""
-    return _core.build_map_from_rows(list(rows), config or MapConfig())
+    along each line, free elsewhere. ``progress`` as in :func:`build_map`."""
+    return _core.build_map_from_rows(list(rows), config or MapConfig(), progress)
 
 
 def build_map_from_occupancy(
-    occupancy: OccupancyGrid, config: MapConfig | None = None
+    occupancy: OccupancyGrid,
+    config: MapConfig | None = None,
+    *,
+    progress: Progress | None = None,
 ) -> OrchardMap:
     """Build a map from an existing Nav2 occupancy grid (trunks and poles are its small occupied
-    blobs); the grid itself is the map's occupancy."""
-    return _core.build_map_from_occupancy(occupancy, config or MapConfig())
+    blobs); the grid itself is the map's occupancy. ``progress`` as in :func:`build_map`."""
+    return _core.build_map_from_occupancy(occupancy, config or MapConfig(), progress)
 
 
-def save_map(orchard_map: OrchardMap, path: PathLike) -> None:
+def save_map(
+    orchard_map: OrchardMap, path: PathLike, *, progress: Progress | None = None
+) -> None:
     """Write the map directory (map.yaml + map.pgm, costmap.pgm + costmap.yaml, trunks.csv,
     rows.geojson, graph.geojson: the Nav2 Route Server graph at ``graph.route_spacing_m``,
     planning_graph.geojson: the planning graph itself, agronav.yaml). Written to a temporary
-    sibling and renamed into place: a failure leaves nothing behind. Same as
-    ``orchard_map.save(path)``."""
-    _core.save_map(orchard_map, os.fspath(path))
+    sibling and renamed into place: a failure, or an exception raised by ``progress(file,
+    fraction, size)`` (called after each file), leaves nothing behind. Same as
+    ``orchard_map.save(path, progress)``."""
+    _core.save_map(orchard_map, os.fspath(path), progress)
 
 
 def load_map(path: PathLike) -> OrchardMap:

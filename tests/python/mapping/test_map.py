@@ -77,11 +77,14 @@ def test_cost_formula():
 def test_build_map_on_a_hand_made_orchard(tmp_path: Path):
     cloud, centres = cylinder_orchard()
     cloud = np.concatenate([cloud, [[np.nan, 0, 0], [0, np.inf, 0]]]).astype(np.float32)
-    stages: list[str] = []
-    m = agronav.build_map(cloud, progress=lambda s, f: stages.append(s))
+    steps: list[tuple[str, float, str]] = []
+    m = agronav.build_map(cloud, progress=lambda s, f, msg: steps.append((s, f, msg)))
     assert m.report.input_points == len(cloud)
     assert m.report.dropped_points == 2
-    assert stages[-1] == "done" and "trunks" in stages
+    assert [s for s, _, _ in steps] == ["filter", "ground", "trunks", "rows", "graph",
+                                        "occupancy", "cost", "connectors"]
+    assert [f for _, f, _ in steps] == pytest.approx([(i + 1) / 8 for i in range(8)])
+    assert steps[3][2] == "3 rows" and steps[2][2].startswith(f"{len(centres)} trunks")
     assert m.trunks.shape == (len(centres), 4)
     dist = np.linalg.norm(m.trunks[:, None, :2] - centres[None], axis=2).min(axis=1)
     assert dist.max() < 0.05
@@ -213,6 +216,57 @@ def test_cli_map_writes_the_map_directory_and_reports_json(tmp_path: Path):
     for word in ("points", "trunks:", "rows:", "corridors:", "nodes", "edges", "component",
                  "stages:", "total:"):
         assert word in text
+
+
+class _Stop(Exception):
+    pass
+
+
+def test_an_exception_in_the_progress_callback_propagates_and_leaves_no_directory(tmp_path: Path):
+    cloud, _ = cylinder_orchard()
+
+    def stop_at_rows(stage: str, fraction: float, message: str) -> None:
+        if stage == "rows":
+            raise _Stop(message)
+
+    with pytest.raises(_Stop, match="3 rows"):
+        agronav.build_map(cloud, progress=stop_at_rows)
+    m = agronav.build_map(cloud)
+    files: list[str] = []
+    m.save(tmp_path / "a", progress=lambda name, f, size: files.append(name))
+    assert files[-1] == "agronav.yaml" and "graph.geojson" in files and len(files) == 8
+
+    def stop_at_graph(name: str, fraction: float, size: str) -> None:
+        if name == "graph.geojson":
+            raise _Stop(name)
+
+    with pytest.raises(_Stop):
+        agronav.save_map(m, tmp_path / "b", progress=stop_at_graph)
+    with pytest.raises(_Stop):  # over an existing map: the old one stays
+        m.save(tmp_path / "a", progress=stop_at_graph)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a"]
+    assert agronav.OrchardMap.load(tmp_path / "a").report.nodes == m.report.nodes
+    with pytest.raises(TypeError, match="callable"):
+        agronav.build_map(cloud, progress=3)  # type: ignore[arg-type]
+
+
+def test_cli_map_prints_a_line_per_stage_on_stderr_unless_quiet(tmp_path: Path):
+    exe = _cli()
+    cloud, _ = cylinder_orchard()
+    agronav.write_cloud_pcd(tmp_path / "c.pcd", cloud)
+    r = subprocess.run([exe, "map", tmp_path / "c.pcd", "-o", tmp_path / "m"],
+                       capture_output=True, text=True, check=True)
+    lines = r.stderr.strip().splitlines()
+    stages = ["read", "filter", "ground", "trunks", "rows", "graph", "occupancy", "cost",
+              "connectors", "save"]
+    assert len(lines) == len(stages), r.stderr
+    for i, (line, stage) in enumerate(zip(lines, stages)):
+        assert line.startswith(f"agronav_plan map: [{i + 1}/{len(stages)}] {stage}: "), line
+        assert line.endswith(" s)"), line
+    assert "3 rows" in lines[4] and str(tmp_path / "m") in lines[-1] and " MB" in lines[-1]
+    q = subprocess.run([exe, "map", tmp_path / "c.pcd", "-o", tmp_path / "m", "-q"],
+                       capture_output=True, text=True, check=True)
+    assert q.stderr == "" and "rows:" in q.stdout
 
 
 def test_cli_bad_input_exits_2_with_one_line(tmp_path: Path):

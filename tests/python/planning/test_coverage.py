@@ -222,8 +222,8 @@ def test_shortest_heuristic_is_near_the_exact_order() -> None:
 def test_render_colours_the_turns(tmp_path) -> None:
     _, m = built("default")
     r = agronav.Planner(m).cover(start_of(m), min_turning_radius_m=1.5)
-    image = agronav.render(m, r, output=tmp_path / "cover.png")
-    plain = agronav.render(m, path=r.poses)
+    image = agronav.render(m, r, output=tmp_path / "cover.png", legend=False)
+    plain = agronav.render(m, path=r.poses, start=r.poses[0], goal=r.poses[-1], legend=False)
     assert image.shape == plain.shape
     cyan = np.all(image == np.array([20, 170, 230], dtype=np.uint8), axis=-1)
     assert (
