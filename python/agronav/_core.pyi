@@ -7,7 +7,7 @@ import numpy
 import numpy.typing
 import os
 import typing
-__all__: list[str] = ['BuildReport', 'CloudInfo', 'CloudStats', 'CloudStatsConfig', 'Corridor', 'CostMap', 'CoverageMetrics', 'CoverageResult', 'GraphConfig', 'GridConfig', 'GridGeometry', 'GroundConfig', 'GroundModel', 'MapConfig', 'MapMetadata', 'MapMode', 'MidlineEstimate', 'ObstacleModel', 'OccupancyGrid', 'OrchardBlockSpec', 'OrchardCorridor', 'OrchardMap', 'OrchardRow', 'OrchardSpec', 'OrchardTree', 'OrchardTruth', 'PathMetrics', 'PathMetricsConfig', 'PlanResult', 'PlanStatus', 'Planner', 'PlannerConfig', 'PoleConfig', 'RansacConfig', 'RowFitConfig', 'RowLineFit', 'SegmentKind', 'SmoothingConfig', 'StageTimes', 'Summary', 'ThetaStarConfig', 'TopoGraph', 'TreeRow', 'TrunkDetectorConfig', 'TrunkStats', 'astar', 'build_costmap', 'build_graph', 'build_map', 'build_map_from_occupancy', 'build_map_from_rows', 'build_map_from_trees', 'build_occupancy', 'clearance_profile', 'cloud_stats', 'corridor_blocks', 'corridor_coverage', 'count_crossings', 'detect_trunks', 'dump_map_config', 'dump_planner_config', 'estimate_ground', 'estimate_midline', 'evaluate_path_arrays', 'extract_poles', 'fit_rows', 'inscribed_radius_m', 'inspect_cloud', 'linear_cost', 'lio_sam_apple_reference', 'load_map', 'load_map_config', 'load_planner_config', 'lonlat_to_local', 'orchard_ground_height', 'orchard_preset', 'orchard_preset_names', 'parse_coverage_order', 'parse_map_config', 'parse_planner_config', 'plan_with', 'polyline_length', 'ransac_midline_plan', 'read_cloud', 'read_cost_image', 'read_nav2_map', 'read_route_graph_geojson', 'read_rows_geojson', 'read_tree_csv', 'read_tree_lines_geojson', 'reference_points', 'render_map', 'route_server_graph', 'row_extent', 'save_map', 'simulate_orchard', 'summarize', 'theta_star', 'traversed_corridors_of', 'version', 'write_cloud_pcd', 'write_cost_image', 'write_nav2_map', 'write_png', 'write_route_graph_geojson', 'write_rows_geojson']
+__all__: list[str] = ['BuildReport', 'CloudInfo', 'CloudStats', 'CloudStatsConfig', 'Corridor', 'CostMap', 'CoverageMetrics', 'CoverageResult', 'GraphConfig', 'GridConfig', 'GridGeometry', 'GroundConfig', 'GroundModel', 'MapConfig', 'MapMetadata', 'MapMode', 'MidlineEstimate', 'ObstacleModel', 'OccupancyGrid', 'OrchardBlockSpec', 'OrchardCorridor', 'OrchardMap', 'OrchardRow', 'OrchardSpec', 'OrchardTree', 'OrchardTruth', 'PathMetrics', 'PathMetricsConfig', 'PlanResult', 'PlanStatus', 'Planner', 'PlannerConfig', 'PoleConfig', 'RansacConfig', 'RowFitConfig', 'RowLineFit', 'SegmentKind', 'SmoothingConfig', 'StageTimes', 'Summary', 'ThetaStarConfig', 'TopoGraph', 'TreeRow', 'TrunkDetectorConfig', 'TrunkStats', 'astar', 'build_costmap', 'build_graph', 'build_map', 'build_map_from_occupancy', 'build_map_from_rows', 'build_map_from_trees', 'build_occupancy', 'clearance_profile', 'cloud_stats', 'corridor_blocks', 'corridor_coverage', 'cost_colors', 'count_crossings', 'detect_trunks', 'dump_map_config', 'dump_planner_config', 'estimate_ground', 'estimate_midline', 'evaluate_path_arrays', 'extract_poles', 'fit_rows', 'inscribed_radius_m', 'inspect_cloud', 'linear_cost', 'lio_sam_apple_reference', 'load_map', 'load_map_config', 'load_planner_config', 'lonlat_to_local', 'orchard_ground_height', 'orchard_preset', 'orchard_preset_names', 'parse_coverage_order', 'parse_map_config', 'parse_planner_config', 'plan_with', 'polyline_length', 'ransac_midline_plan', 'read_cloud', 'read_cost_image', 'read_nav2_map', 'read_route_graph_geojson', 'read_rows_geojson', 'read_tree_csv', 'read_tree_lines_geojson', 'reference_points', 'render_map', 'render_palette', 'round_step_m', 'route_server_graph', 'row_extent', 'save_map', 'simulate_orchard', 'summarize', 'theta_star', 'traversed_corridors_of', 'version', 'write_cloud_pcd', 'write_cost_image', 'write_nav2_map', 'write_png', 'write_route_graph_geojson', 'write_rows_geojson']
 class ObstacleModel:
     """
     Which cost-map cells are obstacles (Nav2 lethal_from, allow_unknown)
@@ -1831,9 +1831,9 @@ class OrchardMap:
         """
     def __repr__(self) -> str:
         ...
-    def save(self, dir: os.PathLike | str | bytes) -> None:
+    def save(self, dir: os.PathLike | str | bytes, progress: typing.Any = None) -> None:
         """
-        Write the map directory (temporary sibling, renamed into place)
+        Write the map directory (temporary sibling, renamed into place); progress(file, fraction, size) after each file
         """
     @property
     def config(self) -> MapConfig:
@@ -2607,11 +2607,11 @@ def build_graph(rows: collections.abc.Sequence[TreeRow], config: GraphConfig = .
     ...
 def build_map(cloud: typing.Annotated[numpy.typing.NDArray[numpy.float32], "[m, 3]", "flags.c_contiguous"], config: MapConfig = ..., progress: typing.Any = None) -> OrchardMap:
     ...
-def build_map_from_occupancy(occupancy: OccupancyGrid, config: MapConfig = ...) -> OrchardMap:
+def build_map_from_occupancy(occupancy: OccupancyGrid, config: MapConfig = ..., progress: typing.Any = None) -> OrchardMap:
     ...
-def build_map_from_rows(rows: collections.abc.Sequence[TreeRow], config: MapConfig = ...) -> OrchardMap:
+def build_map_from_rows(rows: collections.abc.Sequence[TreeRow], config: MapConfig = ..., progress: typing.Any = None) -> OrchardMap:
     ...
-def build_map_from_trees(trees: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.f_contiguous"], config: MapConfig = ...) -> OrchardMap:
+def build_map_from_trees(trees: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.f_contiguous"], config: MapConfig = ..., progress: typing.Any = None) -> OrchardMap:
     ...
 def build_occupancy(cloud: typing.Annotated[numpy.typing.NDArray[numpy.float32], "[m, 3]", "flags.c_contiguous"], ground: GroundModel, config: GridConfig = ...) -> OccupancyGrid:
     ...
@@ -2627,6 +2627,10 @@ def corridor_blocks(graph: TopoGraph) -> list[list[int]]:
     """
 def corridor_coverage(path: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.c_contiguous"], centerline: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.c_contiguous"], radius_m: typing.SupportsFloat | typing.SupportsIndex, step_m: typing.SupportsFloat | typing.SupportsIndex = 0.25) -> float:
     ...
+def cost_colors(cost: CostMap) -> numpy.typing.NDArray[numpy.uint8]:
+    """
+    The cells of a cost map in render_map's colours: (H, W, 3) uint8 RGB, top row first (one pixel per cell)
+    """
 def count_crossings(path: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.c_contiguous"], lines: collections.abc.Sequence[typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"]]) -> int:
     ...
 def detect_trunks(cloud: typing.Annotated[numpy.typing.ArrayLike, numpy.float32], config: TrunkDetectorConfig = ..., ground: GroundModel | None = None) -> tuple[numpy.typing.NDArray[numpy.float64], TrunkStats]:
@@ -2709,9 +2713,17 @@ def read_tree_lines_geojson(path: str, origin_lonlat: tuple[typing.SupportsFloat
     ...
 def reference_points(centerline: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.c_contiguous"], count: typing.SupportsInt | typing.SupportsIndex = 11) -> numpy.typing.NDArray[numpy.float64]:
     ...
-def render_map(map: OrchardMap, path: typing.Any = None, start: typing.Any = None, goal: typing.Any = None, via: typing.Any = None, max_side_px: typing.SupportsInt | typing.SupportsIndex = 2400, path_kind: typing.Any = None) -> numpy.typing.NDArray[numpy.uint8]:
+def render_map(map: OrchardMap, path: typing.Any = None, start: typing.Any = None, goal: typing.Any = None, via: typing.Any = None, max_side_px: typing.SupportsInt | typing.SupportsIndex = 2400, path_kind: typing.Any = None, title: str = '', legend: bool = True, scale_bar: bool = True, grid: bool = True) -> tuple[numpy.typing.NDArray[numpy.uint8], dict]:
     """
-    The map (and a path) as an (H, W, 3) uint8 RGB image, top row first; path_kind (one code per pose: 0 row, 1 turn, 2 transit) colours a coverage route
+    The map (and a path) as an (H, W, 3) uint8 RGB image, top row first, and its layout (map_left_px, map_top_px, px_per_m, scale_bar_m); path_kind (one code per pose: 0 row, 1 turn, 2 transit) colours a coverage route
+    """
+def render_palette() -> dict:
+    """
+    render_map's colours by name, as (r, g, b) 0-255
+    """
+def round_step_m(span_m: typing.SupportsFloat | typing.SupportsIndex, parts: typing.SupportsFloat | typing.SupportsIndex) -> float:
+    """
+    The round length (1, 2 or 5 x 10^k) at most span_m / parts: render_map's scale bar and grid step [m]
     """
 def route_server_graph(graph: TopoGraph, spacing_m: typing.SupportsFloat | typing.SupportsIndex = 2.5) -> TopoGraph:
     ...
@@ -2719,7 +2731,7 @@ def row_extent(line: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 
     """
     (M, 2) part of a row line between its first and last standing tree
     """
-def save_map(map: OrchardMap, dir: str) -> None:
+def save_map(map: OrchardMap, dir: str, progress: typing.Any = None) -> None:
     ...
 def simulate_orchard(spec: OrchardSpec) -> tuple[numpy.typing.NDArray[numpy.float32], OrchardTruth]:
     """

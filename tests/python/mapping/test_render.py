@@ -107,7 +107,7 @@ def test_cli_render_draws_via_points_and_refuses_off_map_paths_in_one_line(
     assert (tmp_path / "r.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     path[10, 1] -= 50.0
     np.savetxt(tmp_path / "off.csv", path, delimiter=",", header="x,y,yaw", comments="")
-    cases = [
+    cases: list[tuple[list[str | Path], str]] = [
         (["--path", tmp_path / "off.csv", "-o", tmp_path / "x.png"], "off.csv' lies off the map"),
         (["-o", tmp_path / "r"], "no extension; only PNG is written"),
         (["-o", tmp_path / "r.jpg"], "'.jpg' is not supported"),
@@ -135,8 +135,11 @@ def test_plot_returns_an_axes_with_the_map_path_markers_legend_and_scale_bar(sma
                       ax=given, title="rows")
     assert ax is given
     images = [a for a in ax.get_children() if isinstance(a, AxesImage)]
-    assert len(images) == 1 and images[0].get_array().shape[:2] == small_map.cost.data.shape
-    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    array = images[0].get_array() if len(images) == 1 else None
+    assert array is not None and array.shape[:2] == small_map.cost.data.shape
+    legend = ax.get_legend()
+    assert legend is not None
+    labels = [t.get_text() for t in legend.get_texts()]
     for want in ("free", "lethal / inscribed", "unknown", "trunk", "tree row",
                  "graph: corridor edge", "path", "start (arrow: heading)",
                  "goal (arrow: heading)", "via point"):
