@@ -305,8 +305,19 @@ cv::Mat annotate(const OrchardMap& map, const RenderOverlay& o, const cv::Mat& m
   const int pad = font.pad;
   const double width_m = g.width * g.resolution_m, height_m = g.height * g.resolution_m;
 
-  // Grid step and labels.
-  const double step = o.grid ? round_step_m(std::max(width_m, height_m), 6.0) : 0.0;
+  // Grid step and labels: about six lines along the longer side, further apart where the labels
+  // would touch (a small picture).
+  double step = o.grid ? round_step_m(std::max(width_m, height_m), 6.0) : 0.0;
+  auto widest_x_label = [&](double st) {
+    int wide = 0;
+    for (const double v : {g.origin_x_m, g.origin_x_m + width_m}) {
+      wide = std::max(wide, font.size(metre_label(std::floor(v / st) * st, st)).width);
+    }
+    return wide;
+  };
+  while (step > 0.0 && step * px_per_m < widest_x_label(step) + 2 * pad) {
+    step = round_step_m(step * 2.5, 1.0);  // 1 -> 2 -> 5 -> 10
+  }
   std::vector<std::pair<double, std::string>> xs, ys;  // grid lines: metres, label
   if (step > 0.0) {
     for (double v = std::ceil(g.origin_x_m / step) * step; v <= g.origin_x_m + width_m + 1e-9;
