@@ -348,7 +348,9 @@ cv::Mat annotate(const OrchardMap& map, const RenderOverlay& o, const cv::Mat& m
   const int row_h = font.height * 2;
   const int swatch_w = font.height * 2;
   int panel_w = 0, panel_h = 0;
-  for (const auto& e : entries) panel_w = std::max(panel_w, swatch_w + pad + font.size(e.text).width);
+  for (const auto& e : entries) {
+    panel_w = std::max(panel_w, swatch_w + pad + font.size(e.text).width);
+  }
   panel_h = static_cast<int>(entries.size()) * row_h;
   double bar_m = 0.0;
   int bar_px = 0;
@@ -396,12 +398,12 @@ cv::Mat annotate(const OrchardMap& map, const RenderOverlay& o, const cv::Mat& m
   for (const auto& e : entries) {
     const int cy = y + row_h / 2;
     switch (e.swatch) {
-      case LegendEntry::kCell:
-        cv::rectangle(img, {x0, cy - font.height / 2 - 2}, {x0 + swatch_w, cy + font.height / 2 + 2},
-                      e.color, cv::FILLED);
-        cv::rectangle(img, {x0, cy - font.height / 2 - 2}, {x0 + swatch_w, cy + font.height / 2 + 2},
-                      bgr(80, 80, 80), 1);
+      case LegendEntry::kCell: {
+        const cv::Rect cell(x0, cy - font.height / 2 - 2, swatch_w + 1, font.height + 5);
+        cv::rectangle(img, cell, e.color, cv::FILLED);
+        cv::rectangle(img, cell, bgr(80, 80, 80), 1);
         break;
+      }
       case LegendEntry::kLine:
         cv::line(img, {x0, cy}, {x0 + swatch_w, cy}, e.color, std::max(2, font.height / 3),
                  cv::LINE_AA);

@@ -127,9 +127,9 @@ using ProgressCallback = std::function<void(const ProgressStep& step)>;
 /// The whole offline stage from a cloud: non-finite points are dropped (and counted), the ground
 /// is estimated once and shared by trunk detection and occupancy; then trunks, rows, graph,
 /// occupancy and cost (stages "filter", "ground", "trunks", "rows", "graph", "occupancy",
-/// "cost", "connectors"). Throws std::invalid_argument for an empty cloud, and with a message that starts with
-/// the failing stage ("row fitting: no tree rows found ...", "graph: no corridor ...") when a
-/// stage finds nothing to build on. A graph with several components is reported, not an error.
+/// "cost", "connectors"). Throws std::invalid_argument for an empty cloud, and with a message
+/// that starts with the failing stage ("row fitting: no tree rows found ...", "graph: no
+/// corridor ...") when a stage finds nothing to build on. A graph with several components is reported, not an error.
 /// `progress`, when given, is called as each stage ends, with what it found.
 OrchardMap build_map(const PointCloud& cloud, const MapConfig& config = {},
                      const ProgressCallback& progress = {});
