@@ -98,7 +98,7 @@ def render(
 def _pyplot() -> Any:
     try:
         import matplotlib.pyplot as plt
-    except ImportError as e:  # pragma: no cover - depends on the environment
+    except ImportError as e:
         raise ImportError(
             "agronav.plot needs matplotlib: pip install 'agronav[plots]' (or matplotlib)"
         ) from e

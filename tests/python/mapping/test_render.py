@@ -153,3 +153,11 @@ def test_plot_returns_an_axes_with_the_map_path_markers_legend_and_scale_bar(sma
     fresh = agronav.plot(small_map, legend=False, scale_bar=False)
     assert fresh.get_legend() is None and not fresh.artists
     plt.close(fresh.figure)
+
+
+def test_plot_without_matplotlib_says_how_to_install_it(small_map, monkeypatch) -> None:
+    import sys
+
+    monkeypatch.setitem(sys.modules, "matplotlib.pyplot", None)  # import fails as if missing
+    with pytest.raises(ImportError, match=r"agronav\.plot needs matplotlib: pip install"):
+        agronav.plot(small_map)
