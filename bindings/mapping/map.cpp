@@ -5,7 +5,9 @@
 #include <pybind11/stl/filesystem.h>
 
 #include <filesystem>
+#include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -135,6 +137,24 @@ void bind_map(py::module_& m) {
       .def_readonly("rows", &OrchardMap::rows)
       .def_readonly("graph", &OrchardMap::graph)
       .def_readonly("report", &OrchardMap::report)
+      .def_property(
+          "geo_origin",
+          [](const OrchardMap& om) -> std::optional<std::pair<double, double>> {
+            if (!om.geo_origin) return std::nullopt;
+            return std::pair{om.geo_origin->lon_deg, om.geo_origin->lat_deg};
+          },
+          [](OrchardMap& om, std::optional<std::pair<double, double>> o) {
+            if (!o) {
+              om.geo_origin.reset();
+              return;
+            }
+            const GeoOrigin g{o->first, o->second};
+            validate_geo_origin(g, "geo_origin");
+            om.geo_origin = g;
+          },
+          "(lon, lat) [deg] WGS84 of the map frame's (0, 0), x east and y north, or None; "
+          "saved in agronav.yaml, and with it save writes graph_wgs84.geojson and "
+          "rows_wgs84.geojson")
       .def(
           "save",
           [](const OrchardMap& om, const std::filesystem::path& dir) {
@@ -224,6 +244,89 @@ void bind_map(py::module_& m) {
         return shared(std::move(om));
       },
       py::arg("occupancy"), py::arg("config") = MapConfig{});
+  py::class_<TopologicalMap>(m, "TopologicalMap",
+                             "A STRANDS .tmap: named nodes with a pose, directed edges")
+      .def_readwrite("name", &TopologicalMap::name, "the map's pointset (and map, map_2d) name")
+      .def_property_readonly(
+          "node_names",
+          [](const TopologicalMap& t) {
+            std::vector<std::string> out;
+            for (const auto& n : t.nodes) out.push_back(n.name);
+            return out;
+          },
+          "node names, in file order")
+      .def_property_readonly(
+          "positions",
+          [](const TopologicalMap& t) {
+            Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor> a(
+                static_cast<Eigen::Index>(t.nodes.size()), 2);
+            for (std::size_t i = 0; i < t.nodes.size(); ++i) {
+              a.row(static_cast<Eigen::Index>(i)) = t.nodes[i].position_m.transpose();
+            }
+            return move_to_numpy(std::move(a));
+          },
+          "(N, 2) float64 node positions x, y [m] in the map frame")
+      .def_property_readonly(
+          "yaws",
+          [](const TopologicalMap& t) {
+            Eigen::VectorXd a(static_cast<Eigen::Index>(t.nodes.size()));
+            for (std::size_t i = 0; i < t.nodes.size(); ++i) a(i) = t.nodes[i].yaw_rad;
+            return move_to_numpy(std::move(a));
+          },
+          "(N,) float64 node headings [rad]")
+      .def_property_readonly(
+          "edges",
+          [](const TopologicalMap& t) {
+            Eigen::Matrix<std::int64_t, Eigen::Dynamic, 2, Eigen::RowMajor> a(
+                static_cast<Eigen::Index>(t.edges.size()), 2);
+            for (std::size_t i = 0; i < t.edges.size(); ++i) {
+              a(static_cast<Eigen::Index>(i), 0) = t.edges[i].from;
+              a(static_cast<Eigen::Index>(i), 1) = t.edges[i].to;
+            }
+            return move_to_numpy(std::move(a));
+          },
+          "(E, 2) int64 directed edges as node indices (from, to)")
+      .def_property_readonly(
+          "edge_ids",
+          [](const TopologicalMap& t) {
+            std::vector<std::string> out;
+            for (const auto& e : t.edges) out.push_back(e.edge_id);
+            return out;
+          },
+          "edge ids, in the order of edges")
+      .def_property_readonly(
+          "actions",
+          [](const TopologicalMap& t) {
+            std::vector<std::string> out;
+            for (const auto& e : t.edges) out.push_back(e.action);
+            return out;
+          },
+          "each edge's action (e.g. move_base)")
+      .def("__repr__", [](const TopologicalMap& t) {
+        return "<agronav.TopologicalMap '" + t.name + "' " + std::to_string(t.nodes.size()) +
+               " nodes, " + std::to_string(t.edges.size()) + " directed edges>";
+      });
+  m.def("read_tmap", &read_tmap, py::arg("path"), py::call_guard<py::gil_scoped_release>());
+  m.def(
+      "write_tmap",
+      [](const std::string& path, const TopologicalMap& t) { write_tmap(path, t); },
+      py::arg("path"), py::arg("tmap"), py::call_guard<py::gil_scoped_release>());
+  m.def("tmap_to_graph", &tmap_to_graph, py::arg("tmap"),
+        py::call_guard<py::gil_scoped_release>());
+  m.def("graph_to_tmap", &graph_to_tmap, py::arg("graph"), py::arg("name"),
+        py::arg("action") = "move_base", py::call_guard<py::gil_scoped_release>());
+  m.def(
+      "build_map_from_tmap",
+      [](const TopologicalMap& t, const MapConfig& config,
+         std::optional<OccupancyGrid> occupancy) {
+        OrchardMap om;
+        {
+          py::gil_scoped_release nogil;
+          om = build_map_from_tmap(t, config, occupancy ? &*occupancy : nullptr);
+        }
+        return shared(std::move(om));
+      },
+      py::arg("tmap"), py::arg("config") = MapConfig{}, py::arg("occupancy") = py::none());
   m.def("save_map", &save_map, py::arg("map"), py::arg("dir"),
         py::call_guard<py::gil_scoped_release>());
   m.def(

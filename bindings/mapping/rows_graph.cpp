@@ -82,6 +82,18 @@ py::array_t<double> trunks_to_array(const std::vector<Trunk>& t) {
   return move_to_numpy(std::move(a));
 }
 
+/// The frame of a GeoJSON file from the Python arguments; the origin validated.
+GeoJsonFrame geojson_frame(const std::optional<std::pair<double, double>>& origin_lonlat,
+                           bool wgs84) {
+  GeoJsonFrame f;
+  if (origin_lonlat) {
+    f.origin = GeoOrigin{origin_lonlat->first, origin_lonlat->second};
+    validate_geo_origin(*f.origin, "origin_lonlat");
+  }
+  f.wgs84 = wgs84;
+  return f;
+}
+
 std::string fmt(double v) {
   std::ostringstream s;
   s << v;
@@ -105,16 +117,20 @@ void bind_rows_graph(py::module_& m) {
           field_doc<GraphConfig>("driving_region"));
 
   py::class_<TreeRow>(m, "TreeRow", "A tree-row line: a polyline of PCA segments.")
-      .def(py::init([](const py::object& line, std::vector<int> trunk_ids) {
-             return TreeRow{array_to_polyline(line, "line"), std::move(trunk_ids)};
+      .def(py::init([](const py::object& line, std::vector<int> trunk_ids, std::string source_id) {
+             return TreeRow{array_to_polyline(line, "line"), std::move(trunk_ids),
+                            std::move(source_id)};
            }),
-           py::arg("line"), py::arg("trunk_ids") = std::vector<int>{})
+           py::arg("line"), py::arg("trunk_ids") = std::vector<int>{}, py::arg("source_id") = "")
       .def_property(
           "line", [](const TreeRow& r) { return move_to_numpy(polyline_to_array(r.line)); },
           [](TreeRow& r, const py::object& o) { r.line = array_to_polyline(o, "line"); },
           "(K, 2) points along the row [m]")
       .def_readwrite("trunk_ids", &TreeRow::trunk_ids,
                      "indices into the trunks the row was fitted to")
+      .def_readwrite("source_id", &TreeRow::source_id,
+                     "the row's id in its source (a tree-line GeoJSON feature's id or label "
+                     "property); empty when the rows were fitted")
       .def_property_readonly(
           "direction", [](const TreeRow& r) { return row_direction(r); },
           "unit direction from the first to the last point")
@@ -201,18 +217,27 @@ void bind_rows_graph(py::module_& m) {
   m.def(
       "write_route_graph_geojson",
       [](const std::string& path, const TopoGraph& graph, double headland_speed_limit,
-         double headland_penalty) {
-        write_route_graph_geojson(path, graph, {headland_speed_limit, headland_penalty});
+         double headland_penalty, std::optional<std::pair<double, double>> origin_lonlat,
+         bool wgs84) {
+        write_route_graph_geojson(path, graph, {headland_speed_limit, headland_penalty},
+                                  geojson_frame(origin_lonlat, wgs84));
       },
       py::arg("path"), py::arg("graph"), py::arg("headland_speed_limit") = 0.0,
-      py::arg("headland_penalty") = 0.0, py::call_guard<py::gil_scoped_release>());
+      py::arg("headland_penalty") = 0.0, py::arg("origin_lonlat") = py::none(),
+      py::arg("wgs84") = false, py::call_guard<py::gil_scoped_release>());
   m.def("route_server_graph", &route_server_graph, py::arg("graph"),
         py::arg("spacing_m") = GraphConfig{}.route_spacing_m,
         py::call_guard<py::gil_scoped_release>());
   m.def("read_route_graph_geojson", &read_route_graph_geojson, py::arg("path"),
         py::call_guard<py::gil_scoped_release>());
-  m.def("write_rows_geojson", &write_rows_geojson, py::arg("path"), py::arg("rows"),
-        py::call_guard<py::gil_scoped_release>());
+  m.def(
+      "write_rows_geojson",
+      [](const std::string& path, const std::vector<TreeRow>& rows,
+         std::optional<std::pair<double, double>> origin_lonlat, bool wgs84) {
+        write_rows_geojson(path, rows, geojson_frame(origin_lonlat, wgs84));
+      },
+      py::arg("path"), py::arg("rows"), py::arg("origin_lonlat") = py::none(),
+      py::arg("wgs84") = false, py::call_guard<py::gil_scoped_release>());
   m.def("read_rows_geojson", &read_rows_geojson, py::arg("path"),
         py::call_guard<py::gil_scoped_release>());
   m.def(
@@ -264,6 +289,22 @@ void bind_rows_graph(py::module_& m) {
         return lonlat_to_local(lon, lat, GeoOrigin{lon0, lat0});
       },
       py::arg("lon_deg"), py::arg("lat_deg"), py::arg("origin_lon_deg"), py::arg("origin_lat_deg"));
+  m.def(
+      "local_to_lonlat",
+      [](double x, double y, double lon0, double lat0) {
+        const GeoOrigin o{lon0, lat0};
+        validate_geo_origin(o, "origin");
+        return local_to_lonlat({x, y}, o);
+      },
+      py::arg("x_m"), py::arg("y_m"), py::arg("origin_lon_deg"), py::arg("origin_lat_deg"));
+  m.def(
+      "geo_proj_string",
+      [](double lon0, double lat0) {
+        const GeoOrigin o{lon0, lat0};
+        validate_geo_origin(o, "origin");
+        return geo_proj_string(o);
+      },
+      py::arg("origin_lon_deg"), py::arg("origin_lat_deg"));
 
   bind_config<PoleConfig>(m,
                           "Settings for finding poles in an occupancy grid (defaults from C++).");

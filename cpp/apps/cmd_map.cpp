@@ -35,6 +35,7 @@ struct MapArgs {
   std::string kind;
   std::string geo_origin;
   std::string line_property;
+  std::string nav2_map;
   bool json = false;
   bool quiet = false;
 };
@@ -55,8 +56,9 @@ std::string input_kind(const MapArgs& a) {
   if (e == ".csv") return "trees";
   if (e == ".geojson" || e == ".json") return "lines";
   if (e == ".yaml" || e == ".yml") return "nav2";
+  if (e == ".tmap" || e == ".tmap2") return "tmap";
   throw std::invalid_argument("INPUT '" + a.input + "': cannot tell its kind from the extension '" +
-                              e + "'; give --input-kind cloud|trees|lines|nav2");
+                              e + "'; give --input-kind cloud|trees|lines|nav2|tmap");
 }
 
 std::optional<GeoOrigin> parse_origin(const std::string& s) {
@@ -66,6 +68,7 @@ std::optional<GeoOrigin> parse_origin(const std::string& s) {
   if (std::sscanf(s.c_str(), "%lf,%lf%c", &o.lon_deg, &o.lat_deg, &extra) != 2) {
     throw std::invalid_argument("--geo-origin '" + s + "' must be LON,LAT in degrees");
   }
+  validate_geo_origin(o, "--geo-origin '" + s + "'");
   return o;
 }
 
@@ -109,6 +112,8 @@ void print_summary(const OrchardMap& m, const MapArgs& a, const std::string& kin
     std::printf("input:      tree positions '%s': %zu trees\n", a.input.c_str(), r.input_points);
   } else if (kind == "lines") {
     std::printf("input:      tree lines '%s': %zu lines\n", a.input.c_str(), r.input_points);
+  } else if (kind == "tmap") {
+    std::printf("input:      topological map '%s': %zu nodes\n", a.input.c_str(), r.input_points);
   } else {
     std::printf("input:      Nav2 map '%s': %zu cells\n", a.input.c_str(), r.input_points);
   }
@@ -119,6 +124,10 @@ void print_summary(const OrchardMap& m, const MapArgs& a, const std::string& kin
     std::printf("trunks:     %zu\n", r.trunks);
   }
   std::printf("rows:       %zu\n", r.rows);
+  if (m.geo_origin) {
+    std::printf("geo:        map frame (0, 0) at longitude %.8f, latitude %.8f (WGS84)\n",
+                m.geo_origin->lon_deg, m.geo_origin->lat_deg);
+  }
   std::printf("corridors:  %zu, %zu side lane%s around the blocks\n", r.corridors, r.side_lanes,
               r.side_lanes == 1 ? "" : "s");
   std::printf("graph:      %zu nodes, %zu edges, %zu component%s", r.nodes, r.edges, r.components,
@@ -157,6 +166,9 @@ void run_map(const MapArgs& a) {
   const std::string kind = input_kind(a);
   const MapConfig config = a.config.empty() ? MapConfig{} : load_map_config(a.config);
   const auto origin = parse_origin(a.geo_origin);
+  if (!a.nav2_map.empty() && kind != "tmap") {
+    throw std::invalid_argument("--nav2-map is for --input-kind tmap only (INPUT is " + kind + ")");
+  }
 
   // Stage lines on stderr once the job has run for more than a second.
   bool shown = false;
@@ -190,19 +202,31 @@ void run_map(const MapArgs& a) {
       TreeLinesOptions line_options;
       line_options.origin = origin;
       line_options.required_property = a.line_property;
-      const auto rows = read_tree_lines_geojson(a.input, line_options);
+      line_options.label_property = a.line_property;  // the row ids of a farm GIS export
+      std::optional<GeoOrigin> used;
+      const auto rows = read_tree_lines_geojson(a.input, line_options, nullptr, &used);
       const double read_ms = ms_since(t_read);
       m = build_map_from_rows(rows, config);
+      if (used) m.geo_origin = used;
       m.report.stage_ms.insert(m.report.stage_ms.begin(), {"read", read_ms});
     } else if (kind == "nav2") {
       const OccupancyGrid grid = read_nav2_map(a.input);
       const double read_ms = ms_since(t_read);
       m = build_map_from_occupancy(grid, config);
       m.report.stage_ms.insert(m.report.stage_ms.begin(), {"read", read_ms});
+    } else if (kind == "tmap") {
+      const TopologicalMap tmap = read_tmap(a.input);
+      std::optional<OccupancyGrid> grid;
+      if (!a.nav2_map.empty()) grid = read_nav2_map(a.nav2_map);
+      const double read_ms = ms_since(t_read);
+      m = build_map_from_tmap(tmap, config, grid ? &*grid : nullptr);
+      m.report.stage_ms.insert(m.report.stage_ms.begin(), {"read", read_ms});
     } else {
-      throw std::invalid_argument("--input-kind '" + kind + "' is not cloud, trees, lines or nav2");
+      throw std::invalid_argument("--input-kind '" + kind +
+                                  "' is not cloud, trees, lines, nav2 or tmap");
     }
   }
+  if (origin && !m.geo_origin) m.geo_origin = origin;  // the map frame's (0, 0) on the Earth
   progress("save", 1.0);
   const auto t_save = Clock::now();
   save_map(m, a.output);
@@ -212,12 +236,40 @@ void run_map(const MapArgs& a) {
     const nlohmann::ordered_json j = {
         {"map", a.output},
         {"input", a.input},
+        {"geo_origin", m.geo_origin ? nlohmann::ordered_json::array(
+                                          {m.geo_origin->lon_deg, m.geo_origin->lat_deg})
+                                    : nlohmann::ordered_json()},
         {"wall_ms", std::round(wall_s * 1e6) / 1e3},
         {"report", nlohmann::ordered_json::parse(report_to_json(m.report))}};
     std::printf("%s\n", j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
   } else {
     print_summary(m, a, kind, wall_s);
   }
+}
+
+struct TmapArgs {
+  std::string map_dir;
+  std::string output;
+  std::string name;
+  std::string action = "move_base";
+  bool planning = false;
+};
+
+void run_export_tmap(const TmapArgs& a) {
+  const OrchardMap m = load_map(a.map_dir);
+  std::string name = a.name;
+  if (name.empty()) {
+    fs::path d = fs::path(a.map_dir).lexically_normal();
+    if (d.filename().empty()) d = d.parent_path();
+    name = d.filename().string();
+  }
+  const TopoGraph graph =
+      a.planning ? m.graph : route_server_graph(m.graph, m.config.graph.route_spacing_m);
+  const TopologicalMap tmap = graph_to_tmap(graph, name, a.action);
+  write_tmap(a.output, tmap);
+  std::printf("tmap:       %s: %zu nodes, %zu directed edges (%s graph of '%s')\n",
+              a.output.c_str(), tmap.nodes.size(), tmap.edges.size(),
+              a.planning ? "planning" : "Route Server", a.map_dir.c_str());
 }
 
 }  // namespace
@@ -228,21 +280,40 @@ void add_map_commands(CLI::App& app) {
       "map", "Build a map directory from a cloud, tree positions, tree lines or a Nav2 map");
   cmd->add_option("INPUT", args->input,
                   "cloud (.pcd, .ply), tree positions (.csv: x,y[,radius]), tree lines "
-                  "(.geojson LineStrings) or a Nav2 map (.yaml or its directory)")
+                  "(.geojson LineStrings), a Nav2 map (.yaml or its directory) or a STRANDS "
+                  "topological map (.tmap)")
       ->required();
   cmd->add_option("-o,--output", args->output, "map directory to write (replaced if it is one)")
       ->required();
   cmd->add_option("--config", args->config, "map parameters as YAML (see dump-config)");
   cmd->add_option("--input-kind", args->kind, "what INPUT is (default: from its extension)")
-      ->check(CLI::IsMember({"cloud", "trees", "lines", "nav2"}));
+      ->check(CLI::IsMember({"cloud", "trees", "lines", "nav2", "tmap"}));
+  cmd->add_option("--nav2-map", args->nav2_map,
+                  "tmap input: the Nav2 map YAML the topological map was drawn on (default: a "
+                  "free grid over its nodes)");
   cmd->add_option("--geo-origin", args->geo_origin,
-                  "LON,LAT origin for WGS84 tree lines (default: their mean)");
+                  "LON,LAT (WGS84 degrees, longitude first) of the map frame's (0, 0): the "
+                  "origin for WGS84 tree lines (default: their mean), and for any input the "
+                  "geo-reference of the map (saved in agronav.yaml; adds *_wgs84.geojson)");
   cmd->add_option("--line-property", args->line_property,
-                  "tree lines: only features whose properties hold this key are rows "
-                  "(e.g. vine_row_id in a farm GIS export)");
+                  "tree lines: only features whose properties hold this key are rows, and its "
+                  "value is the row's source_id in rows.geojson (e.g. vine_row_id in a farm GIS "
+                  "export; default: the feature's id)");
   cmd->add_flag("--json", args->json, "print the build report as one JSON object");
   cmd->add_flag("-q,--quiet", args->quiet, "no progress lines on stderr");
   cmd->callback([args] { run_map(*args); });
+
+  auto tmap = std::make_shared<TmapArgs>();
+  auto* exp = app.add_subcommand(
+      "export-tmap", "Write a map directory's Route Server graph as a STRANDS .tmap");
+  exp->add_option("MAPDIR", tmap->map_dir, "map directory (agronav_plan map)")->required();
+  exp->add_option("-o,--output", tmap->output, "the .tmap file to write")->required();
+  exp->add_option("--name", tmap->name,
+                  "the topological map's name (pointset, map, map_2d; default: MAPDIR's name)");
+  exp->add_option("--action", tmap->action, "every edge's action")->capture_default_str();
+  exp->add_flag("--planning-graph", tmap->planning,
+                "export the dense planning graph instead of graph.geojson's");
+  exp->callback([tmap] { run_export_tmap(*tmap); });
 
   auto config = std::make_shared<std::string>();
   auto* dump = app.add_subcommand("dump-config",

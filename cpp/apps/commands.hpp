@@ -21,7 +21,7 @@ struct ExitRequest {
 void add_info_command(CLI::App& app);
 void add_demo_command(CLI::App& app);
 void add_simulate_commands(CLI::App& app);  // simulate
-void add_map_commands(CLI::App& app);       // map, dump-config
+void add_map_commands(CLI::App& app);       // map, export-tmap, dump-config
 void add_plan_commands(CLI::App& app);      // plan, cover, render
 
 /// Prints `info` for a cloud file, a map YAML or a map directory to stdout.

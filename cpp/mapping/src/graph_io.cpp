@@ -43,6 +43,38 @@ json read_json(const std::string& path, const char* what) {
 
 ojson xy(const Eigen::Vector2d& p) { return ojson::array({p.x(), p.y()}); }
 
+/// Coordinates in the file's frame: map-frame metres, or WGS84 longitude/latitude.
+struct Coordinates {
+  const GeoJsonFrame& frame;
+  ojson operator()(const Eigen::Vector2d& p) const {
+    return frame.wgs84 ? xy(local_to_lonlat(p, *frame.origin)) : xy(p);
+  }
+};
+
+Coordinates coordinates_of(const GeoJsonFrame& frame, const std::string& path) {
+  if (frame.wgs84 && !frame.origin) {
+    throw std::invalid_argument(path + ": WGS84 coordinates need the map's geo origin");
+  }
+  if (frame.origin) validate_geo_origin(*frame.origin, path + ": the geo origin");
+  return {frame};
+}
+
+/// The top-level members that say which frame the file is in: `crs` (none in WGS84, RFC 7946)
+/// and the agronav member's frame, units and origin.
+void add_frame_members(const GeoJsonFrame& frame, ojson* doc, ojson* agronav) {
+  if (!frame.wgs84) {
+    (*doc)["crs"] = {{"type", "name"},
+                     {"properties", {{"name", map_frame_crs_name(frame.origin)}}}};
+  }
+  (*agronav)["frame"] = "map";
+  (*agronav)["units"] = frame.wgs84 ? "deg" : "m";
+  if (frame.origin) {
+    (*agronav)["geo_origin"] = {{"lon_deg", frame.origin->lon_deg},
+                                {"lat_deg", frame.origin->lat_deg},
+                                {"projection", geo_proj_string(*frame.origin)}};
+  }
+}
+
 Eigen::Vector2d to_point(const json& c, const std::string& where) {
   if (!c.is_array() || c.size() < 2 || !c[0].is_number() || !c[1].is_number()) {
     throw std::invalid_argument(where + ": a coordinate must be an array of at least two numbers");
@@ -79,8 +111,13 @@ bool metadata_value(double v, const char* name, const std::string& path) {
 
 }  // namespace
 
+std::string map_frame_crs_name(const std::optional<GeoOrigin>& origin) {
+  return origin ? geo_proj_string(*origin) : "agronav:map-frame-metres";
+}
+
 void write_route_graph_geojson(const std::string& path, const TopoGraph& graph,
-                               const RouteGraphMetadata& metadata) {
+                               const RouteGraphMetadata& metadata, const GeoJsonFrame& frame) {
+  const Coordinates at = coordinates_of(frame, path);
   const bool speed = metadata_value(metadata.headland_speed_limit, "headland speed_limit", path);
   const bool penalty = metadata_value(metadata.headland_penalty, "headland penalty", path);
   const int n = static_cast<int>(graph.nodes.size());
@@ -102,10 +139,12 @@ void write_route_graph_geojson(const std::string& path, const TopoGraph& graph,
       meta["corridor"] = static_cast<unsigned>(corridor);
       if (order[i] >= 0) meta["order"] = static_cast<unsigned>(order[i]);
     }
-    ojson props{{"id", i}, {"frame", "map"}, {"metadata", meta}};
+    ojson props{{"id", i}};
+    if (!frame.wgs84) props["frame"] = "map";
+    props["metadata"] = meta;
     features.push_back({{"type", "Feature"},
                         {"properties", props},
-                        {"geometry", {{"type", "Point"}, {"coordinates", xy(graph.nodes[i])}}}});
+                        {"geometry", {{"type", "Point"}, {"coordinates", at(graph.nodes[i])}}}});
   }
   int id = n;
   for (const auto& e : graph.edges) {
@@ -124,7 +163,7 @@ void write_route_graph_geojson(const std::string& path, const TopoGraph& graph,
                   {"endid", t},
                   {"cost", e.length_m},
                   {"metadata", meta}};
-      ojson coords = ojson::array({ojson::array({xy(graph.nodes[s]), xy(graph.nodes[t])})});
+      ojson coords = ojson::array({ojson::array({at(graph.nodes[s]), at(graph.nodes[t])})});
       features.push_back({{"type", "Feature"},
                           {"properties", props},
                           {"geometry", {{"type", "MultiLineString"}, {"coordinates", coords}}}});
@@ -133,15 +172,16 @@ void write_route_graph_geojson(const std::string& path, const TopoGraph& graph,
   ojson corridors = ojson::array();
   for (const auto& c : graph.corridors) {
     ojson line = ojson::array();
-    for (const auto& p : c.centerline) line.push_back(xy(p));
+    for (const auto& p : c.centerline) line.push_back(at(p));
     corridors.push_back(
         {{"row_a", c.row_a}, {"row_b", c.row_b}, {"spacing_m", c.spacing_m}, {"centerline", line}});
   }
-  ojson doc{{"type", "FeatureCollection"},
-            {"name", "graph"},
-            {"crs", {{"type", "name"}, {"properties", {{"name", "urn:ogc:def:crs:EPSG::3857"}}}}},
-            {"agronav", {{"format", 1}, {"frame", "map"}, {"corridors", corridors}}},
-            {"features", features}};
+  ojson doc{{"type", "FeatureCollection"}, {"name", "graph"}};
+  ojson agronav{{"format", 1}};
+  add_frame_members(frame, &doc, &agronav);
+  agronav["corridors"] = corridors;
+  doc["agronav"] = agronav;
+  doc["features"] = features;
   write_text(path, doc.dump(1), "route graph");
 }
 
@@ -337,18 +377,26 @@ TopoGraph read_route_graph(const std::string& path) {
 
 }  // namespace
 
-void write_rows_geojson(const std::string& path, const std::vector<TreeRow>& rows) {
+void write_rows_geojson(const std::string& path, const std::vector<TreeRow>& rows,
+                        const GeoJsonFrame& frame) {
+  const Coordinates at = coordinates_of(frame, path);
   ojson features = ojson::array();
   for (std::size_t k = 0; k < rows.size(); ++k) {
     ojson line = ojson::array();
-    for (const auto& p : rows[k].line) line.push_back(xy(p));
-    features.push_back(
-        {{"type", "Feature"},
-         {"properties",
-          {{"id", k}, {"trunks", rows[k].trunk_ids.size()}, {"trunk_ids", rows[k].trunk_ids}}},
-         {"geometry", {{"type", "LineString"}, {"coordinates", line}}}});
+    for (const auto& p : rows[k].line) line.push_back(at(p));
+    ojson props{{"id", k}};
+    if (!rows[k].source_id.empty()) props["source_id"] = rows[k].source_id;
+    props["trunks"] = rows[k].trunk_ids.size();
+    props["trunk_ids"] = rows[k].trunk_ids;
+    features.push_back({{"type", "Feature"},
+                        {"properties", props},
+                        {"geometry", {{"type", "LineString"}, {"coordinates", line}}}});
   }
-  ojson doc{{"type", "FeatureCollection"}, {"name", "tree_rows"}, {"features", features}};
+  ojson doc{{"type", "FeatureCollection"}, {"name", "tree_rows"}};
+  ojson agronav{{"format", 1}};
+  add_frame_members(frame, &doc, &agronav);
+  doc["agronav"] = agronav;
+  doc["features"] = features;
   write_text(path, doc.dump(1), "tree rows");
 }
 
@@ -372,14 +420,13 @@ std::vector<TreeRow> read_rows(const std::string& path) {
         const json& pr = f["properties"];
         id = pr.value("id", id);
         if (pr.contains("trunk_ids")) row.trunk_ids = pr["trunk_ids"].get<std::vector<int>>();
+        if (pr.contains("source_id")) row.source_id = pr["source_id"].get<std::string>();
       }
       rows.push_back({id, std::move(row)});
     }
   } catch (const json::exception& e) {
     throw std::invalid_argument(path + ": malformed tree rows (" + e.what() + ")");
   }
-  if (rows.empty())
-    throw std::invalid_argument(path + ": no tree rows (LineString features) in the file");
   std::stable_sort(rows.begin(), rows.end(),
                    [](const auto& a, const auto& b) { return a.first < b.first; });
   std::vector<TreeRow> out;

@@ -28,7 +28,6 @@ namespace agronav {
 namespace {
 
 using json = nlohmann::json;
-constexpr double kEarthRadiusM = 6378137.0;  // WGS84 semi-major axis
 constexpr double kMaxCoordinate = 1e9;  // [m]; beyond, lengths and areas overflow downstream
 
 std::vector<Trunk> read_trees(const std::string& path);
@@ -37,12 +36,6 @@ std::vector<TreeRow> read_tree_lines(const std::string& path, const TreeLinesOpt
                                      std::optional<GeoOrigin>* origin_used);
 
 }  // namespace
-
-Eigen::Vector2d lonlat_to_local(double lon_deg, double lat_deg, const GeoOrigin& origin) {
-  const double k = kPi / 180.0;
-  return {kEarthRadiusM * (lon_deg - origin.lon_deg) * k * std::cos(origin.lat_deg * k),
-          kEarthRadiusM * (lat_deg - origin.lat_deg) * k};
-}
 
 std::vector<Trunk> read_tree_csv(const std::string& path) {
   return detail::guard_file("tree CSV", path, [&] { return read_trees(path); });
@@ -172,11 +165,16 @@ void add_feature_lines(const json& ft, std::size_t k, const std::string& path,
   } else {
     return;  // points, polygons: not tree lines
   }
-  std::string label;
-  if (!options.label_property.empty() && props.contains(options.label_property)) {
-    const json& v = props[options.label_property];
-    label = v.is_string() ? v.get<std::string>() : v.dump();
+  // The row's id in the source: the label property, else the Feature's id, else properties.id.
+  const json* id = nullptr;
+  if (!options.label_property.empty()) {
+    if (props.contains(options.label_property)) id = &props[options.label_property];
+  } else if (ft.contains("id") && !ft["id"].is_null()) {
+    id = &ft["id"];
+  } else if (props.contains("id") && !props["id"].is_null()) {
+    id = &props["id"];
   }
+  const std::string label = !id ? "" : id->is_string() ? id->get<std::string>() : id->dump();
   for (const auto& part : parts) {
     Polyline2D line = line_of(part, path + ": feature " + std::to_string(k));
     if (line.size() < 2) continue;  // a degenerate line carries no direction
@@ -247,21 +245,58 @@ void to_local_metres(const std::string& path, const GeoOrigin& origin,
   for (auto& l : *raw) {
     for (auto& p : l) {
       if (std::abs(p.y()) > 90.0 || std::abs(p.x()) > 180.0) {
-        throw std::invalid_argument(path + ": coordinate (" + std::to_string(p.x()) + ", " +
-                                    std::to_string(p.y()) +
-                                    ") is not a WGS84 longitude/latitude");
+        const bool swapped = std::abs(p.x()) <= 90.0 && std::abs(p.y()) <= 180.0;
+        throw std::invalid_argument(
+            path + ": coordinate (" + detail::format_double(p.x()) + ", " +
+            detail::format_double(p.y()) + ") is not a WGS84 longitude/latitude" +
+            (swapped ? std::string("; GeoJSON positions are [longitude, latitude] (RFC 7946), "
+                                   "the file looks like [latitude, longitude]")
+                     : std::string()));
       }
       p = lonlat_to_local(p.x(), p.y(), origin);
     }
   }
 }
 
+constexpr double kMaxOriginDistanceM = 100e3;  // an origin farther from the lines is a mistake
+
+/// Throws when `origin` lies more than kMaxOriginDistanceM from the mean of the lines, with a hint
+/// when swapping the origin's, or the file's, longitude and latitude would bring them together.
+void check_origin_near(const std::string& path, const GeoOrigin& origin,
+                       const std::vector<Polyline2D>& raw) {
+  const GeoOrigin mean = mean_lonlat(raw);
+  auto distance_m = [](const GeoOrigin& a, const GeoOrigin& b) {
+    return lonlat_to_local(a.lon_deg, a.lat_deg, b).norm();
+  };
+  const double d = distance_m(mean, origin);
+  if (d <= kMaxOriginDistanceM) return;
+  auto km = [](double m) { return std::to_string(static_cast<long long>(std::round(m / 1e3))); };
+  std::string msg = path + ": the origin (longitude " + detail::format_double(origin.lon_deg) +
+                    ", latitude " + detail::format_double(origin.lat_deg) + ") lies " + km(d) +
+                    " km from the tree lines (their mean: longitude " +
+                    detail::format_double(mean.lon_deg) + ", latitude " +
+                    detail::format_double(mean.lat_deg) + "); give an origin on the farm";
+  const GeoOrigin swapped{origin.lat_deg, origin.lon_deg};
+  const GeoOrigin mean_swapped{mean.lat_deg, mean.lon_deg};
+  if ((std::abs(swapped.lat_deg) <= 90.0 && distance_m(mean, swapped) <= kMaxOriginDistanceM) ||
+      (std::abs(mean_swapped.lat_deg) <= 90.0 &&
+       distance_m(mean_swapped, origin) <= kMaxOriginDistanceM)) {
+    msg += "; longitude and latitude look swapped, in the origin or in the file: the origin is "
+           "LON,LAT (longitude first; swapped it would be " +
+           detail::format_double(swapped.lon_deg) + "," + detail::format_double(swapped.lat_deg) +
+           ") and GeoJSON positions are [longitude, latitude] (RFC 7946)";
+  }
+  throw std::invalid_argument(msg);
+}
+
 std::vector<TreeRow> read_tree_lines(const std::string& path, const TreeLinesOptions& options,
                                      std::vector<std::string>* labels,
                                      std::optional<GeoOrigin>* origin_used) {
+  if (options.origin) validate_geo_origin(*options.origin, path + ": the origin");
   const json doc = read_geojson(path);
   RawLines raw = tree_lines_of(doc, path, options);
   if (is_geographic(doc, raw.lines, options.coordinates)) {
+    if (options.origin) check_origin_near(path, *options.origin, raw.lines);
     const GeoOrigin o0 = options.origin ? *options.origin : mean_lonlat(raw.lines);
     to_local_metres(path, o0, &raw.lines);
     if (origin_used) *origin_used = o0;
@@ -269,7 +304,9 @@ std::vector<TreeRow> read_tree_lines(const std::string& path, const TreeLinesOpt
     *origin_used = std::nullopt;
   }
   std::vector<TreeRow> rows;
-  for (auto& l : raw.lines) rows.push_back({std::move(l), {}});
+  for (std::size_t k = 0; k < raw.lines.size(); ++k) {
+    rows.push_back({std::move(raw.lines[k]), {}, raw.labels[k]});
+  }
   if (labels) *labels = std::move(raw.labels);
   return rows;
 }

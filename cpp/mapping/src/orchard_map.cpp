@@ -338,6 +338,8 @@ constexpr const char* kRowsGeojson = "rows.geojson";
 constexpr const char* kGraphGeojson = "graph.geojson";
 constexpr const char* kPlanningGraphGeojson = "planning_graph.geojson";
 constexpr const char* kAgronavYaml = "agronav.yaml";
+constexpr const char* kGraphWgs84 = "graph_wgs84.geojson";
+constexpr const char* kRowsWgs84 = "rows_wgs84.geojson";
 
 std::string random_suffix() {
   std::random_device rd;
@@ -523,8 +525,22 @@ std::string agronav_yaml(const OrchardMap& m, const TopoGraph& route) {
   emit(out, "graph", kGraphGeojson);
   out << YAML::Comment("Nav2 Route Server GeoJSON, nodes every graph.route_spacing_m");
   emit(out, "planning_graph", kPlanningGraphGeojson);
-  out << YAML::Comment("agronav's own planning graph (edges <= graph.l_max_m), same format")
-      << YAML::EndMap;
+  out << YAML::Comment("agronav's own planning graph (edges <= graph.l_max_m), same format");
+  if (m.geo_origin) {
+    emit(out, "graph_wgs84", kGraphWgs84);
+    emit(out, "rows_wgs84", kRowsWgs84);
+    out << YAML::Comment("graph.geojson and rows.geojson in WGS84 lon/lat (RFC 7946)");
+  }
+  out << YAML::EndMap;
+  if (m.geo_origin) {
+    out << YAML::Key << "geo_origin" << YAML::Value << YAML::BeginMap;
+    out << YAML::Key << "lon_deg" << YAML::Value << format_double(m.geo_origin->lon_deg);
+    out << YAML::Key << "lat_deg" << YAML::Value << format_double(m.geo_origin->lat_deg);
+    out << YAML::Comment("WGS84 position of the map frame's (0, 0); x east, y north [m]");
+    out << YAML::Key << "projection" << YAML::Value << YAML::DoubleQuoted
+        << geo_proj_string(*m.geo_origin);
+    out << YAML::EndMap;
+  }
   emit_route_graph(out, route);
   out << YAML::Key << "costmap" << YAML::Value << YAML::BeginMap;
   emit(out, "image", kCostImage);
@@ -563,6 +579,17 @@ int parse_agronav_yaml(const std::string& path, OrchardMap* m) {
                                 std::to_string(kMapFormatVersion) + ")");
   }
   m->config = load_map_config(path);
+  if (const YAML::Node g = doc["geo_origin"]) {
+    GeoOrigin o;
+    try {
+      o = {g["lon_deg"].as<double>(), g["lat_deg"].as<double>()};
+    } catch (const YAML::Exception& e) {
+      throw std::invalid_argument(
+          std::string("geo_origin must hold the numbers lon_deg and lat_deg (") + e.what() + ")");
+    }
+    validate_geo_origin(o, "geo_origin");
+    m->geo_origin = o;
+  }
   try {
     const YAML::Node r = doc["report"];
     BuildReport& rep = m->report;
@@ -703,6 +730,7 @@ void replace_dir(const fs::path& target, const fs::path& tmp) {
 }
 
 void write_map_files(const OrchardMap& map, const fs::path& tmp) {
+  if (map.geo_origin) validate_geo_origin(*map.geo_origin, "geo_origin");
   write_nav2_map((tmp / kOccupancyYaml).string(), map.occupancy);
   if (!(map.cost.geometry == map.occupancy.geometry)) {
     throw std::invalid_argument("the cost map's geometry differs from the occupancy grid's");
@@ -710,12 +738,18 @@ void write_map_files(const OrchardMap& map, const fs::path& tmp) {
   write_cost_image((tmp / kCostImage).string(), map.cost);
   write_cost_yaml((tmp / kCostYaml).string(), kCostImage, map.cost.geometry);
   write_text(tmp / kTrunksCsv, trunks_csv(map.trunks));
-  write_rows_geojson((tmp / kRowsGeojson).string(), map.rows);
-  write_route_graph_geojson((tmp / kPlanningGraphGeojson).string(), map.graph);
+  const GeoJsonFrame metres{map.geo_origin, false};
+  write_rows_geojson((tmp / kRowsGeojson).string(), map.rows, metres);
+  write_route_graph_geojson((tmp / kPlanningGraphGeojson).string(), map.graph, {}, metres);
   const GraphConfig& gc = map.config.graph;
   const TopoGraph route = route_server_graph(map.graph, gc.route_spacing_m);
-  write_route_graph_geojson((tmp / kGraphGeojson).string(), route,
-                            {gc.route_headland_speed_limit, gc.route_headland_penalty});
+  const RouteGraphMetadata meta{gc.route_headland_speed_limit, gc.route_headland_penalty};
+  write_route_graph_geojson((tmp / kGraphGeojson).string(), route, meta, metres);
+  if (map.geo_origin) {  // copies for GIS tools; the dense planning graph stays in metres only
+    const GeoJsonFrame wgs84{map.geo_origin, true};
+    write_rows_geojson((tmp / kRowsWgs84).string(), map.rows, wgs84);
+    write_route_graph_geojson((tmp / kGraphWgs84).string(), route, meta, wgs84);
+  }
   write_text(tmp / kAgronavYaml, agronav_yaml(map, route));  // last: it marks a complete map
 }
 
@@ -792,6 +826,34 @@ OrchardMap build_map_from_occupancy(const OccupancyGrid& occupancy, const MapCon
   m.cost =
       s.run("cost", "cost map", [&] { return build_costmap(m.occupancy, config.grid.d_max_m); });
   finish(&m, &s);
+  return m;
+}
+
+OrchardMap build_map_from_tmap(const TopologicalMap& tmap, const MapConfig& config,
+                               const OccupancyGrid* occupancy) {
+  validate_map_config(config);
+  OrchardMap m;
+  m.config = config;
+  if (occupancy) {
+    if (occupancy->geometry.size() == 0 || occupancy->data.size() != occupancy->geometry.size()) {
+      throw std::invalid_argument("occupancy map: the grid is empty or inconsistent");
+    }
+    m.config.grid.resolution_m = occupancy->geometry.resolution_m;
+    validate_map_config(m.config, "the occupancy grid's resolution");
+  }
+  m.report.input_kind = "tmap";
+  m.report.input_points = tmap.nodes.size();
+  StageRunner s(&m.report, {}, 3);
+  m.graph = s.run("graph", "graph", [&] { return tmap_to_graph(tmap); });
+  if (occupancy) {
+    m.occupancy = *occupancy;
+    m.cost =
+        s.run("cost", "cost map", [&] { return build_costmap(m.occupancy, config.grid.d_max_m); });
+  } else {
+    rasterized_grids(&m, &s);
+  }
+  fill_counts(&m);
+  s.done();
   return m;
 }
 

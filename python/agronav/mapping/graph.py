@@ -36,6 +36,8 @@ __all__ = [
     "build_graph",
     "extract_poles",
     "fit_rows",
+    "geo_proj_string",
+    "local_to_lonlat",
     "lonlat_to_local",
     "read_route_graph_geojson",
     "read_rows_geojson",
@@ -74,8 +76,16 @@ def write_route_graph_geojson(
     graph: TopoGraph,
     headland_speed_limit: float = 0.0,
     headland_penalty: float = 0.0,
+    *,
+    origin_lonlat: tuple[float, float] | None = None,
+    wgs84: bool = False,
 ) -> None:
     """Write the graph as a Nav2 Route Server GeoJSON file (corridors kept in an extra member).
+
+    Coordinates are map-frame metres (the ``crs`` member names the frame: its PROJ definition
+    when ``origin_lonlat``, the WGS84 ``(lon, lat)`` of the frame's (0, 0), is given), or with
+    ``wgs84`` WGS84 longitude/latitude per RFC 7946 (needs ``origin_lonlat``; for GIS tools,
+    not for the Route Server).
 
     Nodes and edges carry ``metadata.class`` ("corridor" or "headland"; connectors between blocks
     are "headland" with ``connector: true``) and, inside corridors, ``metadata.corridor`` (an
@@ -85,7 +95,7 @@ def write_route_graph_geojson(
     planning graph for a file at Nav2's node spacing.
     """
     _core.write_route_graph_geojson(
-        os.fspath(path), graph, headland_speed_limit, headland_penalty
+        os.fspath(path), graph, headland_speed_limit, headland_penalty, origin_lonlat, wgs84
     )
 
 
@@ -107,9 +117,16 @@ def read_route_graph_geojson(path: PathLike) -> TopoGraph:
     return _core.read_route_graph_geojson(os.fspath(path))
 
 
-def write_rows_geojson(path: PathLike, rows: list[TreeRow]) -> None:
-    """Write tree rows as GeoJSON LineStrings (properties id, trunks, trunk_ids)."""
-    _core.write_rows_geojson(os.fspath(path), rows)
+def write_rows_geojson(
+    path: PathLike,
+    rows: list[TreeRow],
+    *,
+    origin_lonlat: tuple[float, float] | None = None,
+    wgs84: bool = False,
+) -> None:
+    """Write tree rows as GeoJSON LineStrings (properties id, source_id when set, trunks,
+    trunk_ids); ``origin_lonlat`` and ``wgs84`` as in :func:`write_route_graph_geojson`."""
+    _core.write_rows_geojson(os.fspath(path), rows, origin_lonlat, wgs84)
 
 
 def read_rows_geojson(path: PathLike) -> list[TreeRow]:
@@ -136,11 +153,13 @@ def read_tree_lines_geojson(
 ) -> tuple[list[TreeRow], list[str], tuple[float, float] | None]:
     """Surveyed tree lines (LineString / MultiLineString features; polygons and points ignored).
 
-    WGS84 longitude/latitude become local east/north metres (equirectangular about
+    WGS84 longitude/latitude become local east/north metres (``lonlat_to_local`` about
     ``origin_lonlat``, or about the mean coordinate). ``required_property`` keeps only features
-    holding that property key; ``label_property`` returns its value per row. Returns
-    ``(rows, labels, origin_used)``, ``origin_used`` being ``(lon, lat)`` or ``None`` for local
-    metres.
+    holding that property key; each row's ``source_id`` (and its entry in ``labels``) is the
+    value of ``label_property``, else the feature's ``id``. Returns ``(rows, labels,
+    origin_used)``, ``origin_used`` being ``(lon, lat)`` or ``None`` for local metres. Raises
+    ``ValueError`` naming the file for an origin out of range or over 100 km from the lines,
+    with a hint when longitude and latitude look swapped.
     """
     return _core.read_tree_lines_geojson(
         os.fspath(path), origin_lonlat, coordinates, required_property, label_property
@@ -150,8 +169,28 @@ def read_tree_lines_geojson(
 def lonlat_to_local(
     lon_deg: float, lat_deg: float, origin_lon_deg: float, origin_lat_deg: float
 ) -> np.ndarray:
-    """East/north metres ``(2,)`` of a WGS84 point about an origin (equirectangular)."""
+    """East/north metres ``(2,)`` of a WGS84 point [deg] about an origin [deg].
+
+    The equirectangular projection on a sphere of radius 6378137 m: ``x = R·Δλ·cos φ0``,
+    ``y = R·Δφ``; the same as PROJ's ``geo_proj_string(origin)``. Its distances differ from the
+    ground's by the sphere's error (at 52° N: −0.21 % east-west, +0.05 % north-south; at most
+    +0.67 %, north-south on the equator).
+    """
     return _core.lonlat_to_local(lon_deg, lat_deg, origin_lon_deg, origin_lat_deg)
+
+
+def local_to_lonlat(
+    x_m: float, y_m: float, origin_lon_deg: float, origin_lat_deg: float
+) -> np.ndarray:
+    """WGS84 ``(2,)`` longitude, latitude [deg] of a map-frame point [m]: the inverse of
+    ``lonlat_to_local``. Raises ``ValueError`` for an origin out of range."""
+    return _core.local_to_lonlat(x_m, y_m, origin_lon_deg, origin_lat_deg)
+
+
+def geo_proj_string(origin_lon_deg: float, origin_lat_deg: float) -> str:
+    """The PROJ definition of the map frame about a WGS84 origin (for pyproj, GDAL, QGIS):
+    ``+proj=eqc +lat_ts=φ0 +lat_0=φ0 +lon_0=λ0 +x_0=0 +y_0=0 +R=6378137 +units=m +no_defs``."""
+    return _core.geo_proj_string(origin_lon_deg, origin_lat_deg)
 
 
 def extract_poles(grid: OccupancyGrid, config: PoleConfig | None = None) -> np.ndarray:

@@ -2,8 +2,11 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "agronav/mapping/geo.hpp"
 
 #include "agronav/mapping/rows.hpp"
 #include "agronav/core/fields.hpp"
@@ -180,8 +183,20 @@ struct RouteGraphMetadata {
   double headland_penalty = 0.0;      ///< `penalty` of each headland edge
 };
 
+/// The frame a GeoJSON file of agronav's is written in.
+struct GeoJsonFrame {
+  std::optional<GeoOrigin> origin;  ///< WGS84 position of the map frame's (0, 0), when known
+  bool wgs84 = false;  ///< coordinates as WGS84 [longitude, latitude] [deg] (RFC 7946, no `crs`
+                       ///< member; needs `origin`); else map-frame metres
+};
+
+/// The `crs` member of the map-frame (metre) files: a "name" CRS holding the PROJ definition of
+/// the map frame (geo_proj_string, which GDAL and QGIS read) when the origin is known, else
+/// "agronav:map-frame-metres" (a local frame of no known place; no EPSG code fits it).
+std::string map_frame_crs_name(const std::optional<GeoOrigin>& origin);
+
 /// Writes the graph in the Nav2 Route Server GeoJSON format: a FeatureCollection named "graph"
-/// with the `crs` member Nav2's saver writes; nodes are Point features (properties id, frame
+/// with a `crs` member (Nav2 ignores it; map_frame_crs_name, or none in WGS84); nodes are Point features (properties id, frame
 /// "map", metadata {class, and on corridor nodes corridor, order}); each undirected edge is two
 /// directed MultiLineString features (id, startid, endid, cost = length [m] as a float,
 /// metadata {class, corridor on corridor edges, connector when true, speed_limit and penalty on
@@ -190,10 +205,15 @@ struct RouteGraphMetadata {
 /// connectors between blocks, which also carry `connector: true`); `corridor` is always a
 /// non-negative integer and `overridable` is left out, so Nav2's edge scorers apply. Node ids are
 /// 0..N−1, edge ids follow, in one id space. A top-level "agronav" member (ignored by Nav2) keeps
-/// the corridors (rows, spacing, centerline). Throws std::runtime_error when the file cannot be
-/// written, std::invalid_argument for metadata that is negative or not finite.
+/// the frame ("map"), the units ("m", or "deg" in WGS84), the origin when known and the
+/// corridors (rows, spacing, centerline). With `frame.wgs84` every coordinate is the WGS84
+/// longitude/latitude of the map-frame point (local_to_lonlat about frame.origin) and nodes carry
+/// no `frame` property: a file for GIS tools, not for the Route Server, whose graph is in the map
+/// frame's metres. Throws std::runtime_error when the file cannot be written,
+/// std::invalid_argument for metadata that is negative or not finite, or wgs84 without origin.
 void write_route_graph_geojson(const std::string& path, const TopoGraph& graph,
-                               const RouteGraphMetadata& metadata = {});
+                               const RouteGraphMetadata& metadata = {},
+                               const GeoJsonFrame& frame = {});
 /// Reads a graph written by write_route_graph_geojson and gives back an equal graph, corridors
 /// included. Other Route Server files load too (corridors then come from node metadata when
 /// present; directed edges are merged into undirected ones; an edge is lateral when its class is
@@ -201,11 +221,15 @@ void write_route_graph_geojson(const std::string& path, const TopoGraph& graph,
 /// std::invalid_argument naming the file and the problem.
 TopoGraph read_route_graph_geojson(const std::string& path);
 
-/// Writes tree rows as GeoJSON: one LineString per tree line, properties id, trunks (the count)
-/// and trunk_ids. Throws std::runtime_error when the file cannot be written.
-void write_rows_geojson(const std::string& path, const std::vector<TreeRow>& rows);
-/// Reads rows written by write_rows_geojson (equal rows back). Throws std::invalid_argument naming
-/// the file and the problem.
+/// Writes tree rows as GeoJSON: one LineString per tree line, properties id (the row's index),
+/// source_id (when the row has one), trunks (the count) and trunk_ids; the frame and `crs` as
+/// write_route_graph_geojson. Throws std::runtime_error when the file cannot be written,
+/// std::invalid_argument for wgs84 without origin.
+void write_rows_geojson(const std::string& path, const std::vector<TreeRow>& rows,
+                        const GeoJsonFrame& frame = {});
+/// Reads rows written by write_rows_geojson (equal rows back; none from a file without LineString
+/// features, as a map built from a .tmap writes). Throws std::invalid_argument naming the file
+/// and the problem.
 std::vector<TreeRow> read_rows_geojson(const std::string& path);
 
 }  // namespace agronav

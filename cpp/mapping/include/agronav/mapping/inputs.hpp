@@ -9,20 +9,11 @@
 
 #include "agronav/core/fields.hpp"
 #include "agronav/core/grid.hpp"
+#include "agronav/mapping/geo.hpp"
 #include "agronav/mapping/rows.hpp"
 #include "agronav/mapping/trunks.hpp"
 
 namespace agronav {
-
-/// A WGS84 origin for converting longitude/latitude to local east/north metres.
-struct GeoOrigin {
-  double lon_deg = 0.0;
-  double lat_deg = 0.0;
-};
-
-/// Local east/north metres of a WGS84 point: the equirectangular projection about `origin` on a
-/// sphere of the WGS84 semi-major axis (6378137 m). Good to centimetres over a farm (a few km).
-Eigen::Vector2d lonlat_to_local(double lon_deg, double lat_deg, const GeoOrigin& origin);
 
 /// Tree positions from a CSV with a header naming at least `x` and `y` [m] (optional `radius`
 /// [m] and `points`; other columns are ignored; `#` starts a comment line). Throws
@@ -44,18 +35,22 @@ struct TreeLinesOptions {
   GeoJsonCoordinates coordinates = GeoJsonCoordinates::kAuto;  ///< how coordinates are read
   std::string required_property;  ///< when set, only features whose properties hold this key
                                   ///< (e.g. "vine_row_id" in a farm GIS export) are tree lines
-  std::string label_property;     ///< when set, its value per line is returned in `labels`
+  std::string label_property;     ///< when set, its value per line is the row's source_id;
+                                  ///< else the Feature's `id` member, else properties.id
 };
 
 /// Surveyed tree lines: every LineString (or MultiLineString part) of a GeoJSON file becomes one
-/// TreeRow (polygons and points are ignored). Coordinates are local metres, or WGS84
-/// longitude/latitude converted about `origin` (when not given, about the mean of all
-/// coordinates) when the file is geographic. Throws std::invalid_argument naming the file.
+/// TreeRow (polygons and points are ignored) whose source_id is the feature's id (see
+/// TreeLinesOptions::label_property). Coordinates are local metres, or WGS84 longitude/latitude
+/// converted about `origin` (when not given, about the mean of all coordinates) when the file is
+/// geographic. Throws std::invalid_argument naming the file, also for an origin out of range
+/// (validate_geo_origin) or more than 100 km from the lines, with a hint when the origin's or the
+/// file's longitude and latitude look swapped.
 std::vector<TreeRow> read_tree_lines_geojson(const std::string& path,
                                              std::optional<GeoOrigin> origin = std::nullopt);
 
-/// The same with every option; `labels` (optional) receives the label_property value of each row
-/// ("" when a feature lacks it), and `origin_used` the WGS84 origin (when geographic).
+/// The same with every option; `labels` (optional) receives each row's source_id ("" when its
+/// feature has none), and `origin_used` the WGS84 origin (when geographic).
 std::vector<TreeRow> read_tree_lines_geojson(const std::string& path,
                                              const TreeLinesOptions& options,
                                              std::vector<std::string>* labels = nullptr,

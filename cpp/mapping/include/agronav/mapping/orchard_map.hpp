@@ -3,6 +3,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <optional>
 #include <string>
 #include <type_traits>
 #include <utility>
@@ -14,6 +15,7 @@
 #include "agronav/core/grid.hpp"
 #include "agronav/mapping/inputs.hpp"
 #include "agronav/mapping/rows.hpp"
+#include "agronav/mapping/tmap.hpp"
 #include "agronav/mapping/trunks.hpp"
 
 namespace agronav {
@@ -64,8 +66,9 @@ void for_each_map_section(Config& config, F&& f) {
 
 /// Figures of one map build.
 struct BuildReport {
-  std::string input_kind = "cloud";  ///< "cloud", "trees", "lines" or "nav2"
-  std::size_t input_points = 0;      ///< points (cloud), trees (trees) or cells (nav2) given
+  std::string input_kind = "cloud";  ///< "cloud", "trees", "lines", "nav2" or "tmap"
+  std::size_t input_points = 0;      ///< points (cloud), trees (trees), lines (lines), cells
+                                     ///< (nav2) or nodes (tmap) given
   std::size_t dropped_points = 0;    ///< NaN / infinite points dropped
   std::size_t trunks = 0;            ///< trunks in the map
   std::size_t trunk_clusters = 0;    ///< clusters in the trunk band before filtering (cloud)
@@ -105,6 +108,8 @@ struct OrchardMap {
   std::vector<TreeRow> rows;
   TopoGraph graph;
   BuildReport report;
+  std::optional<GeoOrigin> geo_origin;  ///< WGS84 position of the map frame's (0, 0), x east and
+                                        ///< y north (lonlat_to_local), when known
 };
 
 /// Progress of a long build: the stage name and the fraction of the stages done in [0, 1]; called
@@ -132,6 +137,13 @@ OrchardMap build_map_from_rows(const std::vector<TreeRow>& rows, const MapConfig
 /// the occupancy is the given grid, the cost computed from it.
 OrchardMap build_map_from_occupancy(const OccupancyGrid& occupancy, const MapConfig& config = {});
 
+/// The same from a STRANDS topological map (read_tmap): its graph (tmap_to_graph: no corridors,
+/// every edge a headland one), on the given Nav2 occupancy map (the one the .tmap was drawn on,
+/// e.g. the polytunnel maps' YAML beside each .tmap), else on a free grid over the nodes grown by
+/// grid.margin_m; the cost from that occupancy. Stages "graph", "occupancy", "cost".
+OrchardMap build_map_from_tmap(const TopologicalMap& tmap, const MapConfig& config = {},
+                               const OccupancyGrid* occupancy = nullptr);
+
 /// Thresholds of the quality warnings.
 struct WarningConfig {
   double few_trunks_ratio = 0.4;     ///< a row with fewer trunks than this times the median row
@@ -154,8 +166,10 @@ constexpr int kMapFormatVersion = 2;
 /// Route Server graph: route_server_graph at graph.route_spacing_m, with the headland metadata of
 /// the config), planning_graph.geojson (the planning graph itself, in the same format, so a
 /// loaded map plans exactly as the saved one) and agronav.yaml (format version, the files and
-/// the cost encoding, the Route Server graph's counts and components, every parameter, the build
-/// report). The files go to a temporary sibling directory `.NAME.tmp-*` which is renamed into
+/// the cost encoding, the geo origin when known, the Route Server graph's counts and components,
+/// every parameter, the build report). The GeoJSON files are in map-frame metres; with a
+/// geo_origin their `crs` is the frame's PROJ definition, and graph_wgs84.geojson and
+/// rows_wgs84.geojson hold the same features in WGS84 longitude/latitude (RFC 7946). The files go to a temporary sibling directory `.NAME.tmp-*` which is renamed into
 /// place at the end, or swapped with an existing `dir` in one renameat2(RENAME_EXCHANGE): a kill
 /// at any moment leaves the old map or the new one at `dir`. (Where the file system cannot
 /// exchange, the old map is renamed to `.NAME.old-*` just before; the next save_map or load_map
@@ -170,7 +184,7 @@ void save_map(const OrchardMap& map, const std::string& dir);
 /// for maps of format_version 1, where that file held the planning graph), and graph.geojson is
 /// read to check it. Throws std::invalid_argument naming the bad or
 /// missing file, also when map.yaml disagrees with agronav.yaml (resolution, a graph off the
-/// grid) or a file is beyond the InputLimits.
+/// grid), its geo origin is out of range, or a file is beyond the InputLimits.
 OrchardMap load_map(const std::string& dir);
 
 /// Reads a MapConfig from YAML (or the `config` section of a map directory's agronav.yaml).

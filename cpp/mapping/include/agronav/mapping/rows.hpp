@@ -2,6 +2,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <string>
 #include <vector>
 
 #include "agronav/core/geometry.hpp"
@@ -15,8 +16,12 @@ namespace agronav {
 struct TreeRow {
   Polyline2D line;             ///< ordered along the row [m]
   std::vector<int> trunk_ids;  ///< indices into the trunk list the row was fitted to (may be empty)
+  std::string source_id = {};  ///< the row's id in its source (a tree-line GeoJSON feature's id
+                               ///< or label property); empty when the rows were fitted
 
-  bool operator==(const TreeRow& o) const { return line == o.line && trunk_ids == o.trunk_ids; }
+  bool operator==(const TreeRow& o) const {
+    return line == o.line && trunk_ids == o.trunk_ids && source_id == o.source_id;
+  }
 };
 
 /// Settings of row fitting.
