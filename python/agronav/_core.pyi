@@ -7,7 +7,7 @@ import numpy
 import numpy.typing
 import os
 import typing
-__all__: list[str] = ['BuildReport', 'CloudInfo', 'CloudStats', 'CloudStatsConfig', 'Corridor', 'CostMap', 'CoverageMetrics', 'CoverageResult', 'GraphConfig', 'GridConfig', 'GridGeometry', 'GroundConfig', 'GroundModel', 'MapConfig', 'MapMetadata', 'MapMode', 'MidlineEstimate', 'ObstacleModel', 'OccupancyGrid', 'OrchardBlockSpec', 'OrchardCorridor', 'OrchardMap', 'OrchardRow', 'OrchardSpec', 'OrchardTree', 'OrchardTruth', 'PathMetrics', 'PathMetricsConfig', 'PlanResult', 'PlanStatus', 'Planner', 'PlannerConfig', 'PoleConfig', 'RansacConfig', 'RowFitConfig', 'RowLineFit', 'SegmentKind', 'SmoothingConfig', 'StageTimes', 'Summary', 'ThetaStarConfig', 'TopoGraph', 'TreeRow', 'TrunkDetectorConfig', 'TrunkStats', 'astar', 'build_costmap', 'build_graph', 'build_map', 'build_map_from_occupancy', 'build_map_from_rows', 'build_map_from_trees', 'build_occupancy', 'clearance_profile', 'cloud_stats', 'corridor_blocks', 'corridor_coverage', 'count_crossings', 'detect_trunks', 'dump_map_config', 'dump_planner_config', 'estimate_ground', 'estimate_midline', 'evaluate_path_arrays', 'extract_poles', 'fit_rows', 'inscribed_radius_m', 'inspect_cloud', 'linear_cost', 'lio_sam_apple_reference', 'load_map', 'load_map_config', 'load_planner_config', 'lonlat_to_local', 'orchard_ground_height', 'orchard_preset', 'orchard_preset_names', 'parse_coverage_order', 'parse_map_config', 'parse_planner_config', 'plan_with', 'polyline_length', 'ransac_midline_plan', 'read_cloud', 'read_cost_image', 'read_nav2_map', 'read_route_graph_geojson', 'read_rows_geojson', 'read_tree_csv', 'read_tree_lines_geojson', 'reference_points', 'render_map', 'route_server_graph', 'row_extent', 'save_map', 'simulate_orchard', 'summarize', 'theta_star', 'traversed_corridors_of', 'version', 'write_cloud_pcd', 'write_cost_image', 'write_nav2_map', 'write_png', 'write_route_graph_geojson', 'write_rows_geojson']
+__all__: list[str] = ['BuildReport', 'CloudInfo', 'CloudStats', 'CloudStatsConfig', 'Corridor', 'CostMap', 'CoverageMetrics', 'CoverageResult', 'GraphConfig', 'GridConfig', 'GridGeometry', 'GroundConfig', 'GroundModel', 'MapConfig', 'MapMetadata', 'MapMode', 'MidlineEstimate', 'ObstacleModel', 'OccupancyGrid', 'OrchardBlockSpec', 'OrchardCorridor', 'OrchardMap', 'OrchardRow', 'OrchardSpec', 'OrchardTree', 'OrchardTruth', 'PathMetrics', 'PathMetricsConfig', 'PlanResult', 'PlanStatus', 'Planner', 'PlannerConfig', 'PoleConfig', 'RansacConfig', 'RowFitConfig', 'RowLineFit', 'SegmentKind', 'SmoothingConfig', 'StageTimes', 'Summary', 'ThetaStarConfig', 'TopoGraph', 'TopologicalMap', 'TreeRow', 'TrunkDetectorConfig', 'TrunkStats', 'astar', 'build_costmap', 'build_graph', 'build_map', 'build_map_from_occupancy', 'build_map_from_rows', 'build_map_from_tmap', 'build_map_from_trees', 'build_occupancy', 'clearance_profile', 'cloud_stats', 'corridor_blocks', 'corridor_coverage', 'count_crossings', 'detect_trunks', 'dump_map_config', 'dump_planner_config', 'estimate_ground', 'estimate_midline', 'evaluate_path_arrays', 'extract_poles', 'fit_rows', 'geo_proj_string', 'graph_to_tmap', 'inscribed_radius_m', 'inspect_cloud', 'linear_cost', 'lio_sam_apple_reference', 'load_map', 'load_map_config', 'load_planner_config', 'local_to_lonlat', 'lonlat_to_local', 'orchard_ground_height', 'orchard_preset', 'orchard_preset_names', 'parse_coverage_order', 'parse_map_config', 'parse_planner_config', 'plan_with', 'polyline_length', 'ransac_midline_plan', 'read_cloud', 'read_cost_image', 'read_nav2_map', 'read_route_graph_geojson', 'read_rows_geojson', 'read_tmap', 'read_tree_csv', 'read_tree_lines_geojson', 'reference_points', 'render_map', 'route_server_graph', 'row_extent', 'save_map', 'simulate_orchard', 'summarize', 'theta_star', 'tmap_to_graph', 'traversed_corridors_of', 'version', 'write_cloud_pcd', 'write_cost_image', 'write_nav2_map', 'write_png', 'write_route_graph_geojson', 'write_rows_geojson', 'write_tmap']
 class ObstacleModel:
     """
     Which cost-map cells are obstacles (Nav2 lethal_from, allow_unknown)
@@ -1341,7 +1341,7 @@ class TreeRow:
     __hash__: typing.ClassVar[None] = None  # type: ignore[assignment]
     def __eq__(self, other: object) -> bool:
         ...
-    def __init__(self, line: typing.Any, trunk_ids: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex] = []) -> None:
+    def __init__(self, line: typing.Any, trunk_ids: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex] = [], source_id: str = '') -> None:
         ...
     def __repr__(self) -> str:
         ...
@@ -1360,6 +1360,14 @@ class TreeRow:
         """
     @line.setter
     def line(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def source_id(self) -> str:
+        """
+        the row's id in its source (a tree-line GeoJSON feature's id or label property); empty when the rows were fitted
+        """
+    @source_id.setter
+    def source_id(self, arg0: str) -> None:
         ...
     @property
     def trunk_ids(self) -> list[int]:
@@ -1842,6 +1850,14 @@ class OrchardMap:
     def cost(self) -> CostMap:
         ...
     @property
+    def geo_origin(self) -> tuple[float, float] | None:
+        """
+        (lon, lat) [deg] WGS84 of the map frame's (0, 0), x east and y north, or None; saved in agronav.yaml, and with it save writes graph_wgs84.geojson and rows_wgs84.geojson
+        """
+    @geo_origin.setter
+    def geo_origin(self, arg1: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex] | None) -> None:
+        ...
+    @property
     def graph(self) -> TopoGraph:
         ...
     @property
@@ -1857,6 +1873,50 @@ class OrchardMap:
     def trunks(self) -> numpy.typing.NDArray[numpy.float64]:
         """
         (K, 4) float64 array: x, y, radius [m] and supporting points of each trunk
+        """
+class TopologicalMap:
+    """
+    A STRANDS .tmap: named nodes with a pose, directed edges
+    """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def actions(self) -> list[str]:
+        """
+        each edge's action (e.g. move_base)
+        """
+    @property
+    def edge_ids(self) -> list[str]:
+        """
+        edge ids, in the order of edges
+        """
+    @property
+    def edges(self) -> numpy.typing.NDArray[numpy.int64]:
+        """
+        (E, 2) int64 directed edges as node indices (from, to)
+        """
+    @property
+    def name(self) -> str:
+        """
+        the map's pointset (and map, map_2d) name
+        """
+    @name.setter
+    def name(self, arg0: str) -> None:
+        ...
+    @property
+    def node_names(self) -> list[str]:
+        """
+        node names, in file order
+        """
+    @property
+    def positions(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (N, 2) float64 node positions x, y [m] in the map frame
+        """
+    @property
+    def yaws(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (N,) float64 node headings [rad]
         """
 class PlanStatus:
     """
@@ -2611,6 +2671,8 @@ def build_map_from_occupancy(occupancy: OccupancyGrid, config: MapConfig = ...) 
     ...
 def build_map_from_rows(rows: collections.abc.Sequence[TreeRow], config: MapConfig = ...) -> OrchardMap:
     ...
+def build_map_from_tmap(tmap: TopologicalMap, config: MapConfig = ..., occupancy: OccupancyGrid | None = None) -> OrchardMap:
+    ...
 def build_map_from_trees(trees: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.f_contiguous"], config: MapConfig = ...) -> OrchardMap:
     ...
 def build_occupancy(cloud: typing.Annotated[numpy.typing.NDArray[numpy.float32], "[m, 3]", "flags.c_contiguous"], ground: GroundModel, config: GridConfig = ...) -> OccupancyGrid:
@@ -2647,6 +2709,10 @@ def extract_poles(grid: OccupancyGrid, config: PoleConfig = ...) -> numpy.typing
     ...
 def fit_rows(trunks: typing.Any, config: RowFitConfig = ...) -> list[TreeRow]:
     ...
+def geo_proj_string(origin_lon_deg: typing.SupportsFloat | typing.SupportsIndex, origin_lat_deg: typing.SupportsFloat | typing.SupportsIndex) -> str:
+    ...
+def graph_to_tmap(graph: TopoGraph, name: str, action: str = 'move_base') -> TopologicalMap:
+    ...
 def inscribed_radius_m(config: PlannerConfig) -> float:
     """
     the radius the planner inflates by: the footprint's inscribed radius, else robot_radius_m [m]
@@ -2664,6 +2730,8 @@ def load_map(dir: str) -> OrchardMap:
 def load_map_config(path: str) -> MapConfig:
     ...
 def load_planner_config(path: str) -> PlannerConfig:
+    ...
+def local_to_lonlat(x_m: typing.SupportsFloat | typing.SupportsIndex, y_m: typing.SupportsFloat | typing.SupportsIndex, origin_lon_deg: typing.SupportsFloat | typing.SupportsIndex, origin_lat_deg: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
     ...
 def lonlat_to_local(lon_deg: typing.SupportsFloat | typing.SupportsIndex, lat_deg: typing.SupportsFloat | typing.SupportsIndex, origin_lon_deg: typing.SupportsFloat | typing.SupportsIndex, origin_lat_deg: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
     ...
@@ -2703,6 +2771,8 @@ def read_route_graph_geojson(path: str) -> TopoGraph:
     ...
 def read_rows_geojson(path: str) -> list[TreeRow]:
     ...
+def read_tmap(path: str) -> TopologicalMap:
+    ...
 def read_tree_csv(path: str) -> numpy.typing.NDArray[numpy.float64]:
     ...
 def read_tree_lines_geojson(path: str, origin_lonlat: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex] | None = None, coordinates: str = 'auto', required_property: str = '', label_property: str = '') -> tuple[list[TreeRow], list[str], typing.Any]:
@@ -2731,6 +2801,8 @@ def theta_star(cost: CostMap, start: typing.Any, goal: typing.Any, w_euc_cost: t
     """
     Theta* (Nav2 semantics) between cells (col, row): (N, 2) int any-angle vertices or None
     """
+def tmap_to_graph(tmap: TopologicalMap) -> TopoGraph:
+    ...
 def traversed_corridors_of(path: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.c_contiguous"], centerlines: collections.abc.Sequence[typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"]], spacings_m: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], config: PathMetricsConfig = ...) -> list[int]:
     ...
 def version() -> str:
@@ -2747,7 +2819,9 @@ def write_png(image: typing.Annotated[numpy.typing.ArrayLike, numpy.uint8], path
     """
     Writes an (H, W, 3) uint8 RGB image as a PNG
     """
-def write_route_graph_geojson(path: str, graph: TopoGraph, headland_speed_limit: typing.SupportsFloat | typing.SupportsIndex = 0.0, headland_penalty: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
+def write_route_graph_geojson(path: str, graph: TopoGraph, headland_speed_limit: typing.SupportsFloat | typing.SupportsIndex = 0.0, headland_penalty: typing.SupportsFloat | typing.SupportsIndex = 0.0, origin_lonlat: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex] | None = None, wgs84: bool = False) -> None:
     ...
-def write_rows_geojson(path: str, rows: collections.abc.Sequence[TreeRow]) -> None:
+def write_rows_geojson(path: str, rows: collections.abc.Sequence[TreeRow], origin_lonlat: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex] | None = None, wgs84: bool = False) -> None:
+    ...
+def write_tmap(path: str, tmap: TopologicalMap) -> None:
     ...

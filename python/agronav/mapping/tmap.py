@@ -59,6 +59,6 @@ def build_map_from_tmap(
     occupancy: OccupancyGrid | None = None,
 ) -> OrchardMap:
     """Build a plannable map from a topological map: its graph (:func:`tmap_to_graph`) on the
-    Nav2 occupancy grid it was drawn on (``agronav.read_nav2_map`` of the YAML beside the
-    ``.tmap``), else on a free grid over its nodes; the cost from that occupancy."""
+    Nav2 occupancy grid it was drawn on (``agronav.read_nav2_map(yaml)[0]`` of the YAML beside
+    the ``.tmap``), else on a free grid over its nodes; the cost from that occupancy."""
     return _core.build_map_from_tmap(tmap, config or MapConfig(), occupancy)

@@ -8,6 +8,7 @@ import math
 import os
 import subprocess
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -16,7 +17,7 @@ import agronav
 
 pyproj = pytest.importorskip("pyproj")
 
-ROOT = Path(__file__).resolve().parents[2]
+ROOT = Path(__file__).resolve().parents[3]
 LON0, LAT0 = -0.5243, 53.2681  # Riseholme, Lincolnshire
 
 
@@ -33,7 +34,7 @@ def write_rows(path: Path, n: int = 6, spacing_m: float = 4.0, length_m: float =
     path.write_text(json.dumps({"type": "FeatureCollection", "features": features}))
 
 
-def map_frame(lon0: float, lat0: float) -> pyproj.Transformer:
+def map_frame(lon0: float, lat0: float) -> Any:
     """pyproj's own equirectangular projection about the origin on the sphere of the WGS84
     semi-major axis (what agronav documents), written here, not taken from agronav."""
     crs = pyproj.CRS.from_proj4(
@@ -116,7 +117,7 @@ def test_geo_origin_round_trips_through_agronav_yaml(geo_map: Path) -> None:
 
 def test_bad_origins_are_refused_with_hints() -> None:
     m = agronav.build_map_from_trees(
-        np.array([[0.0, 0.0], [0.0, 2.5], [0.0, 5.0], [4.0, 0.0], [4.0, 2.5], [4.0, 5.0]]))
+        np.array([[x, y] for x in (0.0, 4.0, 8.0) for y in np.arange(0.0, 20.0, 2.5)]))
     with pytest.raises(ValueError, match=r"latitude must lie in \[-90, 90\]"):
         m.geo_origin = (200.0, 100.0)
     with pytest.raises(ValueError, match=r"swapped.*170\.0,53\.27"):

@@ -12,7 +12,7 @@ import yaml
 
 import agronav
 
-ROOT = Path(__file__).resolve().parents[2]
+ROOT = Path(__file__).resolve().parents[3]
 MAPS = ["riseholme", "norway_poles"]
 
 
@@ -66,6 +66,22 @@ def test_route_server_graph_exports_as_tmap(tmp_path: Path) -> None:
     assert entries[0]["meta"] == {"map": "block", "node": "WayPoint1", "pointset": "block"}
     back = agronav.tmap_to_graph(agronav.read_tmap(tmp_path / "block.tmap"))
     np.testing.assert_allclose(np.asarray(back.nodes), np.asarray(route.nodes), atol=0)
+
+
+def test_polytunnel_map_plans_between_its_nodes(real) -> None:
+    tmap = real("polytunnel_maps/riseholme.tmap")
+    t = agronav.read_tmap(tmap)
+    grid, _ = agronav.read_nav2_map(tmap.with_suffix(".yaml"))
+    m = agronav.build_map_from_tmap(t, occupancy=grid)
+    assert m.report.components == 1
+    planner = agronav.Planner(m)
+    rng = np.random.default_rng(0)
+    for _ in range(10):
+        i, j = rng.choice(len(t.node_names), 2, replace=False)
+        (xa, ya), (xb, yb) = t.positions[i], t.positions[j]
+        r = planner.plan((xa, ya, 0.0), (xb, yb, 0.0))
+        assert r.ok, r.message
+        assert r.length >= np.hypot(xb - xa, yb - ya) - 0.05
 
 
 def test_errors_name_the_file(tmp_path: Path) -> None:
