@@ -7,6 +7,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <cstdint>
 #include <utility>
 #include <vector>
 
@@ -36,6 +37,19 @@ py::array_t<T> move_to_numpy(std::vector<T>&& v, std::vector<py::ssize_t> shape)
   auto* heap = new std::vector<T>(std::move(v));
   py::capsule owner(heap, [](void* p) { delete static_cast<std::vector<T>*>(p); });
   return py::array_t<T>(shape, heap->data(), owner);
+}
+
+/// An (E, 2) int64 array of the node index pairs of edges: `first` and `second` name the members
+/// (TopoGraph::Edge::a, b; TopologicalMap::Edge::from, to).
+template <typename Edge>
+py::array_t<std::int64_t> edge_index_pairs(const std::vector<Edge>& edges, int Edge::*first,
+                                           int Edge::*second) {
+  Eigen::Matrix<std::int64_t, Eigen::Dynamic, 2, Eigen::RowMajor> e(
+      static_cast<Eigen::Index>(edges.size()), 2);
+  for (std::size_t k = 0; k < edges.size(); ++k) {
+    e.row(static_cast<Eigen::Index>(k)) << edges[k].*first, edges[k].*second;
+  }
+  return move_to_numpy(std::move(e));
 }
 
 /// (x, y, yaw) or (x, y) as a pose; `name` names the argument in errors.

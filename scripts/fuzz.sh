@@ -26,7 +26,7 @@ SECONDS_EACH=${1:-60}
 shift || true
 TARGETS=("$@")
 if ((${#TARGETS[@]} == 0)); then
-  TARGETS=(fuzz_pcd fuzz_ply fuzz_nav2 fuzz_mapdir fuzz_tree_csv fuzz_geojson fuzz_config)
+  TARGETS=(fuzz_pcd fuzz_ply fuzz_nav2 fuzz_mapdir fuzz_tree_csv fuzz_geojson fuzz_config fuzz_tmap)
 fi
 
 launcher=()
@@ -68,6 +68,8 @@ make_inputs() {
   s=$(seeds fuzz_geojson)
   cp "$m/graph.geojson" "$m/planning_graph.geojson" "$m/rows.geojson" "$s/"
   head -c 60000 "$DATA/jojo_vineyard/jojo.geojson" >"$s/jojo_head.geojson"
+  s=$(seeds fuzz_tmap)
+  cp "$DATA"/polytunnel_maps/*.tmap "$s/"
   s=$(seeds fuzz_config)
   cp "$m/agronav.yaml" "$ROOT"/examples/configs/*.yaml "$WORK/coarse.yaml" "$s/"
   "$PLAN" dump-config >"$s/defaults.yaml"

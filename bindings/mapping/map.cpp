@@ -9,6 +9,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -49,6 +50,15 @@ std::vector<Trunk> trunks_from_array(const Eigen::Ref<const Eigen::MatrixXd>& a)
 
 std::shared_ptr<OrchardMap> shared(OrchardMap&& m) {
   return std::make_shared<OrchardMap>(std::move(m));
+}
+
+/// One string member of each element, in order (the names and ids of a TopologicalMap).
+template <typename T>
+std::vector<std::string> strings_of(const std::vector<T>& items, std::string T::*member) {
+  std::vector<std::string> out;
+  out.reserve(items.size());
+  for (const T& x : items) out.push_back(x.*member);
+  return out;
 }
 
 }  // namespace
@@ -244,16 +254,12 @@ void bind_map(py::module_& m) {
         return shared(std::move(om));
       },
       py::arg("occupancy"), py::arg("config") = MapConfig{});
-  py::class_<TopologicalMap>(m, "TopologicalMap",
-                             "A STRANDS .tmap: named nodes with a pose, directed edges")
-      .def_readwrite("name", &TopologicalMap::name, "the map's pointset (and map, map_2d) name")
+  py::class_<TopologicalMap> tmap(m, "TopologicalMap",
+                                  "A STRANDS .tmap: named nodes with a pose, directed edges");
+  tmap.def_readwrite("name", &TopologicalMap::name, "the map's pointset (and map, map_2d) name")
       .def_property_readonly(
           "node_names",
-          [](const TopologicalMap& t) {
-            std::vector<std::string> out;
-            for (const auto& n : t.nodes) out.push_back(n.name);
-            return out;
-          },
+          [](const TopologicalMap& t) { return strings_of(t.nodes, &TopologicalMap::Node::name); },
           "node names, in file order")
       .def_property_readonly(
           "positions",
@@ -269,43 +275,32 @@ void bind_map(py::module_& m) {
       .def_property_readonly(
           "yaws",
           [](const TopologicalMap& t) {
-            Eigen::VectorXd a(static_cast<Eigen::Index>(t.nodes.size()));
-            for (std::size_t i = 0; i < t.nodes.size(); ++i) a(i) = t.nodes[i].yaw_rad;
-            return move_to_numpy(std::move(a));
+            std::vector<double> a;
+            for (const auto& n : t.nodes) a.push_back(n.yaw_rad);
+            const auto n = static_cast<py::ssize_t>(a.size());
+            return move_to_numpy(std::move(a), {n});
           },
           "(N,) float64 node headings [rad]")
       .def_property_readonly(
           "edges",
           [](const TopologicalMap& t) {
-            Eigen::Matrix<std::int64_t, Eigen::Dynamic, 2, Eigen::RowMajor> a(
-                static_cast<Eigen::Index>(t.edges.size()), 2);
-            for (std::size_t i = 0; i < t.edges.size(); ++i) {
-              a(static_cast<Eigen::Index>(i), 0) = t.edges[i].from;
-              a(static_cast<Eigen::Index>(i), 1) = t.edges[i].to;
-            }
-            return move_to_numpy(std::move(a));
+            return edge_index_pairs(t.edges, &TopologicalMap::Edge::from,
+                                    &TopologicalMap::Edge::to);
           },
           "(E, 2) int64 directed edges as node indices (from, to)")
-      .def_property_readonly(
-          "edge_ids",
-          [](const TopologicalMap& t) {
-            std::vector<std::string> out;
-            for (const auto& e : t.edges) out.push_back(e.edge_id);
-            return out;
-          },
-          "edge ids, in the order of edges")
-      .def_property_readonly(
-          "actions",
-          [](const TopologicalMap& t) {
-            std::vector<std::string> out;
-            for (const auto& e : t.edges) out.push_back(e.action);
-            return out;
-          },
-          "each edge's action (e.g. move_base)")
       .def("__repr__", [](const TopologicalMap& t) {
         return "<agronav.TopologicalMap '" + t.name + "' " + std::to_string(t.nodes.size()) +
                " nodes, " + std::to_string(t.edges.size()) + " directed edges>";
       });
+  using EdgeText = std::string TopologicalMap::Edge::*;
+  for (const auto& [name, member, doc] :
+       {std::tuple<const char*, EdgeText, const char*>{"edge_ids", &TopologicalMap::Edge::edge_id,
+                                                       "edge ids, in the order of edges"},
+        std::tuple<const char*, EdgeText, const char*>{"actions", &TopologicalMap::Edge::action,
+                                                       "each edge's action (e.g. move_base)"}}) {
+    tmap.def_property_readonly(
+        name, [m = member](const TopologicalMap& t) { return strings_of(t.edges, m); }, doc);
+  }
   m.def("read_tmap", &read_tmap, py::arg("path"), py::call_guard<py::gil_scoped_release>());
   m.def(
       "write_tmap",

@@ -163,11 +163,7 @@ void bind_rows_graph(py::module_& m) {
       .def_property_readonly(
           "edges",
           [](const TopoGraph& g) {
-            Eigen::Matrix<std::int64_t, Eigen::Dynamic, 2, Eigen::RowMajor> e(
-                static_cast<Eigen::Index>(g.edges.size()), 2);
-            for (std::size_t k = 0; k < g.edges.size(); ++k)
-              e.row(static_cast<Eigen::Index>(k)) << g.edges[k].a, g.edges[k].b;
-            return move_to_numpy(std::move(e));
+            return edge_index_pairs(g.edges, &TopoGraph::Edge::a, &TopoGraph::Edge::b);
           },
           "(E, 2) int64 node indices of the undirected edges")
       .def_property_readonly(

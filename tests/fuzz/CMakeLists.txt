@@ -21,6 +21,7 @@ agronav_add_fuzzer(fuzz_mapdir fuzz_mapdir.cpp)
 agronav_add_fuzzer(fuzz_tree_csv fuzz_tree_csv.cpp)
 agronav_add_fuzzer(fuzz_geojson fuzz_geojson.cpp)
 agronav_add_fuzzer(fuzz_config fuzz_config.cpp)
+agronav_add_fuzzer(fuzz_tmap fuzz_tmap.cpp)
 
 # Seeds PCL writes that agronav does not (binary_compressed, ascii with extra fields).
 add_executable(fuzz_make_seeds make_seeds.cpp)

@@ -23,6 +23,7 @@
 
 #include "agronav/core/csv.hpp"
 #include "agronav/core/util.hpp"
+#include "open_input.hpp"
 
 namespace agronav {
 namespace {
@@ -59,12 +60,7 @@ std::vector<TreeRow> read_tree_lines_geojson(const std::string& path,
 namespace {
 
 std::vector<Trunk> read_trees(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    throw std::invalid_argument(path + ": a directory, not a tree CSV");
-  }
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw std::invalid_argument(path + ": cannot open the tree CSV (missing or unreadable)");
+  std::ifstream f = detail::open_input(path, "tree CSV");
   std::stringstream text;
   text << f.rdbuf();
   const csv::Table table = csv::parse(text.str(), path);
@@ -95,14 +91,7 @@ std::vector<Trunk> read_trees(const std::string& path) {
 }
 
 json read_geojson(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    throw std::invalid_argument(path + ": a directory, not a tree-line GeoJSON");
-  }
-  std::ifstream f(path, std::ios::binary);
-  if (!f)
-    throw std::invalid_argument(path +
-                                ": cannot open the tree-line GeoJSON (missing or unreadable)");
+  std::ifstream f = detail::open_input(path, "tree-line GeoJSON");
   try {
     return json::parse(f);
   } catch (const json::exception& e) {

@@ -5,7 +5,6 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
-#include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
@@ -16,6 +15,7 @@
 
 #include "agronav/core/io.hpp"
 #include "agronav/core/util.hpp"
+#include "open_input.hpp"
 
 namespace agronav {
 namespace {
@@ -45,12 +45,7 @@ struct RawEdge {
 };
 
 TopologicalMap parse_tmap(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    throw std::invalid_argument(path + ": a directory, not a .tmap file");
-  }
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw std::invalid_argument(path + ": cannot open the .tmap (missing or unreadable)");
+  std::ifstream f = detail::open_input(path, ".tmap");
   YAML::Node doc;
   try {
     doc = YAML::Load(f);
@@ -154,7 +149,8 @@ void write_tmap(const std::string& path, const TopologicalMap& map,
   for (const auto& e : map.edges) out_edges[e.from].push_back(&e);
   // The octagon footprint of the polytunnel files' nodes [m].
   const double a = 0.689999997616, b = 0.287000000477;
-  const double verts[8][2] = {{a, b}, {b, a}, {-b, a}, {-a, b}, {-a, -b}, {-b, -a}, {b, -a}, {a, -b}};
+  const double verts[8][2] = {{a, b},   {b, a},   {-b, a}, {-a, b},
+                              {-a, -b}, {-b, -a}, {b, -a}, {a, -b}};
   YAML::Emitter out;
   out << YAML::BeginSeq;
   for (std::size_t i = 0; i < map.nodes.size(); ++i) {

@@ -39,7 +39,8 @@ json read_json(const fs::path& p) {
 
 TEST(GeoOrigin, RangeChecksNameTheInputAndHintAtSwappedOrder) {
   EXPECT_NO_THROW(validate_geo_origin({-0.52, 53.27}, "--geo-origin"));
-  const std::string lat = error_of([] { validate_geo_origin({200, 100}, "--geo-origin '200,100'"); });
+  const std::string lat =
+      error_of([] { validate_geo_origin({200, 100}, "--geo-origin '200,100'"); });
   EXPECT_NE(lat.find("--geo-origin '200,100'"), std::string::npos) << lat;
   EXPECT_NE(lat.find("latitude must lie in [-90, 90]"), std::string::npos) << lat;
   EXPECT_EQ(lat.find("swapped"), std::string::npos) << lat;  // 100,200 is no position either
@@ -90,18 +91,21 @@ TEST(GeoOrigin, TreeLinesRefuseAFarOriginAndHintWhenSwapped) {
   const fs::path dir = scratch.path();
   write_lines(dir / "lines.geojson", false);
   write_lines(dir / "swapped.geojson", true);
+  auto read = [&](const char* name, const TreeLinesOptions& o) {
+    return error_of([&] { read_tree_lines_geojson((dir / name).string(), o); });
+  };
   TreeLinesOptions o;
   o.origin = GeoOrigin{53.2681, -0.5243};  // LAT,LON given
-  const std::string e1 = error_of([&] { read_tree_lines_geojson((dir / "lines.geojson").string(), o); });
+  const std::string e1 = read("lines.geojson", o);
   EXPECT_NE(e1.find((dir / "lines.geojson").string()), std::string::npos) << e1;
   EXPECT_NE(e1.find("km from the tree lines"), std::string::npos) << e1;
   EXPECT_NE(e1.find("look swapped"), std::string::npos) << e1;
   o.origin = GeoOrigin{-0.5243, 53.2681};  // right, but the file is [lat, lon]
-  const std::string e2 = error_of([&] { read_tree_lines_geojson((dir / "swapped.geojson").string(), o); });
+  const std::string e2 = read("swapped.geojson", o);
   EXPECT_NE(e2.find("look swapped"), std::string::npos) << e2;
   EXPECT_NE(e2.find("[longitude, latitude]"), std::string::npos) << e2;
   o.origin = GeoOrigin{10.0, 45.0};  // far, and no swap helps
-  const std::string e3 = error_of([&] { read_tree_lines_geojson((dir / "lines.geojson").string(), o); });
+  const std::string e3 = read("lines.geojson", o);
   EXPECT_NE(e3.find("km from the tree lines"), std::string::npos) << e3;
   EXPECT_EQ(e3.find("swapped"), std::string::npos) << e3;
 }
