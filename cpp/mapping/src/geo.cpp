@@ -28,8 +28,9 @@ void validate_geo_origin(const GeoOrigin& o, const std::string& what) {
   }
   if (lon_ok(o.lon_deg) && lat_ok(o.lat_deg)) return;
   std::string msg = what + ": the origin " + given + " is not a WGS84 position: ";
-  msg += !lat_ok(o.lat_deg) ? "the latitude must lie in [-90, 90]"
-                            : "the longitude must lie in [-180, 180]";
+  if (!lon_ok(o.lon_deg)) msg += "the longitude must lie in [-180, 180]";
+  if (!lon_ok(o.lon_deg) && !lat_ok(o.lat_deg)) msg += " and ";
+  if (!lat_ok(o.lat_deg)) msg += "the latitude must lie in [-90, 90]";
   if (lon_ok(o.lat_deg) && lat_ok(o.lon_deg)) {
     msg += "; swapped it would be one: give LON,LAT (longitude first, as GeoJSON), i.e. " +
            detail::format_double(o.lat_deg) + "," + detail::format_double(o.lon_deg);

@@ -42,7 +42,9 @@ TEST(GeoOrigin, RangeChecksNameTheInputAndHintAtSwappedOrder) {
   const std::string lat =
       error_of([] { validate_geo_origin({200, 100}, "--geo-origin '200,100'"); });
   EXPECT_NE(lat.find("--geo-origin '200,100'"), std::string::npos) << lat;
-  EXPECT_NE(lat.find("latitude must lie in [-90, 90]"), std::string::npos) << lat;
+  EXPECT_NE(lat.find("longitude must lie in [-180, 180] and the latitude must lie in [-90, 90]"),
+            std::string::npos)
+      << lat;
   EXPECT_EQ(lat.find("swapped"), std::string::npos) << lat;  // 100,200 is no position either
   const std::string swapped = error_of([] { validate_geo_origin({53.27, 170.0}, "origin"); });
   EXPECT_NE(swapped.find("swapped"), std::string::npos) << swapped;
