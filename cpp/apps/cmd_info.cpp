@@ -116,6 +116,11 @@ void print_orchard_info(const std::string& dir) {
   std::printf("built from: %s (%zu in)\n", r.input_kind.c_str(), r.input_points);
   std::printf("trunks:     %zu\n", m.trunks.size());
   std::printf("rows:       %zu\n", m.rows.size());
+  if (m.geo_origin) {
+    std::printf("geo:        map frame (0, 0) at longitude %.8f, latitude %.8f (WGS84; "
+                "graph_wgs84.geojson, rows_wgs84.geojson)\n",
+                m.geo_origin->lon_deg, m.geo_origin->lat_deg);
+  }
   std::printf("corridors:  %zu, %zu side lane%s around the blocks\n", m.graph.corridors.size(),
               r.side_lanes, r.side_lanes == 1 ? "" : "s");
   std::printf("graph:      %zu nodes, %zu edges, %zu component%s", m.graph.nodes.size(), edges,

@@ -158,3 +158,5 @@ def test_cli_geo_origin(tmp_path: Path) -> None:
     assert json.loads(ok.stdout)["geo_origin"] == [LON0, LAT0]
     assert agronav.OrchardMap.load(tmp_path / "m").geo_origin == (LON0, LAT0)
     assert (tmp_path / "m" / "rows_wgs84.geojson").is_file()
+    info = subprocess.run([cli(), "info", tmp_path / "m"], capture_output=True, text=True)
+    assert f"longitude {LON0:.8f}, latitude {LAT0:.8f}" in info.stdout
