@@ -5,8 +5,11 @@
 #include <pybind11/stl/filesystem.h>
 
 #include <filesystem>
+#include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -56,6 +59,15 @@ std::vector<Trunk> trunks_from_array(const Eigen::Ref<const Eigen::MatrixXd>& a)
 
 std::shared_ptr<OrchardMap> shared(OrchardMap&& m) {
   return std::make_shared<OrchardMap>(std::move(m));
+}
+
+/// One string member of each element, in order (the names and ids of a TopologicalMap).
+template <typename T>
+std::vector<std::string> strings_of(const std::vector<T>& items, std::string T::*member) {
+  std::vector<std::string> out;
+  out.reserve(items.size());
+  for (const T& x : items) out.push_back(x.*member);
+  return out;
 }
 
 }  // namespace
@@ -144,6 +156,24 @@ void bind_map(py::module_& m) {
       .def_readonly("rows", &OrchardMap::rows)
       .def_readonly("graph", &OrchardMap::graph)
       .def_readonly("report", &OrchardMap::report)
+      .def_property(
+          "geo_origin",
+          [](const OrchardMap& om) -> std::optional<std::pair<double, double>> {
+            if (!om.geo_origin) return std::nullopt;
+            return std::pair{om.geo_origin->lon_deg, om.geo_origin->lat_deg};
+          },
+          [](OrchardMap& om, std::optional<std::pair<double, double>> o) {
+            if (!o) {
+              om.geo_origin.reset();
+              return;
+            }
+            const GeoOrigin g{o->first, o->second};
+            validate_geo_origin(g, "geo_origin");
+            om.geo_origin = g;
+          },
+          "(lon, lat) [deg] WGS84 of the map frame's (0, 0), x east and y north, or None; "
+          "saved in agronav.yaml, and with it save writes graph_wgs84.geojson and "
+          "rows_wgs84.geojson")
       .def(
           "save",
           [](const OrchardMap& om, const std::filesystem::path& dir, const py::object& progress) {
@@ -248,6 +278,74 @@ void bind_map(py::module_& m) {
         save_map(om, dir, cb);
       },
       py::arg("map"), py::arg("dir"), py::arg("progress") = py::none());
+  py::class_<TopologicalMap> tmap(m, "TopologicalMap",
+                                  "A STRANDS .tmap: named nodes with a pose, directed edges");
+  tmap.def_readwrite("name", &TopologicalMap::name, "the map's pointset (and map, map_2d) name")
+      .def_property_readonly(
+          "node_names",
+          [](const TopologicalMap& t) { return strings_of(t.nodes, &TopologicalMap::Node::name); },
+          "node names, in file order")
+      .def_property_readonly(
+          "positions",
+          [](const TopologicalMap& t) {
+            Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor> a(
+                static_cast<Eigen::Index>(t.nodes.size()), 2);
+            for (std::size_t i = 0; i < t.nodes.size(); ++i) {
+              a.row(static_cast<Eigen::Index>(i)) = t.nodes[i].position_m.transpose();
+            }
+            return move_to_numpy(std::move(a));
+          },
+          "(N, 2) float64 node positions x, y [m] in the map frame")
+      .def_property_readonly(
+          "yaws",
+          [](const TopologicalMap& t) {
+            std::vector<double> a;
+            for (const auto& n : t.nodes) a.push_back(n.yaw_rad);
+            const auto n = static_cast<py::ssize_t>(a.size());
+            return move_to_numpy(std::move(a), {n});
+          },
+          "(N,) float64 node headings [rad]")
+      .def_property_readonly(
+          "edges",
+          [](const TopologicalMap& t) {
+            return edge_index_pairs(t.edges, &TopologicalMap::Edge::from,
+                                    &TopologicalMap::Edge::to);
+          },
+          "(E, 2) int64 directed edges as node indices (from, to)")
+      .def("__repr__", [](const TopologicalMap& t) {
+        return "<agronav.TopologicalMap '" + t.name + "' " + std::to_string(t.nodes.size()) +
+               " nodes, " + std::to_string(t.edges.size()) + " directed edges>";
+      });
+  using EdgeText = std::string TopologicalMap::Edge::*;
+  for (const auto& [name, member, doc] :
+       {std::tuple<const char*, EdgeText, const char*>{"edge_ids", &TopologicalMap::Edge::edge_id,
+                                                       "edge ids, in the order of edges"},
+        std::tuple<const char*, EdgeText, const char*>{"actions", &TopologicalMap::Edge::action,
+                                                       "each edge's action (e.g. move_base)"}}) {
+    tmap.def_property_readonly(
+        name, [m = member](const TopologicalMap& t) { return strings_of(t.edges, m); }, doc);
+  }
+  m.def("read_tmap", &read_tmap, py::arg("path"), py::call_guard<py::gil_scoped_release>());
+  m.def(
+      "write_tmap",
+      [](const std::string& path, const TopologicalMap& t) { write_tmap(path, t); },
+      py::arg("path"), py::arg("tmap"), py::call_guard<py::gil_scoped_release>());
+  m.def("tmap_to_graph", &tmap_to_graph, py::arg("tmap"),
+        py::call_guard<py::gil_scoped_release>());
+  m.def("graph_to_tmap", &graph_to_tmap, py::arg("graph"), py::arg("name"),
+        py::arg("action") = "move_base", py::call_guard<py::gil_scoped_release>());
+  m.def(
+      "build_map_from_tmap",
+      [](const TopologicalMap& t, const MapConfig& config,
+         std::optional<OccupancyGrid> occupancy) {
+        OrchardMap om;
+        {
+          py::gil_scoped_release nogil;
+          om = build_map_from_tmap(t, config, occupancy ? &*occupancy : nullptr);
+        }
+        return shared(std::move(om));
+      },
+      py::arg("tmap"), py::arg("config") = MapConfig{}, py::arg("occupancy") = py::none());
   m.def(
       "load_map",
       [](const std::string& dir) {
