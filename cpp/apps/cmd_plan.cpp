@@ -211,6 +211,19 @@ PlannerConfig planner_config(const PlanArgs& a) {
   return c;
 }
 
+/// The robot and planner settings `plan` and `cover` share, into *a (read by planner_config).
+void add_robot_options(CLI::App* cmd, PlanArgs* a, const char* turning_radius_help) {
+  cmd->add_option("--planner-config", a->planner_config,
+                  "planner settings as YAML (see dump-config --planner)");
+  cmd->add_option("--robot-radius", a->robot_radius,
+                  "robot radius: cells this near an obstacle are inscribed [m]");
+  cmd->add_option("--footprint", a->footprint,
+                  "robot outline as Nav2's footprint, \"[[x, y], ...]\" in the robot frame; its "
+                  "inscribed radius is the robot radius [m]");
+  cmd->add_option("--min-turning-radius", a->min_turning_radius, turning_radius_help);
+  cmd->add_flag("--allow-unknown", a->allow_unknown, "unknown (unseen) cells are passable");
+}
+
 std::vector<int> parse_ids(const std::string& text, const std::string& name) {
   std::vector<int> ids;
   for (const double v : parse_numbers(text, name, 1, 100000, "a list of ids as 1,3,5")) {
@@ -240,22 +253,15 @@ void add_cover_command(CLI::App& app) {
   cover->add_option("--blocks", c->blocks, "or every corridor of these blocks, as 0,1");
   cover->add_option("--order", c->order,
                     "snake | skip:N | shortest | given (the --corridors order)");
-  cover->add_option("--min-turning-radius", a->min_turning_radius,
-                    "the robot's turning radius; turns are Dubins curves of it (default: the "
-                    "planner config's) [m]");
   cover->add_flag("--allow-reverse", c->allow_reverse,
                   "turns may reverse (Reeds-Shepp: three-point turns in short headlands)");
   cover->add_option("--exact-max", c->exact_max,
                     "--order shortest is exact up to this many corridors (at most 16)");
   cover->add_option("-o,--output", c->out, "write the route as CSV (x,y,yaw,s,corridor,kind)");
   cover->add_flag("--json", c->json, "print the result as JSON (without the poses)");
-  cover->add_option("--planner-config", a->planner_config,
-                    "planner settings as YAML (see dump-config --planner)");
-  cover->add_option("--robot-radius", a->robot_radius,
-                    "robot radius: cells this near an obstacle are inscribed [m]");
-  cover->add_option("--footprint", a->footprint,
-                    "robot outline as Nav2's footprint, \"[[x, y], ...]\" [m]");
-  cover->add_flag("--allow-unknown", a->allow_unknown, "unknown (unseen) cells are passable");
+  add_robot_options(cover, a.get(),
+                    "the robot's turning radius; turns are Dubins curves of it (default: the "
+                    "planner config's) [m]");
   cover->callback([a, c] {
     CoverageRequest req;
     try {
@@ -335,16 +341,7 @@ void add_plan_commands(CLI::App& app) {
   plan->add_option("-o,--output", a->out, "write the path as CSV (x,y,yaw,s)");
   plan->add_flag("--json", a->json, "print the result as JSON");
   plan->add_option("--planner", a->planner, "agronav | astar | thetastar | ransac");
-  plan->add_option("--planner-config", a->planner_config,
-                   "planner settings as YAML (see dump-config --planner)");
-  plan->add_option("--robot-radius", a->robot_radius,
-                   "robot radius: cells this near an obstacle are inscribed [m]");
-  plan->add_option("--footprint", a->footprint,
-                   "robot outline as Nav2's footprint, \"[[x, y], ...]\" in the robot frame; its "
-                   "inscribed radius is the robot radius [m]");
-  plan->add_option("--min-turning-radius", a->min_turning_radius,
-                   "tightest turn the robot drives, 0 turns in place [m]");
-  plan->add_flag("--allow-unknown", a->allow_unknown, "unknown (unseen) cells are passable");
+  add_robot_options(plan, a.get(), "tightest turn the robot drives, 0 turns in place [m]");
   plan->callback([a] {
     const Pose2D start = parse_pose(a->start, "--start");
     const Pose2D goal = parse_pose(a->goal, "--goal");

@@ -16,7 +16,6 @@
 #include <tuple>
 
 #include "agronav/core/geometry.hpp"
-#include "agronav/core/grid_search.hpp"
 #include "agronav/core/util.hpp"
 #include "agronav/planning/curves.hpp"
 #include "agronav/planning/planner.hpp"
@@ -90,14 +89,14 @@ std::vector<std::vector<int>> corridor_blocks(const TopoGraph& graph) {
   for (int c0 = 0; c0 < n; ++c0) {
     if (seen[c0]) continue;
     // Walk to one end of the run, then across it.
-    int end = c0, prev = -1;
+    int end = c0;
     std::vector<char> walked(n, 0);
     walked[end] = 1;
     for (bool moved = true; moved;) {
       moved = false;
       for (int m : nbrs[end]) {
-        if (m != prev && !walked[m] && !seen[m]) {
-          prev = end, end = m, walked[m] = 1, moved = true;
+        if (!walked[m] && !seen[m]) {
+          end = m, walked[m] = 1, moved = true;
           break;
         }
       }
@@ -130,7 +129,6 @@ constexpr int kExactLimit = 16;
 struct Lane {
   int id = -1;
   int block = 0, rank = 0;  ///< its block and its place across it
-  Polyline2D line;          ///< its graph nodes in node order
   std::vector<Pose2D> poses[2];  ///< driven along the node order (0) and against it (1)
   double length_m = 0.0;
   /// The pose it is entered at and left at when driven in direction +1 (index 0) or −1: the
@@ -185,6 +183,7 @@ class CoverageBuilder {
   bool poses_free(const std::vector<Pose2D>& poses) const;
   void select_lanes();
   double estimate(const Pose2D& from, const Pose2D& to) const;
+  double& cost_slot(int i, int a, int j, int b);
   double pair_cost(int i, int a, int j, int b);
   std::vector<std::pair<int, int>> order_snake(const Pose2D& start) const;
   std::vector<std::pair<int, int>> order_given(const Pose2D& start);
@@ -212,7 +211,9 @@ class CoverageBuilder {
   std::vector<Interior> interiors_;
   std::vector<Lane> lanes_;
   std::map<std::tuple<int, int, int, int>, Join> joins_;  ///< computed joins (i, a, j, b)
-  std::map<std::tuple<int, int, int, int>, double> costs_;
+  /// The order search's cost of each pair (lane i in direction a, then lane j in direction b),
+  /// (2 · lanes)² of them, NaN until estimated (cost_slot).
+  std::vector<double> costs_;
   std::vector<int> warm_;  ///< the lanes of the last order, for heuristic_order's search again
 };
 
@@ -281,6 +282,9 @@ void CoverageBuilder::select_lanes() {
         throw std::invalid_argument("cover: block " + std::to_string(b) + " does not exist (the map has " +
                                     std::to_string(blocks.size()) + " blocks)");
       }
+      if (std::count(req_.blocks.begin(), req_.blocks.end(), b) > 1) {
+        throw std::invalid_argument("cover: block " + std::to_string(b) + " is listed twice");
+      }
       ids.insert(ids.end(), blocks[b].begin(), blocks[b].end());
     }
   } else {
@@ -305,15 +309,16 @@ void CoverageBuilder::select_lanes() {
     l.id = c;
     l.block = block_of[c];
     l.rank = rank_of[c];
+    Polyline2D line;  // its graph nodes in node order
     for (int node : graph_.corridors[c].nodes) {
       const Eigen::Vector2d p = graph_.nodes[node];
-      if (l.line.empty() || (p - l.line.back()).norm() > 1e-9) l.line.push_back(p);
+      if (line.empty() || (p - line.back()).norm() > 1e-9) line.push_back(p);
     }
-    if (l.line.size() < 2) {
+    if (line.size() < 2) {
       throw std::invalid_argument("cover: corridor " + std::to_string(c) + " has fewer than 2 nodes");
     }
     // The corridor as the robot drives it: its node line, resampled once for both directions.
-    l.poses[0] = resample_polyline(l.line, step_);
+    l.poses[0] = resample_polyline(line, step_);
     l.poses[1].assign(l.poses[0].rbegin(), l.poses[0].rend());
     for (Pose2D& q : l.poses[1]) q.yaw_rad = std::remainder(q.yaw_rad + M_PI, 2.0 * M_PI);
     for (int d = 0; d < 2; ++d) {
@@ -326,6 +331,7 @@ void CoverageBuilder::select_lanes() {
     }
     lanes_.push_back(std::move(l));
   }
+  costs_.assign(4 * lanes_.size() * lanes_.size(), std::nan(""));
 }
 
 /// The headland travel from one corridor's exit to another's entry as the order search counts it
@@ -344,12 +350,15 @@ double CoverageBuilder::estimate(const Pose2D& from, const Pose2D& to) const {
   return curve + 1000.0 + (b - a).norm();
 }
 
+double& CoverageBuilder::cost_slot(int i, int a, int j, int b) {
+  const std::size_t states = 2 * lanes_.size();
+  return costs_[static_cast<std::size_t>(2 * i + dir_index(a)) * states +
+                static_cast<std::size_t>(2 * j + dir_index(b))];
+}
+
 double CoverageBuilder::pair_cost(int i, int a, int j, int b) {
-  const auto key = std::make_tuple(i, a, j, b);
-  auto it = costs_.find(key);
-  if (it != costs_.end()) return it->second;
-  const double c = estimate(lanes_[i].exit[dir_index(a)], lanes_[j].entry[dir_index(b)]);
-  costs_[key] = c;
+  double& c = cost_slot(i, a, j, b);
+  if (std::isnan(c)) c = estimate(lanes_[i].exit[dir_index(a)], lanes_[j].entry[dir_index(b)]);
   return c;
 }
 
@@ -742,11 +751,12 @@ std::vector<std::pair<int, int>> CoverageBuilder::repair(std::vector<std::pair<i
       const auto [i, a] = order[k];
       const auto [j, b] = order[k + 1];
       const Join jn = join(i, a, j, b);
-      double& cost = costs_[std::make_tuple(i, a, j, b)];
+      const double estimated = pair_cost(i, a, j, b);
+      double& cost = cost_slot(i, a, j, b);
       if (jn.ok) {
         // The estimate becomes the join's true length; a dearer join than estimated sends the
         // order search round again.
-        if (jn.length_m > cost + 1e-6) changed = true;
+        if (jn.length_m > estimated + 1e-6) changed = true;
         cost = jn.length_m;
         continue;
       }
@@ -767,7 +777,7 @@ std::vector<std::pair<int, int>> CoverageBuilder::repair(std::vector<std::pair<i
           if (lanes_[x].block == lanes_[y].block && std::abs(lanes_[x].rank - lanes_[y].rank) <= req_.skip) {
             for (int a : {1, -1}) {
               for (int b : {1, -1}) {
-                costs_[std::make_tuple(static_cast<int>(x), a, static_cast<int>(y), b)] =
+                cost_slot(static_cast<int>(x), a, static_cast<int>(y), b) =
                     std::numeric_limits<double>::infinity();
               }
             }
