@@ -106,12 +106,13 @@ PY
   done
 
   # The regression corpus in each target's input form.
-  mkdir -p "$WORK/reg/"{fuzz_pcd,fuzz_ply,fuzz_tree_csv,fuzz_geojson,fuzz_config,fuzz_nav2,fuzz_mapdir}
+  mkdir -p "$WORK/reg/"{fuzz_pcd,fuzz_ply,fuzz_tree_csv,fuzz_geojson,fuzz_config,fuzz_nav2,fuzz_mapdir,fuzz_tmap}
   cp "$REG"/cloud/*.pcd "$WORK/reg/fuzz_pcd/"
   cp "$REG"/cloud/*.ply "$WORK/reg/fuzz_ply/"
   cp "$REG"/trees/* "$WORK/reg/fuzz_tree_csv/"
   cp "$REG"/lines/* "$WORK/reg/fuzz_geojson/"
   cp "$REG"/config/* "$WORK/reg/fuzz_config/"
+  cp "$REG"/tmap/* "$WORK/reg/fuzz_tmap/"
   for d in "$REG"/nav2/*/; do
     img=$(find "$d" -name 'map.p*' | head -1)
     nav2_input "$d/map.yaml" "$img" >"$WORK/reg/fuzz_nav2/$(basename "$d")"

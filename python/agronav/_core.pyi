@@ -1193,6 +1193,14 @@ class RowFitConfig:
     def max_lateral_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def max_offset_m(self) -> float:
+        """
+        a trunk this far off the line of its neighbours along the row is left out of the row [m]
+        """
+    @max_offset_m.setter
+    def max_offset_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def max_segment_error_m(self) -> float:
         """
         a row splits into a polyline when it bends farther than this [m]

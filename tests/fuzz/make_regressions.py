@@ -10,6 +10,7 @@ of input, as test_regressions.py reads it:
   nav2/NAME/map.yaml    a Nav2 map_server map (YAML + image)
   trees/*.csv           tree positions
   lines/*.geojson       surveyed tree lines
+  tmap/*.tmap           STRANDS topological maps (`agronav_plan map FILE`)
   config/*.yaml         `agronav_plan map --config FILE` on a good tree CSV
   mapdir/NAME/*         files that replace those of a good map directory (`plan`, `info`)
 
@@ -199,6 +200,37 @@ def lines() -> dict[str, bytes]:
     }
 
 
+def tmaps() -> dict[str, bytes]:
+    def node(name: str, x: str, y: str, edges: list[str]) -> str:
+        es = "".join(f"    - action: move_base\n      edge_id: {name}_{b}\n      node: {b}\n"
+                     for b in edges) or "    []\n"
+        return (f"- meta:\n    map: m\n    node: {name}\n    pointset: m\n  node:\n    edges:\n"
+                f"{es}    name: {name}\n    pose:\n"
+                "      orientation: {w: 1.0, x: 0.0, y: 0.0, z: 0.0}\n"
+                f"      position: {{x: {x}, y: {y}, z: 0.0}}\n    verts: []\n")
+
+    def tmap(*nodes: tuple[str, str, str, list[str]]) -> bytes:
+        return "".join(node(*n) for n in nodes).encode()
+
+    return {
+        "empty.tmap": b"",
+        "not_yaml.tmap": b"- meta: [\n  node: {\n",
+        "scalar.tmap": b"42\n",
+        "no_nodes.tmap": b"[]\n",
+        "deep_nesting.tmap": b"[" * 20000 + b"]" * 20000,
+        "node_without_pose.tmap": b"- meta: {map: m, node: A, pointset: m}\n"
+        b"  node: {name: A, edges: []}\n",
+        "position_text.tmap": tmap(("A", "abc", "1", ["B"]), ("B", "2", "1", ["A"])),
+        "position_nan.tmap": tmap(("A", ".nan", "1", ["B"]), ("B", "2", "1", ["A"])),
+        "position_1e308.tmap": tmap(("A", "1e308", "1", ["B"]), ("B", "-1e308", "1", ["A"])),
+        "edge_to_unknown_node.tmap": tmap(("A", "0", "0", ["Z"]), ("B", "2", "0", ["A"])),
+        "duplicate_names.tmap": tmap(("A", "0", "0", ["A"]), ("A", "2", "0", ["A"])),
+        # Once read as a map with no name, refused later by a message naming no file.
+        "edges_not_a_list.tmap": tmap(("A", "0", "0", []), ("B", "2", "0", [])).replace(
+            b"    edges:\n    []\n", b"    edges: 5\n"),
+    }
+
+
 def configs() -> dict[str, bytes]:
     return {
         "l_max_1e-6.yaml": b"graph:\n  l_max_m: 1e-6\n",
@@ -285,6 +317,8 @@ def main() -> None:
         write(OUT / "trees" / name, data)
     for name, data in lines().items():
         write(OUT / "lines" / name, data)
+    for name, data in tmaps().items():
+        write(OUT / "tmap" / name, data)
     for name, data in configs().items():
         write(OUT / "config" / name, data)
     for name, files in mapdirs().items():

@@ -32,11 +32,11 @@ using detail::format_double;
 static_assert(sizeof(GroundConfig) == 56, "GroundConfig changed: add the member to its table");
 static_assert(sizeof(TrunkDetectorConfig) == 280,
               "TrunkDetectorConfig changed: add the member to its table");
-static_assert(sizeof(RowFitConfig) == 48, "RowFitConfig changed: add the member to its table");
+static_assert(sizeof(RowFitConfig) == 56, "RowFitConfig changed: add the member to its table");
 static_assert(sizeof(GridConfig) == 112, "GridConfig changed: add the member to its table");
 static_assert(sizeof(GraphConfig) == 120, "GraphConfig changed: add the member to its table");
 static_assert(sizeof(PoleConfig) == 56, "PoleConfig changed: add the member to its table");
-static_assert(sizeof(MapConfig) == 616, "MapConfig changed: add the member to its table");
+static_assert(sizeof(MapConfig) == 624, "MapConfig changed: add the member to its table");
 #endif
 
 // Calls f(field) for every field of config C that is a key of its section (not a nested config).

@@ -4,6 +4,7 @@
 #include "agronav/mapping/rows.hpp"
 #include "agronav/core/geometry.hpp"
 
+#include <Eigen/Dense>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
@@ -413,6 +414,7 @@ EndRef best_partner(const std::vector<std::vector<int>>& chains,
       const Eigen::Vector2d g = B.p - A.p;
       const double gap = g.norm();
       if (gap > config.max_gap_m || gap < 1e-6 || gap >= best_gap) continue;
+      // A chain too short to have a direction joins a row only on its line (max_offset_m).
       const double tol = lateral_tolerance(config, gap);
       if (a_sure && !lies_ahead(A, g, tol)) continue;
       if (b_sure && !lies_ahead(B, -g, tol)) continue;
@@ -424,7 +426,61 @@ EndRef best_partner(const std::vector<std::vector<int>>& chains,
   return best;
 }
 
-/// Joins chains end to end while some two ends are each other's best partner.
+/// The chain as its ends are judged for joining: without the trunks at each end that stand
+/// beside the row (a trunk among its first two more than `max_offset` off the line of the three
+/// after it, where those three lie within half of that of their line; up to three at each end),
+/// so that a sucker or weed clump at a row's end neither tilts
+/// the end's direction nor places it off the row. The trunks stay in the chain.
+std::vector<int> without_offset_ends(const std::vector<Eigen::Vector2d>& pos,
+                                     std::vector<int> chain, double max_offset) {
+  for (int side = 0; side < 2; ++side) {
+    for (int dropped = 0; dropped < 3 && chain.size() >= 4; ++dropped) {
+      int off_at = -1;
+      for (int j = 0; j < 2 && j + 3 < static_cast<int>(chain.size()) && off_at < 0; ++j) {
+        const std::vector<Eigen::Vector2d> next{pos[chain[j + 1]], pos[chain[j + 2]],
+                                                pos[chain[j + 3]]};
+        const LineFit f = pca_fit(next);
+        bool straight = true;  // the three lie on their line: none of them is beside the row
+        for (const auto& q : next) straight = straight && std::abs(cross2(f.dir, q - f.center)) <= 0.5 * max_offset;
+        if (straight && std::abs(cross2(f.dir, pos[chain[j]] - f.center)) > max_offset) off_at = j;
+      }
+      if (off_at < 0) break;
+      chain.erase(chain.begin() + off_at);
+    }
+    std::reverse(chain.begin(), chain.end());
+  }
+  return chain;
+}
+
+double offset_from_neighbours(const std::vector<Eigen::Vector2d>& pos,
+                              const std::vector<int>& chain, int k, double max_offset);
+
+/// Whether the row's curve runs on through the junction of a chain joined at index `at` (its
+/// first trunk of the second part): of the trunks within four of the junction that have two
+/// neighbours on each side, at most half lie farther than `max_offset` from the curve of their
+/// neighbours, and on each side of the junction one at least lies on it.
+bool junction_fits(const std::vector<Eigen::Vector2d>& pos, const std::vector<int>& chain, int at,
+                   double max_offset) {
+  const int n = static_cast<int>(chain.size());
+  int judged = 0, off = 0, on_before = 0, on_after = 0;
+  for (int k = std::max(0, at - 4); k < std::min(n, at + 4); ++k) {
+    const double o = offset_from_neighbours(pos, chain, k, max_offset);
+    if (!std::isfinite(o)) continue;
+    ++judged;
+    if (o > max_offset) {
+      ++off;
+    } else {
+      (k < at ? on_before : on_after) += 1;
+    }
+  }
+  return judged > 0 && 2 * off <= judged && on_before >= 1 && on_after >= 1;
+}
+
+/// Joins chains end to end while some two ends are each other's best partner. Where two chains
+/// find no partner so, their ends are tried again without the trunks beside the row at each end
+/// (`without_offset_ends`): such a join is kept only where the row's curve runs on through the
+/// junction (`junction_fits`), so that a sucker or weed clump at the place where a row broke in
+/// two does not keep it broken.
 void join_chains(const std::vector<Eigen::Vector2d>& pos, const std::vector<Eigen::Vector2d>& dir,
                  const RowFitConfig& config, std::vector<std::vector<int>>* chains_io) {
   auto& chains = *chains_io;
@@ -432,24 +488,33 @@ void join_chains(const std::vector<Eigen::Vector2d>& pos, const std::vector<Eige
     return std::array<ChainEnd, 2>{chain_end(pos, c, false, dir[c.front()]),
                                    chain_end(pos, c, true, dir[c.front()])};
   };
-  std::vector<std::array<ChainEnd, 2>> ends;
-  for (const auto& c : chains) ends.push_back(ends_of(c));
+  std::vector<std::array<ChainEnd, 2>> ends, trimmed;
+  for (const auto& c : chains) {
+    ends.push_back(ends_of(c));
+    trimmed.push_back(ends_of(without_offset_ends(pos, c, config.max_offset_m)));
+  }
   for (bool merged = true; merged;) {
     merged = false;
     for (int a = 0; a < static_cast<int>(chains.size()); ++a) {
       for (int ea = 0; ea < 2 && !chains[a].empty(); ++ea) {
-        const EndRef p = best_partner(chains, ends, a, ea == 1, config);
-        if (p.chain < 0) continue;
-        const EndRef back = best_partner(chains, ends, p.chain, p.back, config);
-        if (back.chain != a || back.back != (ea == 1)) continue;
-        std::vector<int> A = chains[a], B = chains[p.chain];
-        if (ea == 0) std::reverse(A.begin(), A.end());
-        if (p.back) std::reverse(B.begin(), B.end());
-        A.insert(A.end(), B.begin(), B.end());
-        chains[a] = std::move(A);
-        ends[a] = ends_of(chains[a]);
-        chains[p.chain].clear();
-        merged = true;
+        for (const auto* e : {&ends, &trimmed}) {
+          const EndRef p = best_partner(chains, *e, a, ea == 1, config);
+          if (p.chain < 0) continue;
+          const EndRef back = best_partner(chains, *e, p.chain, p.back, config);
+          if (back.chain != a || back.back != (ea == 1)) continue;
+          std::vector<int> A = chains[a], B = chains[p.chain];
+          if (ea == 0) std::reverse(A.begin(), A.end());
+          if (p.back) std::reverse(B.begin(), B.end());
+          const int at = static_cast<int>(A.size());
+          A.insert(A.end(), B.begin(), B.end());
+          if (e == &trimmed && !junction_fits(pos, A, at, config.max_offset_m)) continue;
+          chains[a] = std::move(A);
+          ends[a] = ends_of(chains[a]);
+          trimmed[a] = ends_of(without_offset_ends(pos, chains[a], config.max_offset_m));
+          chains[p.chain].clear();
+          merged = true;
+          break;
+        }
       }
     }
   }
@@ -505,6 +570,153 @@ void dissolve_cross_chains(const std::vector<Eigen::Vector2d>& pos, const Spatia
   chains = std::move(out);
 }
 
+/// e = c(0) + c(1)·t + c(2)·t².
+double curve_at(const Eigen::Vector3d& c, double t) { return c(0) + c(1) * t + c(2) * t * t; }
+
+/// The least-squares quadratic through (t, e) of the points `use` marks.
+Eigen::Vector3d fit_curve(const std::vector<double>& t, const std::vector<double>& e,
+                          const std::vector<char>& use) {
+  Eigen::Matrix3d a = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d b = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (!use[i]) continue;
+    const Eigen::Vector3d phi(1.0, t[i], t[i] * t[i]);
+    a += phi * phi.transpose();
+    b += phi * e[i];
+  }
+  return a.ldlt().solve(b);
+}
+
+/// How far trunk k of `chain` lies off the curve of its neighbours in the chain (up to four on
+/// each side within 10 m, itself left out): a quadratic in their PCA frame, through three of the
+/// neighbours that most others lie within half of `max_offset` of, refitted on those, so other
+/// trunks beside the row do not drag it. Infinity (not judged) unless that curve rests on
+/// neighbours on both sides of k: a row's end trunk is never judged by an extrapolation, so a
+/// fitted row still reaches its last tree.
+double offset_from_neighbours(const std::vector<Eigen::Vector2d>& pos,
+                              const std::vector<int>& chain, int k, double max_offset) {
+  const int n = static_cast<int>(chain.size());
+  std::vector<Eigen::Vector2d> nb;
+  int before = 0;
+  for (int j = std::max(0, k - 4); j <= std::min(n - 1, k + 4); ++j) {
+    if (j == k || (pos[chain[j]] - pos[chain[k]]).norm() > 10.0) continue;
+    nb.push_back(pos[chain[j]]);
+    before += j < k ? 1 : 0;
+  }
+  const int m = static_cast<int>(nb.size());
+  if (before < 1 || m - before < 1 || m < 4) return std::numeric_limits<double>::infinity();
+  const LineFit f = pca_fit(nb);  // only the frame
+  std::vector<double> t(m), e(m);
+  for (int i = 0; i < m; ++i) {
+    const Eigen::Vector2d v = nb[i] - f.center;
+    t[i] = v.dot(f.dir);
+    e[i] = cross2(f.dir, v);
+  }
+  const double tol = 0.5 * max_offset;
+  std::vector<char> best_use(m, 1), use(m);
+  int best_count = -1;
+  double best_sum = 0.0;
+  auto consider = [&](const Eigen::Vector3d& c) {
+    int count = 0;
+    double sum = 0.0;
+    for (int i = 0; i < m; ++i) {
+      const double r = std::abs(e[i] - curve_at(c, t[i]));
+      use[i] = r <= tol ? 1 : 0;
+      if (use[i]) ++count, sum += r;
+    }
+    if (count > best_count || (count == best_count && sum < best_sum)) {
+      best_count = count;
+      best_sum = sum;
+      best_use = use;
+    }
+  };
+  for (int a = 0; a < m; ++a) {
+    for (int b = a + 1; b < m; ++b) {
+      for (int c = b + 1; c < m; ++c) {
+        Eigen::Matrix3d v;
+        v << 1.0, t[a], t[a] * t[a], 1.0, t[b], t[b] * t[b], 1.0, t[c], t[c] * t[c];
+        const Eigen::FullPivLU<Eigen::Matrix3d> lu(v);
+        if (!lu.isInvertible()) continue;
+        consider(lu.solve(Eigen::Vector3d(e[a], e[b], e[c])));
+      }
+    }
+  }
+  // The curve must rest on neighbours on both sides: k is judged between them, never by an
+  // extrapolation.
+  bool left = false, right = false;
+  for (int i = 0; i < m; ++i) {
+    if (best_use[i]) (i < before ? left : right) = true;
+  }
+  if (best_count < 3 || !left || !right) return std::numeric_limits<double>::infinity();
+  const Eigen::Vector3d c = fit_curve(t, e, best_use);
+  const Eigen::Vector2d v = pos[chain[k]] - f.center;
+  return std::abs(cross2(f.dir, v) - curve_at(c, v.dot(f.dir)));
+}
+
+/// Splits every chain where it steps across the rows: where a trunk lies farther off the line of
+/// the (up to four) trunks before it than a join would allow (`lateral_tolerance`), and the line
+/// of the trunks after it says the same of the trunk before. A trunk beside the row whose local
+/// direction pointed across the rows can link two rows' trunks; the chain then runs on in the
+/// next row.
+void split_lateral_steps(const std::vector<Eigen::Vector2d>& pos, const RowFitConfig& config,
+                         std::vector<std::vector<int>>* chains_io) {
+  std::vector<std::vector<int>> out;
+  auto off_line = [&](const std::vector<int>& c, int from, int to, int k) {
+    // Whether trunk c[k] lies off the PCA line of c[from..to) by more than a join allows.
+    if (to - from < 2) return false;
+    std::vector<Eigen::Vector2d> pts;
+    for (int j = from; j < to; ++j) pts.push_back(pos[c[j]]);
+    const LineFit f = pca_fit(pts);
+    const Eigen::Vector2d v = pos[c[k]] - pos[c[k < from ? from : to - 1]];
+    return std::abs(cross2(f.dir, pos[c[k]] - f.center)) >
+           lateral_tolerance(config, std::abs(v.dot(f.dir)));
+  };
+  for (auto& chain : *chains_io) {
+    const int n = static_cast<int>(chain.size());
+    int start = 0;
+    for (int k = 1; k < n; ++k) {
+      const bool ahead_off = off_line(chain, std::max(start, k - 4), k, k);
+      const bool behind_off = off_line(chain, k, std::min(n, k + 4), k - 1);
+      if (ahead_off && behind_off) {
+        out.emplace_back(chain.begin() + start, chain.begin() + k);
+        start = k;
+      }
+    }
+    out.emplace_back(chain.begin() + start, chain.end());
+  }
+  *chains_io = std::move(out);
+}
+
+/// Leaves out of each chain of at least five trunks the trunks farther than `max_offset` from the
+/// curve of their neighbours (at most a quarter of the chain, the farthest first). The chain
+/// closes over the trunks it loses; at a chain's end, the end moves back to the last trunk on the
+/// row, so join_chains sees the row's own direction there. The trunks left out are in no chain,
+/// so they join no row. Returns whether any trunk left its chain.
+bool drop_offset_trunks(const std::vector<Eigen::Vector2d>& pos, double max_offset,
+                        std::vector<std::vector<int>>* chains_io) {
+  bool any = false;
+  for (auto& chain : *chains_io) {
+    if (chain.size() < 5) continue;
+    std::vector<std::pair<double, int>> off;  // (−offset, index) of the trunks beside the row
+    for (int k = 0; k < static_cast<int>(chain.size()); ++k) {
+      const double o = offset_from_neighbours(pos, chain, k, max_offset);
+      if (std::isfinite(o) && o > max_offset) off.emplace_back(-o, k);
+    }
+    if (off.empty()) continue;
+    std::sort(off.begin(), off.end());
+    off.resize(std::min(off.size(), chain.size() / 4));
+    std::vector<char> drop(chain.size(), 0);
+    for (const auto& [neg, k] : off) drop[static_cast<std::size_t>(k)] = 1;
+    std::vector<int> kept;
+    for (std::size_t k = 0; k < chain.size(); ++k) {
+      if (!drop[k]) kept.push_back(chain[k]);
+    }
+    any = any || kept.size() < chain.size();
+    chain = std::move(kept);
+  }
+  return any;
+}
+
 constexpr char kStage[] = "row fitting: ";
 
 void validate(const std::vector<Trunk>& trunks, const RowFitConfig& config) {
@@ -521,6 +733,9 @@ void validate(const std::vector<Trunk>& trunks, const RowFitConfig& config) {
   }
   if (!(config.direction_radius_m > 0.0)) {
     throw std::invalid_argument(stage + "direction_radius_m must be positive");
+  }
+  if (!(config.max_offset_m > 0.0)) {
+    throw std::invalid_argument(stage + "max_offset_m must be positive");
   }
   if (trunks.empty()) throw std::invalid_argument(stage + "no tree rows found (no trunks given)");
   for (std::size_t i = 0; i < trunks.size(); ++i) {
@@ -713,9 +928,16 @@ std::vector<TreeRow> fit_rows(const std::vector<Trunk>& trunks, const RowFitConf
   // linked to each other where their local direction pointed across the rows).
   dissolve_cross_chains(pos, hash, config.direction_radius_m, &chains);
 
+  // 4c. Chains that step across the rows are cut there; trunks beside the row (suckers, weed
+  // clumps, blobs pulled off their tree) leave it.
+  split_lateral_steps(pos, config, &chains);
+  drop_offset_trunks(pos, config.max_offset_m, &chains);
+
   // 5. Join chains whose ends line up across a gap (the safety net for asymmetric links, and
   // for trunks whose local direction was wrong: sparse rows, row ends).
   join_chains(pos, dir, config, &chains);
+  // The joins may bring a trunk beside the row in at a chain's end: out again, and join anew.
+  if (drop_offset_trunks(pos, config.max_offset_m, &chains)) join_chains(pos, dir, config, &chains);
 
   // 6. Fit the chains with enough trunks.
   std::vector<TreeRow> rows = fit_long_chains(chains, merged, config);

@@ -5,6 +5,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
@@ -79,12 +80,19 @@ TopologicalMap parse_tmap(const std::string& path) {
       if (!index.emplace(n.name, static_cast<int>(map.nodes.size())).second) {
         throw std::invalid_argument(where + ": a second node of that name");
       }
-      if (map.name.empty() && node["pointset"] && node["pointset"].IsScalar()) {
-        map.name = node["pointset"].Scalar();
+      const YAML::Node meta = entries[k].IsMap() ? entries[k]["meta"] : YAML::Node();
+      const bool has_meta = meta && meta.IsMap();
+      for (const YAML::Node& named : {node["pointset"], has_meta ? meta["pointset"] : YAML::Node(),
+                                      has_meta ? meta["map"] : YAML::Node()}) {
+        if (map.name.empty() && named && named.IsScalar()) map.name = named.Scalar();
       }
       const int from = static_cast<int>(map.nodes.size());
       map.nodes.push_back(std::move(n));
-      if (const YAML::Node edges = node["edges"]; edges && edges.IsSequence()) {
+      const YAML::Node edges = node["edges"];
+      if (edges && !edges.IsNull() && !edges.IsSequence()) {
+        throw std::invalid_argument(where + ": `edges` is not a list");
+      }
+      if (edges && edges.IsSequence()) {
         for (const auto& e : edges) {
           if (!e["node"] || !e["node"].IsScalar()) {
             throw std::invalid_argument(where + ": an edge without its target `node`");
@@ -103,6 +111,9 @@ TopologicalMap parse_tmap(const std::string& path) {
     }
   }
   if (map.nodes.empty()) throw std::invalid_argument(path + ": the topological map has no nodes");
+  // A map that names itself nowhere (no `name`, no pointset) takes its file's name.
+  if (map.name.empty()) map.name = std::filesystem::path(path).stem().string();
+  if (map.name.empty()) map.name = "tmap";
   for (const RawEdge& e : raw) {
     const auto to = index.find(e.to);
     if (to == index.end()) {

@@ -3,7 +3,9 @@
 // curved rows as polylines, false trunks and gaps, and the error cases.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <random>
 #include <set>
@@ -167,6 +169,82 @@ TEST(FitRows, FalseTrunkBetweenRowsIsLeftOut) {
   for (const auto& r : rows) {
     for (int id : r.trunk_ids) EXPECT_NE(id, false_id);
   }
+}
+
+// Suckers, weed clumps and blobs pulled off their tree stand 0.35-0.7 m beside a row, often in
+// pairs on both sides of it; on the slam presets' clouds such a pair split a row in two (4 of 20
+// seeds at 5 ground points per m^2). Over 40 random straight and curved blocks shaped like the
+// real apple block (rows 3.5-4 m, trees 1.1-1.8 m apart) with one tree in 50 disturbed so: every
+// true row comes out as one row, no fitted row mixes rows, and the rows keep to their true lines.
+// Before the trunks beside the row were left out, 49 of these 255 rows came out split, 1 fitted
+// row mixed two rows and 86 ran more than 0.15 m off their true line.
+TEST(FitRows, TrunksBesideTheRowNeitherSplitNorMixIt) {
+  int true_rows = 0, split = 0, mixed = 0, beside_inside = 0, off_line = 0;
+  for (unsigned seed = 0; seed < 40; ++seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    BlockLayout b = block(2.0 * kPi * u(rng), {0, 0}, 3.5 + 0.5 * u(rng), 1.1 + 0.7 * u(rng),
+                          4 + static_cast<int>(5 * u(rng)), 30 + static_cast<int>(20 * u(rng)));
+    // A third of the blocks curved: rows bend by up to 60 degrees over their length, and the
+    // outer rows' trees stand at most 10 % farther apart than the inner rows' (concentric arcs).
+    const double length = (b.trees - 1) * b.tree_spacing;
+    const double width = (b.rows - 1) * b.row_spacing;
+    if (seed % 3 == 2) {
+      b.curve_radius = std::max({length / (kPi / 3.0), 10.0 * width, 40.0}) * (1.0 + u(rng));
+    }
+    Layout L = test::make_layout({b}, {0.85 + 0.15 * u(rng), 0, 0.03, false, seed + 100});
+    const std::size_t n_true = L.trunks.size();
+    // A trunk beside one tree in 50; every other such tree is itself pulled off the row to the
+    // other side (its detection is then beside the row too).
+    for (std::size_t i = 0; i < n_true; ++i) {
+      if (u(rng) >= 0.02 || L.truth_index[i] == 0 || L.truth_index[i] == b.trees - 1) continue;
+      const Eigen::Vector2d p = L.trunks[i].center_m;
+      const Eigen::Vector2d along =
+          (Layout::position(b, 0, L.truth_index[i] + 1) - Layout::position(b, 0, L.truth_index[i]))
+              .normalized();
+      const Eigen::Vector2d across(-along.y(), along.x());
+      const double side = u(rng) < 0.5 ? -1.0 : 1.0;
+      Trunk t;
+      t.center_m = p + side * (0.35 + 0.35 * u(rng)) * across + (u(rng) - 0.5) * 0.8 * along;
+      t.radius_m = 0.1;
+      L.trunks.push_back(t);
+      L.truth_row.push_back(-1);
+      L.truth_index.push_back(-1);
+      if (u(rng) < 0.5) {
+        L.trunks[i].center_m = p - side * (0.35 + 0.15 * u(rng)) * across;
+        L.truth_row[i] = -1;
+      }
+    }
+    const auto rows = fit_rows(L.trunks);
+    std::map<int, int> pieces;
+    for (const auto& row : rows) {
+      std::map<int, int> truth;
+      for (int id : row.trunk_ids) truth[L.truth_row[id]]++;
+      const std::size_t n = row.trunk_ids.size();
+      // A trunk beside the row counts against the row unless it is the row's first or last.
+      for (std::size_t q = 1; q + 1 < n; ++q) beside_inside += L.truth_row[row.trunk_ids[q]] < 0;
+      truth.erase(-1);
+      if (truth.size() != 1) {
+        ++mixed;
+        continue;
+      }
+      const int r = truth.begin()->first;
+      ++pieces[r];
+      double worst = 0.0;
+      for (const auto& p : row.line) worst = std::max(worst, distance_to_polyline(p, L.rows[r].line));
+      off_line += worst > 0.15;
+    }
+    for (int r = 0; r < b.rows; ++r) {
+      ++true_rows;
+      split += pieces[r] != 1;
+    }
+  }
+  EXPECT_EQ(mixed, 0);
+  EXPECT_LE(split, true_rows / 100) << "of " << true_rows << " rows";
+  EXPECT_LE(beside_inside, true_rows / 50) << "of " << true_rows << " rows";
+  EXPECT_LE(off_line, true_rows / 50) << "of " << true_rows << " rows";
+  std::printf("rows %d, split %d, mixed %d, trunks beside inside a row %d, rows off their line %d\n",
+              true_rows, split, mixed, beside_inside, off_line);
 }
 
 TEST(FitRows, NoTrunksOrNoRowsThrowNamingTheStage) {

@@ -27,7 +27,7 @@ TIMEOUT_S = 30
 
 # Fuzz-target crashers: subdirectory → the corpus kind whose command reads them.
 FUZZ_KINDS = {"fuzz_pcd": "cloud", "fuzz_ply": "cloud", "fuzz_tree_csv": "trees",
-              "fuzz_geojson": "lines", "fuzz_config": "config"}
+              "fuzz_geojson": "lines", "fuzz_config": "config", "fuzz_tmap": "tmap"}
 
 
 def cli_path() -> Path:
@@ -116,10 +116,10 @@ def test_nav2(case: Path, tmp_path: Path) -> None:
                          [case.name])
 
 
-@pytest.mark.parametrize("kind", ["trees", "lines"])
-def test_trees_and_lines(kind: str, tmp_path: Path) -> None:
+@pytest.mark.parametrize("kind", ["trees", "lines", "tmap"])
+def test_trees_lines_and_tmaps(kind: str, tmp_path: Path) -> None:
     cli = str(cli_path())
-    input_kind = "trees" if kind == "trees" else "lines"
+    input_kind = kind
     for case in cases(kind):
         expect_clean_failure(run([cli, "map", str(case), "-o", str(tmp_path / "m"), "-q",
                                   "--input-kind", input_kind]), [case.name])
@@ -149,6 +149,7 @@ calls = {
     "nav2": [agronav.read_nav2_map],
     "trees": [agronav.read_tree_csv],
     "lines": [agronav.read_tree_lines_geojson],
+    "tmap": [agronav.read_tmap],
     "config": [agronav.load_map_config],
     "mapdir": [agronav.load_map],
 }
@@ -170,7 +171,7 @@ print(json.dumps(bad))
 def test_python_raises_only_value_error(good: dict[str, Path], tmp_path: Path) -> None:
     pytest.importorskip("agronav")
     todo = []
-    for kind in ("cloud", "trees", "lines", "config"):
+    for kind in ("cloud", "trees", "lines", "tmap", "config"):
         todo += [[kind, str(fuzz_cloud_path(p, tmp_path))] for p in cases(kind)]
     todo += [["nav2", str(p / "map.yaml")] for p in cases("nav2")]
     todo += [["mapdir", str(broken_map(good["map"], p, tmp_path))] for p in cases("mapdir")]

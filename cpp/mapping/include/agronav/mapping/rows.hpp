@@ -34,6 +34,9 @@ struct RowFitConfig {
   double direction_radius_m = 10.0;   ///< neighbourhood that votes on the local row direction [m]
   double min_trunk_distance_m = 0.3;  ///< detections closer than this are one trunk (a pole seen as
                                       ///< two blobs); all of them go into trunk_ids [m]
+  double max_offset_m = 0.25;  ///< a trunk this far off the line of its neighbours along the row
+                               ///< (a sucker, a weed clump, a blob pulled off its tree) is left
+                               ///< out of the row; it stays a trunk of the map [m]
 };
 
 template <>
@@ -51,7 +54,11 @@ struct ConfigFields<RowFitConfig> {
       field("direction_radius_m", &C::direction_radius_m,
             "neighbourhood that votes on the local row direction [m]", {0.001, 10000}),
       field("min_trunk_distance_m", &C::min_trunk_distance_m,
-            "detections closer than this are one trunk [m]", {0, 100}));
+            "detections closer than this are one trunk [m]", {0, 100}),
+      field("max_offset_m", &C::max_offset_m,
+            "a trunk this far off the line of its neighbours along the row is left out of the "
+            "row [m]",
+            {0.001, 100}));
 };
 
 /// Groups trunks into rows and fits each by PCA (endpoints from the extreme projections).
@@ -62,8 +69,10 @@ struct ConfigFields<RowFitConfig> {
 /// longer cross-row spacing, also at the end of a row), kept within 15° of the direction the
 /// area around it (about 25 m) votes for where its own links support that. Each trunk then links to its nearest trunk
 /// ahead and behind along that direction (within `max_gap_m`, at most `max_lateral_m` off the
-/// line); mutual links form chains, and chains whose ends line up across a gap are joined (along
-/// the arc of a curved chain's end). A chain
+/// line); mutual links form chains. A trunk farther than `max_offset_m` from the line or curve of
+/// its neighbours in its chain (up to three on each side) leaves the chain, the worst first, so a
+/// sucker or weed clump beside a row neither bends its line nor splits it. Chains whose ends line
+/// up across a gap are then joined (along the arc of a curved chain's end). A chain
 /// with fewer than `min_trunks` trunks is dropped (this removes isolated false trunks). Each chain
 /// is fitted by PCA and split at its middle, recursively, while a quadratic fit bends more than
 /// `max_segment_error_m` away from the PCA line: a straight row stays one segment, a curved row
