@@ -653,40 +653,6 @@ double offset_from_neighbours(const std::vector<Eigen::Vector2d>& pos,
   return std::abs(cross2(f.dir, v) - curve_at(c, v.dot(f.dir)));
 }
 
-/// Splits every chain where it steps across the rows: where a trunk lies farther off the line of
-/// the (up to four) trunks before it than a join would allow (`lateral_tolerance`), and the line
-/// of the trunks after it says the same of the trunk before. A trunk beside the row whose local
-/// direction pointed across the rows can link two rows' trunks; the chain then runs on in the
-/// next row.
-void split_lateral_steps(const std::vector<Eigen::Vector2d>& pos, const RowFitConfig& config,
-                         std::vector<std::vector<int>>* chains_io) {
-  std::vector<std::vector<int>> out;
-  auto off_line = [&](const std::vector<int>& c, int from, int to, int k) {
-    // Whether trunk c[k] lies off the PCA line of c[from..to) by more than a join allows.
-    if (to - from < 2) return false;
-    std::vector<Eigen::Vector2d> pts;
-    for (int j = from; j < to; ++j) pts.push_back(pos[c[j]]);
-    const LineFit f = pca_fit(pts);
-    const Eigen::Vector2d v = pos[c[k]] - pos[c[k < from ? from : to - 1]];
-    return std::abs(cross2(f.dir, pos[c[k]] - f.center)) >
-           lateral_tolerance(config, std::abs(v.dot(f.dir)));
-  };
-  for (auto& chain : *chains_io) {
-    const int n = static_cast<int>(chain.size());
-    int start = 0;
-    for (int k = 1; k < n; ++k) {
-      const bool ahead_off = off_line(chain, std::max(start, k - 4), k, k);
-      const bool behind_off = off_line(chain, k, std::min(n, k + 4), k - 1);
-      if (ahead_off && behind_off) {
-        out.emplace_back(chain.begin() + start, chain.begin() + k);
-        start = k;
-      }
-    }
-    out.emplace_back(chain.begin() + start, chain.end());
-  }
-  *chains_io = std::move(out);
-}
-
 /// Leaves out of each chain of at least five trunks the trunks farther than `max_offset` from the
 /// curve of their neighbours (at most a quarter of the chain, the farthest first). The chain
 /// closes over the trunks it loses; at a chain's end, the end moves back to the last trunk on the
@@ -928,9 +894,7 @@ std::vector<TreeRow> fit_rows(const std::vector<Trunk>& trunks, const RowFitConf
   // linked to each other where their local direction pointed across the rows).
   dissolve_cross_chains(pos, hash, config.direction_radius_m, &chains);
 
-  // 4c. Chains that step across the rows are cut there; trunks beside the row (suckers, weed
-  // clumps, blobs pulled off their tree) leave it.
-  split_lateral_steps(pos, config, &chains);
+  // 4c. Trunks beside the row (suckers, weed clumps, blobs pulled off their tree) leave it.
   drop_offset_trunks(pos, config.max_offset_m, &chains);
 
   // 5. Join chains whose ends line up across a gap (the safety net for asymmetric links, and
