@@ -414,7 +414,6 @@ EndRef best_partner(const std::vector<std::vector<int>>& chains,
       const Eigen::Vector2d g = B.p - A.p;
       const double gap = g.norm();
       if (gap > config.max_gap_m || gap < 1e-6 || gap >= best_gap) continue;
-      // A chain too short to have a direction joins a row only on its line (max_offset_m).
       const double tol = lateral_tolerance(config, gap);
       if (a_sure && !lies_ahead(A, g, tol)) continue;
       if (b_sure && !lies_ahead(B, -g, tol)) continue;
