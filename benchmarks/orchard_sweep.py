@@ -47,10 +47,15 @@ def main(argv: list[str] | None = None) -> int:
           "one component per block, no headland edge across a row")
     print(f"failed:       {a.count - ok}; by kind: " +
           ", ".join(f"{k} {v}" for k, v in kinds.most_common()))
+    # A failed build the user is not told of: its map report has no warning (or it did not fail
+    # with an error message).
+    silent = [r for r in results if not r["ok"] and "warnings" in r and not r["warnings"]]
+    print(f"silent:       {len(silent)} of the failed builds have no warning in the map's report")
     print(f"build+check:  median {1e3 * statistics.median(times):.1f} ms")
     for r in results:
         if not r["ok"]:
-            print(f"  {r['layout']}: {r['why']}")
+            told = "; ".join(r.get("warnings", [])[:2]) or "no warning"
+            print(f"  {r['layout']}: {r['why']}\n      report: {told}")
     if a.json:
         with open(a.json, "w", encoding="utf-8") as f:
             json.dump(results, f, indent=1)

@@ -1,9 +1,12 @@
 // SPDX-License-Identifier: Apache-2.0
 // The quality warnings of a built map: what a field user should look at before driving on it.
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "agronav/mapping/orchard_map.hpp"
@@ -88,11 +91,108 @@ void row_warnings(const OrchardMap& m, const WarningConfig& c, std::vector<std::
   add_listed(out, gaps, c.max_listed, "rows with long gaps");
 }
 
+/// Where a row lies relative to another's chord: its along-row extent [t0, t1] on the chord's
+/// direction and its mean signed offset across it [m].
+struct Placement {
+  double t0, t1, offset;
+};
+
+Placement placement(const TreeRow& of, const Eigen::Vector2d& o, const Eigen::Vector2d& u) {
+  const Eigen::Vector2d n(-u.y(), u.x());
+  Placement p{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+              0.0};
+  for (const auto& q : of.line) {
+    const double t = (q - o).dot(u);
+    p.t0 = std::min(p.t0, t);
+    p.t1 = std::max(p.t1, t);
+    p.offset += (q - o).dot(n) / static_cast<double>(of.line.size());
+  }
+  return p;
+}
+
+/// Rows on one line (parallel within 25 degrees, less than a quarter of the corridor spacing
+/// across, end to end within max_gap_m, which row fitting would have joined): most likely one
+/// row in two parts. Rows side by side (0.5-1.5 corridor
+/// spacings apart, with no row between them, their along-row extents overlapping or less than a
+/// spacing apart) that share no corridor: the robot cannot drive between them, mostly because
+/// they overlap too little along the row (sparse rows whose trees were missed at the ends).
+void row_pair_warnings(const OrchardMap& m, const WarningConfig& c, std::vector<std::string>* out) {
+  const auto& rows = m.rows;
+  std::vector<double> spacings;
+  std::vector<std::pair<int, int>> paired;
+  for (const auto& cor : m.graph.corridors) {
+    spacings.push_back(cor.spacing_m);
+    paired.emplace_back(std::min(cor.row_a, cor.row_b), std::max(cor.row_a, cor.row_b));
+  }
+  if (spacings.empty() || rows.size() < 2) return;
+  const double s = median_of(spacings);
+  const double cos_max = std::cos(25.0 * 3.14159265358979323846 / 180.0);
+  std::vector<std::string> lines, split;
+  // Bounding boxes: rows farther apart than 1.5 spacings and than max_gap_m are not compared.
+  std::vector<Eigen::AlignedBox2d> box(rows.size());
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    for (const auto& q : rows[i].line) box[i].extend(q);
+  }
+  const double reach = std::max(1.5 * s, m.config.rows.max_gap_m);
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    if (rows[i].line.size() < 2) continue;
+    const Eigen::Vector2d o = rows[i].line.front();
+    const Eigen::Vector2d d = rows[i].line.back() - o;
+    if (d.norm() <= 0.0) continue;
+    const Eigen::Vector2d u = d.normalized();
+    const Placement pi = placement(rows[i], o, u);
+    for (std::size_t j = i + 1; j < rows.size(); ++j) {
+      if (rows[j].line.size() < 2 || box[i].exteriorDistance(box[j]) > reach) continue;
+      const Eigen::Vector2d dj = rows[j].line.back() - rows[j].line.front();
+      if (dj.norm() <= 0.0 || std::abs(dj.normalized().dot(u)) < cos_max) continue;
+      const Placement pj = placement(rows[j], o, u);
+      const double across = pj.offset - pi.offset;
+      const double along_gap = std::max(pi.t0, pj.t0) - std::min(pi.t1, pj.t1);
+      if (std::abs(across) < 0.25 * s && along_gap > 0.0) {
+        // Farther apart than max_gap_m, they are rows of two blocks across a headland.
+        if (along_gap > m.config.rows.max_gap_m) continue;
+        split.push_back("rows " + std::to_string(i) + " and " + std::to_string(j) +
+                        " lie on one line, " + fmt("%.1f", along_gap) +
+                        " m apart end to end: one row in two parts?");
+        continue;
+      }
+      if (std::abs(across) < 0.5 * s || std::abs(across) > 1.5 * s || along_gap > s) continue;
+      const auto key = std::make_pair(static_cast<int>(i), static_cast<int>(j));
+      if (std::find(paired.begin(), paired.end(), key) != paired.end()) continue;
+      bool between = false;  // a third row between the two, beside both
+      for (std::size_t k = 0; k < rows.size() && !between; ++k) {
+        if (k == i || k == j || rows[k].line.size() < 2) continue;
+        const Placement pk = placement(rows[k], o, u);
+        const double a = pk.offset - pi.offset;
+        between = a * across > 0.0 && std::abs(a) < std::abs(across) &&
+                  std::max(pk.t0, std::max(pi.t0, pj.t0)) < std::min(pk.t1, std::max(pi.t1, pj.t1));
+      }
+      if (between) continue;
+      std::string why;
+      if (along_gap > 0.0) {
+        why = "they do not overlap along the rows (their ends are " + fmt("%.1f", along_gap) +
+              " m apart; trees missed at the row ends?)";
+      } else if (along_gap > -s) {
+        why = "they overlap by " + fmt("%.1f", -along_gap) +
+              " m along the rows only (trees missed at the row ends?)";
+      } else {
+        why = "the lane between them is blocked or outside the corridor bounds";
+      }
+      lines.push_back("rows " + std::to_string(i) + " and " + std::to_string(j) +
+                      " stand side by side " + fmt("%.1f", std::abs(across)) +
+                      " m apart but share no corridor: " + why);
+    }
+  }
+  add_listed(out, split, c.max_listed, "rows on one line");
+  add_listed(out, lines, c.max_listed, "rows side by side without a corridor");
+}
+
 }  // namespace
 
 std::vector<std::string> map_warnings(const OrchardMap& m, const WarningConfig& c) {
   std::vector<std::string> out;
   row_warnings(m, c, &out);
+  row_pair_warnings(m, c, &out);
   const BuildReport& r = m.report;
   if (r.unknown_inside > c.max_unknown_inside) {
     out.push_back(fmt("%.1f", 100.0 * r.unknown_inside) +

@@ -183,7 +183,8 @@ def check_build(layout: Layout, config: agronav.MapConfig | None = None) -> dict
 
     Returns a dict with ``ok`` and, when not ok, ``why``: rows or corridors found against the
     truth, a block whose corridors fall into several graph components, a lateral (headland) edge
-    that crosses a true row, or the build's error message.
+    that crosses a true row, or the build's error message; and the map report's ``warnings``
+    (what a user without the truth is told).
     """
     cfg = config or agronav.MapConfig()
     out: dict[str, Any] = {"seed": layout.seed, "layout": layout.describe()}
@@ -194,7 +195,8 @@ def check_build(layout: Layout, config: agronav.MapConfig | None = None) -> dict
         return out
     why = []
     rows, corr = len(m.rows), len(m.graph.corridors)
-    out.update(rows=rows, corridors=corr, components=m.report.components)
+    out.update(rows=rows, corridors=corr, components=m.report.components,
+               warnings=list(m.report.warnings))
     if rows != layout.true_rows:
         why.append(f"rows {rows} of {layout.true_rows}")
     if corr != layout.true_corridors:

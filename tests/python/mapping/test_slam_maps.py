@@ -122,6 +122,11 @@ def test_random_orchards_give_their_rows_corridors_and_one_component_per_block()
     # The benchmark (benchmarks/orchard_sweep.py) gives the rate over 300 and more; this guards
     # it: 2 of these 40 fail today (rows split or merged on sparse, curved blocks).
     assert len(bad) <= 2, "\n".join(f"{r['layout']}: {r['why']}" for r in bad)
+    # Each of the others tells its user, who has no truth, that something is wrong: a warning in
+    # the map's report, or a build that fails with its reason.
+    for r in bad:
+        told = r.get("warnings") or r["why"].startswith("build failed")
+        assert told, f"{r['layout']}: {r['why']}, and the map's report warns of nothing"
 
 
 def test_map_report_warns_about_what_a_field_user_should_check():
@@ -141,6 +146,24 @@ def test_map_report_warns_about_what_a_field_user_should_check():
     assert "row 3 has 6 trunks" in w
     assert m.report.unknown_inside == 0.0
     assert "unknown" not in w and "components" not in w
+    assert "one line" not in w and "share no corridor" not in w
+
+
+def test_map_report_names_rows_in_two_parts_and_rows_that_share_no_corridor():
+    def row(x0: float, x1: float, y: float) -> np.ndarray:
+        x = np.arange(x0, x1 + 1e-9, 2.0)
+        return np.column_stack([x, np.full_like(x, y)])
+
+    # Row 1 in two parts 4 m apart, the second 0.9 m to the side of the first (too far for row
+    # fitting to join them); the last two rows side by side 4 m apart, one ending 2 m before the
+    # other begins.
+    rows = [row(0, 60, 0.0), row(0, 26, 4.0), row(30, 60, 4.9), row(0, 60, 8.0),
+            row(0, 30, 12.0), row(32, 60, 16.0)]
+    m = agronav.build_map_from_trees(np.vstack(rows))
+    w = "\n".join(m.report.warnings)
+    assert "lie on one line, 4.0 m apart end to end: one row in two parts?" in w, w
+    assert "4.0 m apart but share no corridor: they do not overlap along the rows (their ends are" \
+        " 2.0 m apart" in w, w
 
 
 def _serpentine_errors_on_slam_half(seed: int) -> list[float]:
