@@ -426,9 +426,9 @@ EndRef best_partner(const std::vector<std::vector<int>>& chains,
 }
 
 /// The chain as its ends are judged for joining: without the trunks at each end that stand
-/// beside the row (a trunk among its first two more than `max_offset` off the line of the three
-/// after it, where those three lie within half of that of their line; up to three at each end),
-/// so that a sucker or weed clump at a row's end neither tilts
+/// beside the row (a trunk among its first two more than `max_offset` off the line of the four
+/// after it, where at least three of those lie within half of that of their line; up to three at
+/// each end), so that a sucker or weed clump at a row's end neither tilts
 /// the end's direction nor places it off the row. The trunks stay in the chain.
 std::vector<int> without_offset_ends(const std::vector<Eigen::Vector2d>& pos,
                                      std::vector<int> chain, double max_offset) {
@@ -436,12 +436,28 @@ std::vector<int> without_offset_ends(const std::vector<Eigen::Vector2d>& pos,
     for (int dropped = 0; dropped < 3 && chain.size() >= 4; ++dropped) {
       int off_at = -1;
       for (int j = 0; j < 2 && j + 3 < static_cast<int>(chain.size()) && off_at < 0; ++j) {
-        const std::vector<Eigen::Vector2d> next{pos[chain[j + 1]], pos[chain[j + 2]],
-                                                pos[chain[j + 3]]};
-        const LineFit f = pca_fit(next);
-        bool straight = true;  // the three lie on their line: none of them is beside the row
-        for (const auto& q : next) straight = straight && std::abs(cross2(f.dir, q - f.center)) <= 0.5 * max_offset;
-        if (straight && std::abs(cross2(f.dir, pos[chain[j]] - f.center)) > max_offset) off_at = j;
+        // The line of the (up to four) trunks after it: through the two that most of them lie
+        // within half of max_offset of (at least three), refitted on those.
+        std::vector<Eigen::Vector2d> next;
+        for (int q = j + 1; q <= j + 4 && q < static_cast<int>(chain.size()); ++q) {
+          next.push_back(pos[chain[q]]);
+        }
+        std::vector<Eigen::Vector2d> best;
+        for (std::size_t a = 0; a < next.size(); ++a) {
+          for (std::size_t b = a + 1; b < next.size(); ++b) {
+            const Eigen::Vector2d d = next[b] - next[a];
+            if (d.norm() < 1e-9) continue;
+            const Eigen::Vector2d u = d.normalized();
+            std::vector<Eigen::Vector2d> in;
+            for (const auto& q : next) {
+              if (std::abs(cross2(u, q - next[a])) <= 0.5 * max_offset) in.push_back(q);
+            }
+            if (in.size() > best.size()) best = std::move(in);
+          }
+        }
+        if (best.size() < 3) continue;
+        const LineFit f = pca_fit(best);
+        if (std::abs(cross2(f.dir, pos[chain[j]] - f.center)) > max_offset) off_at = j;
       }
       if (off_at < 0) break;
       chain.erase(chain.begin() + off_at);

@@ -440,6 +440,66 @@ bool row_confirms(const Eigen::Vector2d& w, const std::vector<Trunk>& found,
   return false;
 }
 
+/// Whether the row's lattice confirms a weak blob at w, where the two trunks beside it that
+/// row_confirms needs are missing (runs of missing trees): the found trunks within 10 m that lie
+/// on one line through w (within row_offset_m; the line through w and a found trunk that most
+/// others lie on) are the row; its tree spacing s is the median of their consecutive steps up to
+/// 1.5 times the shortest; w is confirmed when the row's trunks within 4.5 s lie at whole
+/// multiples of s from it (within 0.2 s; at least two, on both sides of w, and at least 60 % of
+/// them), and none nearer than 0.7 s. A blob between two trunks one spacing apart, or off the
+/// row's rhythm, is not.
+bool lattice_confirms(const Eigen::Vector2d& w, const std::vector<Trunk>& found,
+                      const PointGrid& grid, const TrunkDetectorConfig& k) {
+  std::vector<Eigen::Vector2d> near;
+  grid.near(w, 10.0, [&](int i) {
+    const double d = (found[i].center_m - w).norm();
+    if (d <= 10.0 && d > 0.3) near.push_back(found[i].center_m);
+  });
+  if (near.size() < 2) return false;
+  auto across = [&](const Eigen::Vector2d& u, const Eigen::Vector2d& q) {
+    const Eigen::Vector2d v = q - w;
+    return std::abs(v.x() * u.y() - v.y() * u.x());
+  };
+  Eigen::Vector2d best_u = Eigen::Vector2d::Zero();
+  int best_count = 0;
+  for (const auto& q : near) {
+    const Eigen::Vector2d u = (q - w).normalized();
+    int count = 0;
+    for (const auto& r : near) count += across(u, r) <= k.row_offset_m;
+    if (count > best_count) best_count = count, best_u = u;
+  }
+  if (best_count < 2) return false;
+  std::vector<double> t;
+  for (const auto& r : near) {
+    if (across(best_u, r) <= k.row_offset_m) t.push_back((r - w).dot(best_u));
+  }
+  std::sort(t.begin(), t.end());
+  std::vector<double> steps;
+  for (std::size_t i = 1; i < t.size(); ++i) {
+    if (t[i] - t[i - 1] > 0.5) steps.push_back(t[i] - t[i - 1]);
+  }
+  if (steps.empty()) return false;
+  const double shortest = *std::min_element(steps.begin(), steps.end());
+  steps.erase(std::remove_if(steps.begin(), steps.end(),
+                             [&](double d) { return d > 1.5 * shortest; }),
+              steps.end());
+  std::nth_element(steps.begin(), steps.begin() + steps.size() / 2, steps.end());
+  const double s = steps[steps.size() / 2];
+  int within = 0, on = 0;
+  bool before = false, after = false;
+  for (const double ti : t) {
+    if (std::abs(ti) > 4.5 * s) continue;
+    if (std::abs(ti) < 0.7 * s) return false;
+    ++within;
+    const double q = ti / s;
+    if (std::abs(q - std::round(q)) <= 0.2) {
+      ++on;
+      (ti < 0.0 ? before : after) = true;
+    }
+  }
+  return on >= 2 && before && after && 10 * on >= 6 * within;
+}
+
 Trunk blob_trunk(const Blob& b, const TrunkDetectorConfig& k) {
   Trunk t;
   t.center_m = b.c;
@@ -562,7 +622,8 @@ void confirm_weak_blobs(const std::vector<Blob>& weak, const std::vector<Eigen::
   const std::size_t confirmed_from = trunks.size();
   for (std::size_t w = 0; w < weak.size(); ++w) {
     const Blob& b = weak[w];
-    if (above[w] >= need && row_confirms(b.c, trunks, found_grid, k)) {
+    if (above[w] >= need && (row_confirms(b.c, trunks, found_grid, k) ||
+                             lattice_confirms(b.c, trunks, found_grid, k))) {
       trunks.push_back(blob_trunk(b, k));
     } else {
       ++st.blob_rejected;
