@@ -127,6 +127,12 @@ std::vector<Eigen::Vector2d> find_cusps(const std::vector<Pose2D>& poses) {
 }
 
 std::vector<Eigen::Vector2d> find_cusps(const std::vector<Pose2D>& poses, double* length_m) {
+  return find_cusps(poses, {}, length_m);
+}
+
+std::vector<Eigen::Vector2d> find_cusps(const std::vector<Pose2D>& poses,
+                                        const std::vector<StraightRun>& straight,
+                                        double* length_m) {
   constexpr double kWindow_m = 0.5;
   const double kReverse = 0.75 * M_PI, kKink = 0.5 * M_PI;
   const std::size_t n = poses.size();
@@ -167,7 +173,27 @@ std::vector<Eigen::Vector2d> find_cusps(const std::vector<Pose2D>& poses, double
   double length = std::sqrt(p2);
   sum[0] = 0.0;
   parallel[0] = 0;
+  auto run = straight.begin();
   for (std::size_t j = 1; j < steps; ++j) {
+    if (run != straight.end() && j == run->first + 1) {
+      // Steps first + 1 … last − 1 of a straight run and the step before each lie on its line:
+      // parallel, as the test below would find (to rounding); only their lengths are summed.
+      const std::size_t end = std::min(run->last, steps);  // (steps up to pose last)
+      ++run;
+      if (j < end) {
+        double sj = sum[j - 1];
+        for (; j < end; ++j) {
+          const double dx = q[j + 1].x - q[j].x, dy = q[j + 1].y - q[j].y;
+          length += std::sqrt(dx * dx + dy * dy);
+          sj += 1e-8;
+          sum[j] = sj;
+          parallel[j] = 1;
+        }
+        --j;  // the last step of the run becomes the step before
+        px = q[j + 1].x - q[j].x, py = q[j + 1].y - q[j].y, p2 = px * px + py * py;
+        continue;
+      }
+    }
     const double dx = q[j + 1].x - q[j].x, dy = q[j + 1].y - q[j].y, d2 = dx * dx + dy * dy;
     length += std::sqrt(d2);
     const double dot = dx * px + dy * py, cross = dx * py - dy * px;
@@ -202,7 +228,12 @@ std::vector<Eigen::Vector2d> find_cusps(const std::vector<Pose2D>& poses, double
       while (run_end + 1 < steps && parallel[run_end + 1]) ++run_end;
     }
     if (run_end > k && outside(run_end + 1, k)) {
-      ++k;
+      // Along the run the distance from pose k + 1 to pose run_end + 1 only shrinks as k grows:
+      // the k whose window closes before run_end + 1 are a prefix, skipped at once (found from
+      // the run's end: a window is about ten poses, the run often thousands).
+      std::size_t last = run_end - 1;
+      while (last > k && !outside(run_end + 1, last)) --last;
+      k = last + 1;
       continue;
     }
     // Steps k and m (m after k, within the window): a turn beyond kReverse, or beyond kKink

@@ -175,6 +175,13 @@ struct Query {
   bool on_graph(std::size_t i) const { return !cands[i].empty(); }
 };
 
+/// This thread's buffer for the straight runs of a query's poses (smooth() fills it,
+/// report_path() reads it), kept across queries. Not inlined (see grid_search.cpp's scratch()).
+[[gnu::noinline]] std::vector<StraightRun>& straight_runs() {
+  thread_local std::vector<StraightRun> runs;
+  return runs;
+}
+
 std::string format_m(double v) {
   std::ostringstream os;
   os.precision(3);
@@ -221,8 +228,9 @@ struct Planner::Impl {
   bool budget_spent(const Query& q, const std::string& leg, PlanResult* r) const;
   void round_turns(const ObstacleModel& model, Polyline2D* route, PlanResult* r) const;
   bool entry_and_exit(const Query& q, Polyline2D* route, PlanResult* r) const;
-  bool smooth(Polyline2D full, const Ends& e, bool unknown, PlanResult* r) const;
-  void report_path(PlanResult* r) const;
+  bool smooth(Polyline2D full, const Ends& e, bool unknown, std::vector<StraightRun>* straight,
+              PlanResult* r) const;
+  void report_path(const std::vector<StraightRun>& straight, PlanResult* r) const;
   int component_of(const Snap& s) const { return route_graph.component(map->graph.edges[s.edge].a); }
 };
 
@@ -277,10 +285,12 @@ PlanResult Planner::Impl::plan(Ends ends) const {
   // The route runs from the start to the lead-in point, … the lead-out point, to the goal.
   Polyline2D route{Eigen::Vector2d(ends.start.x, ends.start.y)};
   if (!entry_and_exit(q, &route, &r)) return done(false);
-  if (!smooth(std::move(route), ends, q.unknown || over_unknown || !r.unknown_legs.empty(), &r)) {
+  std::vector<StraightRun>& straight = straight_runs();
+  if (!smooth(std::move(route), ends, q.unknown || over_unknown || !r.unknown_legs.empty(),
+              &straight, &r)) {
     return done(false);
   }
-  report_path(&r);
+  report_path(straight, &r);
   return done(true);
 }
 
@@ -535,8 +545,9 @@ bool Planner::Impl::entry_and_exit(const Query& q, Polyline2D* route, PlanResult
 
 /// Smoothing, resampling and the safety check of the route from the start through the lead-in
 /// point … the lead-out point (`full`, the goal appended here); legs that crossed unknown cells
-/// may be smoothed over them too.
-bool Planner::Impl::smooth(Polyline2D full, const Ends& e, bool unknown, PlanResult* r) const {
+/// may be smoothed over them too. The poses' straight runs go to *straight (for report_path).
+bool Planner::Impl::smooth(Polyline2D full, const Ends& e, bool unknown,
+                           std::vector<StraightRun>* straight, PlanResult* r) const {
   const auto t0 = Clock::now();
   SmoothingReport rep;
   ObstacleModel model = config.obstacles;
@@ -556,8 +567,9 @@ bool Planner::Impl::smooth(Polyline2D full, const Ends& e, bool unknown, PlanRes
                  " poses, over PlannerConfig.max_poses = " + std::to_string(config.max_poses);
     return false;
   }
+  straight->clear();  // (resample_polyline reports none)
   r->poses = full.size() > 1 ? smooth_path(full, plan_cost, config.smoothing, model, &rep,
-                                           smoother_fields.for_model(model))
+                                           smoother_fields.for_model(model), straight)
                              : resample_polyline(full, config.smoothing.resample_step_m);
   r->times.smoothing_ms = ms_since(t0);
   r->repair_iterations = rep.repair_iterations;
@@ -591,10 +603,10 @@ void Planner::Impl::round_turns(const ObstacleModel& model, Polyline2D* route,
   }
 }
 
-/// The path's length; cusps, turns tighter than min_turning_radius_m and narrow corridors, as
+/// The path's length (the poses' straight runs spare find_cusps their tests); cusps, turns tighter than min_turning_radius_m and narrow corridors, as
 /// warnings.
-void Planner::Impl::report_path(PlanResult* r) const {
-  const std::vector<Eigen::Vector2d> cusps = find_cusps(r->poses, &r->length_m);
+void Planner::Impl::report_path(const std::vector<StraightRun>& straight, PlanResult* r) const {
+  const std::vector<Eigen::Vector2d> cusps = find_cusps(r->poses, straight, &r->length_m);
   r->cusps = static_cast<int>(cusps.size());
   for (const auto& c : cusps) {
     r->warnings.push_back("the path reverses its direction of travel (or turns in place by more "

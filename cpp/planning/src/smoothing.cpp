@@ -70,11 +70,15 @@ Eigen::Vector2d point_at(const Polyline2D& line, const std::vector<double>& cum,
 }
 
 /// Resamples a stream of curve samples every `step` of the curve's arc length, the first and the
-/// last sample exact; the route arc length s is interpolated alongside.
+/// last sample exact; the route arc length s is interpolated alongside. The output samples whose
+/// step from the one before lies on clear chords of adjacent straight intervals (see
+/// unsafe_places) go to *runs as straight runs.
 class Resampler {
  public:
-  Resampler(double step, std::vector<Sample>* out) : step_(step), next_(step), out_(out) {
+  Resampler(double step, std::vector<Sample>* out, std::vector<StraightRun>* runs)
+      : step_(step), next_(step), out_(out), runs_(runs) {
     out_->clear();
+    runs_->clear();
   }
   /// in.chord ≥ 0: the curve runs straight from in to the next sample fed, along a clear chord.
   void feed(const Sample& in) {
@@ -84,11 +88,15 @@ class Resampler {
       return;
     }
     const double len = (in.p - prev_.p).norm();
-    while (len > 0.0 && acc_ + len >= next_) {
-      const double t = (next_ - acc_) / len;
-      out_->push_back(
-          {prev_.p + t * (in.p - prev_.p), prev_.s + t * (in.s - prev_.s), prev_.chord});
-      next_ += step_;
+    if (len > 0.0 && acc_ + len >= next_) {
+      const std::size_t first = out_->size();
+      const int chord = prev_.chord;
+      do {
+        const double t = (next_ - acc_) / len;
+        out_->push_back({prev_.p + t * (in.p - prev_.p), prev_.s + t * (in.s - prev_.s), chord});
+        next_ += step_;
+      } while (acc_ + len >= next_);
+      note_run(first, out_->size() - 1, chord);
     }
     acc_ += len;
     prev_ = in;
@@ -100,13 +108,38 @@ class Resampler {
     if ((out.back().p - prev_.p).norm() > 1e-12 || out.size() == 1) {
       out.push_back({prev_.p, prev_.s});
     }
-    if (out.size() == 2 && (out[0].p - out[1].p).norm() <= 1e-12) out.pop_back();
+    if (out.size() == 2 && (out[0].p - out[1].p).norm() <= 1e-12) {
+      out.pop_back();
+      runs_->clear();
+    }
   }
 
  private:
+  /// Samples first … last were emitted on chord `chord` (−1: not a clear chord). The step into
+  /// each one lies on clear chords when both it and the sample before carry chords of the same
+  /// or adjacent intervals: those of the same chord do among themselves, the first one when the
+  /// sample before it does.
+  void note_run(std::size_t first, std::size_t last, int chord) {
+    if (chord < 0) {
+      last_chord_ = -1;
+      return;
+    }
+    const std::size_t from =
+        last_chord_ >= 0 && chord - last_chord_ <= 1 ? first - 1 : first;  // (first ≥ 1)
+    last_chord_ = chord;
+    if (from == last) return;  // one sample: no step
+    if (!runs_->empty() && runs_->back().last == from) {
+      runs_->back().last = last;
+    } else {
+      runs_->push_back({from, last});
+    }
+  }
+
   double step_, next_, acc_ = 0.0;
   Sample prev_{Eigen::Vector2d::Zero(), 0.0, -1};
+  int last_chord_ = -1;  ///< the chord of the last sample emitted
   std::vector<Sample>* out_;
+  std::vector<StraightRun>* runs_;
 };
 
 /// Controls closer to collinear and evenly spaced than this count as such [m].
@@ -240,7 +273,10 @@ void resample_samples(const std::vector<Sample>& in, double step, bool keep_corn
   if (out.size() == 2 && (out[0].p - out[1].p).norm() <= 1e-12) out.pop_back();
 }
 
-std::vector<Pose2D> to_poses(const std::vector<Sample>& pts) {
+/// The poses of the samples, yaw from the tangent; straight: the samples' straight runs (their
+/// poses strictly inside a run take the yaw of the first one inside it).
+std::vector<Pose2D> to_poses(const std::vector<Sample>& pts,
+                             const std::vector<StraightRun>& straight) {
   const std::size_t n = pts.size();
   if (n < 2) {
     std::vector<Pose2D> poses;
@@ -269,10 +305,19 @@ std::vector<Pose2D> to_poses(const std::vector<Sample>& pts) {
     out[i] = {in[i].p.x(), in[i].p.y(), last_yaw};
   };
   pose(0, 0, 1);
-  for (std::size_t i = 1; i + 1 < n; ++i) pose(i, i - 1, i + 1);
+  std::size_t i = 1;
+  for (const StraightRun& run : straight) {
+    // Poses run.first + 1 … run.last − 1 have both neighbours on the run's line: their tangents
+    // are parallel (to rounding), and the test above would reuse the yaw of the first of them.
+    for (; i + 1 < n && i <= run.first + 1; ++i) pose(i, i - 1, i + 1);
+    for (; i + 1 < n && i < run.last; ++i) out[i] = {in[i].p.x(), in[i].p.y(), last_yaw};
+  }
+  for (; i + 1 < n; ++i) pose(i, i - 1, i + 1);
   pose(n - 1, n - 2, n - 1);
   return poses;
 }
+
+std::vector<Pose2D> to_poses(const std::vector<Sample>& pts) { return to_poses(pts, {}); }
 
 bool cell_blocked(const CostMap& cost, int c, int r, const ObstacleModel& obstacles) {
   return !cost.geometry.in_bounds(c, r) || obstacles.blocks(cost.at(c, r));
@@ -313,10 +358,10 @@ struct SegmentCheck {
 /// Route arc lengths where the curve is unsafe, into *bad: it touches an obstacle cell, or its
 /// cost exceeds the route's cost at the corresponding place by more than the margin (which needs
 /// the route's cost only where the curve's own cost exceeds the margin).
-void unsafe_places(const std::vector<Sample>& pts, const Polyline2D& route,
-                   const std::vector<double>& cum, const CostMap& cost, const SmoothingConfig& cfg,
-                   const SegmentCheck& check, bool check_margin, bool* lethal,
-                   std::vector<double>* bad) {
+void unsafe_places(const std::vector<Sample>& pts, const std::vector<StraightRun>& straight,
+                   const Polyline2D& route, const std::vector<double>& cum, const CostMap& cost,
+                   const SmoothingConfig& cfg, const SegmentCheck& check, bool check_margin,
+                   bool* lethal, std::vector<double>* bad) {
   bad->clear();
   *lethal = false;
   const CellLocator loc(cost.geometry);
@@ -327,12 +372,14 @@ void unsafe_places(const std::vector<Sample>& pts, const Polyline2D& route,
   int pc = 0, pr = 0;
   bool p_in = false;
   bool p_cell = false;  // pc, pr and p_in hold the cell of sample i − 1
+  auto run = straight.begin();
   for (std::size_t i = 0; i < pts.size(); ++i) {
-    // Both ends on clear chords of adjacent straight intervals: the segment lies on them, and the
-    // curve there is the route itself (the route's cost at the same place). Nothing is looked up.
-    const bool on_chords = pts[i].chord >= 0 && i > 0 && pts[i - 1].chord >= 0 &&
-                           pts[i].chord - pts[i - 1].chord <= 1;
-    if (on_chords) {
+    // Both ends on clear chords of adjacent straight intervals (the steps into the samples of a
+    // straight run after its first): the segment lies on them, and the curve there is the route
+    // itself (the route's cost at the same place). Nothing is looked up.
+    if (run != straight.end() && i == run->first + 1) {
+      i = run->last;
+      ++run;
       p_cell = false;
       continue;
     }
@@ -435,6 +482,7 @@ struct Scratch {
   std::vector<double> cum, ctrl_s, bad;
   std::vector<int> level, next_level;
   std::vector<Sample> pts, hybrid, clean;
+  std::vector<StraightRun> no_runs;  // (stays empty)
   SimplifyBuffers simplify;
   Spans spans;
   Basis basis;
@@ -516,7 +564,16 @@ std::vector<Pose2D> smooth_path(const Polyline2D& route_in, const CostMap& cost,
 std::vector<Pose2D> smooth_path(const Polyline2D& route_in, const CostMap& cost,
                                 const SmoothingConfig& cfg, const ObstacleModel& obstacles,
                                 SmoothingReport* report, const ClearanceField* clearance) {
+  thread_local std::vector<StraightRun> runs;
+  return smooth_path(route_in, cost, cfg, obstacles, report, clearance, &runs);
+}
+
+std::vector<Pose2D> smooth_path(const Polyline2D& route_in, const CostMap& cost,
+                                const SmoothingConfig& cfg, const ObstacleModel& obstacles,
+                                SmoothingReport* report, const ClearanceField* clearance,
+                                std::vector<StraightRun>* straight) {
   check_config(cfg);
+  straight->clear();
   SmoothingReport local_report;
   SmoothingReport& rep = report ? *report : local_report;
   rep = SmoothingReport{};
@@ -554,11 +611,11 @@ std::vector<Pose2D> smooth_path(const Polyline2D& route_in, const CostMap& cost,
   bool lethal = false;
   for (int iter = 0;; ++iter) {
     place_controls(simp, cum, spacing_at, &w.ctrl, &w.ctrl_s);
-    Resampler resampler(step, &w.pts);
+    Resampler resampler(step, &w.pts, straight);
     spline_samples(w.ctrl, w.ctrl_s, sample_step, true, check.field, &w.basis,
                    [&](const Sample& s) { resampler.feed(s); });
     resampler.finish();
-    unsafe_places(w.pts, simp, cum, cost, cfg, check, true, &lethal, &w.bad);
+    unsafe_places(w.pts, *straight, simp, cum, cost, cfg, check, true, &lethal, &w.bad);
     if (w.bad.empty() || iter >= cfg.max_repair_iterations) break;
     ++rep.repair_iterations;
     w.next_level = level;
@@ -578,10 +635,11 @@ std::vector<Pose2D> smooth_path(const Polyline2D& route_in, const CostMap& cost,
     rep.local_fallbacks = static_cast<int>(w.spans.size());
     splice_route(w.pts, simp, cum, w.spans, &w.hybrid, &w.clean);
     resample_samples(w.clean, step, true, &w.pts);
-    unsafe_places(w.pts, simp, cum, cost, cfg, check, false, &lethal, &w.bad);
+    straight->clear();  // (the resampled samples carry no chords)
+    unsafe_places(w.pts, w.no_runs, simp, cum, cost, cfg, check, false, &lethal, &w.bad);
   }
   rep.safe = !lethal;
-  return to_poses(w.pts);
+  return to_poses(w.pts, *straight);
 }
 
 std::size_t smoothing_scratch_bytes() { return scratch().bytes(); }

@@ -10,6 +10,7 @@
 
 #include "agronav/core/grid.hpp"
 #include "agronav/core/types.hpp"
+#include "agronav/planning/smoothing.hpp"  // StraightRun
 
 namespace agronav {
 
@@ -75,6 +76,13 @@ std::vector<Eigen::Vector2d> find_cusps(const std::vector<Pose2D>& poses);
 /// The same, and the path's length in the same pass over the poses (the sum of its steps in
 /// order, bit for bit what finish_ok computes) [m].
 std::vector<Eigen::Vector2d> find_cusps(const std::vector<Pose2D>& poses, double* length_m);
+/// The same, told which stretches of the poses are straight (smooth_path's straight runs, each
+/// pose index in order): inside one, every step is taken as parallel to the one before without
+/// testing it (the length is still summed over every step). Gives what the overload above gives
+/// for poses whose runs are what smooth_path reported.
+std::vector<Eigen::Vector2d> find_cusps(const std::vector<Pose2D>& poses,
+                                        const std::vector<StraightRun>& straight,
+                                        double* length_m);
 
 /// The smallest turning radius along the poses (arc length over the change of yaw across each
 /// 0.3 m of path), and where it is; infinity on a straight path [m].

@@ -45,6 +45,13 @@ struct SmoothingReport {
   bool safe = true;           ///< false: the output still touches an obstacle cell
 };
 
+/// Poses first … last of a smoothed path that lie along one straight stretch of its curve (the
+/// clear chords of collinear, evenly spaced controls): they run along one line in order, every
+/// pose strictly between them with the same yaw. Runs are in order and do not overlap.
+struct StraightRun {
+  std::size_t first = 0, last = 0;
+};
+
 /// Douglas–Peucker that also keeps a point wherever the shortcut that would drop it touches a
 /// blocked cell (segment_is_free under the obstacle model): the result is never less safe than
 /// the input.
@@ -82,6 +89,14 @@ std::vector<Pose2D> smooth_path(const Polyline2D& route, const CostMap& cost,
 std::vector<Pose2D> smooth_path(const Polyline2D& route, const CostMap& cost,
                                 const SmoothingConfig& config, const ObstacleModel& obstacles,
                                 SmoothingReport* report, const ClearanceField* clearance);
+
+/// The same, and in *straight (cleared first; its capacity is kept, so a caller that reuses it
+/// does not allocate) the straight runs of the poses, for find_cusps. Where the smoother fell back
+/// to the unsmoothed route it reports no runs.
+std::vector<Pose2D> smooth_path(const Polyline2D& route, const CostMap& cost,
+                                const SmoothingConfig& config, const ObstacleModel& obstacles,
+                                SmoothingReport* report, const ClearanceField* clearance,
+                                std::vector<StraightRun>* straight);
 
 /// Bytes held by this thread's smoothing scratch buffers (they grow to the longest route seen and
 /// are reused afterwards).
