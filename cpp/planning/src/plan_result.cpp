@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -224,8 +225,10 @@ std::vector<Eigen::Vector2d> find_cusps(const std::vector<Pose2D>& poses,
   std::size_t k = 0;
   while (k + 2 < n) {
     if (run_end < k) {
-      run_end = k;
-      while (run_end + 1 < steps && parallel[run_end + 1]) ++run_end;
+      // The next step not parallel to the one before (memchr: parallel holds 0 or 1).
+      const void* stop = k + 1 < steps ? std::memchr(parallel + k + 1, 0, steps - k - 1) : nullptr;
+      run_end = stop ? static_cast<std::size_t>(static_cast<const char*>(stop) - parallel) - 1
+                     : steps - 1;
     }
     if (run_end > k && outside(run_end + 1, k)) {
       // Along the run the distance from pose k + 1 to pose run_end + 1 only shrinks as k grows:
@@ -245,7 +248,18 @@ std::vector<Eigen::Vector2d> find_cusps(const std::vector<Pose2D>& poses,
     }
     if (hit == 0) {
       far = std::max(far, k + 2);
-      while (far + 1 < n && sum[far] - sum[k] < reverse_chord) ++far;
+      // The first far on whose step the chord sum from k reaches reverse_chord: sum never
+      // decreases, so the test holds up to it and fails from it on; found by doubling strides
+      // and halving them (a straight adds 1e-8 a step: a scan would walk all of it).
+      auto below = [&](std::size_t m) { return sum[m] - sum[k] < reverse_chord; };
+      if (far + 1 < n && below(far)) {
+        std::size_t lo = far, stride = 1;  // below(lo)
+        while (lo + stride + 1 < n && below(lo + stride)) lo += stride, stride *= 2;
+        for (; stride > 1; stride /= 2) {
+          if (lo + stride / 2 + 1 < n && below(lo + stride / 2)) lo += stride / 2;
+        }
+        far = lo + 1;  // (below(lo), and lo + 1 fails the test or is n − 1)
+      }
       // No step before `far` turns beyond kReverse from step k, so when a pose between k + 1
       // and far lies outside the window (the window closes before it), k starts no reversal.
       bool reachable = far + 1 < n;

@@ -89,14 +89,20 @@ class Resampler {
     }
     const double len = (in.p - prev_.p).norm();
     if (len > 0.0 && acc_ + len >= next_) {
-      const std::size_t first = out_->size();
+      std::vector<Sample>& out = *out_;
+      const std::size_t first = out.size();
       const int chord = prev_.chord;
+      // (Locals: the stores into out cannot then be taken to change them.)
+      const Eigen::Vector2d p0 = prev_.p, d = in.p - prev_.p;
+      const double s0 = prev_.s, ds = in.s - prev_.s, acc = acc_, step = step_;
+      double next = next_;
       do {
-        const double t = (next_ - acc_) / len;
-        out_->push_back({prev_.p + t * (in.p - prev_.p), prev_.s + t * (in.s - prev_.s), chord});
-        next_ += step_;
-      } while (acc_ + len >= next_);
-      note_run(first, out_->size() - 1, chord);
+        const double t = (next - acc) / len;
+        out.push_back({p0 + t * d, s0 + t * ds, chord});
+        next += step;
+      } while (acc + len >= next);
+      next_ = next;
+      note_run(first, out.size() - 1, chord);
     }
     acc_ += len;
     prev_ = in;
@@ -482,6 +488,7 @@ struct Scratch {
   std::vector<double> cum, ctrl_s, bad;
   std::vector<int> level, next_level;
   std::vector<Sample> pts, hybrid, clean;
+  std::vector<StraightRun> runs;     // for callers that do not ask for them
   std::vector<StraightRun> no_runs;  // (stays empty)
   SimplifyBuffers simplify;
   Spans spans;
@@ -491,7 +498,7 @@ struct Scratch {
     auto b = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
     return b(route) + b(simp) + b(ctrl) + b(cum) + b(ctrl_s) + b(bad) + b(level) +
            b(next_level) + b(pts) + b(hybrid) + b(clean) + b(simplify.keep) + b(simplify.stack) +
-           b(spans) + basis.bytes();
+           b(spans) + b(runs) + basis.bytes();
   }
 };
 
@@ -564,8 +571,7 @@ std::vector<Pose2D> smooth_path(const Polyline2D& route_in, const CostMap& cost,
 std::vector<Pose2D> smooth_path(const Polyline2D& route_in, const CostMap& cost,
                                 const SmoothingConfig& cfg, const ObstacleModel& obstacles,
                                 SmoothingReport* report, const ClearanceField* clearance) {
-  thread_local std::vector<StraightRun> runs;
-  return smooth_path(route_in, cost, cfg, obstacles, report, clearance, &runs);
+  return smooth_path(route_in, cost, cfg, obstacles, report, clearance, &scratch().runs);
 }
 
 std::vector<Pose2D> smooth_path(const Polyline2D& route_in, const CostMap& cost,

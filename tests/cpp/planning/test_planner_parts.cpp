@@ -364,5 +364,66 @@ TEST(Smoothing, TheClearanceFieldGivesTheSamePosesAsTheWalk) {
   EXPECT_GT(repaired, 5);  // the random routes run through the clutter
 }
 
+TEST(Smoothing, StraightRunsLieOnClearLinesAndFindCuspsAgreesWithAndWithoutThem) {
+  std::mt19937_64 rng(17);
+  const CostMap m = cluttered_map(&rng);
+  const ClearanceField field(m, ObstacleModel{});
+  std::uniform_real_distribution<double> x(0.0, 10.0), y(1.5, 9.0);
+  std::vector<StraightRun> runs{{7, 9}};  // (cleared by smooth_path)
+  std::size_t in_runs = 0, poses_total = 0;
+  int repaired = 0;
+  for (int k = 0; k < 200; ++k) {
+    Polyline2D route{{x(rng), y(rng)}};
+    for (int j = 0; j < 3; ++j) route.emplace_back(x(rng), y(rng));
+    SmoothingReport ra, rb;
+    const auto a = smooth_path(route, m, {}, {}, &ra, &field);
+    const auto b = smooth_path(route, m, {}, {}, &rb, &field, &runs);
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      ASSERT_EQ(a[i].x, b[i].x);
+      ASSERT_EQ(a[i].y, b[i].y);
+      ASSERT_EQ(a[i].yaw_rad, b[i].yaw_rad);
+    }
+    repaired += ra.repair_iterations > 0;
+    if (rb.local_fallbacks > 0) {
+      EXPECT_TRUE(runs.empty());
+    }
+    std::size_t prev_last = 0;
+    for (std::size_t r = 0; r < runs.size(); ++r) {
+      const StraightRun& run = runs[r];
+      ASSERT_LT(run.first, run.last);
+      ASSERT_LT(run.last, b.size());
+      if (r > 0) {
+        ASSERT_GT(run.first, prev_last) << "runs in order, disjoint";
+      }
+      prev_last = run.last;
+      const Eigen::Vector2d p0(b[run.first].x, b[run.first].y), p1(b[run.last].x, b[run.last].y);
+      const Eigen::Vector2d u = (p1 - p0).normalized();
+      for (std::size_t i = run.first; i <= run.last; ++i) {
+        const Eigen::Vector2d p(b[i].x, b[i].y);
+        EXPECT_LT(std::abs(cross2(u, p - p0)), 1e-9) << "on the run's line";
+        if (i > run.first) {
+          const Eigen::Vector2d q(b[i - 1].x, b[i - 1].y);
+          EXPECT_GT((p - q).dot(u), 0.0) << "in order along it";
+          EXPECT_TRUE(segment_is_free(m, q, p, ObstacleModel{})) << "clear of obstacles";
+        }
+        if (i > run.first + 1 && i < run.last) {
+          EXPECT_EQ(b[i].yaw_rad, b[run.first + 1].yaw_rad);
+        }
+      }
+      in_runs += run.last - run.first + 1;
+    }
+    poses_total += b.size();
+    double with = 0.0, without = 0.0;
+    const auto cusps_with = find_cusps(b, runs, &with);
+    const auto cusps_without = find_cusps(b, &without);
+    EXPECT_EQ(with, without);
+    ASSERT_EQ(cusps_with.size(), cusps_without.size());
+    for (std::size_t i = 0; i < cusps_with.size(); ++i) EXPECT_EQ(cusps_with[i], cusps_without[i]);
+  }
+  EXPECT_GT(repaired, 5);               // some routes run through the clutter
+  EXPECT_GT(in_runs * 25, poses_total);  // and straights were found (6 % of the poses here)
+}
+
 }  // namespace
 }  // namespace agronav

@@ -78,6 +78,20 @@ TEST(QueryAllocations, SmootherAllocatesOnlyItsResultAfterWarmUp) {
     EXPECT_EQ(during, 1) << "the returned poses are the only allocation";
   }
   EXPECT_EQ(smoothing_scratch_bytes(), scratch);
+  // The same with the straight runs reported into a buffer the caller keeps.
+  std::vector<StraightRun> runs;
+  for (const auto& route : joined) smooth_path(route, scene.map->cost, {}, {}, nullptr, &field, &runs);
+  const std::size_t runs_capacity = runs.capacity();
+  ASSERT_GT(runs_capacity, 0u);
+  for (const auto& route : joined) {
+    const long long before = g_allocations.load();
+    const auto poses = smooth_path(route, scene.map->cost, {}, {}, nullptr, &field, &runs);
+    const long long during = g_allocations.load() - before;
+    ASSERT_FALSE(runs.empty());
+    EXPECT_EQ(during, 1) << "the returned poses are the only allocation";
+  }
+  EXPECT_EQ(runs.capacity(), runs_capacity);
+  EXPECT_EQ(smoothing_scratch_bytes(), scratch);
 }
 
 TEST(QueryAllocations, PlannerScratchAndAllocationsStayConstantOver1000Queries) {
