@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -293,13 +294,16 @@ void RouteGraph::append_chain(int ci, double s0, double s1, Polyline2D* out) con
     const double t = len > 0.0 ? std::clamp((sv - c.s[i - 1]) / len, 0.0, 1.0) : 0.0;
     return Eigen::Vector2d(c.pts[i - 1] + t * (c.pts[i] - c.pts[i - 1]));
   };
-  if (s1 >= s0) {
-    for (std::size_t i = 0; i < c.s.size(); ++i) {
-      if (c.s[i] > s0 && c.s[i] < s1) out->push_back(c.pts[i]);
-    }
-  } else {
-    for (std::size_t i = c.s.size(); i-- > 0;) {
-      if (c.s[i] < s0 && c.s[i] > s1) out->push_back(c.pts[i]);
+  // The chain's points strictly between s0 and s1 (c.s never decreases: they are one range).
+  const double lo_s = std::min(s0, s1), hi_s = std::max(s0, s1);
+  const std::size_t lo = std::upper_bound(c.s.begin(), c.s.end(), lo_s) - c.s.begin();
+  const std::size_t hi = std::lower_bound(c.s.begin() + lo, c.s.end(), hi_s) - c.s.begin();
+  if (lo < hi) {
+    if (s1 >= s0) {
+      out->insert(out->end(), c.pts.begin() + lo, c.pts.begin() + hi);
+    } else {
+      out->insert(out->end(), std::make_reverse_iterator(c.pts.begin() + hi),
+                  std::make_reverse_iterator(c.pts.begin() + lo));
     }
   }
   out->push_back(at(s1));
