@@ -183,12 +183,12 @@ std::vector<Eigen::Vector2d> find_cusps(const std::vector<Pose2D>& poses,
       ++run;
       if (j < end) {
         double sj = sum[j - 1];
+        std::memset(parallel + j, 1, end - j);
         for (; j < end; ++j) {
           const double dx = q[j + 1].x - q[j].x, dy = q[j + 1].y - q[j].y;
           length += std::sqrt(dx * dx + dy * dy);
           sj += 1e-8;
           sum[j] = sj;
-          parallel[j] = 1;
         }
         --j;  // the last step of the run becomes the step before
         px = q[j + 1].x - q[j].x, py = q[j + 1].y - q[j].y, p2 = px * px + py * py;

@@ -316,7 +316,9 @@ std::vector<Pose2D> to_poses(const std::vector<Sample>& pts,
     // Poses run.first + 1 … run.last − 1 have both neighbours on the run's line: their tangents
     // are parallel (to rounding), and the test above would reuse the yaw of the first of them.
     for (; i + 1 < n && i <= run.first + 1; ++i) pose(i, i - 1, i + 1);
-    for (; i + 1 < n && i < run.last; ++i) out[i] = {in[i].p.x(), in[i].p.y(), last_yaw};
+    const std::size_t end = std::min(run.last, n - 1);
+    const double yaw = last_yaw;
+    for (; i < end; ++i) out[i] = {in[i].p.x(), in[i].p.y(), yaw};
   }
   for (; i + 1 < n; ++i) pose(i, i - 1, i + 1);
   pose(n - 1, n - 2, n - 1);
