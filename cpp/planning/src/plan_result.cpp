@@ -184,6 +184,20 @@ std::vector<Eigen::Vector2d> find_cusps(const std::vector<Pose2D>& poses,
       if (j < end) {
         double sj = sum[j - 1];
         std::memset(parallel + j, 1, end - j);
+        // Two steps at a time, their two square roots in one packet (the same sums of squares,
+        // the same correctly rounded roots, added in order: the same length).
+        for (; j + 1 < end; j += 2) {
+          const Eigen::Array2d a0(q[j].x, q[j].y), a1(q[j + 1].x, q[j + 1].y),
+              a2(q[j + 2].x, q[j + 2].y);
+          const Eigen::Array2d d0 = (a1 - a0).square(), d1 = (a2 - a1).square();
+          const Eigen::Array2d l = Eigen::Array2d(d0.x() + d0.y(), d1.x() + d1.y()).sqrt();
+          length += l.x();
+          length += l.y();
+          sj += 1e-8;
+          sum[j] = sj;
+          sj += 1e-8;
+          sum[j + 1] = sj;
+        }
         for (; j < end; ++j) {
           const double dx = q[j + 1].x - q[j].x, dy = q[j + 1].y - q[j].y;
           length += std::sqrt(dx * dx + dy * dy);
