@@ -556,10 +556,18 @@ bool Planner::Impl::smooth(Polyline2D full, const Ends& e, bool unknown,
   // goal are part of the route: B-spline controls on them keep the path's ends along the yaws.
   append(&full, {Eigen::Vector2d(e.goal.x, e.goal.y)});
   if (config.min_turning_radius_m > 0.0) round_turns(model, &full, r);
-  double length = 0.0;
-  for (std::size_t i = 1; i < full.size(); ++i) length += (full[i] - full[i - 1]).norm();
-  const double poses = length / config.smoothing.resample_step_m;
-  if (!(poses <= static_cast<double>(config.max_poses))) {
+  // The route's length bounds the poses. |dx| + |dy| over its pieces bounds the length (far
+  // beyond the rounding: the 1e-9): the square roots of the exact length are taken only when
+  // that bound is not clearly within max_poses.
+  double bound = 0.0;
+  for (std::size_t i = 1; i < full.size(); ++i) {
+    bound += std::abs(full[i].x() - full[i - 1].x()) + std::abs(full[i].y() - full[i - 1].y());
+  }
+  const double step = config.smoothing.resample_step_m;
+  const double max_poses = static_cast<double>(config.max_poses);
+  const double length = bound * (1.0 + 1e-9) / step <= max_poses ? 0.0 : polyline_length(full);
+  const double poses = length / step;
+  if (!(poses <= max_poses)) {
     r->times.smoothing_ms = ms_since(t0);
     r->status = PlanStatus::kLimitExceeded;
     r->message = "the route is " + detail::format_double(std::round(length)) + " m long: about " +

@@ -31,7 +31,7 @@ void dedupe_into(const Polyline2D& line, Polyline2D* out) {
   out->clear();
   for (const auto& p : line) {
     if (!p.allFinite()) throw std::invalid_argument("path: a route point is not finite");
-    if (out->empty() || (p - out->back()).norm() > 1e-9) out->push_back(p);
+    if (out->empty() || (p - out->back()).squaredNorm() > 1e-18) out->push_back(p);
   }
 }
 
