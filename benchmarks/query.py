@@ -9,7 +9,7 @@
    same Planner (same map, cost map, obstacle model and via points), and by pyastar2d on the same
    cost map (NavFn cell weights, leg by leg) when it is installed. Prints p50/p90/p99/max, agronav's
    stage breakdown, the ratios, the map build time per million points and the peak RSS.
-   ``lio_sam`` is the SLAM-like feature map; ``lio_sam_sparse_ground`` is that cloud with 90 % of
+   ``lio_sam`` is the SLAM-like feature map; ``lio_sam_sparse_ground`` is that cloud with 70 % of
    its ground points dropped (points within 0.15 m of the lowest point of their 1 m cell), so
    that much of the ground is unknown; ``slam`` is a LIO-SAM map of an apple block as saved
    (sparse ground with empty cells, noisy trunks, far structures). The SLAM-like maps are planned
