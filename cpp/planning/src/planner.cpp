@@ -611,8 +611,8 @@ void Planner::Impl::round_turns(const ObstacleModel& model, Polyline2D* route,
   }
 }
 
-/// The path's length (the poses' straight runs spare find_cusps their tests); cusps, turns tighter than min_turning_radius_m and narrow corridors, as
-/// warnings.
+/// The path's length (the poses' straight runs spare find_cusps their tests); cusps, turns
+/// tighter than min_turning_radius_m and narrow corridors, as warnings.
 void Planner::Impl::report_path(const std::vector<StraightRun>& straight, PlanResult* r) const {
   const std::vector<Eigen::Vector2d> cusps = find_cusps(r->poses, straight, &r->length_m);
   r->cusps = static_cast<int>(cusps.size());

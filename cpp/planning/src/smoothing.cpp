@@ -2,7 +2,10 @@
 // One pass of the smoother evaluates the B-spline, resamples it and checks it as one stream of
 // samples, on per-thread scratch buffers that are reused across queries (after the first query of
 // a thread the only allocation is the returned poses). The safety check looks up a precomputed
-// clearance field where one is given and walks the cost map only next to obstacles.
+// clearance field where one is given and walks the cost map only next to obstacles. The samples
+// on clear straight chords (most of a route's, along the corridors) are recorded as straight
+// runs as they are emitted: the check, the yaw and find_cusps pass over them without testing
+// each pose.
 #include "agronav/planning/smoothing.hpp"
 
 #include <algorithm>
@@ -490,8 +493,7 @@ struct Scratch {
   std::vector<double> cum, ctrl_s, bad;
   std::vector<int> level, next_level;
   std::vector<Sample> pts, hybrid, clean;
-  std::vector<StraightRun> runs;     // for callers that do not ask for them
-  std::vector<StraightRun> no_runs;  // (stays empty)
+  std::vector<StraightRun> runs;  // for callers that do not ask for them
   SimplifyBuffers simplify;
   Spans spans;
   Basis basis;
@@ -644,7 +646,7 @@ std::vector<Pose2D> smooth_path(const Polyline2D& route_in, const CostMap& cost,
     splice_route(w.pts, simp, cum, w.spans, &w.hybrid, &w.clean);
     resample_samples(w.clean, step, true, &w.pts);
     straight->clear();  // (the resampled samples carry no chords)
-    unsafe_places(w.pts, w.no_runs, simp, cum, cost, cfg, check, false, &lethal, &w.bad);
+    unsafe_places(w.pts, *straight, simp, cum, cost, cfg, check, false, &lethal, &w.bad);
   }
   rep.safe = !lethal;
   return to_poses(w.pts, *straight);

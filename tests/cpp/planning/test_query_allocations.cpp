@@ -80,7 +80,9 @@ TEST(QueryAllocations, SmootherAllocatesOnlyItsResultAfterWarmUp) {
   EXPECT_EQ(smoothing_scratch_bytes(), scratch);
   // The same with the straight runs reported into a buffer the caller keeps.
   std::vector<StraightRun> runs;
-  for (const auto& route : joined) smooth_path(route, scene.map->cost, {}, {}, nullptr, &field, &runs);
+  for (const auto& route : joined) {
+    smooth_path(route, scene.map->cost, {}, {}, nullptr, &field, &runs);
+  }
   const std::size_t runs_capacity = runs.capacity();
   ASSERT_GT(runs_capacity, 0u);
   for (const auto& route : joined) {
