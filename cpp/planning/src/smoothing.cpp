@@ -38,6 +38,26 @@ void dedupe_into(const Polyline2D& line, Polyline2D* out) {
   }
 }
 
+/// Drops, in place, the points of a line without repeated points that lie on the straight from
+/// the point kept before them to the point after (the step after turning from the straight so far
+/// by less than 1e-12 rad, ahead): the graph's corridors are chains of collinear points a few
+/// decimetres apart, which Douglas–Peucker would otherwise scan once per level of its recursion.
+/// Every point dropped lies within about 1e-11 of its straight's length from it.
+void drop_straight_inner(Polyline2D* line_io) {
+  Polyline2D& line = *line_io;
+  if (line.size() < 3) return;
+  // line[0 … kept] is the output so far; line[kept] is always the input point before line[i].
+  std::size_t kept = 1;
+  for (std::size_t i = 2; i < line.size(); ++i) {
+    const Eigen::Vector2d d0 = line[kept] - line[kept - 1], d1 = line[i] - line[kept];
+    const double cross = d0.x() * d1.y() - d0.y() * d1.x();
+    const bool inner =
+        d0.dot(d1) > 0.0 && cross * cross <= 1e-24 * d0.squaredNorm() * d1.squaredNorm();
+    line[inner ? kept : ++kept] = line[i];  // inner: the straight runs on to line[i]
+  }
+  line.resize(kept + 1);
+}
+
 Polyline2D dedupe(const Polyline2D& line) {
   Polyline2D out;
   out.reserve(line.size());
@@ -589,6 +609,7 @@ std::vector<Pose2D> smooth_path(const Polyline2D& route_in, const CostMap& cost,
   rep = SmoothingReport{};
   Scratch& w = scratch();
   dedupe_into(route_in, &w.route);
+  drop_straight_inner(&w.route);
   const Polyline2D& route = w.route;
   if (route.empty()) throw std::invalid_argument("smoothing: the route is empty");
   if (route.size() == 1) return {Pose2D{route[0].x(), route[0].y(), 0.0}};

@@ -425,5 +425,34 @@ TEST(Smoothing, StraightRunsLieOnClearLinesAndFindCuspsAgreesWithAndWithoutThem)
   EXPECT_GT(in_runs * 25, poses_total);  // and straights were found (6 % of the poses here)
 }
 
+TEST(Smoothing, ARouteGivenEveryFewDecimetresGivesThePosesOfItsCorners) {
+  // The graph hands the smoother its corridors as chains of collinear points: the smoother
+  // drops them before Douglas-Peucker, and the path is the one of the corners alone.
+  GridGeometry g;
+  g.width = g.height = 400;
+  g.resolution_m = 0.05;
+  const CostMap m(g, cost::kFree);
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> xy(1.0, 19.0), gap(0.1, 0.4);
+  for (int k = 0; k < 100; ++k) {
+    Polyline2D corners{{xy(rng), xy(rng)}}, dense{corners[0]};
+    for (int j = 0; j < 4; ++j) {
+      corners.emplace_back(xy(rng), xy(rng));
+      const Eigen::Vector2d a = corners[corners.size() - 2], b = corners.back();
+      const double len = (b - a).norm();
+      for (double s = gap(rng); s < len; s += gap(rng)) dense.push_back(a + (s / len) * (b - a));
+      dense.push_back(b);
+    }
+    const auto from_corners = smooth_path(corners, m);
+    const auto from_dense = smooth_path(dense, m);
+    ASSERT_EQ(from_corners.size(), from_dense.size()) << "route " << k;
+    for (std::size_t i = 0; i < from_corners.size(); ++i) {
+      ASSERT_EQ(from_corners[i].x, from_dense[i].x) << "route " << k << ", pose " << i;
+      ASSERT_EQ(from_corners[i].y, from_dense[i].y);
+      ASSERT_EQ(from_corners[i].yaw_rad, from_dense[i].yaw_rad);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace agronav
