@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -127,6 +128,12 @@ std::vector<Eigen::Vector2d> find_cusps(const std::vector<Pose2D>& poses) {
 }
 
 std::vector<Eigen::Vector2d> find_cusps(const std::vector<Pose2D>& poses, double* length_m) {
+  return find_cusps(poses, {}, length_m);
+}
+
+std::vector<Eigen::Vector2d> find_cusps(const std::vector<Pose2D>& poses,
+                                        const std::vector<StraightRun>& straight,
+                                        double* length_m) {
   constexpr double kWindow_m = 0.5;
   const double kReverse = 0.75 * M_PI, kKink = 0.5 * M_PI;
   const std::size_t n = poses.size();
@@ -167,7 +174,41 @@ std::vector<Eigen::Vector2d> find_cusps(const std::vector<Pose2D>& poses, double
   double length = std::sqrt(p2);
   sum[0] = 0.0;
   parallel[0] = 0;
+  auto run = straight.begin();
   for (std::size_t j = 1; j < steps; ++j) {
+    if (run != straight.end() && j == run->first + 1) {
+      // Steps first + 1 … last − 1 of a straight run and the step before each lie on its line:
+      // parallel, as the test below would find (to rounding); only their lengths are summed.
+      const std::size_t end = std::min(run->last, steps);  // (steps up to pose last)
+      ++run;
+      if (j < end) {
+        double sj = sum[j - 1];
+        std::memset(parallel + j, 1, end - j);
+        // Two steps at a time, their two square roots in one packet (the same sums of squares,
+        // the same correctly rounded roots, added in order: the same length).
+        for (; j + 1 < end; j += 2) {
+          const Eigen::Array2d a0(q[j].x, q[j].y), a1(q[j + 1].x, q[j + 1].y),
+              a2(q[j + 2].x, q[j + 2].y);
+          const Eigen::Array2d d0 = (a1 - a0).square(), d1 = (a2 - a1).square();
+          const Eigen::Array2d l = Eigen::Array2d(d0.x() + d0.y(), d1.x() + d1.y()).sqrt();
+          length += l.x();
+          length += l.y();
+          sj += 1e-8;
+          sum[j] = sj;
+          sj += 1e-8;
+          sum[j + 1] = sj;
+        }
+        for (; j < end; ++j) {
+          const double dx = q[j + 1].x - q[j].x, dy = q[j + 1].y - q[j].y;
+          length += std::sqrt(dx * dx + dy * dy);
+          sj += 1e-8;
+          sum[j] = sj;
+        }
+        --j;  // the last step of the run becomes the step before
+        px = q[j + 1].x - q[j].x, py = q[j + 1].y - q[j].y, p2 = px * px + py * py;
+        continue;
+      }
+    }
     const double dx = q[j + 1].x - q[j].x, dy = q[j + 1].y - q[j].y, d2 = dx * dx + dy * dy;
     length += std::sqrt(d2);
     const double dot = dx * px + dy * py, cross = dx * py - dy * px;
@@ -198,11 +239,18 @@ std::vector<Eigen::Vector2d> find_cusps(const std::vector<Pose2D>& poses, double
   std::size_t k = 0;
   while (k + 2 < n) {
     if (run_end < k) {
-      run_end = k;
-      while (run_end + 1 < steps && parallel[run_end + 1]) ++run_end;
+      // The next step not parallel to the one before (memchr: parallel holds 0 or 1).
+      const void* stop = k + 1 < steps ? std::memchr(parallel + k + 1, 0, steps - k - 1) : nullptr;
+      run_end = stop ? static_cast<std::size_t>(static_cast<const char*>(stop) - parallel) - 1
+                     : steps - 1;
     }
     if (run_end > k && outside(run_end + 1, k)) {
-      ++k;
+      // Along the run the distance from pose k + 1 to pose run_end + 1 only shrinks as k grows:
+      // the k whose window closes before run_end + 1 are a prefix, skipped at once (found from
+      // the run's end: a window is about ten poses, the run often thousands).
+      std::size_t last = run_end - 1;
+      while (last > k && !outside(run_end + 1, last)) --last;
+      k = last + 1;
       continue;
     }
     // Steps k and m (m after k, within the window): a turn beyond kReverse, or beyond kKink
@@ -214,7 +262,18 @@ std::vector<Eigen::Vector2d> find_cusps(const std::vector<Pose2D>& poses, double
     }
     if (hit == 0) {
       far = std::max(far, k + 2);
-      while (far + 1 < n && sum[far] - sum[k] < reverse_chord) ++far;
+      // The first far on whose step the chord sum from k reaches reverse_chord: sum never
+      // decreases, so the test holds up to it and fails from it on; found by doubling strides
+      // and halving them (a straight adds 1e-8 a step: a scan would walk all of it).
+      auto below = [&](std::size_t m) { return sum[m] - sum[k] < reverse_chord; };
+      if (far + 1 < n && below(far)) {
+        std::size_t lo = far, stride = 1;  // below(lo)
+        while (lo + stride + 1 < n && below(lo + stride)) lo += stride, stride *= 2;
+        for (; stride > 1; stride /= 2) {
+          if (lo + stride / 2 + 1 < n && below(lo + stride / 2)) lo += stride / 2;
+        }
+        far = lo + 1;  // (below(lo), and lo + 1 fails the test or is n − 1)
+      }
       // No step before `far` turns beyond kReverse from step k, so when a pose between k + 1
       // and far lies outside the window (the window closes before it), k starts no reversal.
       bool reachable = far + 1 < n;

@@ -2,7 +2,10 @@
 // One pass of the smoother evaluates the B-spline, resamples it and checks it as one stream of
 // samples, on per-thread scratch buffers that are reused across queries (after the first query of
 // a thread the only allocation is the returned poses). The safety check looks up a precomputed
-// clearance field where one is given and walks the cost map only next to obstacles.
+// clearance field where one is given and walks the cost map only next to obstacles. The samples
+// on clear straight chords (most of a route's, along the corridors) are recorded as straight
+// runs as they are emitted: the check, the yaw and find_cusps pass over them without testing
+// each pose.
 #include "agronav/planning/smoothing.hpp"
 
 #include <algorithm>
@@ -31,8 +34,28 @@ void dedupe_into(const Polyline2D& line, Polyline2D* out) {
   out->clear();
   for (const auto& p : line) {
     if (!p.allFinite()) throw std::invalid_argument("path: a route point is not finite");
-    if (out->empty() || (p - out->back()).norm() > 1e-9) out->push_back(p);
+    if (out->empty() || (p - out->back()).squaredNorm() > 1e-18) out->push_back(p);
   }
+}
+
+/// Drops, in place, the points of a line without repeated points that lie on the straight from
+/// the point kept before them to the point after (the step after turning from the straight so far
+/// by less than 1e-12 rad, ahead): the graph's corridors are chains of collinear points a few
+/// decimetres apart, which Douglas–Peucker would otherwise scan once per level of its recursion.
+/// Every point dropped lies within about 1e-11 of its straight's length from it.
+void drop_straight_inner(Polyline2D* line_io) {
+  Polyline2D& line = *line_io;
+  if (line.size() < 3) return;
+  // line[0 … kept] is the output so far; line[kept] is always the input point before line[i].
+  std::size_t kept = 1;
+  for (std::size_t i = 2; i < line.size(); ++i) {
+    const Eigen::Vector2d d0 = line[kept] - line[kept - 1], d1 = line[i] - line[kept];
+    const double cross = d0.x() * d1.y() - d0.y() * d1.x();
+    const bool inner =
+        d0.dot(d1) > 0.0 && cross * cross <= 1e-24 * d0.squaredNorm() * d1.squaredNorm();
+    line[inner ? kept : ++kept] = line[i];  // inner: the straight runs on to line[i]
+  }
+  line.resize(kept + 1);
 }
 
 Polyline2D dedupe(const Polyline2D& line) {
@@ -70,11 +93,15 @@ Eigen::Vector2d point_at(const Polyline2D& line, const std::vector<double>& cum,
 }
 
 /// Resamples a stream of curve samples every `step` of the curve's arc length, the first and the
-/// last sample exact; the route arc length s is interpolated alongside.
+/// last sample exact; the route arc length s is interpolated alongside. The output samples whose
+/// step from the one before lies on clear chords of adjacent straight intervals (see
+/// unsafe_places) go to *runs as straight runs.
 class Resampler {
  public:
-  Resampler(double step, std::vector<Sample>* out) : step_(step), next_(step), out_(out) {
+  Resampler(double step, std::vector<Sample>* out, std::vector<StraightRun>* runs)
+      : step_(step), next_(step), out_(out), runs_(runs) {
     out_->clear();
+    runs_->clear();
   }
   /// in.chord ≥ 0: the curve runs straight from in to the next sample fed, along a clear chord.
   void feed(const Sample& in) {
@@ -84,11 +111,21 @@ class Resampler {
       return;
     }
     const double len = (in.p - prev_.p).norm();
-    while (len > 0.0 && acc_ + len >= next_) {
-      const double t = (next_ - acc_) / len;
-      out_->push_back(
-          {prev_.p + t * (in.p - prev_.p), prev_.s + t * (in.s - prev_.s), prev_.chord});
-      next_ += step_;
+    if (len > 0.0 && acc_ + len >= next_) {
+      std::vector<Sample>& out = *out_;
+      const std::size_t first = out.size();
+      const int chord = prev_.chord;
+      // (Locals: the stores into out cannot then be taken to change them.)
+      const Eigen::Vector2d p0 = prev_.p, d = in.p - prev_.p;
+      const double s0 = prev_.s, ds = in.s - prev_.s, acc = acc_, step = step_;
+      double next = next_;
+      do {
+        const double t = (next - acc) / len;
+        out.push_back({p0 + t * d, s0 + t * ds, chord});
+        next += step;
+      } while (acc + len >= next);
+      next_ = next;
+      note_run(first, out.size() - 1, chord);
     }
     acc_ += len;
     prev_ = in;
@@ -100,13 +137,38 @@ class Resampler {
     if ((out.back().p - prev_.p).norm() > 1e-12 || out.size() == 1) {
       out.push_back({prev_.p, prev_.s});
     }
-    if (out.size() == 2 && (out[0].p - out[1].p).norm() <= 1e-12) out.pop_back();
+    if (out.size() == 2 && (out[0].p - out[1].p).norm() <= 1e-12) {
+      out.pop_back();
+      runs_->clear();
+    }
   }
 
  private:
+  /// Samples first … last were emitted on chord `chord` (−1: not a clear chord). The step into
+  /// each one lies on clear chords when both it and the sample before carry chords of the same
+  /// or adjacent intervals: those of the same chord do among themselves, the first one when the
+  /// sample before it does.
+  void note_run(std::size_t first, std::size_t last, int chord) {
+    if (chord < 0) {
+      last_chord_ = -1;
+      return;
+    }
+    const std::size_t from =
+        last_chord_ >= 0 && chord - last_chord_ <= 1 ? first - 1 : first;  // (first ≥ 1)
+    last_chord_ = chord;
+    if (from == last) return;  // one sample: no step
+    if (!runs_->empty() && runs_->back().last == from) {
+      runs_->back().last = last;
+    } else {
+      runs_->push_back({from, last});
+    }
+  }
+
   double step_, next_, acc_ = 0.0;
   Sample prev_{Eigen::Vector2d::Zero(), 0.0, -1};
+  int last_chord_ = -1;  ///< the chord of the last sample emitted
   std::vector<Sample>* out_;
+  std::vector<StraightRun>* runs_;
 };
 
 /// Controls closer to collinear and evenly spaced than this count as such [m].
@@ -240,7 +302,10 @@ void resample_samples(const std::vector<Sample>& in, double step, bool keep_corn
   if (out.size() == 2 && (out[0].p - out[1].p).norm() <= 1e-12) out.pop_back();
 }
 
-std::vector<Pose2D> to_poses(const std::vector<Sample>& pts) {
+/// The poses of the samples, yaw from the tangent; straight: the samples' straight runs (their
+/// poses strictly inside a run take the yaw of the first one inside it).
+std::vector<Pose2D> to_poses(const std::vector<Sample>& pts,
+                             const std::vector<StraightRun>& straight) {
   const std::size_t n = pts.size();
   if (n < 2) {
     std::vector<Pose2D> poses;
@@ -269,10 +334,21 @@ std::vector<Pose2D> to_poses(const std::vector<Sample>& pts) {
     out[i] = {in[i].p.x(), in[i].p.y(), last_yaw};
   };
   pose(0, 0, 1);
-  for (std::size_t i = 1; i + 1 < n; ++i) pose(i, i - 1, i + 1);
+  std::size_t i = 1;
+  for (const StraightRun& run : straight) {
+    // Poses run.first + 1 … run.last − 1 have both neighbours on the run's line: their tangents
+    // are parallel (to rounding), and the test above would reuse the yaw of the first of them.
+    for (; i + 1 < n && i <= run.first + 1; ++i) pose(i, i - 1, i + 1);
+    const std::size_t end = std::min(run.last, n - 1);
+    const double yaw = last_yaw;
+    for (; i < end; ++i) out[i] = {in[i].p.x(), in[i].p.y(), yaw};
+  }
+  for (; i + 1 < n; ++i) pose(i, i - 1, i + 1);
   pose(n - 1, n - 2, n - 1);
   return poses;
 }
+
+std::vector<Pose2D> to_poses(const std::vector<Sample>& pts) { return to_poses(pts, {}); }
 
 bool cell_blocked(const CostMap& cost, int c, int r, const ObstacleModel& obstacles) {
   return !cost.geometry.in_bounds(c, r) || obstacles.blocks(cost.at(c, r));
@@ -313,10 +389,10 @@ struct SegmentCheck {
 /// Route arc lengths where the curve is unsafe, into *bad: it touches an obstacle cell, or its
 /// cost exceeds the route's cost at the corresponding place by more than the margin (which needs
 /// the route's cost only where the curve's own cost exceeds the margin).
-void unsafe_places(const std::vector<Sample>& pts, const Polyline2D& route,
-                   const std::vector<double>& cum, const CostMap& cost, const SmoothingConfig& cfg,
-                   const SegmentCheck& check, bool check_margin, bool* lethal,
-                   std::vector<double>* bad) {
+void unsafe_places(const std::vector<Sample>& pts, const std::vector<StraightRun>& straight,
+                   const Polyline2D& route, const std::vector<double>& cum, const CostMap& cost,
+                   const SmoothingConfig& cfg, const SegmentCheck& check, bool check_margin,
+                   bool* lethal, std::vector<double>* bad) {
   bad->clear();
   *lethal = false;
   const CellLocator loc(cost.geometry);
@@ -327,12 +403,14 @@ void unsafe_places(const std::vector<Sample>& pts, const Polyline2D& route,
   int pc = 0, pr = 0;
   bool p_in = false;
   bool p_cell = false;  // pc, pr and p_in hold the cell of sample i − 1
+  auto run = straight.begin();
   for (std::size_t i = 0; i < pts.size(); ++i) {
-    // Both ends on clear chords of adjacent straight intervals: the segment lies on them, and the
-    // curve there is the route itself (the route's cost at the same place). Nothing is looked up.
-    const bool on_chords = pts[i].chord >= 0 && i > 0 && pts[i - 1].chord >= 0 &&
-                           pts[i].chord - pts[i - 1].chord <= 1;
-    if (on_chords) {
+    // Both ends on clear chords of adjacent straight intervals (the steps into the samples of a
+    // straight run after its first): the segment lies on them, and the curve there is the route
+    // itself (the route's cost at the same place). Nothing is looked up.
+    if (run != straight.end() && i == run->first + 1) {
+      i = run->last;
+      ++run;
       p_cell = false;
       continue;
     }
@@ -435,6 +513,7 @@ struct Scratch {
   std::vector<double> cum, ctrl_s, bad;
   std::vector<int> level, next_level;
   std::vector<Sample> pts, hybrid, clean;
+  std::vector<StraightRun> runs;  // for callers that do not ask for them
   SimplifyBuffers simplify;
   Spans spans;
   Basis basis;
@@ -443,7 +522,7 @@ struct Scratch {
     auto b = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
     return b(route) + b(simp) + b(ctrl) + b(cum) + b(ctrl_s) + b(bad) + b(level) +
            b(next_level) + b(pts) + b(hybrid) + b(clean) + b(simplify.keep) + b(simplify.stack) +
-           b(spans) + basis.bytes();
+           b(spans) + b(runs) + basis.bytes();
   }
 };
 
@@ -516,12 +595,21 @@ std::vector<Pose2D> smooth_path(const Polyline2D& route_in, const CostMap& cost,
 std::vector<Pose2D> smooth_path(const Polyline2D& route_in, const CostMap& cost,
                                 const SmoothingConfig& cfg, const ObstacleModel& obstacles,
                                 SmoothingReport* report, const ClearanceField* clearance) {
+  return smooth_path(route_in, cost, cfg, obstacles, report, clearance, &scratch().runs);
+}
+
+std::vector<Pose2D> smooth_path(const Polyline2D& route_in, const CostMap& cost,
+                                const SmoothingConfig& cfg, const ObstacleModel& obstacles,
+                                SmoothingReport* report, const ClearanceField* clearance,
+                                std::vector<StraightRun>* straight) {
   check_config(cfg);
+  straight->clear();
   SmoothingReport local_report;
   SmoothingReport& rep = report ? *report : local_report;
   rep = SmoothingReport{};
   Scratch& w = scratch();
   dedupe_into(route_in, &w.route);
+  drop_straight_inner(&w.route);
   const Polyline2D& route = w.route;
   if (route.empty()) throw std::invalid_argument("smoothing: the route is empty");
   if (route.size() == 1) return {Pose2D{route[0].x(), route[0].y(), 0.0}};
@@ -554,11 +642,11 @@ std::vector<Pose2D> smooth_path(const Polyline2D& route_in, const CostMap& cost,
   bool lethal = false;
   for (int iter = 0;; ++iter) {
     place_controls(simp, cum, spacing_at, &w.ctrl, &w.ctrl_s);
-    Resampler resampler(step, &w.pts);
+    Resampler resampler(step, &w.pts, straight);
     spline_samples(w.ctrl, w.ctrl_s, sample_step, true, check.field, &w.basis,
                    [&](const Sample& s) { resampler.feed(s); });
     resampler.finish();
-    unsafe_places(w.pts, simp, cum, cost, cfg, check, true, &lethal, &w.bad);
+    unsafe_places(w.pts, *straight, simp, cum, cost, cfg, check, true, &lethal, &w.bad);
     if (w.bad.empty() || iter >= cfg.max_repair_iterations) break;
     ++rep.repair_iterations;
     w.next_level = level;
@@ -578,10 +666,11 @@ std::vector<Pose2D> smooth_path(const Polyline2D& route_in, const CostMap& cost,
     rep.local_fallbacks = static_cast<int>(w.spans.size());
     splice_route(w.pts, simp, cum, w.spans, &w.hybrid, &w.clean);
     resample_samples(w.clean, step, true, &w.pts);
-    unsafe_places(w.pts, simp, cum, cost, cfg, check, false, &lethal, &w.bad);
+    straight->clear();  // (the resampled samples carry no chords)
+    unsafe_places(w.pts, *straight, simp, cum, cost, cfg, check, false, &lethal, &w.bad);
   }
   rep.safe = !lethal;
-  return to_poses(w.pts);
+  return to_poses(w.pts, *straight);
 }
 
 std::size_t smoothing_scratch_bytes() { return scratch().bytes(); }
