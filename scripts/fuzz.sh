@@ -40,7 +40,9 @@ build_targets=(fuzz_make_seeds "${TARGETS[@]}")
 [ -n "$PLAN" ] || { PLAN=$BUILD/agronav_plan; build_targets+=(agronav_plan); }
 cmake --build "$BUILD" --target "${build_targets[@]}"
 
-export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:allocator_may_return_null=1}
+# allocator_release_to_os_interval_ms: ASan hands freed memory back to the system once a second;
+# without it a long run's RSS creeps past -rss_limit_mb from memory no input holds any more.
+export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:allocator_may_return_null=1:allocator_release_to_os_interval_ms=1000}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 WORK=$BUILD/fuzz-work
 rm -rf "$WORK"

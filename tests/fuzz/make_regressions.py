@@ -72,6 +72,10 @@ def clouds() -> dict[str, bytes]:
         ),
         "binary_truncated.pcd": pcd(100, "binary", good_xyz * 3),
         "ascii_short_lines.pcd": pcd(3, "ascii", b"1 2 3\n4 5\n6 7 8\n"),
+        # PCL ends its header at a line of white space and then read the body with no fields.
+        "blank_header_line.pcd": b" \n" + pcd(2, "ascii", b"1 2 3\n4 5 6\n"),
+        "crlf_blank_header_line.pcd": pcd(2, "ascii", b"1 2 3\n4 5 6\n").replace(
+            b"WIDTH", b"\r\nWIDTH", 1),
         "ascii_garbage_values.pcd": pcd(2, "ascii", b"1 2 3\nx y z\n"),
         "data_unknown.pcd": pcd(1, "zip", good_xyz),
         "lowercase_key.pcd": pcd(1, "ascii", b"1 2 3\n").replace(b"FIELDS", b"FIElDS"),

@@ -81,14 +81,23 @@ struct HeaderLines {
   std::uint64_t body_offset = 0;                ///< first byte after the header
 };
 
-HeaderLines read_header_lines(const std::string& path, std::ifstream& in, const std::string& last) {
+// With `blank_ends`, a line of white space only (not empty) is refused: PCL's PCD reader skips
+// empty lines but ends its header at such a line, and then reads the body with no fields.
+HeaderLines read_header_lines(const std::string& path, std::ifstream& in, const std::string& last,
+                              bool blank_ends = false) {
   constexpr std::uint64_t kMaxHeaderBytes = 1 << 20;
   HeaderLines h;
   std::string line;
+  std::size_t line_no = 0;
   while (std::getline(in, line)) {
+    ++line_no;
     h.body_offset += line.size() + (in.eof() ? 0 : 1);
     if (h.body_offset > kMaxHeaderBytes) fail(path, "no end of the header in its first 1 MiB");
     const auto t = tokens_of(line);
+    if (blank_ends && t.empty() && !line.empty()) {
+      fail(path, "malformed: header line " + std::to_string(line_no) +
+                     " holds only white space (PCL ends the header there)");
+    }
     if (t.empty() || t[0][0] == '#') continue;
     h.lines.push_back(t);
     if (t[0] == last) return h;
@@ -186,7 +195,7 @@ void read_pcd_key(const std::string& path, const std::vector<std::string>& t, Pc
 PcdHeader read_pcd_header(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) fail(path, "cannot be opened");
-  const HeaderLines lines = read_header_lines(path, in, "DATA");
+  const HeaderLines lines = read_header_lines(path, in, "DATA", true);
   PcdHeader h;
   std::vector<std::string> seen;
   for (const auto& t : lines.lines) {
@@ -261,6 +270,7 @@ void check_pcd_binary_start(const std::string& path, const PcdHeader& h) {
   std::string line;
   while (std::getline(lines, line)) {
     const auto t = tokens_of(line);
+    if (t.empty() && !line.empty()) return;  // white space only: PCL stops there
     if (t.empty() || t[0][0] == '#' || t[0].rfind("VERSION", 0) == 0) continue;
     for (const char* key : kKeys) {
       if (t[0].rfind(key, 0) == 0) {
