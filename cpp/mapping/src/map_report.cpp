@@ -2,6 +2,7 @@
 // The quality warnings of a built map: what a field user should look at before driving on it.
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -110,6 +111,37 @@ Placement placement(const TreeRow& of, const Eigen::Vector2d& o, const Eigen::Ve
   return p;
 }
 
+/// Whether row b runs on where row a ends (or the other way): of their nearest two ends, each
+/// lies ahead of the other's end segment, within 25 degrees of its direction and a quarter of the
+/// corridor spacing `s` (plus 5 % of the gap) of its line; the gap between the ends [m], or -1.
+/// Curved rows are judged at their ends, not by their chords.
+double continues(const TreeRow& a, const TreeRow& b, double s) {
+  struct End {
+    Eigen::Vector2d p, out;
+  };
+  auto ends = [](const TreeRow& r) {
+    const auto& l = r.line;
+    const std::size_t n = l.size();
+    return std::array<End, 2>{End{l.front(), (l[0] - l[1]).normalized()},
+                              End{l.back(), (l[n - 1] - l[n - 2]).normalized()}};
+  };
+  const auto ea = ends(a), eb = ends(b);
+  double best = -1.0;
+  const double cos_max = std::cos(25.0 * 3.14159265358979323846 / 180.0);
+  for (const End& x : ea) {
+    for (const End& y : eb) {
+      const Eigen::Vector2d g = y.p - x.p;
+      const double gap = g.norm();
+      if (gap < 1e-9 || x.out.dot(-y.out) < cos_max) continue;
+      const double tol = 0.25 * s + 0.05 * gap;
+      const bool ahead_x = g.dot(x.out) > 0.0 && std::abs(x.out.x() * g.y() - x.out.y() * g.x()) <= tol;
+      const bool ahead_y = -g.dot(y.out) > 0.0 && std::abs(y.out.x() * g.y() - y.out.y() * g.x()) <= tol;
+      if (ahead_x && ahead_y && (best < 0.0 || gap < best)) best = gap;
+    }
+  }
+  return best;
+}
+
 /// Rows on one line (parallel within 25 degrees, less than a quarter of the corridor spacing
 /// across, end to end within max_gap_m, which row fitting would have joined): most likely one
 /// row in two parts. Rows side by side (0.5-1.5 corridor
@@ -148,11 +180,11 @@ void row_pair_warnings(const OrchardMap& m, const WarningConfig& c, std::vector<
       const Placement pj = placement(rows[j], o, u);
       const double across = pj.offset - pi.offset;
       const double along_gap = std::max(pi.t0, pj.t0) - std::min(pi.t1, pj.t1);
-      if (std::abs(across) < 0.25 * s && along_gap > 0.0) {
+      if (const double gap = continues(rows[i], rows[j], s); gap >= 0.0) {
         // Farther apart than max_gap_m, they are rows of two blocks across a headland.
-        if (along_gap > m.config.rows.max_gap_m) continue;
+        if (gap > m.config.rows.max_gap_m) continue;
         split.push_back("rows " + std::to_string(i) + " and " + std::to_string(j) +
-                        " lie on one line, " + fmt("%.1f", along_gap) +
+                        " lie on one line, " + fmt("%.1f", gap) +
                         " m apart end to end: one row in two parts?");
         continue;
       }

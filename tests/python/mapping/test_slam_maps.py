@@ -161,7 +161,7 @@ def test_map_report_names_rows_in_two_parts_and_rows_that_share_no_corridor():
             row(0, 30, 12.0), row(32, 60, 16.0)]
     m = agronav.build_map_from_trees(np.vstack(rows))
     w = "\n".join(m.report.warnings)
-    assert "lie on one line, 4.0 m apart end to end: one row in two parts?" in w, w
+    assert "lie on one line, 4.1 m apart end to end: one row in two parts?" in w, w
     assert "4.0 m apart but share no corridor: they do not overlap along the rows (their ends are" \
         " 2.0 m apart" in w, w
 
