@@ -11,10 +11,14 @@
 # (tests/fuzz/corpus/regressions/TARGET/). A summary line per target gives the executions, the
 # time, the peak RSS and the crashes found.
 # Environment: AGRONAV_FUZZ_BUILD_DIR (default ./build-fuzz), AGRONAV_DATA (default ../shared/data),
-# AGRONAV_FUZZ_JOBS (parallel fuzz processes, default 1), AGRONAV_FUZZ_RUNS (stop a target after
+# AGRONAV_FUZZ_JOBS (parallel fuzz processes, default 1), AGRONAV_FUZZ_RSS_MB (libFuzzer's
+# -rss_limit_mb, default 1024; a single allocation beyond 1024 MB always fails the run:
+# -malloc_limit_mb), AGRONAV_FUZZ_RUNS (stop a target after
 # this many executions, summed over its processes, if that comes before SECONDS), AGRONAV_PLAN
 # (an agronav_plan to make the seed map with, e.g. build/agronav_plan; by default one is built
-# here with the fuzz targets, which takes about as long again as the targets themselves).
+# here with the fuzz targets, which takes about as long again as the targets themselves),
+# AGRONAV_FUZZ_RSS_CHECK=1 (after fuzzing, run every corpus input on its own and print the
+# largest peak RSS of one; needs GNU time).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 ROOT=$PWD
@@ -161,16 +165,29 @@ for t in "${TARGETS[@]}"; do
     echo "== $t: fuzzing for ${SECONDS_EACH}s${runs:+ or ${AGRONAV_FUZZ_RUNS} executions}"
     t0=$(date +%s)
     "$FZ/$t" "$BUILD/corpus/$t" "$BUILD/seeds/$t" -max_total_time="$SECONDS_EACH" "${runs[@]}" \
-      -rss_limit_mb=1024 -timeout=10 -max_len=8192 -print_final_stats=1 \
+      -rss_limit_mb="${AGRONAV_FUZZ_RSS_MB:-1024}" -malloc_limit_mb=1024 -timeout=10 \
+      -max_len=8192 -print_final_stats=1 \
       -artifact_prefix="$BUILD/crashes/$t/" -jobs="$jobs" -workers="$jobs" >"$WORK/$t.log" 2>&1 || true
     took=$(($(date +%s) - t0))
-    for log in "$WORK/$t.log" fuzz-*.log; do [ -f "$log" ] || continue
+    # With -jobs, each process writes fuzz-N.log, and the main log may repeat the last one's
+    # statistics: count the per-process logs when there are any.
+    logs=(fuzz-*.log)
+    [ -f "${logs[0]}" ] || logs=("$WORK/$t.log")
+    for log in "${logs[@]}"; do [ -f "$log" ] || continue
       e=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1)
       r=$(grep -o 'stat::peak_rss_mb: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1)
       execs=$((execs + ${e:-0})); ((${r:-0} > rss)) && rss=${r:-0}
     done
     rm -f fuzz-*.log
     speed=$((execs / (took > 0 ? took : 1)))
+  fi
+  if [ -n "${AGRONAV_FUZZ_RSS_CHECK:-}" ]; then  # each input of the corpus alone, its peak RSS
+    worst=0; worst_file=none
+    while IFS= read -r -d '' f; do
+      kb=$(/usr/bin/time -f %M "$FZ/$t" -rss_limit_mb=0 "$f" 2>&1 >/dev/null | tail -1)
+      if ((kb > worst)); then worst=$kb; worst_file=$f; fi
+    done < <(find "$BUILD/corpus/$t" "$BUILD/crashes/$t" -type f -print0)
+    echo "== $t: largest peak RSS of one input on its own: $((worst / 1024)) MB ($worst_file)"
   fi
   crashes=$(find "$BUILD/crashes/$t" -type f -newer "$WORK/start" | wc -l)
   ((crashes == 0)) || { status=1; echo "!! $t: crashers in $BUILD/crashes/$t"; }
