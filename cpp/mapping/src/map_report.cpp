@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "agronav/core/geometry.hpp"
 #include "agronav/mapping/orchard_map.hpp"
 
 namespace agronav {
@@ -219,12 +220,40 @@ void row_pair_warnings(const OrchardMap& m, const WarningConfig& c, std::vector<
   add_listed(out, lines, c.max_listed, "rows side by side without a corridor");
 }
 
+/// Trunks in no row that stand among the rows (between a quarter and 1.5 corridor spacings from
+/// the nearest row): min_trunks - 1 or more of them are most likely a row of few trees that row
+/// fitting left out. Posts of far structures, and suckers beside a row, are not counted.
+void stray_trunks(const OrchardMap& m, std::vector<std::string>* out) {
+  if (m.rows.empty() || m.graph.corridors.empty()) return;
+  std::vector<double> spacings;
+  for (const auto& c : m.graph.corridors) spacings.push_back(c.spacing_m);
+  const double s = median_of(spacings);
+  std::vector<char> in_row(m.trunks.size(), 0);
+  for (const auto& r : m.rows) {
+    for (int id : r.trunk_ids) {
+      if (id >= 0 && static_cast<std::size_t>(id) < in_row.size()) in_row[static_cast<std::size_t>(id)] = 1;
+    }
+  }
+  std::size_t stray = 0;
+  for (std::size_t i = 0; i < m.trunks.size(); ++i) {
+    if (in_row[i]) continue;
+    double d = std::numeric_limits<double>::infinity();
+    for (const auto& r : m.rows) d = std::min(d, distance_to_polyline(m.trunks[i].center_m, r.line));
+    stray += d > 0.25 * s && d < 1.5 * s;
+  }
+  if (stray + 1 >= static_cast<std::size_t>(m.config.rows.min_trunks) && stray > 0) {
+    out->push_back(std::to_string(stray) + " trunks among the rows belong to no row: a row of few "
+                   "trees left out?");
+  }
+}
+
 }  // namespace
 
 std::vector<std::string> map_warnings(const OrchardMap& m, const WarningConfig& c) {
   std::vector<std::string> out;
   row_warnings(m, c, &out);
   row_pair_warnings(m, c, &out);
+  stray_trunks(m, &out);
   const BuildReport& r = m.report;
   if (r.unknown_inside > c.max_unknown_inside) {
     out.push_back(fmt("%.1f", 100.0 * r.unknown_inside) +

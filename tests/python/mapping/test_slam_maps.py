@@ -164,6 +164,11 @@ def test_map_report_names_rows_in_two_parts_and_rows_that_share_no_corridor():
     assert "lie on one line, 4.1 m apart end to end: one row in two parts?" in w, w
     assert "4.0 m apart but share no corridor: they do not overlap along the rows (their ends are" \
         " 2.0 m apart" in w, w
+    assert "belong to no row" not in w, w
+    # A last row of 3 trees, too few for a row (min_trunks 4): 3 trunks among the rows in none.
+    m = agronav.build_map_from_trees(np.vstack(rows + [row(40, 44, 20.0)]))
+    w = "\n".join(m.report.warnings)
+    assert "3 trunks among the rows belong to no row: a row of few trees left out?" in w, w
 
 
 def _serpentine_errors_on_slam_half(seed: int) -> list[float]:

@@ -170,8 +170,10 @@ struct WarningConfig {
 };
 
 /// The quality warnings of a built map, one line each: rows with few trunks, long gaps between
-/// the trunks of a row, rows side by side that share no corridor, unknown area inside the
-/// orchard, a graph of more than one component, and trunk filters that rejected most clusters. build_map fills BuildReport::warnings with them.
+/// the trunks of a row, rows on one line (one row in two parts?), rows side by side that share no
+/// corridor, trunks among the rows that belong to no row, unknown area inside the orchard, a
+/// graph of more than one component, and trunk filters that rejected most clusters. build_map
+/// fills BuildReport::warnings with them.
 std::vector<std::string> map_warnings(const OrchardMap& map, const WarningConfig& config = {});
 
 /// Version of the map directory layout written by save_map (agronav.yaml `format_version`).
