@@ -48,7 +48,7 @@ SIZES = [("1M", "default", "runs_1m", 2000.0), ("10M", "large", "runs_10m", 1500
 def find_exe(given: str | None) -> Path:
     """The agronav_plan to benchmark: --exe, else the build tree, else the install prefix, else
     PATH."""
-    candidates = [given] if given else []
+    candidates: list[str | Path] = [given] if given else []
     candidates += [ROOT / "build" / "agronav_plan", ROOT / "install" / "bin" / "agronav_plan"]
     for c in candidates:
         if c and Path(c).is_file():

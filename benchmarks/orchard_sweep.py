@@ -37,7 +37,7 @@ def main(argv: list[str] | None = None) -> int:
         times.append(time.perf_counter() - t0)
         results.append(r)
     ok = sum(r["ok"] for r in results)
-    kinds = Counter()
+    kinds: Counter[str] = Counter()
     for r in results:
         if not r["ok"]:
             for part in r["why"].split("; "):

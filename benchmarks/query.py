@@ -145,7 +145,7 @@ class PyAStar:
 
 
 def run_agronav(planner, routes):
-    stages = {"total_ms": []}
+    stages: dict[str, list[float]] = {"total_ms": []}
     repairs, failures = 0, 0
     for r in routes:
         res = planner.plan(*r)
@@ -186,7 +186,9 @@ def bench_preset(name: str, args, rng) -> dict:
     grid = routes[: args.grid_queries]
     for method in ("thetastar", "astar"):
         rows[method] = [
-            res.times.total_ms for res in (planner.plan(*r, method=method) for r in grid) if res.ok
+            res.times.total_ms
+            for res in (planner.plan(r[0], r[1], via=r[2], method=method) for r in grid)
+            if res.ok
         ]
     if pyastar2d is not None:
         pa = PyAStar(orchard_map, slam_like)
