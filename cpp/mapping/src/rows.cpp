@@ -428,8 +428,8 @@ EndRef best_partner(const std::vector<std::vector<int>>& chains,
 /// The chain as its ends are judged for joining: without the trunks at each end that stand
 /// beside the row (a trunk among its first two more than `max_offset` off the line of the four
 /// after it, where at least three of those lie within half of that of their line; up to three at
-/// each end), so that a sucker or weed clump at a row's end neither tilts
-/// the end's direction nor places it off the row. The trunks stay in the chain.
+/// each end), so that a sucker or weed clump at a row's end neither tilts the end's direction
+/// nor places it off the row. The trunks stay in the chain.
 std::vector<int> without_offset_ends(const std::vector<Eigen::Vector2d>& pos,
                                      std::vector<int> chain, double max_offset) {
   for (int side = 0; side < 2; ++side) {
@@ -471,9 +471,9 @@ double offset_from_neighbours(const std::vector<Eigen::Vector2d>& pos,
                               const std::vector<int>& chain, int k, double max_offset);
 
 /// Whether the row's curve runs on through the junction of a chain joined at index `at` (its
-/// first trunk of the second part): of the trunks within four of the junction that have two
-/// neighbours on each side, at most half lie farther than `max_offset` from the curve of their
-/// neighbours, and on each side of the junction one at least lies on it.
+/// first trunk of the second part): of the trunks within four of the junction that
+/// offset_from_neighbours judges, at most half lie farther than `max_offset` from the curve of
+/// their neighbours, and on each side of the junction one at least lies on it.
 bool junction_fits(const std::vector<Eigen::Vector2d>& pos, const std::vector<int>& chain, int at,
                    double max_offset) {
   const int n = static_cast<int>(chain.size());
