@@ -128,15 +128,15 @@ double continues(const TreeRow& a, const TreeRow& b, double s) {
   };
   const auto ea = ends(a), eb = ends(b);
   double best = -1.0;
-  const double cos_max = std::cos(25.0 * 3.14159265358979323846 / 180.0);
+  const double cos_max = std::cos(25.0 * kPi / 180.0);
   for (const End& x : ea) {
     for (const End& y : eb) {
       const Eigen::Vector2d g = y.p - x.p;
       const double gap = g.norm();
       if (gap < 1e-9 || x.out.dot(-y.out) < cos_max) continue;
       const double tol = 0.25 * s + 0.05 * gap;
-      const bool ahead_x = g.dot(x.out) > 0.0 && std::abs(x.out.x() * g.y() - x.out.y() * g.x()) <= tol;
-      const bool ahead_y = -g.dot(y.out) > 0.0 && std::abs(y.out.x() * g.y() - y.out.y() * g.x()) <= tol;
+      const bool ahead_x = g.dot(x.out) > 0.0 && std::abs(cross2(x.out, g)) <= tol;
+      const bool ahead_y = -g.dot(y.out) > 0.0 && std::abs(cross2(y.out, g)) <= tol;
       if (ahead_x && ahead_y && (best < 0.0 || gap < best)) best = gap;
     }
   }
@@ -145,21 +145,18 @@ double continues(const TreeRow& a, const TreeRow& b, double s) {
 
 /// Rows on one line (parallel within 25 degrees, less than a quarter of the corridor spacing
 /// across, end to end within max_gap_m, which row fitting would have joined): most likely one
-/// row in two parts. Rows side by side (0.5-1.5 corridor
-/// spacings apart, with no row between them, their along-row extents overlapping or less than a
-/// spacing apart) that share no corridor: the robot cannot drive between them, mostly because
+/// row in two parts. Rows side by side (0.5-1.5 corridor spacings `s` apart, with no row between
+/// them, their along-row extents overlapping or less than a spacing apart) that share no corridor: the robot cannot drive between them, mostly because
 /// they overlap too little along the row (sparse rows whose trees were missed at the ends).
-void row_pair_warnings(const OrchardMap& m, const WarningConfig& c, std::vector<std::string>* out) {
+void row_pair_warnings(const OrchardMap& m, double s, const WarningConfig& c,
+                       std::vector<std::string>* out) {
   const auto& rows = m.rows;
-  std::vector<double> spacings;
   std::vector<std::pair<int, int>> paired;
   for (const auto& cor : m.graph.corridors) {
-    spacings.push_back(cor.spacing_m);
     paired.emplace_back(std::min(cor.row_a, cor.row_b), std::max(cor.row_a, cor.row_b));
   }
-  if (spacings.empty() || rows.size() < 2) return;
-  const double s = median_of(spacings);
-  const double cos_max = std::cos(25.0 * 3.14159265358979323846 / 180.0);
+  if (rows.size() < 2) return;
+  const double cos_max = std::cos(25.0 * kPi / 180.0);
   std::vector<std::string> lines, split;
   // Bounding boxes: rows farther apart than 1.5 spacings and than max_gap_m are not compared.
   std::vector<Eigen::AlignedBox2d> box(rows.size());
@@ -198,7 +195,7 @@ void row_pair_warnings(const OrchardMap& m, const WarningConfig& c, std::vector<
         const Placement pk = placement(rows[k], o, u);
         const double a = pk.offset - pi.offset;
         between = a * across > 0.0 && std::abs(a) < std::abs(across) &&
-                  std::max(pk.t0, std::max(pi.t0, pj.t0)) < std::min(pk.t1, std::max(pi.t1, pj.t1));
+                  std::max({pk.t0, pi.t0, pj.t0}) < std::min(pk.t1, std::max(pi.t1, pj.t1));
       }
       if (between) continue;
       std::string why;
@@ -223,22 +220,22 @@ void row_pair_warnings(const OrchardMap& m, const WarningConfig& c, std::vector<
 /// Trunks in no row that stand among the rows (between a quarter and 1.5 corridor spacings from
 /// the nearest row): min_trunks - 1 or more of them are most likely a row of few trees that row
 /// fitting left out. Posts of far structures, and suckers beside a row, are not counted.
-void stray_trunks(const OrchardMap& m, std::vector<std::string>* out) {
-  if (m.rows.empty() || m.graph.corridors.empty()) return;
-  std::vector<double> spacings;
-  for (const auto& c : m.graph.corridors) spacings.push_back(c.spacing_m);
-  const double s = median_of(spacings);
+void stray_trunks(const OrchardMap& m, double s, std::vector<std::string>* out) {
   std::vector<char> in_row(m.trunks.size(), 0);
   for (const auto& r : m.rows) {
     for (int id : r.trunk_ids) {
-      if (id >= 0 && static_cast<std::size_t>(id) < in_row.size()) in_row[static_cast<std::size_t>(id)] = 1;
+      if (id >= 0 && static_cast<std::size_t>(id) < in_row.size()) {
+        in_row[static_cast<std::size_t>(id)] = 1;
+      }
     }
   }
   std::size_t stray = 0;
   for (std::size_t i = 0; i < m.trunks.size(); ++i) {
     if (in_row[i]) continue;
     double d = std::numeric_limits<double>::infinity();
-    for (const auto& r : m.rows) d = std::min(d, distance_to_polyline(m.trunks[i].center_m, r.line));
+    for (const auto& r : m.rows) {
+      d = std::min(d, distance_to_polyline(m.trunks[i].center_m, r.line));
+    }
     stray += d > 0.25 * s && d < 1.5 * s;
   }
   if (stray + 1 >= static_cast<std::size_t>(m.config.rows.min_trunks) && stray > 0) {
@@ -252,8 +249,14 @@ void stray_trunks(const OrchardMap& m, std::vector<std::string>* out) {
 std::vector<std::string> map_warnings(const OrchardMap& m, const WarningConfig& c) {
   std::vector<std::string> out;
   row_warnings(m, c, &out);
-  row_pair_warnings(m, c, &out);
-  stray_trunks(m, &out);
+  // The pair and stray-trunk warnings measure by the corridor spacing (the median).
+  if (!m.rows.empty() && !m.graph.corridors.empty()) {
+    std::vector<double> spacings;
+    for (const auto& cor : m.graph.corridors) spacings.push_back(cor.spacing_m);
+    const double s = median_of(spacings);
+    row_pair_warnings(m, s, c, &out);
+    stray_trunks(m, s, &out);
+  }
   const BuildReport& r = m.report;
   if (r.unknown_inside > c.max_unknown_inside) {
     out.push_back(fmt("%.1f", 100.0 * r.unknown_inside) +

@@ -2,6 +2,7 @@
 // Trunk detection: the band above the local ground, a voxel grid, PCL Euclidean clustering,
 // filters, and a robust circle fit per cluster. PCL types stay inside this file.
 #include "agronav/mapping/trunks.hpp"
+#include "agronav/core/geometry.hpp"
 
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
@@ -457,8 +458,7 @@ bool lattice_confirms(const Eigen::Vector2d& w, const std::vector<Trunk>& found,
   });
   if (near.size() < 2) return false;
   auto across = [&](const Eigen::Vector2d& u, const Eigen::Vector2d& q) {
-    const Eigen::Vector2d v = q - w;
-    return std::abs(v.x() * u.y() - v.y() * u.x());
+    return std::abs(cross2(u, q - w));
   };
   Eigen::Vector2d best_u = Eigen::Vector2d::Zero();
   int best_count = 0;
