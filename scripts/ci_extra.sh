@@ -1,12 +1,15 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: Apache-2.0
 # CI's reliability steps, after scripts/test.sh (see .ci/run), each timed:
+#   asan      (the default) one clang build with AddressSanitizer + UBSan, libFuzzer coverage and
+#             -Werror (build-fuzz): the whole ctest suite, then scripts/fuzz.sh: every fuzz target
+#             over the regression corpus, then 30 s each
 #   sanitize  gcc with AddressSanitizer + UBSan and -Werror (build-asan): the whole ctest suite
-#   clang     clang with -Werror (build-clang): the whole ctest suite (same synthetic clouds as gcc)
-#   fuzz      scripts/fuzz.sh: every fuzz target over the regression corpus, then 30 s each
+#   clang     clang with -Werror, uninstrumented (build-clang): the whole ctest suite
+#   fuzz      scripts/fuzz.sh alone (no ctest)
 #
 #   scripts/ci_extra.sh deps          install what the steps need (clang, libFuzzer, strace)
-#   scripts/ci_extra.sh [STEP...]     run the steps (default: all three)
+#   scripts/ci_extra.sh [STEP...]     run the steps (default: asan)
 # Environment: AGRONAV_FUZZ_SECONDS (default 30). The Python module is not built here.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -27,12 +30,11 @@ if [ "${1:-}" = deps ]; then
 fi
 
 STEPS=("$@")
-((${#STEPS[@]})) || STEPS=(sanitize clang fuzz)
+((${#STEPS[@]})) || STEPS=(asan)
 launcher=()
 command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
 common=(-G Ninja -DAGRONAV_WERROR=ON -DAGRONAV_BUILD_PYTHON=OFF "${launcher[@]}")
-export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1}
-export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+ubsan=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 
 step_sanitize() {
   # -O1, as ASan's authors advise, and no CLI (ctest runs only the GoogleTest suites): gcc's -O3
@@ -41,7 +43,8 @@ step_sanitize() {
     -DCMAKE_CXX_FLAGS_RELEASE="-O1 -DNDEBUG" -DCMAKE_C_FLAGS_RELEASE="-O1 -DNDEBUG" \
     -DAGRONAV_BUILD_CLI=OFF -DAGRONAV_SANITIZE=ON >/dev/null
   cmake --build "$ROOT/build-asan"
-  ctest --test-dir "$ROOT/build-asan" --output-on-failure -j 2
+  ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1} UBSAN_OPTIONS=$ubsan \
+    ctest --test-dir "$ROOT/build-asan" --output-on-failure -j 2
 }
 
 step_clang() {
@@ -53,10 +56,14 @@ step_clang() {
 
 step_fuzz() {
   # The seed map is made with the main build's agronav_plan (scripts/setup.sh) when there is one,
-  # so that the fuzz build compiles only the library and the targets.
+  # so that the fuzz build compiles only the library, the targets (and with asan the tests).
   local plan=${AGRONAV_BUILD_DIR:-$ROOT/build}/agronav_plan
   if [ -z "${AGRONAV_PLAN:-}" ] && [ -x "$plan" ]; then export AGRONAV_PLAN=$plan; fi
   bash "$ROOT/scripts/fuzz.sh" "${AGRONAV_FUZZ_SECONDS:-30}"
+}
+
+step_asan() {
+  AGRONAV_FUZZ_CTEST=1 step_fuzz
 }
 
 summary=()

@@ -18,7 +18,8 @@
 # (an agronav_plan to make the seed map with, e.g. build/agronav_plan; by default one is built
 # here with the fuzz targets, which takes about as long again as the targets themselves),
 # AGRONAV_FUZZ_RSS_CHECK=1 (after fuzzing, run every corpus input on its own and print the
-# largest peak RSS of one; needs GNU time).
+# largest peak RSS of one; needs GNU time), AGRONAV_FUZZ_CTEST=1 (build the GoogleTest suites in
+# the same clang ASan + UBSan build and run ctest before fuzzing: CI's sanitizer and clang step).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 ROOT=$PWD
@@ -35,19 +36,38 @@ fi
 
 launcher=()
 command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
-echo "== building the fuzz targets in $BUILD"
-cmake -S "$ROOT" -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ "${launcher[@]}" \
-  -DAGRONAV_FUZZ=ON -DAGRONAV_WERROR=ON -DBUILD_SHARED_LIBS=OFF -DBUILD_TESTING=OFF -Wno-dev >/dev/null
-PLAN=${AGRONAV_PLAN:-}
-build_targets=(fuzz_make_seeds "${TARGETS[@]}")
-[ -n "$PLAN" ] || { PLAN=$BUILD/agronav_plan; build_targets+=(agronav_plan); }
-cmake --build "$BUILD" --target "${build_targets[@]}"
-
 # allocator_release_to_os_interval_ms: ASan hands freed memory back to the system once a second;
 # without it a long run's RSS creeps past -rss_limit_mb from memory no input holds any more.
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:allocator_may_return_null=1:allocator_release_to_os_interval_ms=1000}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+CTEST=${AGRONAV_FUZZ_CTEST:-0}
+PLAN=${AGRONAV_PLAN:-}
+testing=OFF; cli=OFF
+[ "$CTEST" = 1 ] && testing=ON
+[ -n "$PLAN" ] || cli=ON
+# -O1 and line tables only, as the sanitizers' authors advise: it halves the build against -O2 -g
+# and keeps the stack traces of a finding readable.
+opt="-O1 -gline-tables-only -DNDEBUG"
+echo "== building the fuzz targets in $BUILD"
+cmake -S "$ROOT" -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="$opt" -DCMAKE_C_FLAGS_RELWITHDEBINFO="$opt" \
+  -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ "${launcher[@]}" \
+  -DAGRONAV_FUZZ=ON -DAGRONAV_WERROR=ON -DBUILD_SHARED_LIBS=OFF -DBUILD_TESTING=$testing \
+  -DAGRONAV_BUILD_CLI=$cli -Wno-dev >/dev/null
+[ -n "$PLAN" ] || PLAN=$BUILD/agronav_plan
+if [ "$CTEST" = 1 ]; then
+  # The same instrumented build runs the GoogleTest suites first: CI's sanitizer and clang step.
+  cmake --build "$BUILD"
+  echo "== ctest in $BUILD (clang, ASan + UBSan)"
+  t0=$(date +%s)
+  ctest --test-dir "$BUILD" --output-on-failure -j 2
+  echo "== ctest took $(($(date +%s) - t0)) s"
+else
+  build_targets=(fuzz_make_seeds "${TARGETS[@]}")
+  [ "$cli" = OFF ] || build_targets+=(agronav_plan)
+  cmake --build "$BUILD" --target "${build_targets[@]}"
+fi
+
 WORK=$BUILD/fuzz-work
 rm -rf "$WORK"
 mkdir -p "$WORK"

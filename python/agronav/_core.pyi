@@ -662,6 +662,22 @@ class GroundConfig:
     @smoothing_passes.setter
     def smoothing_passes(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
+    @property
+    def window_m(self) -> float:
+        """
+        the cell's ground is never above the lowest of its points that window_points points lie within this of [m]
+        """
+    @window_m.setter
+    def window_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def window_points(self) -> int:
+        """
+        points the lowest dense layer of a cell holds (0: the quantile alone)
+        """
+    @window_points.setter
+    def window_points(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
 class GroundModel:
     """
     Grid of local ground heights.
@@ -1635,6 +1651,14 @@ class GridConfig:
         """
     @resolution_m.setter
     def resolution_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def seen_closing_m(self) -> float:
+        """
+        the seen mask is closed by this radius: narrower gaps between seen cells are free [m]
+        """
+    @seen_closing_m.setter
+    def seen_closing_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def seen_dilation_m(self) -> float:

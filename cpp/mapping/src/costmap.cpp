@@ -59,6 +59,9 @@ void check_config(const GridConfig& c) {
   if (!(std::isfinite(c.max_seen_radius_m) && c.max_seen_radius_m >= 0.0)) {
     bad("max_seen_radius_m must be >= 0, got " + num(c.max_seen_radius_m));
   }
+  if (!(std::isfinite(c.seen_closing_m) && c.seen_closing_m >= 0.0)) {
+    bad("seen_closing_m must be >= 0, got " + num(c.seen_closing_m));
+  }
   if (!(std::isfinite(c.max_hole_m2) && c.max_hole_m2 >= 0.0)) {
     bad("max_hole_m2 must be >= 0, got " + num(c.max_hole_m2));
   }
@@ -208,6 +211,63 @@ void grow_seen(std::vector<std::uint8_t>* seen, const GridGeometry& g, double ra
   }
 }
 
+// Closes a 0/255 mask by `limit` cells: dilation, then erosion, each by the exact distance
+// transform. An unset cell stays unset only where a disc of that radius fits into the unset land
+// around it. The mask's border counts as unset land beyond it, so the erosion does not stop there.
+void close_mask(cv::Mat* m, float limit) {
+  cv::Mat mask, dist;
+  cv::compare(*m, 0, mask, cv::CMP_EQ);  // 255 where unset: distance to the nearest set cell
+  cv::distanceTransform(mask, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
+  cv::Mat grown;
+  cv::compare(dist, limit, grown, cv::CMP_LE);  // 255 in the dilated mask
+  cv::copyMakeBorder(grown, mask, 1, 1, 1, 1, cv::BORDER_CONSTANT, cv::Scalar(0));
+  cv::distanceTransform(mask, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
+  for (int r = 0; r < m->rows; ++r) {
+    const float* d = dist.ptr<float>(r + 1) + 1;
+    std::uint8_t* o = m->ptr<std::uint8_t>(r);
+    for (int c = 0; c < m->cols; ++c) {
+      if (d[c] > limit) o[c] = 255;
+    }
+  }
+}
+
+// Closes the seen mask by a radius [m], so that the gaps between seen cells (a sparse map's 1 m
+// cells without ground, at the survey's edge too) are filled, while the unsurveyed land outside
+// does not grow in. The closing runs on blocks of about a fifth of the radius (a block is seen
+// where any of its cells is): a metre-scale closing needs no finer cells, and a 0.05 m grid's
+// blocks hold 16 cells. A block the closing fills is seen in all its cells.
+void close_seen(std::vector<std::uint8_t>* seen, const GridGeometry& g, double radius_m) {
+  const int f = std::max(1, static_cast<int>(radius_m / (5.0 * g.resolution_m)));
+  const auto limit = static_cast<float>(radius_m / (f * g.resolution_m));
+  if (!(limit >= 1.0F)) return;
+  const int cw = (g.width + f - 1) / f, ch = (g.height + f - 1) / f;
+  cv::Mat coarse(ch, cw, CV_8U, cv::Scalar(0));
+  const cv::Mat fine = as_mat(*seen, g);
+  for (int r = 0; r < g.height; ++r) {
+    const std::uint8_t* in = fine.ptr<std::uint8_t>(r);
+    std::uint8_t* out = coarse.ptr<std::uint8_t>(r / f);
+    for (int c = 0; c < g.width; ++c) {
+      if (in[c]) out[c / f] = 255;
+    }
+  }
+  const cv::Mat before = coarse.clone();
+  close_mask(&coarse, limit);
+  // A block partly seen keeps its unseen cells unless the closed mask holds all its neighbours
+  // too: beside a filled gap they are seen, at the survey's edge they stay unknown.
+  cv::Mat inner;
+  cv::erode(coarse, inner, cv::Mat(), cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, cv::Scalar(0));
+  for (int r = 0; r < g.height; ++r) {
+    const std::uint8_t* was = before.ptr<std::uint8_t>(r / f);
+    const std::uint8_t* now = coarse.ptr<std::uint8_t>(r / f);
+    const std::uint8_t* in = inner.ptr<std::uint8_t>(r / f);
+    std::uint8_t* o = (*seen).data() + static_cast<std::size_t>(r) * g.width;
+    for (int c = 0; c < g.width; ++c) {
+      const int b = c / f;
+      if ((now[b] && !was[b]) || in[b]) o[c] = 255;
+    }
+  }
+}
+
 // Marks seen the unseen 4-connected patches of at most max_m2 that do not touch the grid's
 // border (so seen or occupied cells enclose them). Returns how many were filled.
 std::size_t fill_enclosed_holes(std::vector<std::uint8_t>* seen,
@@ -293,6 +353,7 @@ OccupancyGrid build_occupancy(const Eigen::Ref<const PointCloud>& cloud, const G
                               std::max(config.seen_dilation_m,
                                        config.seen_spacing_factor * acc.ground_spacing_m));
   grow_seen(&acc.seen, g, st.seen_radius_m);
+  close_seen(&acc.seen, g, config.seen_closing_m);
 
   const std::size_t cells = g.size();
   const auto min_pts = static_cast<std::uint8_t>(config.min_obstacle_points);

@@ -43,6 +43,12 @@ void validate(const GroundConfig& config) {
     throw std::invalid_argument("GroundConfig.percentile must be in [0, 1]");
   }
   if (config.min_points < 1) throw std::invalid_argument("GroundConfig.min_points must be >= 1");
+  if (config.window_points < 0) {
+    throw std::invalid_argument("GroundConfig.window_points must be >= 0");
+  }
+  if (!(std::isfinite(config.window_m) && config.window_m >= 0.0)) {
+    throw std::invalid_argument("GroundConfig.window_m must be >= 0");
+  }
   if (!(config.outlier_margin_m >= 0.0)) {
     throw std::invalid_argument("GroundConfig.outlier_margin_m must be >= 0");
   }
@@ -145,7 +151,25 @@ std::vector<std::uint32_t> cells_of_points(const Eigen::Ref<const PointCloud>& c
   return cell_of;
 }
 
-/// The low percentile of the heights per cell with at least min_points points, NaN elsewhere.
+/// The lowest height of [lo, hi) (a cell's heights up to its quantile, in any order; `n` in the
+/// whole cell) that window_points of them, and 0.5 % of the cell's, lie within window_m above:
+/// the cell's lowest dense layer. A stray return below the ground stands alone and is passed
+/// over. +inf where there is none, or with window_points 0.
+float lowest_layer(std::vector<float>::iterator lo, std::vector<float>::iterator hi,
+                   std::uint32_t n, const GroundConfig& config) {
+  constexpr double kLowOutlierShare = 0.005;
+  const auto m = static_cast<std::ptrdiff_t>(
+      std::max(static_cast<double>(config.window_points), std::ceil(kLowOutlierShare * n)));
+  if (config.window_points <= 0 || hi - lo < m) return std::numeric_limits<float>::infinity();
+  std::sort(lo, hi);
+  for (auto it = lo; it + (m - 1) < hi; ++it) {
+    if (*(it + (m - 1)) - *it <= config.window_m) return *it;
+  }
+  return std::numeric_limits<float>::infinity();
+}
+
+/// The low percentile of the heights per cell with at least min_points points, never above the
+/// cell's lowest dense layer; NaN elsewhere.
 std::vector<float> low_percentiles(const Eigen::Ref<const PointCloud>& cloud,
                                    const std::vector<std::uint32_t>& cell_of, std::size_t cells,
                                    const GroundConfig& config) {
@@ -170,7 +194,7 @@ std::vector<float> low_percentiles(const Eigen::Ref<const PointCloud>& cloud,
     if (e - b < static_cast<std::uint32_t>(config.min_points)) continue;
     const auto k = static_cast<std::uint32_t>(config.percentile * (e - b - 1) + 0.5);
     std::nth_element(zs.begin() + b, zs.begin() + b + k, zs.begin() + e);
-    z[c] = zs[b + k];
+    z[c] = std::min(zs[b + k], lowest_layer(zs.begin() + b, zs.begin() + b + k + 1, e - b, config));
   }
   return z;
 }

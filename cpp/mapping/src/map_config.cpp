@@ -29,14 +29,14 @@ using detail::format_double;
     (defined(__GLIBCXX__) || defined(_LIBCPP_VERSION))
 // Every member of every config struct has an entry in its ConfigFields table. These sizes (LP64)
 // catch a member added to a struct but not to the table: add it there, then update the size here.
-static_assert(sizeof(GroundConfig) == 56, "GroundConfig changed: add the member to its table");
-static_assert(sizeof(TrunkDetectorConfig) == 280,
+static_assert(sizeof(GroundConfig) == 64, "GroundConfig changed: add the member to its table");
+static_assert(sizeof(TrunkDetectorConfig) == 288,
               "TrunkDetectorConfig changed: add the member to its table");
 static_assert(sizeof(RowFitConfig) == 56, "RowFitConfig changed: add the member to its table");
-static_assert(sizeof(GridConfig) == 112, "GridConfig changed: add the member to its table");
+static_assert(sizeof(GridConfig) == 120, "GridConfig changed: add the member to its table");
 static_assert(sizeof(GraphConfig) == 120, "GraphConfig changed: add the member to its table");
 static_assert(sizeof(PoleConfig) == 56, "PoleConfig changed: add the member to its table");
-static_assert(sizeof(MapConfig) == 624, "MapConfig changed: add the member to its table");
+static_assert(sizeof(MapConfig) == 640, "MapConfig changed: add the member to its table");
 #endif
 
 // Calls f(field) for every field of config C that is a key of its section (not a nested config).

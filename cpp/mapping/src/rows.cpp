@@ -603,7 +603,9 @@ Eigen::Vector3d fit_curve(const std::vector<double>& t, const std::vector<double
 }
 
 /// How far trunk k of `chain` lies off the curve of its neighbours in the chain (up to four on
-/// each side within 10 m, itself left out): a quadratic in their PCA frame, through three of the
+/// each side within 10 m, itself left out; on a side with none within 10 m, the two nearest
+/// there in the chain, so that a trunk a join brought in from far off the row is judged too):
+/// a quadratic in their PCA frame, through three of the
 /// neighbours that most others lie within half of `max_offset` of, refitted on those, so other
 /// trunks beside the row do not drag it. Infinity (not judged) unless that curve rests on
 /// neighbours on both sides of k: a row's end trunk is never judged by an extrapolation, so a
@@ -613,10 +615,24 @@ double offset_from_neighbours(const std::vector<Eigen::Vector2d>& pos,
   const int n = static_cast<int>(chain.size());
   std::vector<Eigen::Vector2d> nb;
   int before = 0;
-  for (int j = std::max(0, k - 4); j <= std::min(n - 1, k + 4); ++j) {
-    if (j == k || (pos[chain[j]] - pos[chain[k]]).norm() > 10.0) continue;
-    nb.push_back(pos[chain[j]]);
-    before += j < k ? 1 : 0;
+  for (int side : {-1, 1}) {
+    std::vector<Eigen::Vector2d> near;
+    for (int step = 1; step <= 4; ++step) {
+      const int j = k + side * step;
+      if (j < 0 || j >= n) break;
+      if ((pos[chain[j]] - pos[chain[k]]).norm() <= 10.0) near.push_back(pos[chain[j]]);
+    }
+    if (near.empty()) {
+      for (int step = 1; step <= 2; ++step) {
+        const int j = k + side * step;
+        if (j >= 0 && j < n) near.push_back(pos[chain[j]]);
+      }
+    }
+    if (side < 0) {
+      std::reverse(near.begin(), near.end());  // in chain order
+      before = static_cast<int>(near.size());
+    }
+    nb.insert(nb.end(), near.begin(), near.end());
   }
   const int m = static_cast<int>(nb.size());
   if (before < 1 || m - before < 1 || m < 4) return std::numeric_limits<double>::infinity();
@@ -915,8 +931,13 @@ std::vector<TreeRow> fit_rows(const std::vector<Trunk>& trunks, const RowFitConf
   // 5. Join chains whose ends line up across a gap (the safety net for asymmetric links, and
   // for trunks whose local direction was wrong: sparse rows, row ends).
   join_chains(pos, dir, config, &chains);
-  // The joins may bring a trunk beside the row in at a chain's end: out again, and join anew.
-  if (drop_offset_trunks(pos, config.max_offset_m, &chains)) join_chains(pos, dir, config, &chains);
+  // The joins may bring a trunk beside the row in at a chain's end (a lone trunk far across a
+  // gap, too): out again, and join anew, until no join brings one in (a last pass leaves out what
+  // the third round's joins brought).
+  for (int round = 0; round < 3 && drop_offset_trunks(pos, config.max_offset_m, &chains); ++round) {
+    join_chains(pos, dir, config, &chains);
+  }
+  drop_offset_trunks(pos, config.max_offset_m, &chains);
 
   // 6. Fit the chains with enough trunks.
   std::vector<TreeRow> rows = fit_long_chains(chains, merged, config);

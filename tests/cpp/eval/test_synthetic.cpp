@@ -6,6 +6,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "agronav/core/geometry.hpp"
 #include "agronav/mapping/ground.hpp"
@@ -154,6 +155,32 @@ TEST(Ground, FollowsSlopeAndUndulationWithinFiveCentimetres) {
   }
   EXPECT_LT(std::sqrt(sse / n), 0.05);
   EXPECT_LT(worst, 0.15);
+}
+
+TEST(Ground, SparseGroundUnderCanopyStaysOnTheGround) {
+  // A SLAM-density map: 5 ground points per m² with holes, canopy, suckers and grass. In a row's
+  // 1 m cells the canopy outnumbers the ground points, so a low quantile of all heights lands
+  // on the canopy (0.28 m too high at the trees, on average); the rank cap keeps it lower.
+  std::vector<double> errs;
+  for (std::uint64_t seed = 0; seed < 4; ++seed) {
+    OrchardSpec spec = orchard_preset("slam_half");
+    spec.seed = seed;
+    spec.ground_points_per_m2 = 5.0;
+    const auto o = simulate_orchard(spec);
+    const GroundModel g = estimate_ground(o.cloud);
+    for (const auto& t : o.truth.trees) {
+      errs.push_back(g.height_at(t.center_m.x(), t.center_m.y()) -
+                     orchard_ground_height(spec, t.center_m.x(), t.center_m.y()));
+    }
+  }
+  double sum = 0.0, sq = 0.0;
+  for (const double e : errs) {
+    sum += e;
+    sq += e * e;
+  }
+  const double n = static_cast<double>(errs.size());
+  EXPECT_LT(sum / n, 0.2);
+  EXPECT_LT(std::sqrt(sq / n), 0.22);
 }
 
 TEST(Ground, EmptyOrNonFiniteCloudIsRejected) {

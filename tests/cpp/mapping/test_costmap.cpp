@@ -197,6 +197,7 @@ TEST(Occupancy, SparseGroundGapsAreClosedByTheSeenDilation) {
   GridConfig cfg;
   cfg.seen_spacing_factor = 0.0;  // the fixed radius alone
   cfg.seen_dilation_m = 0.0;
+  cfg.seen_closing_m = 0.0;
   const OccupancyGrid raw = build_occupancy(cloud, flat_ground(), cfg);
   EXPECT_EQ(occ_at(raw, 1.525, 1.525), occupancy::kFree);
   EXPECT_EQ(occ_at(raw, 1.6, 1.6), occupancy::kUnknown);
@@ -206,6 +207,46 @@ TEST(Occupancy, SparseGroundGapsAreClosedByTheSeenDilation) {
     for (double y = 0.1; y < 3.0; y += 0.05) EXPECT_EQ(occ_at(closed, x, y), occupancy::kFree);
   }
   EXPECT_EQ(occ_at(closed, 3.4, 1.0), occupancy::kUnknown);  // beyond the dilation
+}
+
+TEST(Occupancy, NarrowUnseenGapsOpenToTheOutsideAreFreeWideOnesStayUnknown) {
+  // Ground over [0, 12] x [0, 6] every 5 cm, but for two bays open to the unsurveyed land beyond
+  // y = 6: A is 1.5 m wide (x in [3, 4.5], y from 3), B is 3 m wide (x in [7, 10], y from 2).
+  std::vector<Eigen::Vector3f> pts;
+  for (int i = 0; i <= 240; ++i) {
+    for (int j = 0; j <= 120; ++j) {
+      const double x = i * 0.05 + 0.01, y = j * 0.05 + 0.01;
+      const bool bay_a = x > 3.0 && x < 4.5 && y > 3.0;
+      const bool bay_b = x > 7.0 && x < 10.0 && y > 2.0;
+      if (!bay_a && !bay_b) add_point(&pts, x, y, 0.0);
+    }
+  }
+  const PointCloud cloud = to_cloud(pts);
+  GridConfig cfg;
+  cfg.seen_closing_m = 0.0;
+  const OccupancyGrid open = build_occupancy(cloud, flat_ground(), cfg);
+  EXPECT_EQ(occ_at(open, 3.75, 5.0), occupancy::kUnknown);
+  EXPECT_EQ(occ_at(open, 8.5, 4.5), occupancy::kUnknown);
+
+  cfg.seen_closing_m = 1.0;  // the default
+  const OccupancyGrid closed = build_occupancy(cloud, flat_ground(), cfg);
+  for (double x = 3.05; x < 4.5; x += 0.1) {  // the narrow bay is free up to its mouth
+    for (double y = 3.05; y < 5.6; y += 0.1) {
+      EXPECT_EQ(occ_at(closed, x, y), occupancy::kFree) << x << ", " << y;
+    }
+  }
+  // The wide bay's middle and the land beyond the survey stay unknown.
+  EXPECT_EQ(occ_at(closed, 8.5, 4.5), occupancy::kUnknown);
+  EXPECT_EQ(occ_at(closed, 8.5, 5.9), occupancy::kUnknown);
+  EXPECT_EQ(occ_at(closed, 3.75, 6.8), occupancy::kUnknown);
+  EXPECT_EQ(occ_at(closed, 6.0, 7.2), occupancy::kUnknown);
+  EXPECT_EQ(occ_at(closed, -1.2, 3.0), occupancy::kUnknown);
+  // Closing never turns a seen cell unknown.
+  for (std::size_t i = 0; i < open.data.size(); ++i) {
+    if (open.data[i] != occupancy::kUnknown) {
+      ASSERT_EQ(closed.data[i], open.data[i]);
+    }
+  }
 }
 
 TEST(Occupancy, MinObstaclePointsRejectsLoneOutliers) {

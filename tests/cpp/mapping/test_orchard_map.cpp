@@ -74,11 +74,14 @@ OrchardMap hand_made_map() {
   g.origin_y_m = -2.05;
   m.occupancy = OccupancyGrid(g, occupancy::kFree);
   std::mt19937 rng(7);
+  auto random_cell = [&] {  // braces: the two draws in order with every compiler
+    return Eigen::Vector2i{static_cast<int>(rng() % 230), static_cast<int>(rng() % 170)};
+  };
   for (int k = 0; k < 200; ++k) {
-    m.occupancy.at(static_cast<int>(rng() % 230), static_cast<int>(rng() % 170)) =
-        occupancy::kOccupied;
-    m.occupancy.at(static_cast<int>(rng() % 230), static_cast<int>(rng() % 170)) =
-        occupancy::kUnknown;
+    const Eigen::Vector2i a = random_cell();
+    m.occupancy.at(a.x(), a.y()) = occupancy::kOccupied;
+    const Eigen::Vector2i b = random_cell();
+    m.occupancy.at(b.x(), b.y()) = occupancy::kUnknown;
   }
   m.cost = build_costmap(m.occupancy, m.config.grid.d_max_m);
   for (int r = 0; r < 3; ++r) {

@@ -176,15 +176,23 @@ TEST(FitRows, FalseTrunkBetweenRowsIsLeftOut) {
 // seeds at 5 ground points per m^2). Over 40 random straight and curved blocks shaped like the
 // real apple block (rows 3.5-4 m, trees 1.1-1.8 m apart) with one tree in 50 disturbed so: every
 // true row comes out as one row, no fitted row mixes rows, and the rows keep to their true lines.
-// Before the trunks beside the row were left out, 49 of these 255 rows came out split, 1 fitted
-// row mixed two rows and 86 ran more than 0.15 m off their true line.
+// Before the trunks beside the row were left out, 49 of 255 such rows came out split, 1 fitted
+// row mixed two rows and 86 ran more than 0.15 m off their true line. Of these 253 rows (the
+// draws made in one order with every compiler), 1 comes out split and 5 off their line, 4 of
+// them at an end; one ran 3 m off in its middle before a trunk a join brought in from 16 m away
+// was judged by its chain neighbours beyond 10 m.
 TEST(FitRows, TrunksBesideTheRowNeitherSplitNorMixIt) {
   int true_rows = 0, split = 0, mixed = 0, beside_inside = 0, off_line = 0;
   for (unsigned seed = 0; seed < 40; ++seed) {
     std::mt19937 rng(seed);
     std::uniform_real_distribution<double> u(0.0, 1.0);
-    BlockLayout b = block(2.0 * kPi * u(rng), {0, 0}, 3.5 + 0.5 * u(rng), 1.1 + 0.7 * u(rng),
-                          4 + static_cast<int>(5 * u(rng)), 30 + static_cast<int>(20 * u(rng)));
+    // One draw per statement: the order of calls in one argument list differs by compiler.
+    const double heading = 2.0 * kPi * u(rng);
+    const double row_spacing = 3.5 + 0.5 * u(rng);
+    const double tree_spacing = 1.1 + 0.7 * u(rng);
+    const int n_rows = 4 + static_cast<int>(5 * u(rng));
+    const int n_trees = 30 + static_cast<int>(20 * u(rng));
+    BlockLayout b = block(heading, {0, 0}, row_spacing, tree_spacing, n_rows, n_trees);
     // A third of the blocks curved: rows bend by up to 60 degrees over their length, and the
     // outer rows' trees stand at most 10 % farther apart than the inner rows' (concentric arcs).
     const double length = (b.trees - 1) * b.tree_spacing;
@@ -205,7 +213,9 @@ TEST(FitRows, TrunksBesideTheRowNeitherSplitNorMixIt) {
       const Eigen::Vector2d across(-along.y(), along.x());
       const double side = u(rng) < 0.5 ? -1.0 : 1.0;
       Trunk t;
-      t.center_m = p + side * (0.35 + 0.35 * u(rng)) * across + (u(rng) - 0.5) * 0.8 * along;
+      const double off = 0.35 + 0.35 * u(rng);
+      const double shift = (u(rng) - 0.5) * 0.8;
+      t.center_m = p + side * off * across + shift * along;
       t.radius_m = 0.1;
       L.trunks.push_back(t);
       L.truth_row.push_back(-1);

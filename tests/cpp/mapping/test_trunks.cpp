@@ -285,7 +285,7 @@ TEST_P(SlamTrunks, FindsTheTrunksAndInventsNoneInTheGaps) {
   const SlamCase& c = GetParam();
   int trees = 0, found_total = 0, matched = 0, gaps = 0, invented = 0;
   double sse = 0.0;
-  for (const std::uint64_t seed : {1u, 2u, 3u, 4u, 5u}) {
+  for (std::uint64_t seed = 0; seed < 20; ++seed) {  // the seeds of benchmarks/slam_realism.py
     OrchardSpec spec = orchard_preset(c.preset);
     spec.seed = seed;
     spec.ground_points_per_m2 = c.ground_per_m2;
@@ -343,9 +343,10 @@ TEST_P(SlamTrunks, FindsTheTrunksAndInventsNoneInTheGaps) {
   const double rmse = std::sqrt(sse / matched);
   std::cout << "[ slam     ] " << c << " pooled: recall " << recall << ", precision " << precision
             << ", RMSE " << rmse << " m, " << invented << " trunks in " << gaps << " gaps\n";
-  // The aim is 0.95 for both. At density 0.5 the recall is 0.93-0.95 pooled over 20 seeds
-  // (benchmarks/slam_realism.py): the floor here is 0.94 until the weakest trunks are found.
-  EXPECT_GE(recall, 0.94) << c;
+  // The aim, pooled over the 20 seeds: recall and precision 0.95, RMSE 0.08 m. Before the
+  // ground took the cell's lowest dense layer (GroundConfig::window_points), the recall at
+  // density 0.5 was 0.936-0.948 at 5-8 ground points per m^2.
+  EXPECT_GE(recall, 0.95) << c;
   EXPECT_GE(precision, 0.95) << c;
   EXPECT_LE(rmse, 0.08) << c;
   EXPECT_LE(invented, std::max(1, gaps / 50)) << c;  // at most 2 % of the empty positions

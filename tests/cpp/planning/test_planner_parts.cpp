@@ -144,7 +144,8 @@ TEST(EdgeIndex, SnapsLikeBruteForceOverRandomPoints) {
   const EdgeIndex index(rg);
   std::uniform_real_distribution<double> u(-3.0, 22.0);
   for (int q = 0; q < 500; ++q) {
-    const Eigen::Vector2d p(u(rng), u(rng));
+    const double px = u(rng);
+    const Eigen::Vector2d p(px, u(rng));
     double best = std::numeric_limits<double>::infinity();
     for (const auto& e : g.edges) {
       const Eigen::Vector2d a = g.nodes[e.a], d = g.nodes[e.b] - a;

@@ -26,7 +26,15 @@ struct CloudStatsConfig {
   double canopy_gate_m = 1.0;       ///< canopy points "of a tree": within this of its centre [m]
   double robust_quantile = 0.02;    ///< without trunks, the block is the [q, 1 − q] quantile
                                     ///< extent of the points in x and y
-  GroundConfig ground;              ///< the ground model the band heights are taken above
+  /// The ground model the band heights are taken above: the quantile alone (window_points 0),
+  /// as the real map's figures were measured, not the lower layer the map build takes.
+  GroundConfig ground = quantile_ground();
+
+  static GroundConfig quantile_ground() {
+    GroundConfig g;
+    g.window_points = 0;
+    return g;
+  }
 };
 
 /// What a cloud looks like around its trees: the figures that tell a dense simulated cloud from

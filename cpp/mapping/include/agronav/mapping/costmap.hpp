@@ -39,6 +39,10 @@ struct GridConfig {
   double max_seen_radius_m = 1.0;   ///< the grown radius never exceeds this [m]
   double max_hole_m2 = 9.0;         ///< unseen patches up to this area, enclosed by seen or
                                     ///< occupied cells, are gaps in the survey: free (0: none) [m²]
+  double seen_closing_m = 1.0;      ///< the seen mask is closed (dilated, then eroded) by this
+                                    ///< radius: gaps narrower than twice it between seen cells
+                                    ///< are free, also where they open to the unsurveyed land;
+                                    ///< 1 m, the ground model's cell (0 turns it off) [m]
   double trunk_radius_m = 0.1;      ///< disc drawn for a tree given without a radius [m]
   double line_half_width_m = 0.15;  ///< half width of a surveyed tree line drawn as occupied [m]
 };
@@ -78,7 +82,11 @@ struct ConfigFields<GridConfig> {
       field("max_seen_radius_m", &C::max_seen_radius_m, "largest growth of the seen mask [m]",
             {0, 1000}),
       field("max_hole_m2", &C::max_hole_m2,
-            "enclosed unseen patches up to this area are free [m^2]", {0, 1000}));
+            "enclosed unseen patches up to this area are free [m^2]", {0, 1000}),
+      field("seen_closing_m", &C::seen_closing_m,
+            "the seen mask is closed by this radius: narrower gaps between seen cells are free "
+            "[m]",
+            {0, 100}));
 };
 
 /// The occupancy value at or above which a cell counts as an obstacle for the cost map (as
@@ -111,8 +119,10 @@ struct OccupancyBuildStats {
 ///    `max_ground_depth_m` under the local ground) and the cell is not occupied. What counts as
 ///    seen is estimated at the scale of the cloud's own spacing: the mask of cells with ground
 ///    or band points is grown by max(seen_dilation_m, seen_spacing_factor × the measured ground
-///    spacing), at most max_seen_radius_m, and unseen patches of up to max_hole_m2 that seen or
-///    occupied cells enclose (holes in a sparse SLAM map's ground) are free as well;
+///    spacing), at most max_seen_radius_m, then closed by seen_closing_m (a gap narrower than
+///    twice that between seen cells is free, also where it opens to the outside), and unseen
+///    patches of up to max_hole_m2 that seen or occupied cells enclose (holes in a sparse SLAM
+///    map's ground) are free as well;
 ///  - unknown (−1) elsewhere (unsurveyed: no data, or only points above the band, such as
 ///    canopy, in a patch too large or open to the outside).
 /// Non-finite points are skipped. Throws std::invalid_argument for an empty cloud, inconsistent

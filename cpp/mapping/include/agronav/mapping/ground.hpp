@@ -15,6 +15,13 @@ struct GroundConfig {
   double max_slope = 0.5;      ///< steepest ground the estimate follows [rise / run]
   double percentile = 0.05;    ///< the cell's ground is this low quantile of its z values
   int min_points = 5;          ///< cells with fewer points hold no estimate (filled from around)
+  int window_points = 3;       ///< the cell's ground is never above its lowest dense layer:
+                               ///< the lowest point that this many points (and 0.5 % of the
+                               ///< cell's, for stray returns below the ground) lie within
+                               ///< window_m above. In a sparse map's rows the canopy outnumbers
+                               ///< the ground points, and the quantile alone would fall on the
+                               ///< canopy (0: off)
+  double window_m = 0.1;       ///< the layer's thickness [m]
   double outlier_margin_m = 0.3;  ///< a cell farther than this (plus max_slope · distance) from
                                   ///< the median of its 5 × 5 neighbours is rejected [m]
   int smoothing_passes = 1;    ///< 3 × 3 mean filter passes over the grid
@@ -35,6 +42,12 @@ struct ConfigFields<GroundConfig> {
             {0, 1}),
       field("min_points", &C::min_points,
             "cells with fewer points hold no estimate (filled from around)", {1, 1e6}),
+      field("window_m", &C::window_m,
+            "the cell's ground is never above the lowest of its points that window_points "
+            "points lie within this of [m]",
+            {0, 100}),
+      field("window_points", &C::window_points,
+            "points the lowest dense layer of a cell holds (0: the quantile alone)", {0, 1e6}),
       field("outlier_margin_m", &C::outlier_margin_m,
             "a cell farther than this (plus max_slope x distance) from the median of its 5 x 5 "
             "neighbours is rejected [m]",
@@ -63,7 +76,8 @@ struct GroundModel {
 };
 
 /// Estimates the ground under a cloud in O(N): the points are bucketed into a grid of cell_m
-/// cells (a counting sort); each cell's ground is a low percentile of its heights; cells that
+/// cells (a counting sort); each cell's ground is a low percentile of its heights, never above
+/// its lowest dense layer (window_points points within window_m); cells that
 /// disagree with their 5 × 5 neighbourhood by more than outlier_margin_m + max_slope · distance
 /// (canopy without ground below, stray returns) or that have fewer than 3 supported neighbours are
 /// rejected; holes are filled outwards from the supported cells (breadth first, mean of the filled
