@@ -850,16 +850,80 @@ std::vector<std::vector<int>> chains_of(const std::vector<std::vector<int>>& lin
   return chains;
 }
 
+/// The chain without its end trunks that stand beside the row's curve: at each end, up to two
+/// of the first two trunks farther than `max_offset` from the quadratic (in the PCA frame) of
+/// the six trunks after it, where those lie within half of that of it and the trunk stands
+/// within 1.5 of their median steps of them. A curved row's end trunk lies on the quadratic,
+/// unlike on the line without_offset_ends judges by.
+std::vector<int> without_curve_offset_ends(const std::vector<Eigen::Vector2d>& pos,
+                                           std::vector<int> chain, double max_offset) {
+  for (int side = 0; side < 2; ++side) {
+    for (int dropped = 0; dropped < 2 && chain.size() >= 8; ++dropped) {
+      int off_at = -1;
+      for (int j = 0; j < 2 && off_at < 0; ++j) {
+        std::vector<Eigen::Vector2d> next;
+        for (int q = j + 1; q <= j + 6; ++q) next.push_back(pos[chain[q]]);
+        // Judged only next to the row (a sucker stands by its tree), never across a gap, where
+        // the curve's extrapolation says little.
+        std::vector<double> steps;
+        for (std::size_t q = 1; q < next.size(); ++q) steps.push_back((next[q] - next[q - 1]).norm());
+        std::nth_element(steps.begin(), steps.begin() + steps.size() / 2, steps.end());
+        if ((pos[chain[j]] - next.front()).norm() > 1.5 * steps[steps.size() / 2]) continue;
+        const LineFit f = pca_fit(next);  // only the frame
+        std::vector<double> t, e;
+        for (const auto& q : next) {
+          t.push_back((q - f.center).dot(f.dir));
+          e.push_back(cross2(f.dir, q - f.center));
+        }
+        const Eigen::Vector3d c = fit_curve(t, e, std::vector<char>(next.size(), 1));
+        bool fits = true;
+        for (std::size_t i = 0; i < next.size(); ++i) {
+          fits = fits && std::abs(e[i] - curve_at(c, t[i])) <= 0.5 * max_offset;
+        }
+        if (!fits) continue;
+        const Eigen::Vector2d v = pos[chain[j]] - f.center;
+        if (std::abs(cross2(f.dir, v) - curve_at(c, v.dot(f.dir))) > max_offset) off_at = j;
+      }
+      if (off_at < 0) break;
+      chain.erase(chain.begin() + off_at);
+    }
+    std::reverse(chain.begin(), chain.end());
+  }
+  return chain;
+}
+
+/// Extends a polyline's ends along their last segments to the projections of `first` and `last`
+/// where those lie beyond them.
+void reach_ends(Polyline2D* line, const Eigen::Vector2d& first, const Eigen::Vector2d& last) {
+  Polyline2D& l = *line;
+  if (l.size() < 2) return;
+  auto extend = [](Eigen::Vector2d* end, const Eigen::Vector2d& inner, const Eigen::Vector2d& p) {
+    const Eigen::Vector2d d = *end - inner;
+    const double len = d.norm();
+    if (len < 1e-9) return;
+    const Eigen::Vector2d u = d / len;
+    const double beyond = (p - *end).dot(u);
+    if (beyond > 0.0) *end += beyond * u;
+  };
+  extend(&l.front(), l[1], first);
+  extend(&l.back(), l[l.size() - 2], last);
+}
+
 /// A row fitted to each chain of at least min_trunks trunks.
 std::vector<TreeRow> fit_long_chains(const std::vector<std::vector<int>>& chains,
                                      const MergedTrunks& trunks, const RowFitConfig& config) {
   std::vector<TreeRow> rows;
   for (const auto& chain : chains) {
     if (static_cast<int>(chain.size()) < config.min_trunks) continue;
+    // The line follows the chain without the trunks beside the row at its ends (a sucker or weed
+    // clump there would bend the row's end towards it), then runs on to where those trunks
+    // stand along it, so the row still reaches its last trunk.
+    const std::vector<int> core = without_curve_offset_ends(trunks.pos, chain, config.max_offset_m);
     std::vector<Eigen::Vector2d> pts;
-    for (int i : chain) pts.push_back(trunks.pos[i]);
+    for (int i : core) pts.push_back(trunks.pos[i]);
     TreeRow row;
     row.line = fit_chain(pts, config.max_segment_error_m);
+    reach_ends(&row.line, trunks.pos[chain.front()], trunks.pos[chain.back()]);
     for (int i : chain) {
       row.trunk_ids.insert(row.trunk_ids.end(), trunks.members[i].begin(),
                            trunks.members[i].end());

@@ -178,9 +178,12 @@ TEST(FitRows, FalseTrunkBetweenRowsIsLeftOut) {
 // true row comes out as one row, no fitted row mixes rows, and the rows keep to their true lines.
 // Before the trunks beside the row were left out, 49 of 255 such rows came out split, 1 fitted
 // row mixed two rows and 86 ran more than 0.15 m off their true line. Of these 253 rows (the
-// draws made in one order with every compiler), 1 comes out split and 5 off their line, 4 of
-// them at an end; one ran 3 m off in its middle before a trunk a join brought in from 16 m away
-// was judged by its chain neighbours beyond 10 m.
+// draws made in one order with every compiler), 1 comes out split and 4 run off their line at
+// an end. Before, 5-6 did (the count differed between gcc and clang): the line now leaves out
+// an end trunk beside the row's curve next to the row (not across a gap, where the curve's
+// extrapolation says little) and runs on to where it stands along the row, and one ran 3 m off
+// in its middle, where a join had brought in a trunk from 16 m away that its chain neighbours,
+// all beyond 10 m, never judged.
 TEST(FitRows, TrunksBesideTheRowNeitherSplitNorMixIt) {
   int true_rows = 0, split = 0, mixed = 0, beside_inside = 0, off_line = 0;
   for (unsigned seed = 0; seed < 40; ++seed) {
