@@ -81,7 +81,8 @@ make_inputs() {
   m=$WORK/map
   printf 'x,y,radius\n' >"$WORK/trees.csv"
   for r in 0 1 2; do for i in 0 1 2 3 4; do printf '%d,%d,0.1\n' $((2 * i)) $((4 * r)); done; done >>"$WORK/trees.csv"
-  printf 'grid:\n  resolution_m: 0.2\n' >"$WORK/coarse.yaml"
+  # The map fuzz_mapdir saves for itself (tests/fuzz/fuzz_mapdir.cpp), so its seeds fit it.
+  printf 'grid:\n  resolution_m: 0.2\ngraph:\n  l_max_m: 2.0\n' >"$WORK/coarse.yaml"
   "$PLAN" map "$WORK/trees.csv" --config "$WORK/coarse.yaml" -o "$m" -q >/dev/null
   "$FZ/fuzz_make_seeds" "$WORK"
 

@@ -26,7 +26,9 @@ std::string slurp(const std::filesystem::path& p) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-// Three rows of five trees, 4 m apart, on a 0.2 m grid: a map of a few kilobytes.
+// Three rows of five trees, 4 m apart, on a 0.2 m grid, with graph edges up to 2 m: a map of
+// about 100 kB, read in a quarter of the time of one with the default 0.2 m edges (420 kB of
+// planning graph alone), for the same parsers.
 const std::string& good_map() {
   static const std::string dir = [] {
     std::vector<agronav::Trunk> trees;
@@ -40,6 +42,7 @@ const std::string& good_map() {
     }
     agronav::MapConfig config;
     config.grid.resolution_m = 0.2;
+    config.graph.l_max_m = 2.0;
     const std::string d = (agronav::fuzz::scratch() / "map").string();
     agronav::save_map(agronav::build_map_from_trees(trees, config), d);
     return d;
