@@ -19,6 +19,7 @@
 #include "agronav/core/fields.hpp"
 #include "agronav/core/util.hpp"
 #include "agronav/core/yaml_fields.hpp"
+#include "map_config_yaml.hpp"
 
 namespace agronav {
 namespace {
@@ -126,7 +127,7 @@ void check_value(const T& value, const Range& range, const std::string& name,
   }
 }
 
-MapConfig parse_config(const std::string& yaml_text, const std::string& where);
+MapConfig parse_config(const YAML::Node& doc, const std::string& where);
 
 }  // namespace
 
@@ -160,10 +161,20 @@ void validate_map_config(const MapConfig& config, const std::string& source) {
 }
 
 MapConfig parse_map_config(const std::string& yaml_text, const std::string& source) {
+  YAML::Node doc;
+  try {
+    doc = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw std::invalid_argument("config '" + source + "': not valid YAML: " + e.what());
+  }
+  return detail::parse_map_config_yaml(doc, source);
+}
+
+MapConfig detail::parse_map_config_yaml(const YAML::Node& doc, const std::string& source) {
   const std::string where = "config '" + source + "'";
   MapConfig config;
   try {
-    config = parse_config(yaml_text, where);
+    config = parse_config(doc, where);
   } catch (const std::invalid_argument&) {
     throw;
   } catch (const std::exception& e) {  // yaml-cpp's conversions of odd keys, bad_alloc
@@ -175,22 +186,17 @@ MapConfig parse_map_config(const std::string& yaml_text, const std::string& sour
 
 namespace {
 
-MapConfig parse_config(const std::string& yaml_text, const std::string& where) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw std::invalid_argument(where + ": not valid YAML: " + e.what());
-  }
+MapConfig parse_config(const YAML::Node& doc, const std::string& where) {
   MapConfig config;
-  if (root.IsNull()) return config;
-  if (!root.IsMap()) throw std::invalid_argument(where + ": not a YAML mapping of sections");
-  // A map directory's agronav.yaml holds the config under `config`.
-  if (root["format"] && root["format"].IsScalar() && root["format"].Scalar() == "agronav-map") {
-    root = root["config"];
-    if (!root || !root.IsMap()) {
-      throw std::invalid_argument(where + ": an agronav map file without a `config` section");
-    }
+  if (doc.IsNull()) return config;
+  if (!doc.IsMap()) throw std::invalid_argument(where + ": not a YAML mapping of sections");
+  // A map directory's agronav.yaml holds the config under `config`. (A new node, not an
+  // assignment: yaml-cpp's operator= would rebind the caller's document.)
+  const bool map_file =
+      doc["format"] && doc["format"].IsScalar() && doc["format"].Scalar() == "agronav-map";
+  const YAML::Node root = map_file ? doc["config"] : doc;
+  if (map_file && (!root || !root.IsMap())) {
+    throw std::invalid_argument(where + ": an agronav map file without a `config` section");
   }
   std::vector<std::string> sections, names;
   for_each_map_section(config, [&](const char* section, const auto& c) {

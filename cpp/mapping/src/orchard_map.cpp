@@ -35,6 +35,7 @@
 #include "agronav/core/io.hpp"
 #include "agronav/core/version.hpp"
 #include "agronav/core/util.hpp"
+#include "map_config_yaml.hpp"
 
 namespace agronav {
 namespace {
@@ -629,7 +630,7 @@ int parse_agronav_yaml(const std::string& path, OrchardMap* m) {
                                 " is not supported (this agronav reads 1.." +
                                 std::to_string(kMapFormatVersion) + ")");
   }
-  m->config = load_map_config(path);
+  m->config = detail::parse_map_config_yaml(doc, path);  // the document read above, once
   if (const YAML::Node g = doc["geo_origin"]) {
     GeoOrigin o;
     try {
