@@ -57,13 +57,15 @@ int EdgeIndex::bucket_y(double y) const {
   return std::clamp(static_cast<int>(std::floor((y - origin_.y()) / bucket_m_)), 0, by_ - 1);
 }
 
-void EdgeIndex::scan_bucket(int x, int y, const Eigen::Vector2d& p, double max_d, Snap* best,
-                            std::vector<Snap>* found) const {
+template <typename Keep>
+void EdgeIndex::scan_bucket(int x, int y, const Eigen::Vector2d& p, double max_d, Keep&& keep,
+                            Snap* best, std::vector<Snap>* found) const {
   const TopoGraph& g = graph_.graph();
   const std::size_t b = static_cast<std::size_t>(y) * bx_ + x;
   for (int k = offsets_[b]; k < offsets_[b + 1]; ++k) {
     const int e = edges_[k];
     const Eigen::Vector2d a = g.nodes[g.edges[e].a], d = g.nodes[g.edges[e].b] - a;
+    if (!keep(d)) continue;
     const double l2 = d.squaredNorm();
     const double t = l2 > 0.0 ? std::clamp((p - a).dot(d) / l2, 0.0, 1.0) : 0.0;
     const Eigen::Vector2d q = a + t * d;
@@ -75,30 +77,38 @@ void EdgeIndex::scan_bucket(int x, int y, const Eigen::Vector2d& p, double max_d
   }
 }
 
-std::vector<Snap> EdgeIndex::snap(const Eigen::Vector2d& p, double max_d) const {
-  std::vector<Snap> found;
-  Snap best;
-  if (graph_.usable_edges() == 0) return found;
+// The buckets in rings around p's, nearest first, until no unvisited bucket can hold an edge
+// within the tie distance of the best so far (or within max_d).
+template <typename Keep>
+void EdgeIndex::scan_rings(const Eigen::Vector2d& p, double max_d, Keep&& keep, Snap* best,
+                           std::vector<Snap>* found) const {
+  if (graph_.usable_edges() == 0) return;
   // Distance from p to the bucket grid's box (0 inside).
   const Eigen::Vector2d box_hi = origin_ + Eigen::Vector2d(bx_, by_) * bucket_m_;
   const double outside = (p - p.cwiseMax(origin_).cwiseMin(box_hi)).norm();
-  if (outside > max_d) return found;
+  if (outside > max_d) return;
   const int cx = static_cast<int>(std::floor((p.x() - origin_.x()) / bucket_m_));
   const int cy = static_cast<int>(std::floor((p.y() - origin_.y()) / bucket_m_));
   const int max_ring = std::max(bx_, by_) + std::abs(cx) + std::abs(cy) + 1;
   for (int ring = 0; ring <= max_ring; ++ring) {
     // Every bucket not yet visited is at least (ring − 1)·bucket_m away.
     const double ring_min = std::max(0.0, (ring - 1) * bucket_m_);
-    if (ring_min > std::min(best.distance + kSnapTie_m, max_d)) break;
+    if (ring_min > std::min(best->distance + kSnapTie_m, max_d)) break;
     for (int y = cy - ring; y <= cy + ring; ++y) {
       if (y < 0 || y >= by_) continue;
       const bool edge_row = (y == cy - ring || y == cy + ring);
       for (int x = cx - ring; x <= cx + ring; x += (edge_row ? 1 : 2 * ring)) {
-        if (x >= 0 && x < bx_) scan_bucket(x, y, p, max_d, &best, &found);
+        if (x >= 0 && x < bx_) scan_bucket(x, y, p, max_d, keep, best, found);
         if (ring == 0) break;
       }
     }
   }
+}
+
+std::vector<Snap> EdgeIndex::snap(const Eigen::Vector2d& p, double max_d) const {
+  std::vector<Snap> found;
+  Snap best;
+  scan_rings(p, max_d, [](const Eigen::Vector2d&) { return true; }, &best, &found);
   std::vector<Snap> out;
   for (const Snap& c : found) {
     if (c.distance > max_d || c.distance > best.distance + kSnapTie_m) continue;
@@ -110,6 +120,18 @@ std::vector<Snap> EdgeIndex::snap(const Eigen::Vector2d& p, double max_d) const 
             [](const Snap& x, const Snap& y) { return x.distance < y.distance; });
   if (out.size() > 8) out.resize(8);
   return out;
+}
+
+Snap EdgeIndex::snap_along(const Eigen::Vector2d& p, const Eigen::Vector2d& dir,
+                           double max_d) const {
+  const Eigen::Vector2d u = dir.normalized();
+  std::vector<Snap> found;
+  Snap best;
+  scan_rings(
+      p, max_d,
+      [&](const Eigen::Vector2d& d) { return std::abs(d.dot(u)) > kAlongCos * d.norm(); }, &best,
+      &found);
+  return best.distance <= max_d ? best : Snap{};
 }
 
 }  // namespace agronav

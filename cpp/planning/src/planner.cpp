@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <array>
 #include <limits>
 #include <optional>
 #include <stdexcept>
@@ -391,19 +392,53 @@ void Planner::Impl::snap_points(Query* q, PlanResult* r) const {
 bool Planner::Impl::through_legs(Query* q, PlanResult* r) const {
   std::vector<Snap> snaps;
   std::vector<ChainDirection> dirs;
+  auto direction = [&](std::size_t i, const Snap& s) -> ChainDirection {
+    const bool near = s.distance < 1.0 && std::isfinite(q->yaws[i]);
+    return near ? direction_of_heading(route_graph, s, q->yaws[i]) : 0;
+  };
   for (std::size_t i = 0; i < q->points.size(); ++i) {
     if (!q->on_graph(i)) return false;
     const Snap& s = q->cands[i].front();
     if (component_of(s) != component_of(q->cands[0].front())) return false;
     snaps.push_back(s);
-    const bool near = s.distance < 1.0 && std::isfinite(q->yaws[i]);
-    dirs.push_back(near ? direction_of_heading(route_graph, s, q->yaws[i]) : 0);
+    dirs.push_back(direction(i, s));
+  }
+  // A start in the headland that heads into a corridor can lie nearer a headland edge (at the
+  // corridor's end, towards the next corridor) than the corridor itself; from that edge the
+  // route, never reversing, may have to run through the next corridor first (200 m more on a
+  // 100 m block). So the nearest edge within 30° of the yaw is tried as well (the same for the
+  // goal), and the shortest route counting the snap distances is taken.
+  const std::size_t n = snaps.size();
+  std::array<std::vector<Snap>, 2> ends;
+  for (int k = 0; k < 2; ++k) {
+    const std::size_t i = k == 0 ? 0 : n - 1;
+    ends[k].push_back(snaps[i]);
+    if (!std::isfinite(q->yaws[i])) continue;
+    const Snap a = edges.snap_along(q->points[i], heading(q->yaws[i]), config.max_snap_distance_m);
+    if (a.edge >= 0 && a.edge != snaps[i].edge && direction(i, a) != 0 &&
+        component_of(a) == component_of(snaps[0])) {
+      ends[k].push_back(a);
+    }
   }
   const auto t0 = Clock::now();
-  const bool found = through_route(route_graph, snaps, dirs, &q->pieces[0]);
+  bool found = false;
+  double best = std::numeric_limits<double>::infinity();
+  Polyline2D route;
+  for (const Snap& first : ends[0]) {
+    for (const Snap& last : ends[1]) {
+      snaps.front() = first, snaps.back() = last;
+      dirs.front() = direction(0, first), dirs.back() = direction(n - 1, last);
+      if (!through_route(route_graph, snaps, dirs, &route)) continue;
+      const double length = first.distance + polyline_length(route) + last.distance;
+      if (length < best) {
+        best = length, found = true;
+        q->pieces[0].swap(route);
+        q->chosen = snaps;
+      }
+    }
+  }
   r->times.graph_search_ms += ms_since(t0);
   if (!found) return false;
-  q->chosen = snaps;
   q->has_chosen.assign(snaps.size(), 1);
   return true;
 }

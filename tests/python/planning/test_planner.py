@@ -273,3 +273,33 @@ def test_planner_config_yaml_round_trips_and_names_bad_keys(tmp_path):
     path.write_text("smoothing:\n  resample_step_m: 0\n")
     with pytest.raises(ValueError, match="resample_step_m must be positive"):
         agronav.load_planner_config(str(path))
+
+
+def test_serpentines_from_the_headland_take_no_detour_through_another_corridor() -> None:
+    """A start in the headland that heads into a corridor, and a goal beyond the last one, often
+    lie nearer a headland edge (running 60° across, towards the next corridor) than the corridor
+    itself. The route must still enter the corridor the start heads into: before the nearest
+    edge along the yaw was tried as well, routes 0 and 4 of Table I's 70 % scene (seed 7) ran
+    through two corridors more, 518 and 528 m instead of about 315 m, with no warning."""
+    from agronav.bench import table1
+
+    rng = np.random.default_rng(5)
+    cases = [(8, 40, 0.7, 7, 3.0, 0.8)]  # Table I's paper70 scene and routes
+    for seed in range(10):
+        lead, offset = float(rng.uniform(2.0, 4.0)), float(rng.uniform(-1.0, 1.0))
+        cases.append((6, 30, float(rng.choice([1.0, 0.7, 0.5])), 20 + seed, lead, offset))
+    for rows, trees, density, seed, lead, offset in cases:
+        scene = table1.build_scene(
+            "s", "s", density=density, rows=rows, trees=trees, routes=1, repeats=1, seed=seed
+        )
+        for k, route in enumerate(table1.serpentine_routes(scene.truth, 6, lead, offset)):
+            res = scene.planner.plan(route.start, route.goal, route.via)
+            assert res.ok, (seed, k, res.message)
+            lines = [table1._centerline(scene.truth, c) for c in route.corridors]
+            corridors = sum(float(np.linalg.norm(np.diff(x, axis=0), axis=1).sum()) for x in lines)
+            # Three corridors, two turns between them and the leads: a detour through two more
+            # corridors would add twice a corridor's length.
+            assert res.length <= corridors + 2 * abs(lead) + 30.0, (
+                f"seed {seed}, density {density}, route {k}: {res.length:.1f} m for "
+                f"{corridors:.1f} m of corridors"
+            )

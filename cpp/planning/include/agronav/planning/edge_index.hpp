@@ -33,12 +33,25 @@ class EdgeIndex {
   /// near.
   std::vector<Snap> snap(const Eigen::Vector2d& p, double max_distance_m) const;
 
+  /// snap_along keeps the edges within 30° of its direction (cos 30°).
+  static constexpr double kAlongCos = 0.866;
+
+  /// The nearest point within max_distance_m on a usable edge that runs within 30° of `dir`
+  /// (either way along it); an empty Snap (edge −1) when there is none. A corridor's centerline
+  /// counts, a headland edge that runs 60° across towards the next corridor does not.
+  Snap snap_along(const Eigen::Vector2d& p, const Eigen::Vector2d& dir,
+                  double max_distance_m) const;
+
  private:
+  template <typename Keep>
+  void scan_rings(const Eigen::Vector2d& p, double max_d, Keep&& keep, Snap* best,
+                  std::vector<Snap>* found) const;
   int bucket_x(double x) const;
   int bucket_y(double y) const;
   template <typename F>
   void for_buckets(int e, F&& f) const;
-  void scan_bucket(int x, int y, const Eigen::Vector2d& p, double max_d, Snap* best,
+  template <typename Keep>
+  void scan_bucket(int x, int y, const Eigen::Vector2d& p, double max_d, Keep&& keep, Snap* best,
                    std::vector<Snap>* found) const;
 
   const RouteGraph& graph_;
