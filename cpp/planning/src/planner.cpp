@@ -415,7 +415,9 @@ bool Planner::Impl::through_legs(Query* q, PlanResult* r) const {
     ends[k].push_back(snaps[i]);
     if (!std::isfinite(q->yaws[i])) continue;
     const Snap a = edges.snap_along(q->points[i], heading(q->yaws[i]), config.max_snap_distance_m);
-    if (a.edge >= 0 && a.edge != snaps[i].edge && direction(i, a) != 0 &&
+    // Not the nearest point again (on the same edge, or on its neighbour at a shared node).
+    const bool same = (a.point - snaps[i].point).norm() <= EdgeIndex::kSnapTie_m;
+    if (a.edge >= 0 && !same && direction(i, a) != 0 &&
         component_of(a) == component_of(snaps[0])) {
       ends[k].push_back(a);
     }
