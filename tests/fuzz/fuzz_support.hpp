@@ -8,23 +8,36 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
 #include <string>
+#include <system_error>
 
 namespace agronav::fuzz {
 
-/// A scratch directory of this process under $TMPDIR (or /tmp), made once.
+/// A scratch directory of this process under $TMPDIR (or /tmp), made once and removed when the
+/// process exits normally (libFuzzer ends a run with exit(), so static destructors run; a crash
+/// leaves it behind beside the crash's artifact).
 inline const std::filesystem::path& scratch() {
-  static const std::filesystem::path dir = [] {
-    const char* tmp = std::getenv("TMPDIR");
-    std::filesystem::path d = std::filesystem::path(tmp ? tmp : "/tmp") /
-                              ("agronav-fuzz-" + std::to_string(::getpid()));
-    std::filesystem::create_directories(d);
-    return d;
-  }();
-  return dir;
+  struct Scratch {
+    std::filesystem::path dir;
+    Scratch() {
+      const char* tmp = std::getenv("TMPDIR");
+      dir = std::filesystem::path(tmp ? tmp : "/tmp") /
+            ("agronav-fuzz-" + std::to_string(::getpid()));
+      std::filesystem::create_directories(dir);
+    }
+    Scratch(const Scratch&) = delete;
+    Scratch& operator=(const Scratch&) = delete;
+    ~Scratch() {
+      std::error_code ec;  // never throw from a destructor at exit
+      std::filesystem::remove_all(dir, ec);
+    }
+  };
+  static const Scratch s;
+  return s.dir;
 }
 
 /// Writes `size` bytes to `name` in the scratch directory and returns its path.
