@@ -17,9 +17,10 @@
 # this many executions, summed over its processes, if that comes before SECONDS), AGRONAV_PLAN
 # (an agronav_plan to make the seed map with, e.g. build/agronav_plan; by default one is built
 # here with the fuzz targets, which takes about as long again as the targets themselves),
-# AGRONAV_FUZZ_RSS_CHECK=1 (after fuzzing, run every corpus input on its own and print the
-# largest peak RSS of one; needs GNU time), AGRONAV_FUZZ_CTEST=1 (build the GoogleTest suites in
-# the same clang ASan + UBSan build and run ctest before fuzzing: CI's sanitizer and clang step).
+# AGRONAV_FUZZ_RSS_CHECK=1 (after fuzzing, run every corpus input once in one process without
+# ASan's quarantine and print its peak RSS, a bound on what any one input takes; needs GNU
+# time), AGRONAV_FUZZ_CTEST=1 (build the GoogleTest suites in the same clang ASan + UBSan build
+# and run ctest before fuzzing: CI's sanitizer and clang step).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 ROOT=$PWD
@@ -202,13 +203,19 @@ for t in "${TARGETS[@]}"; do
     rm -f fuzz-*.log
     speed=$((execs / (took > 0 ? took : 1)))
   fi
-  if [ -n "${AGRONAV_FUZZ_RSS_CHECK:-}" ]; then  # each input of the corpus alone, its peak RSS
-    worst=0; worst_file=none
-    while IFS= read -r -d '' f; do
-      kb=$(/usr/bin/time -f %M "$FZ/$t" -rss_limit_mb=0 "$f" 2>&1 >/dev/null | tail -1)
-      if ((kb > worst)); then worst=$kb; worst_file=$f; fi
-    done < <(find "$BUILD/corpus/$t" "$BUILD/crashes/$t" -type f -print0)
-    echo "== $t: largest peak RSS of one input on its own: $((worst / 1024)) MB ($worst_file)"
+  if [ -n "${AGRONAV_FUZZ_RSS_CHECK:-}" ]; then
+    # Every input of the corpus (and every crasher) once, in one process without ASan's
+    # quarantine: an input's allocations are all live in that process at some point beside what
+    # the process already holds, so its peak RSS bounds the peak of any one input alone. (One
+    # process per input took 0.45 s each, 50 minutes for fuzz_mapdir's 6,800 files.)
+    mapfile -d '' inputs < <(find "$BUILD/corpus/$t" "$BUILD/crashes/$t" -type f -print0)
+    kb=0
+    if ((${#inputs[@]} > 0)); then
+      kb=$(ASAN_OPTIONS="$ASAN_OPTIONS:quarantine_size_mb=0" /usr/bin/time -f %M \
+        "$FZ/$t" -rss_limit_mb=0 "${inputs[@]}" 2>&1 >/dev/null | tail -1)
+    fi
+    echo "== $t: ${#inputs[@]} corpus inputs in one process, without ASan's quarantine: peak RSS" \
+      "$((kb / 1024)) MB (a bound on any one input alone)"
   fi
   crashes=$(find "$BUILD/crashes/$t" -type f -newer "$WORK/start" | wc -l)
   ((crashes == 0)) || { status=1; echo "!! $t: crashers in $BUILD/crashes/$t"; }

@@ -28,8 +28,8 @@ std::string slurp(const std::filesystem::path& p) {
 
 // Three rows of five trees, 4 m apart, on a 0.2 m grid, with graph edges up to 2 m: a map of
 // about 100 kB (the default 0.2 m edges give 420 kB of planning graph alone). A Release
-// load_map reads it in 4 ms instead of 17; under the fuzzer's instrumentation the rate stays
-// near 55 inputs/s, spent mostly in yaml-cpp and libFuzzer's own bookkeeping.
+// load_map reads it in 4 ms instead of 17; under the fuzzer's instrumentation a process runs
+// 70-90 inputs/s, spent mostly in yaml-cpp and libFuzzer's own bookkeeping.
 const std::string& good_map() {
   static const std::string dir = [] {
     std::vector<agronav::Trunk> trees;

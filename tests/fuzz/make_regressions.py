@@ -122,6 +122,19 @@ def png_header(w: int, h: int) -> bytes:
     return b"\x89PNG\r\n\x1a\n" + chunk + struct.pack(">I", zlib.crc32(b"IHDR" + ihdr))
 
 
+def png_chunk(kind: bytes, data: bytes, crc: int | None = None) -> bytes:
+    crc = zlib.crc32(kind + data) if crc is None else crc
+    return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", crc)
+
+
+def png_4x4(idat_crc: int | None = None) -> bytes:
+    """A whole 4 x 4 gray PNG; `idat_crc` replaces its image data's CRC."""
+    ihdr = struct.pack(">IIBBBBB", 4, 4, 8, 0, 0, 0, 0)
+    idat = zlib.compress(b"".join(b"\0" + bytes([254] * 4) for _ in range(4)))
+    return (b"\x89PNG\r\n\x1a\n" + png_chunk(b"IHDR", ihdr) + png_chunk(b"IDAT", idat, idat_crc)
+            + png_chunk(b"IEND", b""))
+
+
 YAML = "image: {image}\nresolution: {res}\norigin: [0.0, 0.0, 0.0]\nnegate: 0\n" \
     "occupied_thresh: 0.65\nfree_thresh: 0.196\n"
 PGM_4x4 = b"P5\n4 4\n255\n" + bytes([254] * 16)
@@ -135,6 +148,7 @@ def nav2() -> dict[str, dict[str, bytes]]:
         return files
 
     good = YAML.format(image="map.pgm", res=0.05)
+    png_yaml = YAML.format(image="map.png", res=0.05)
     return {
         "resolution_2e05": case(YAML.format(image="map.pgm", res="2e05"), PGM_4x4),
         "resolution_text": case(YAML.format(image="map.pgm", res="fine"), PGM_4x4),
@@ -146,6 +160,12 @@ def nav2() -> dict[str, dict[str, bytes]]:
                                  "map.png"),
         "pgm_garbled_header": case(good, b"P5\n4 x\n255\n" + b"\0" * 16),
         "pgm_truncated": case(good, b"P5\n400 400\n255\n" + b"\0" * 16),
+        # OpenCV's PGM decoder refused it and printed two lines of its own to stderr
+        "pgm_maxval_huge": case(good, b"P5\n4 4\n99999999\n" + b"\0" * 16),
+        # libpng refused them and printed its own line to stderr (`libpng error: IDAT: CRC error`)
+        "png_idat_crc": case(png_yaml, png_4x4(idat_crc=1) + b"\0" * 64, "map.png"),
+        "png_truncated": case(png_yaml, png_4x4()[:-20] + b"\0" * 3, "map.png"),
+        "pgm_maxval_zero": case(good, b"P5\n4 4\n0\n" + b"\0" * 16),
         "image_missing": case(good, None),
         "image_not_an_image": case(good, b"hello, map\n" * 10),
         "image_empty": case(good, b""),
