@@ -42,6 +42,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 set(AGRONAV_PCL_COMPONENTS common io kdtree search filters segmentation sample_consensus)
 find_package(PCL 1.10 REQUIRED COMPONENTS ${AGRONAV_PCL_COMPONENTS})
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(PNG REQUIRED)  # map images are decoded by libpng itself (cpp/core/src/image_read.cpp)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(ompl 1.5 REQUIRED)  # Reeds–Shepp curves of coverage turns (libompl-dev)
@@ -77,7 +78,7 @@ endforeach()
 target_include_directories(agronav PUBLIC $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(agronav
   PUBLIC Eigen3::Eigen
-  PRIVATE ${PCL_LIBRARIES} ${OpenCV_LIBS} ${OMPL_LIBRARIES} yaml-cpp nlohmann_json::nlohmann_json Threads::Threads)
+  PRIVATE ${PCL_LIBRARIES} ${OpenCV_LIBS} PNG::PNG ${OMPL_LIBRARIES} yaml-cpp nlohmann_json::nlohmann_json Threads::Threads)
 target_include_directories(agronav_eval PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/cpp/eval/include>)
 target_link_libraries(agronav_eval PUBLIC agronav)

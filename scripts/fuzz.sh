@@ -126,6 +126,26 @@ rows = [body[r * w + w // 2: r * w + w // 2 + 64] for r in range(h // 2, h // 2 
 sys.stdout.buffer.write(yaml + b"\n---image---\n" + b"P5\n64 64\n255\n" + b"".join(rows))
 PY
   done
+  # PNG maps of several colour types (gray, gray + alpha, palette with tRNS, 16-bit RGB, Adam7)
+  python3 - "$s" "$m/map.yaml" <<'PY'
+import struct, sys, zlib
+out, yaml = sys.argv[1], open(sys.argv[2], "rb").read().replace(b"map.pgm", b"map.png")
+def chunk(kind, data):
+    return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data))
+def png(name, depth, ctype, row, extra=b"", interlace=0, rows=8):
+    # 8 x 8 pixels; an Adam7 image of 1-byte rows has 15 rows in its seven passes
+    ihdr = struct.pack(">IIBBBBB", 8, 8, depth, ctype, 0, 0, interlace)
+    idat = zlib.compress(b"".join(b"\0" + row for _ in range(rows)))
+    data = (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", ihdr) + extra + chunk(b"IDAT", idat)
+            + chunk(b"IEND", b""))
+    open(f"{out}/png_{name}", "wb").write(yaml + b"\n---image---\n" + data)
+png("gray8", 8, 0, bytes(range(0, 256, 32)))
+png("gray_alpha", 8, 4, bytes([0, 255, 254, 128] * 4))
+plte = chunk(b"PLTE", bytes([0, 0, 0, 254, 254, 254, 205, 205, 205, 9, 99, 199]))
+png("palette_trns", 2, 3, bytes([0x1b, 0xe4]), plte + chunk(b"tRNS", bytes([255, 255, 0])))
+png("rgb16", 16, 2, bytes(range(48)))
+png("gray1_adam7", 1, 0, bytes([0xa5]), interlace=1, rows=15)
+PY
   s=$(seeds fuzz_mapdir)
   local k=0
   for f in map.yaml map.pgm costmap.pgm trunks.csv rows.geojson graph.geojson agronav.yaml planning_graph.geojson; do

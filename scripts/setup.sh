@@ -13,7 +13,7 @@ VENV=$ROOT/.venv
 
 APT_PACKAGES=(
   build-essential cmake ninja-build pkg-config git python3 python3-venv python3-dev
-  libeigen3-dev libpcl-dev libopencv-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libompl-dev
+  libeigen3-dev libpcl-dev libopencv-dev libpng-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libompl-dev
   libgtest-dev libgmock-dev
 )
 missing=()

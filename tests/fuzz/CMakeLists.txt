@@ -17,6 +17,7 @@ target_compile_definitions(fuzz_pcd PRIVATE AGRONAV_FUZZ_EXT=".pcd")
 agronav_add_fuzzer(fuzz_ply fuzz_cloud.cpp)
 target_compile_definitions(fuzz_ply PRIVATE AGRONAV_FUZZ_EXT=".ply")
 agronav_add_fuzzer(fuzz_nav2 fuzz_nav2.cpp)
+target_link_libraries(fuzz_nav2 PRIVATE ZLIB::ZLIB)  # crc32, to write PNG chunk CRCs anew
 agronav_add_fuzzer(fuzz_mapdir fuzz_mapdir.cpp)
 agronav_add_fuzzer(fuzz_tree_csv fuzz_tree_csv.cpp)
 agronav_add_fuzzer(fuzz_geojson fuzz_geojson.cpp)

@@ -135,6 +135,15 @@ def png_4x4(idat_crc: int | None = None) -> bytes:
             + png_chunk(b"IEND", b""))
 
 
+def png_gray(idat: bytes, depth: int = 8) -> bytes:
+    """A 4 x 4 gray PNG whose image data is `idat` as given, with right CRCs."""
+    ihdr = struct.pack(">IIBBBBB", 4, 4, depth, 0, 0, 0, 0)
+    return (b"\x89PNG\r\n\x1a\n" + png_chunk(b"IHDR", ihdr) + png_chunk(b"IDAT", idat)
+            + png_chunk(b"IEND", b""))
+
+
+RADIANCE = b"#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 2 +X 2\n"
+PGM_HEADER_NUL = b"P5\n#c\r\x00\n4 4\n255\n" + bytes(16)  # a comment ends at CR too
 YAML = "image: {image}\nresolution: {res}\norigin: [0.0, 0.0, 0.0]\nnegate: 0\n" \
     "occupied_thresh: 0.65\nfree_thresh: 0.196\n"
 PGM_4x4 = b"P5\n4 4\n255\n" + bytes([254] * 16)
@@ -166,6 +175,16 @@ def nav2() -> dict[str, dict[str, bytes]]:
         "png_idat_crc": case(png_yaml, png_4x4(idat_crc=1) + b"\0" * 64, "map.png"),
         "png_truncated": case(png_yaml, png_4x4()[:-20] + b"\0" * 3, "map.png"),
         "pgm_maxval_zero": case(good, b"P5\n4 4\n0\n" + b"\0" * 16),
+        # OpenCV's decoders (chosen by the first bytes, not the name) refused them and printed
+        # `imread_('map.pgm'): can't read header: ...` to stderr; libpng printed its error
+        "image_radiance": case(good, RADIANCE),
+        "image_bmp": case(good, b"BM" + bytes(60)),
+        "pgm_header_nul": case(good, PGM_HEADER_NUL),
+        "pgm_value_over_maxval": case(good, b"P5\n2 2\n100\n\x00\x01\x02\xc8"),
+        "pgm_plain_garbage": case(good, b"P2\n2 2\n255\n1 2 3 x\n"),
+        "png_bad_deflate": case(png_yaml, png_gray(b"\x78\x9c\xff\xff"), "map.png"),
+        "png_bit_depth_3": case(png_yaml, png_gray(zlib.compress(bytes(20)), depth=3),
+                                "map.png"),
         "image_missing": case(good, None),
         "image_not_an_image": case(good, b"hello, map\n" * 10),
         "image_empty": case(good, b""),
@@ -285,6 +304,9 @@ def mapdirs() -> dict[str, dict[str, bytes]]:
         "origin_far_away": {"map.yaml": good_yaml.replace("[0.0, 0.0, 0.0]", "[1e8, 1e8, 0]")
                             .encode()},
         "costmap_wrong_size": {"costmap.pgm": PGM_4x4},
+        # found by fuzz_mapdir: OpenCV printed its own reason to stderr before agronav's line
+        "map_pgm_radiance": {"map.pgm": RADIANCE},
+        "costmap_header_nul": {"costmap.pgm": PGM_HEADER_NUL},
         "costmap_1e5_square": {"costmap.pgm": b"P5\n100000 100000\n255\n" + b"\0" * 64},
         "trunks_nan": {"trunks.csv": b"x,y,radius,points\nnan,1,0.1,3\n"},
         "trunks_points_1e300": {"trunks.csv": b"x,y,radius,points\n1,1,0.1,1e300\n"},

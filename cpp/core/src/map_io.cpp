@@ -1,17 +1,13 @@
 // SPDX-License-Identifier: Apache-2.0
-// Nav2 map_server maps (YAML + image) with map_server's pixel semantics; OpenCV decodes images.
+// Nav2 map_server maps (YAML + image) with map_server's pixel semantics; images are decoded by
+// image_read.cpp and written by OpenCV.
 #include <yaml-cpp/yaml.h>
 
-#include <array>
 #include <charconv>
 #include <cmath>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
-#include <mutex>
 #include <opencv2/core.hpp>
-#include <opencv2/core/utils/logger.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 #include <stdexcept>
@@ -19,6 +15,7 @@
 
 #include "agronav/core/io.hpp"
 #include "agronav/core/util.hpp"
+#include "image_read.hpp"
 
 namespace agronav {
 namespace {
@@ -28,21 +25,6 @@ using detail::format_double;
 
 [[noreturn]] void fail(const std::string& path, const std::string& what) {
   throw std::invalid_argument("map file '" + path + "': " + what);
-}
-
-/// cv::imread with OpenCV's own log silenced for the call: a decoder that fails prints its reason
-/// to stderr (`imread_('m.pgm'): can't read header: ...`) and returns an empty image, which the
-/// readers refuse naming the file; the CLI's one-line error stays one line. The log level is
-/// OpenCV's process-wide setting: the mutex keeps concurrent reads from restoring each other's.
-cv::Mat read_image_quietly(const std::string& image) {
-  namespace logging = cv::utils::logging;
-  static std::mutex mutex;
-  const std::lock_guard<std::mutex> lock(mutex);
-  struct Restore {
-    logging::LogLevel previous;
-    ~Restore() { logging::setLogLevel(previous); }
-  } restore{logging::setLogLevel(logging::LOG_LEVEL_SILENT)};
-  return cv::imread(image, cv::IMREAD_UNCHANGED);
 }
 
 template <typename T>
@@ -93,128 +75,6 @@ void pixel_gray_alpha(const cv::Mat& img, int r, int c, int* gray, int* alpha) {
   }
   *gray = static_cast<int>(std::lround(g));
   *alpha = static_cast<int>(std::lround(a));
-}
-
-std::uint32_t crc32_of(const unsigned char* p, std::size_t n) {  // PNG's CRC (ISO 3309)
-  static const auto table = [] {
-    std::array<std::uint32_t, 256> t{};
-    for (std::uint32_t i = 0; i < 256; ++i) {
-      std::uint32_t c = i;
-      for (int k = 0; k < 8; ++k) c = (c & 1U) ? 0xEDB88320U ^ (c >> 1) : c >> 1;
-      t[i] = c;
-    }
-    return t;
-  }();
-  std::uint32_t c = 0xFFFFFFFFU;
-  for (std::size_t i = 0; i < n; ++i) c = table[(c ^ p[i]) & 0xFFU] ^ (c >> 8);
-  return c ^ 0xFFFFFFFFU;
-}
-
-// A PNG's chunks, walked before libpng sees the file: each fits the file, IHDR comes first, IDAT
-// is there, IEND ends it, and every critical chunk's CRC matches. libpng would refuse such a file
-// too, but print its reason to stderr itself (`libpng error: IDAT: CRC error`); here the reason
-// comes back in the reader's error. A bad CRC in an ancillary chunk stays libpng's warning.
-void check_png_chunks(const std::string& yaml, const std::string& image) {
-  std::ifstream in(image, std::ios::binary);
-  const std::vector<unsigned char> bytes{std::istreambuf_iterator<char>(in),
-                                         std::istreambuf_iterator<char>()};
-  const auto be32 = [&](std::size_t at) {
-    return (std::uint32_t{bytes[at]} << 24) | (std::uint32_t{bytes[at + 1]} << 16) |
-           (std::uint32_t{bytes[at + 2]} << 8) | std::uint32_t{bytes[at + 3]};
-  };
-  const auto refuse = [&](const std::string& what) {
-    fail(yaml, "its image '" + image + "' is not a valid PNG: " + what);
-  };
-  bool idat = false;
-  for (std::size_t at = 8, index = 0;; ++index) {
-    if (bytes.size() - at < 12) refuse("truncated before its IEND chunk");
-    const std::uint64_t length = be32(at);
-    const std::string type(reinterpret_cast<const char*>(&bytes[at + 4]), 4);
-    if (length > bytes.size() - at - 12) {
-      refuse("chunk " + std::to_string(index) + " claims " + std::to_string(length) +
-             " bytes, more than the file holds (truncated)");
-    }
-    if (index == 0 && type != "IHDR") refuse("its first chunk is not IHDR");
-    const bool critical = (bytes[at + 4] & 0x20U) == 0;  // an upper-case first letter
-    if (critical && crc32_of(&bytes[at + 4], length + 4) != be32(at + 8 + length)) {
-      refuse("CRC error in chunk " + std::to_string(index) + " ('" + type + "')");
-    }
-    idat = idat || type == "IDAT";
-    if (type == "IEND") break;
-    at += 12 + length;
-  }
-  if (!idat) refuse("it has no IDAT chunk");
-}
-
-// Width and height from the header of a PGM or PNG image (other formats: 0 x 0, left to OpenCV),
-// checked against the grid-cell limit and against what the file's size can hold, before decoding.
-void check_image_header(const std::string& yaml, const std::string& image) {
-  std::ifstream in(image, std::ios::binary);
-  char head[32] = {};
-  in.read(head, sizeof head);
-  const auto got = static_cast<std::size_t>(in.gcount());
-  std::error_code ec;
-  const std::uintmax_t file_size = fs::file_size(image, ec);
-  std::uint64_t w = 0, h = 0, max_pixels = 0;
-  const bool png = got >= 24 && std::memcmp(head, "\x89PNG\r\n\x1a\n", 8) == 0;
-  if (png) {
-    auto be32 = [&](int at) {
-      std::uint64_t v = 0;
-      for (int k = 0; k < 4; ++k) v = (v << 8) | static_cast<unsigned char>(head[at + k]);
-      return v;
-    };
-    w = be32(16);
-    h = be32(20);
-    max_pixels = 8 * 1032 * static_cast<std::uint64_t>(file_size);  // 1-bit pixels, deflate
-  } else if (got >= 2 && head[0] == 'P' && (head[1] == '5' || head[1] == '2')) {
-    std::ifstream pgm(image, std::ios::binary);
-    std::string magic, tok[3];
-    pgm >> magic;
-    for (auto& t : tok) {
-      while (pgm >> std::ws && pgm.peek() == '#') pgm.ignore(1 << 20, '\n');
-      pgm >> t;
-    }
-    for (int k = 0; k < 3; ++k) {
-      if (tok[k].empty() || tok[k].find_first_not_of("0123456789") != std::string::npos ||
-          tok[k].size() > 9) {
-        fail(yaml, "its image '" + image + "' has a malformed PGM header");
-      }
-    }
-    w = std::stoull(tok[0]);
-    h = std::stoull(tok[1]);
-    const std::uint64_t maxval = std::stoull(tok[2]);
-    if (maxval == 0 || maxval > 65535) {
-      fail(yaml, "its image '" + image + "' has a PGM maximum gray value of " + tok[2] +
-                     " (1 to 65535)");
-    }
-    const std::uint64_t bytes = maxval > 255 ? 2 : 1;
-    max_pixels = head[1] == '5' ? file_size / bytes : file_size / 2 + 1;
-  } else {
-    return;
-  }
-  const std::uint64_t cells = w * h, limit = input_limits().max_grid_cells;
-  if (w == 0 || h == 0) fail(yaml, "its image '" + image + "' has no pixels");
-  if (cells > limit) {
-    fail(yaml, "its image '" + image + "' of " + std::to_string(w) + " x " + std::to_string(h) +
-                   " pixels is over the limit of " + std::to_string(limit) +
-                   " grid cells (InputLimits::max_grid_cells)");
-  }
-  if (cells > max_pixels) {
-    fail(yaml, "its image '" + image + "' claims " + std::to_string(w) + " x " +
-                   std::to_string(h) + " pixels, more than its " + std::to_string(file_size) +
-                   " bytes can hold (truncated)");
-  }
-  if (png) check_png_chunks(yaml, image);
-}
-
-void check_decoded_cells(const std::string& yaml, const std::string& image, const cv::Mat& img) {
-  const std::uint64_t cells = static_cast<std::uint64_t>(img.cols) * img.rows;
-  if (cells > input_limits().max_grid_cells) {
-    fail(yaml, "its image '" + image + "' of " + std::to_string(img.cols) + " x " +
-                   std::to_string(img.rows) + " pixels is over the limit of " +
-                   std::to_string(input_limits().max_grid_cells) +
-                   " grid cells (InputLimits::max_grid_cells)");
-  }
 }
 
 }  // namespace
@@ -334,15 +194,11 @@ cv::Mat read_map_image(const fs::path& yaml_path, const std::string& image_key,
     fail(path, "its image '" + image + "' does not exist");
   }
   if (!fs::is_regular_file(image_path, ec)) fail(path, "its image '" + image + "' is not a file");
-  check_image_header(path, image);
-  const cv::Mat img = read_image_quietly(image);
-  if (img.empty())
-    fail(path, "its image '" + image + "' cannot be decoded (truncated or not an image)");
-  check_decoded_cells(path, image, img);
-  if (img.depth() != CV_8U && img.depth() != CV_16U) {
-    fail(path, "its image '" + image + "' is neither 8-bit nor 16-bit");
+  try {
+    return detail::read_map_image_file(image, input_limits().max_grid_cells);
+  } catch (const detail::ImageError& e) {
+    fail(path, "its image '" + image + "' " + e.what());
   }
-  return img;
 }
 
 OccupancyGrid grid_of(const cv::Mat& img, const MapMetadata& m) {
@@ -536,10 +392,14 @@ CostMap read_cost(const std::string& path, const GridGeometry& geometry) {
     throw std::invalid_argument("cost image '" + path + "': the map's geometry is empty or over " +
                                 "the grid-cell limit");
   }
-  check_image_header(path, path);
-  const cv::Mat img = read_image_quietly(path);
-  if (img.empty() || img.type() != CV_8UC1) {
-    throw std::invalid_argument("cost image '" + path + "': not a readable 8-bit grayscale image");
+  cv::Mat img;
+  try {
+    img = detail::read_map_image_file(path, input_limits().max_grid_cells);
+  } catch (const detail::ImageError& e) {
+    throw std::invalid_argument("cost image '" + path + "' " + e.what());
+  }
+  if (img.type() != CV_8UC1) {
+    throw std::invalid_argument("cost image '" + path + "': not an 8-bit grayscale image");
   }
   if (img.cols != geometry.width || img.rows != geometry.height) {
     throw std::invalid_argument("cost image '" + path + "': size " + std::to_string(img.cols) +
