@@ -123,10 +123,12 @@ def test_every_kind_of_png_reads_as_its_pixels(tmp_path, color_type, depth, inte
         alpha = alpha_of[px[..., 0]]
     else:
         px = rng.integers(0, top + 1, size=(h, w, SAMPLES[color_type]))
-        px[0, 0, :] = top  # at least one opaque white pixel, and one black where there are two
-        if h * w > 1:
-            px.reshape(-1, px.shape[2])[1, :] = 0
-            px.reshape(-1, px.shape[2])[1, -1] = top
+        px[0, 0, :] = top  # at least one opaque white pixel ...
+        if h * w > 1:  # ... and one opaque black one
+            flat = px.reshape(-1, px.shape[2])
+            flat[1, :] = 0
+            if color_type in (4, 6):
+                flat[1, -1] = top
         if color_type in (0, 4):
             gray = sample8(px[..., 0], depth)
         else:
